@@ -1,0 +1,136 @@
+#include "gabor/statistics.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "gabor/noise.h"
+
+namespace gabor {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kMeanSquareWeight = 1.0 / 3.0;  // E[w^2] for w ~ U(-1, 1)
+
+// |G(f)|^2 / (K / (2 a^2))^2 for a fixed frequency vector F.
+double kernelPowerShape(glm::dvec2 f, glm::dvec2 F, double a2) {
+    const glm::dvec2 m = f - F, p = f + F;
+    const double em = std::exp(-kPi * (m.x * m.x + m.y * m.y) / a2);
+    const double ep = std::exp(-kPi * (p.x * p.x + p.y * p.y) / a2);
+    return (em + ep) * (em + ep);
+}
+
+// The same, averaged over the orientation of F uniform on the whole circle.
+double kernelPowerShapeIsotropic(double rho, double F0, double a2) {
+    const double z = 4.0 * kPi * rho * F0 / a2;
+    const double d = rho - F0;
+    return 2.0 * std::exp(-2.0 * kPi * d * d / a2) * besselI0Scaled(z) +
+           2.0 * std::exp(-2.0 * kPi * (rho * rho + F0 * F0) / a2);
+}
+
+// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+constexpr std::array<double, 8> kGlNodes = {-0.9602898564975363, -0.7966664774136267,
+                                            -0.5255324099163290, -0.1834346424956498,
+                                            0.1834346424956498,  0.5255324099163290,
+                                            0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGlWeights = {0.1012285362903763, 0.2223810344533745,
+                                              0.3137066458778873, 0.3626837833783620,
+                                              0.3626837833783620, 0.3137066458778873,
+                                              0.2223810344533745, 0.1012285362903763};
+
+// Mean of g over [lo, hi] by composite Gauss-Legendre with `panels` panels.
+template <class G>
+double averageOver(double lo, double hi, int panels, G&& g) {
+    if (!(hi > lo)) return g(lo);
+    const double h = (hi - lo) / panels;
+    double sum = 0.0;
+    for (int p = 0; p < panels; ++p) {
+        const double mid = lo + (p + 0.5) * h;
+        for (std::size_t k = 0; k < kGlNodes.size(); ++k) {
+            sum += kGlWeights[k] * g(mid + 0.5 * h * kGlNodes[k]);
+        }
+    }
+    return sum / (2.0 * panels);
+}
+
+bool coversFullCircle(double w0Min, double w0Max) {
+    return w0Max - w0Min >= 2.0 * kPi * (1.0 - 1e-12);
+}
+
+}  // namespace
+
+double besselI0Scaled(double x) {
+    x = std::abs(x);
+    if (x < 30.0) {
+        // Power series: sum (x^2/4)^k / (k!)^2, all terms positive, converges fast here.
+        const double q = 0.25 * x * x;
+        double term = 1.0, sum = 1.0;
+        for (int k = 1; k < 200 && term > 1e-17 * sum; ++k) {
+            term *= q / (static_cast<double>(k) * k);
+            sum += term;
+        }
+        return sum * std::exp(-x);
+    }
+    // Asymptotic series: 1/sqrt(2 pi x) * sum_k ((2k-1)!!)^2 / (k! (8x)^k).
+    double term = 1.0, sum = 1.0;
+    for (int k = 1; k <= 8; ++k) {
+        const double odd = 2.0 * k - 1.0;
+        term *= odd * odd / (k * 8.0 * x);
+        sum += term;
+    }
+    return sum / std::sqrt(2.0 * kPi * x);
+}
+
+double impulseDensity(const GaborParams& params) {
+    const double r = kernelRadius(params.a);
+    return params.impulsesPerKernel / (kPi * r * r);
+}
+
+double analyticVariance(const GaborParams& p) {
+    const double a2 = p.a * p.a;
+    double bracket;
+    if (p.type == NoiseType::BandLimited && p.F0Max > p.F0Min) {
+        const double c = std::sqrt(2.0 * kPi) / p.a;
+        bracket = 1.0 + (p.a / (2.0 * std::numbers::sqrt2)) *
+                            (std::erf(c * p.F0Max) - std::erf(c * p.F0Min)) / (p.F0Max - p.F0Min);
+    } else {
+        const double F0 = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
+        bracket = 1.0 + std::exp(-2.0 * kPi * F0 * F0 / a2);
+    }
+    return impulseDensity(p) * kMeanSquareWeight * p.K * p.K / (4.0 * a2) * bracket;
+}
+
+double analyticSpectrum(const GaborParams& p, glm::dvec2 f) {
+    const double a2 = p.a * p.a;
+    const double scale = p.K / (2.0 * a2);
+    const double prefactor = impulseDensity(p) * kMeanSquareWeight * scale * scale;
+    const double rho = std::sqrt(f.x * f.x + f.y * f.y);
+    switch (p.type) {
+        case NoiseType::Anisotropic:
+            return prefactor *
+                   kernelPowerShape(f, p.F0 * glm::dvec2(std::cos(p.w0), std::sin(p.w0)), a2);
+        case NoiseType::Isotropic:
+            return prefactor * kernelPowerShapeIsotropic(rho, p.F0, a2);
+        case NoiseType::BandLimited: break;
+    }
+    // Band-limited: panels sized to the spectral peak's width (about a / F0 radians in w0,
+    // a in F0), so that quadrature resolves it.
+    const int panelsF =
+        std::clamp(static_cast<int>(std::ceil(4.0 * (p.F0Max - p.F0Min) / p.a)), 1, 64);
+    if (coversFullCircle(p.w0Min, p.w0Max)) {
+        return prefactor * averageOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+                   return kernelPowerShapeIsotropic(rho, F0, a2);
+               });
+    }
+    const int panelsW = std::clamp(
+        static_cast<int>(std::ceil(2.0 * (p.w0Max - p.w0Min) * std::max(p.F0Max, 1e-12) / p.a)),
+        1, 128);
+    return prefactor * averageOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+               return averageOver(p.w0Min, p.w0Max, panelsW, [&](double w) {
+                   return kernelPowerShape(f, F0 * glm::dvec2(std::cos(w), std::sin(w)), a2);
+               });
+           });
+}
+
+}  // namespace gabor
