@@ -1,1 +1,10 @@
-# Tests of cli/.
+# Tests that run the `gabortrace` command as a user would: every *_test.cpp here joins one
+# executable, which finds the binary through GABORTRACE_BINARY_DIR.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(cli_tests)
+    gabortrace_add_gtest(cli_tests SOURCES ${cli_tests} LIBS gabortrace_renderer LABELS cli)
+    add_dependencies(cli_tests gabortrace)
+    target_compile_definitions(cli_tests PRIVATE
+        GABORTRACE_EXE="$<TARGET_FILE:gabortrace>"
+        GABORTRACE_SHARED_DIR="${GABORTRACE_SHARED_DIR}")
+endif()
