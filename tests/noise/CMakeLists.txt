@@ -1,3 +1,5 @@
 # Tests of the noise library: every *_test.cpp here joins one executable.
 file(GLOB noise_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-gabortrace_add_gtest(noise_tests SOURCES ${noise_tests} LIBS gabor::noise LABELS noise)
+if(noise_tests)
+    gabortrace_add_gtest(noise_tests SOURCES ${noise_tests} LIBS gabor::noise LABELS noise)
+endif()
