@@ -1,13 +1,10 @@
 # noise/: the pure Gabor noise library. Depends on GLM, Highway and FFTW only.
-add_library(gabor_noise
-    src/params.cpp
-    src/noise.cpp
-    src/noise_fast.cpp
-    src/statistics.cpp
-    src/spectrum.cpp
-)
+# Every .cpp under src/ belongs to the library (one concept per file).
+file(GLOB noise_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(gabor_noise ${noise_sources})
 add_library(gabor::noise ALIAS gabor_noise)
-target_include_directories(gabor_noise PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gabor_noise PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(gabor_noise
     PUBLIC glm::glm
     PRIVATE hwy::hwy hwy::hwy_contrib PkgConfig::FFTW3 gabortrace_warnings)

@@ -1,8 +1,7 @@
 # renderer/: scene loading, Embree tracing, textures, film and image output; uses noise/.
-# Sources are listed per subsystem in renderer/sources.cmake-style blocks below.
-add_library(gabortrace_renderer
-    src/image_output.cpp
-)
+# Every .cpp under src/ belongs to the library (one concept per file).
+file(GLOB renderer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(gabortrace_renderer ${renderer_sources})
 target_include_directories(gabortrace_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gabortrace_renderer
     PUBLIC gabor::noise glm::glm OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO

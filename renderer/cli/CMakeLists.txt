@@ -1,8 +1,6 @@
-# The `gabortrace` command: one subcommand per file.
-add_executable(gabortrace
-    main.cpp
-
-)
+# The `gabortrace` command: main.cpp plus one file per subcommand (*_command.cpp).
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(gabortrace ${cli_sources})
 target_link_libraries(gabortrace PRIVATE gabortrace_renderer CLI11::CLI11 fmt::fmt TBB::tbb
                                          gabortrace_warnings)
 # The executable lands at the top of the build tree, where the README and tests look for it.
