@@ -7,9 +7,11 @@
 
 #include <fmt/core.h>
 
+#include "command_line.h"
 #include "commands.h"
 
 int main(int argc, char** argv) {
+    gabortrace::cli::recordCommandLine(argc, argv);
     CLI::App app{"gabortrace: a path tracer with filtered Gabor noise textures"};
     app.set_version_flag("--version", std::string("gabortrace ") + GABORTRACE_VERSION);
     app.require_subcommand(1);

@@ -1,11 +1,14 @@
 #include "gabortrace/image_output.h"
 
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 
@@ -58,10 +61,16 @@ void checkOutputWritable(const fs::path& path) {
         throw std::runtime_error(path.string() + ": cannot create output folder " + dir.string() +
                                  (ec ? " (" + ec.message() + ")" : ""));
     }
-    if (::access(dir.c_str(), W_OK) != 0) {
+    // access(W_OK) is no proof: it says yes to root for folders where nothing can be created
+    // (such as /proc). Creating and removing a file there is.
+    const fs::path probe = temporaryPathFor(path);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) {
         throw std::runtime_error(path.string() + ": output folder " + dir.string() +
-                                 " is not writable");
+                                 " is not writable (" + std::strerror(errno) + ")");
     }
+    ::close(fd);
+    ::unlink(probe.c_str());
     if (!OIIO::ImageOutput::create(path.string())) {
         throw std::runtime_error(path.string() + ": no image writer for extension '" +
                                  path.extension().string() + "'");

@@ -1,0 +1,446 @@
+// `gabortrace noise`: renders a Gabor noise image (raw float EXR and/or a display PNG: grey,
+// colour ramp or lit height field) and optionally its measured-versus-analytic spectrum.
+// Every input is checked, and every output path probed, before any noise is evaluated.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/core.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
+#include "command_line.h"
+#include "commands.h"
+#include "gabor/noise.h"
+#include "gabor/params.h"
+#include "gabor/statistics.h"
+#include "gabortrace/color_ramp.h"
+#include "gabortrace/image_output.h"
+#include "gabortrace/noise_image.h"
+
+namespace gabortrace::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kMaxResolution = 16384;
+constexpr int kMaxThreads = 1024;
+// Noise coordinates are floats and cell indices ints: keep the image within this many kernel
+// radii so both stay exact enough (2^24 is where float stops resolving whole cells).
+constexpr double kMaxSpanInRadii = 16777216.0;
+
+struct NoiseOptions {
+    gabor::GaborParams defaults;
+    std::string type{gabor::toString(defaults.type)};
+    double K = defaults.K, a = defaults.a, F0 = defaults.F0, w0 = defaults.w0;
+    std::vector<double> F0Range, w0Range;
+    int impulses = defaults.impulsesPerKernel;
+    std::uint32_t seed = defaults.seed;
+    std::string seeding{gabor::toString(defaults.seeding)};
+    std::vector<int> res{512};
+    double scale = 1.0;
+    int threads = 0;
+    std::string output = "noise.png";
+    std::string spectrum;
+    double spectrumZoom = 0.0;
+    std::string colormap, ramp;
+    bool height = false, noPreview = false, quiet = false;
+
+    // Which options the user gave, for inference and for rejecting flags that would be ignored.
+    CLI::Option *typeOpt = nullptr, *KOpt = nullptr, *aOpt = nullptr, *F0Opt = nullptr,
+                *w0Opt = nullptr, *F0RangeOpt = nullptr, *w0RangeOpt = nullptr,
+                *scaleOpt = nullptr, *spectrumZoomOpt = nullptr, *colormapOpt = nullptr,
+                *rampOpt = nullptr;
+};
+
+[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+
+bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
+
+std::string lowerExtension(const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+void requireFinite(const std::string& flag, std::initializer_list<double> values) {
+    for (double v : values) {
+        if (!std::isfinite(v)) fail(fmt::format("{} = {}: must be a finite number", flag, v));
+    }
+}
+
+// The parameters the user asked for, validated by gabor::validateParams (whose messages name
+// the parameter as the flag does, so prefixing "--" names the flag).
+gabor::GaborParams buildParams(const NoiseOptions& o) {
+    if (given(o.KOpt)) requireFinite("--K", {o.K});
+    if (given(o.aOpt)) requireFinite("--a", {o.a});
+    if (given(o.F0Opt)) requireFinite("--F0", {o.F0});
+    if (given(o.w0Opt)) requireFinite("--w0", {o.w0});
+    if (given(o.F0RangeOpt)) requireFinite("--F0-range", {o.F0Range[0], o.F0Range[1]});
+    if (given(o.w0RangeOpt)) requireFinite("--w0-range", {o.w0Range[0], o.w0Range[1]});
+
+    gabor::GaborParams p = o.defaults;
+    const bool rangeGiven = given(o.F0RangeOpt) || given(o.w0RangeOpt);
+    if (given(o.typeOpt)) {
+        const auto t = gabor::parseNoiseType(o.type);
+        if (!t) {
+            fail(fmt::format("--type: unknown noise type '{}' (anisotropic, isotropic, "
+                             "bandlimited)",
+                             o.type));
+        }
+        p.type = *t;
+    } else if (rangeGiven) {
+        p.type = gabor::NoiseType::BandLimited;  // a range only means something there
+    }
+    const auto seeding = gabor::parseSeeding(o.seeding);
+    if (!seeding) fail(fmt::format("--seeding: unknown seeding '{}' (mixed, paper)", o.seeding));
+    p.seeding = *seeding;
+
+    // A flag the chosen type ignores would silently give a different noise than asked for.
+    const std::string typeName(gabor::toString(p.type));
+    if (p.type != gabor::NoiseType::BandLimited) {
+        if (given(o.F0RangeOpt)) fail("--F0-range: only used by --type bandlimited, not " + typeName);
+        if (given(o.w0RangeOpt)) fail("--w0-range: only used by --type bandlimited, not " + typeName);
+    } else {
+        if (given(o.F0Opt)) fail("--F0: bandlimited noise takes its frequencies from --F0-range");
+        if (given(o.w0Opt)) fail("--w0: bandlimited noise takes its orientations from --w0-range");
+    }
+    if (p.type == gabor::NoiseType::Isotropic && given(o.w0Opt)) {
+        fail("--w0: isotropic noise draws every impulse's orientation uniformly; use --type "
+             "anisotropic, or bandlimited with --w0-range");
+    }
+
+    p.K = o.K;
+    p.a = o.a;
+    p.F0 = o.F0;
+    p.w0 = o.w0;
+    if (given(o.F0RangeOpt)) {
+        p.F0Min = o.F0Range[0];
+        p.F0Max = o.F0Range[1];
+    }
+    if (given(o.w0RangeOpt)) {
+        p.w0Min = o.w0Range[0];
+        p.w0Max = o.w0Range[1];
+    }
+    p.impulsesPerKernel = o.impulses;
+    p.seed = o.seed;
+    if (std::string error = gabor::validateParams(p); !error.empty()) fail("--" + error);
+    return p;
+}
+
+// Flags that reproduce exactly these parameters (shortest round-trip decimal forms).
+std::string parameterFlags(const gabor::GaborParams& p, double scale, int w, int h) {
+    std::string s = fmt::format("--type {} --K {} --a {}", gabor::toString(p.type), p.K, p.a);
+    if (p.type == gabor::NoiseType::BandLimited) {
+        s += fmt::format(" --F0-range {} {} --w0-range {} {}", p.F0Min, p.F0Max, p.w0Min, p.w0Max);
+    } else {
+        s += fmt::format(" --F0 {}", p.F0);
+        if (p.type == gabor::NoiseType::Anisotropic) s += fmt::format(" --w0 {}", p.w0);
+    }
+    s += fmt::format(" --impulses {} --seed {} --seeding {} --res {} {} --scale {}",
+                     p.impulsesPerKernel, p.seed, gabor::toString(p.seeding), w, h, scale);
+    return s;
+}
+
+Metadata noiseMetadata(const gabor::GaborParams& p, double scale, double variance, int w,
+                       int h) {
+    Metadata m;
+    m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
+    m.set("gabortrace:commandLine", recordedCommandLine());
+    m.set("gabor:type", std::string(gabor::toString(p.type)));
+    m.set("gabor:K", p.K);
+    m.set("gabor:a", p.a);
+    if (p.type == gabor::NoiseType::BandLimited) {
+        m.set("gabor:F0Min", p.F0Min);
+        m.set("gabor:F0Max", p.F0Max);
+        m.set("gabor:w0Min", p.w0Min);
+        m.set("gabor:w0Max", p.w0Max);
+    } else {
+        m.set("gabor:F0", p.F0);
+        if (p.type == gabor::NoiseType::Anisotropic) m.set("gabor:w0", p.w0);
+    }
+    m.set("gabor:impulsesPerKernel", p.impulsesPerKernel);
+    // A string, because EXR int attributes are signed 32-bit and seeds use all 32 bits.
+    m.set("gabor:seed", std::to_string(p.seed));
+    m.set("gabor:seeding", std::string(gabor::toString(p.seeding)));
+    m.set("gabor:scale", scale);
+    m.set("gabor:radius", gabor::kernelRadius(p.a));
+    m.set("gabor:analyticVariance", variance);
+    // Float attributes round the values above; this string holds them exactly.
+    m.set("gabor:parameters", parameterFlags(p, scale, w, h));
+    return m;
+}
+
+struct OutputPlan {
+    std::optional<fs::path> exr, png, spectrum;
+};
+
+OutputPlan planOutputs(const NoiseOptions& o, const std::optional<ColorRamp>& ramp) {
+    OutputPlan plan;
+    const fs::path out(o.output);
+    const std::string ext = lowerExtension(out);
+    if (ext == ".exr") {
+        plan.exr = out;
+        if (!o.noPreview) plan.png = fs::path(out).replace_extension(".png");
+    } else if (ext == ".png") {
+        plan.png = out;
+        if (o.noPreview) fail("--no-preview: only used with an .exr output (-o " + o.output + ")");
+    } else {
+        fail(fmt::format("-o {}: unsupported extension '{}' (use .exr or .png)", o.output,
+                         out.extension().string()));
+    }
+    if (!o.spectrum.empty()) {
+        const fs::path sp(o.spectrum);
+        if (lowerExtension(sp) != ".png") {
+            fail(fmt::format("--spectrum {}: unsupported extension '{}' (use .png)", o.spectrum,
+                             sp.extension().string()));
+        }
+        plan.spectrum = sp;
+    } else if (given(o.spectrumZoomOpt)) {
+        fail("--spectrum-zoom: only used with --spectrum FILE");
+    }
+    if (!plan.png && !plan.spectrum && (ramp || o.height)) {
+        fail(std::string(o.height ? "--height" : ramp && given(o.rampOpt) ? "--ramp" : "--colormap") +
+             ": no PNG is written (-o is .exr with --no-preview)");
+    }
+
+    auto same = [](const fs::path& x, const fs::path& y) {
+        return fs::absolute(x).lexically_normal() == fs::absolute(y).lexically_normal();
+    };
+    if (plan.spectrum && plan.png && same(*plan.spectrum, *plan.png)) {
+        fail(fmt::format("--spectrum {}: the same file as the {} image", o.spectrum,
+                         plan.exr ? "preview" : "-o"));
+    }
+    // Probe every destination before any work, so a bad path costs nothing and writes nothing.
+    // Probing creates missing output folders; if a later probe fails, remove the ones made here.
+    std::vector<fs::path> madeFolders;
+    auto probe = [&](const std::string& flag, const fs::path& p) {
+        for (fs::path d = fs::absolute(p).parent_path(); !d.empty() && !fs::exists(d);
+             d = d.parent_path()) {
+            madeFolders.push_back(d);
+        }
+        try {
+            checkOutputWritable(p);
+        } catch (const std::exception& e) {
+            std::sort(madeFolders.begin(), madeFolders.end());
+            for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) {
+                std::error_code ec;
+                fs::remove(*it, ec);  // only removes empty folders
+            }
+            fail(flag + ": " + e.what());
+        }
+    };
+    if (plan.exr) probe("-o", *plan.exr);
+    if (plan.png) probe(plan.exr ? "-o (preview)" : "-o", *plan.png);
+    if (plan.spectrum) probe("--spectrum", *plan.spectrum);
+    return plan;
+}
+
+void writeDisplay(const fs::path& path, const DisplayImage& img) {
+    ImageSpecOut spec;
+    spec.width = img.width;
+    spec.height = img.height;
+    spec.channels = img.channels == 1 ? std::vector<std::string>{"Y"}
+                                      : std::vector<std::string>{"R", "G", "B"};
+    spec.type = PixelType::UInt8;
+    spec.metadata.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
+    writeImageAtomic(path, spec, img.pixels);
+}
+
+int runNoise(const NoiseOptions& o) {
+    // --- Everything is checked before any noise is evaluated. ---
+    const gabor::GaborParams params = buildParams(o);
+
+    const int width = o.res[0];
+    const int height = o.res.size() > 1 ? o.res[1] : o.res[0];
+    for (int v : {width, height}) {
+        if (v < 1 || v > kMaxResolution) {
+            fail(fmt::format("--res = {}: each size must lie in [1, {}]", v, kMaxResolution));
+        }
+    }
+    if (o.threads < 0 || o.threads > kMaxThreads) {
+        fail(fmt::format("--threads = {}: must lie in [0, {}] (0 = all cores)", o.threads,
+                         kMaxThreads));
+    }
+    if (!std::isfinite(o.scale) || o.scale <= 0.0) {
+        fail(fmt::format("--scale = {}: must be finite and > 0 (pixels per noise unit)", o.scale));
+    }
+    const double spanInRadii =
+        std::max(width, height) / o.scale / gabor::kernelRadius(params.a);
+    if (spanInRadii > kMaxSpanInRadii) {
+        fail(fmt::format("--scale = {}: the image would span {:.3g} kernel radii (at most {:.3g}); "
+                         "raise --scale or lower --a",
+                         o.scale, spanInRadii, kMaxSpanInRadii));
+    }
+    SpectrumViewOptions spectrumOptions;
+    if (given(o.spectrumZoomOpt)) {
+        if (!std::isfinite(o.spectrumZoom) || o.spectrumZoom < 1.0) {
+            fail(fmt::format("--spectrum-zoom = {}: must be finite and >= 1", o.spectrumZoom));
+        }
+        spectrumOptions.zoom = o.spectrumZoom;
+    } else {
+        spectrumOptions.zoom = automaticSpectrumZoom(params, o.scale, std::min(width, kMaxSpectrumTile),
+                                                     std::min(height, kMaxSpectrumTile));
+    }
+
+    std::optional<ColorRamp> ramp;
+    if (given(o.colormapOpt) && given(o.rampOpt)) fail("--ramp: cannot be combined with --colormap");
+    if (given(o.colormapOpt)) {
+        ramp = namedColorRamp(o.colormap);
+        if (!ramp) {
+            std::string names;
+            for (std::string_view n : colorRampNames()) names += (names.empty() ? "" : ", ") + std::string(n);
+            fail(fmt::format("--colormap: unknown colour map '{}' ({})", o.colormap, names));
+        }
+    } else if (given(o.rampOpt)) {
+        try {
+            ramp = parseColorRamp(o.ramp);
+        } catch (const std::invalid_argument& e) {
+            fail(fmt::format("--ramp: {}", e.what()));
+        }
+    }
+    const OutputPlan plan = planOutputs(o, ramp);
+
+    // --- The work. ---
+    const int threads = o.threads == 0 ? tbb::info::default_concurrency() : o.threads;
+    tbb::task_arena arena(threads);
+    const double variance = gabor::analyticVariance(params);
+    const double sigma = std::sqrt(variance);
+    const ColorRamp* rampPtr = ramp ? &*ramp : nullptr;
+
+    const gabor::GaborNoise noise(params);
+    const auto t0 = std::chrono::steady_clock::now();
+    NoiseRaster raster;
+    arena.execute([&] { raster = renderNoise(noise, width, height, o.scale); });
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Outputs go out one by one; if a later one fails (say, the disk fills), remove the
+    // earlier ones too, so a failed run leaves no output at all.
+    std::vector<fs::path> written;
+    auto write = [&](const fs::path& path, const auto& writer) {
+        try {
+            writer();
+            written.push_back(path);
+        } catch (...) {
+            for (const fs::path& w : written) {
+                std::error_code ec;
+                fs::remove(w, ec);
+            }
+            throw;
+        }
+    };
+    if (plan.exr) write(*plan.exr, [&] {
+        ImageSpecOut spec;
+        spec.width = width;
+        spec.height = height;
+        spec.channels = {"Y"};
+        spec.type = PixelType::Float;
+        spec.metadata = noiseMetadata(params, o.scale, variance, width, height);
+        writeImageAtomic(*plan.exr, spec, raster.values);
+    });
+    if (plan.png) write(*plan.png, [&] {
+        DisplayImage img;
+        arena.execute([&] {
+            img = o.height ? shadeHeightField(raster, sigma, rampPtr)
+                           : mapNoise(raster, sigma, rampPtr);
+        });
+        writeDisplay(*plan.png, img);
+    });
+    if (plan.spectrum) write(*plan.spectrum, [&] {
+        DisplayImage img;
+        arena.execute([&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
+        writeDisplay(*plan.spectrum, img);
+    });
+
+    if (!o.quiet) {
+        std::string files;
+        for (const fs::path& p : written) files += (files.empty() ? "" : ", ") + p.string();
+        const double evaluations = static_cast<double>(width) * height;
+        fmt::print(stderr,
+                   "gabortrace noise: {}x{} {} noise, {} impulses/kernel, {:.3f} s on {} "
+                   "thread{} ({:.3g} M evaluations/s), sigma {:.4g} -> {}\n",
+                   width, height, gabor::toString(params.type), params.impulsesPerKernel, seconds,
+                   threads, threads == 1 ? "" : "s", evaluations / std::max(seconds, 1e-9) * 1e-6,
+                   sigma, files);
+    }
+    return 0;
+}
+
+}  // namespace
+
+Runner registerNoiseCommand(CLI::App& app) {
+    auto o = std::make_shared<NoiseOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "noise",
+        "Render a 2D Gabor noise image (Lagae et al. 2009) and optionally its power spectrum.\n"
+        "Pixel (i, j) samples the noise at ((i + 0.5) / scale, (j + 0.5) / scale); row 0 is the "
+        "top.\n.exr output holds the raw float noise (channel Y, parameters in the header) and "
+        "gets a .png preview beside it; .png output maps 0.5 + 0.5 N / (3 sigma) to display "
+        "grey.");
+    sub->add_option("--type", o->type, "anisotropic | isotropic | bandlimited (bandlimited when "
+                                       "only a range is given)")
+        ->capture_default_str();
+    o->typeOpt = sub->get_option("--type");
+    o->KOpt = sub->add_option("--K", o->K, "kernel magnitude")->capture_default_str();
+    o->aOpt = sub->add_option("--a", o->a, "envelope width, 1 / noise units (> 0)")
+                  ->capture_default_str();
+    o->F0Opt = sub->add_option("--F0", o->F0, "frequency, cycles per noise unit (>= 0)")
+                   ->capture_default_str();
+    o->w0Opt = sub->add_option("--w0", o->w0, "orientation, radians (anisotropic)")
+                   ->capture_default_str();
+    o->F0RangeOpt = sub->add_option("--F0-range", o->F0Range,
+                                    "bandlimited: frequency range MIN MAX (default F0 F0)")
+                        ->expected(2)
+                        ->type_name("MIN MAX");
+    o->w0RangeOpt = sub->add_option("--w0-range", o->w0Range,
+                                    "bandlimited: orientation range MIN MAX (default 0 2pi)")
+                        ->expected(2)
+                        ->type_name("MIN MAX");
+    sub->add_option("--impulses", o->impulses,
+                    fmt::format("impulses per kernel, 1..{}", gabor::kMaxImpulsesPerKernel))
+        ->capture_default_str();
+    sub->add_option("--seed", o->seed, "random seed (0..4294967295)")->capture_default_str();
+    sub->add_option("--seeding", o->seeding,
+                    "mixed (hashed per-cell seeds) | paper (Morton code + seed, as in 2009)")
+        ->capture_default_str();
+    sub->add_option("--res", o->res, fmt::format("N or W H, 1..{} each", kMaxResolution))
+        ->expected(1, 2)
+        ->type_name("N [H]")
+        ->capture_default_str();
+    o->scaleOpt = sub->add_option("--scale", o->scale, "pixels per noise unit (> 0)")
+                      ->capture_default_str();
+    sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
+        ->capture_default_str();
+    sub->add_option("-o,--output", o->output, ".exr (raw float, plus a .png preview) or .png")
+        ->capture_default_str();
+    sub->add_option("--spectrum", o->spectrum,
+                    ".png: measured periodogram | analytic spectrum, log scale, DC centred");
+    o->spectrumZoomOpt =
+        sub->add_option("--spectrum-zoom", o->spectrumZoom,
+                        "magnify the spectrum's centre (>= 1; default: automatic, showing up to "
+                        "F0max + 3a)");
+    std::string names;
+    for (std::string_view n : colorRampNames()) names += (names.empty() ? "" : ", ") + std::string(n);
+    o->colormapOpt =
+        sub->add_option("--colormap", o->colormap, "colour noise through a named ramp: " + names);
+    o->rampOpt = sub->add_option("--ramp", o->ramp,
+                                 "colour noise through a custom ramp, e.g. "
+                                 "\"0:#000000,0.5:#ff8000,1:#ffffff\"");
+    sub->add_flag("--height", o->height, "lit height-field view (combines with a colour map)");
+    sub->add_flag("--no-preview", o->noPreview, "with .exr output, write no .png preview");
+    sub->add_flag("-q,--quiet", o->quiet, "no summary line on stderr");
+    return [o] { return runNoise(*o); };
+}
+
+}  // namespace gabortrace::cli
