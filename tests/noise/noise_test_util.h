@@ -8,7 +8,10 @@
 #include <cstdint>
 #include <numbers>
 #include <span>
+#include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include <glm/vec2.hpp>
 
@@ -41,6 +44,22 @@ inline GaborParams bandLimitedParams() {
     return p;
 }
 
+inline GaborParams modeParams(NoiseType type) {
+    switch (type) {
+        case NoiseType::Anisotropic: return anisotropicParams();
+        case NoiseType::Isotropic: return isotropicParams();
+        case NoiseType::BandLimited: return bandLimitedParams();
+    }
+    return {};
+}
+
+// Name of a mode for parameterised tests (INSTANTIATE_TEST_SUITE_P's name generator).
+struct ModeName {
+    std::string operator()(const ::testing::TestParamInfo<NoiseType>& param) const {
+        return std::string(toString(param.param));
+    }
+};
+
 // Mean of fn(F0, w0) over the distribution the sampler draws frequency vectors from: one
 // vector (anisotropic), w0 uniform on the circle (isotropic), F0 and w0 uniform in their
 // ranges (band-limited). Midpoint rule; exact enough for smooth integrands at these node counts.
@@ -67,7 +86,7 @@ double averageOverFrequencies(const GaborParams& p, Fn&& fn, int nodesF0 = 48, i
 }
 
 // Covariance C(h) = lambda E[w^2] (g * g)(h) of the untruncated noise. For one frequency
-// vector F, (g * g)(h) = K^2 / (4 a^2) exp(-pi a^2 |h|^2 / 2) (cos(2 pi F.h) + exp(-2 pi F0^2 / a^2)),
+// vector F, (g * g)(h) = K^2 / (4 a^2) exp(-pi a^2 |h|^2 / 2) (cos(2 pi F.h) + e^(-2 pi F0^2/a^2)),
 // which at h = 0 is analyticVariance()'s formula; random F averages the bracket.
 inline double analyticCovariance(const GaborParams& p, glm::dvec2 h) {
     const double a2 = p.a * p.a;

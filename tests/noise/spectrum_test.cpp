@@ -143,7 +143,8 @@ TEST(NoiseSpectrum, IsotropicRadialAverageMatchesAnalyticShape) {
     const double c = pearson(measured, analytic);
     GaborParams shifted = p;
     shifted.F0 = 0.9 * p.F0;
-    const double cs = pearson(measured, radialAverage(analyticSpectrumImage(shifted, 128, 128, 0.5), 32));
+    const double cs =
+        pearson(measured, radialAverage(analyticSpectrumImage(shifted, 128, 128, 0.5), 32));
     std::printf("  isotropic radial correlation %.4f (against a ring at 0.9 F0: %.4f)\n", c, cs);
     EXPECT_GT(c, 0.99);
     EXPECT_LT(cs, 0.99);
@@ -167,7 +168,8 @@ TEST(NoiseSpectrum, TotalPowerIsTheSampleVariance) {
             for (double v : s.density) sum += v * s.binWidth.x * s.binWidth.y;
             EXPECT_NEAR(sum / m.variance, 1.0, 1e-9);
             EXPECT_EQ(s.at(size.x / 2, size.y / 2), s.density[(size.y / 2) * size.x + size.x / 2]);
-            EXPECT_NEAR(s.at(size.x / 2, size.y / 2), 0.0, 1e-12 * s.totalPower) << "DC after mean removal";
+            EXPECT_NEAR(s.at(size.x / 2, size.y / 2), 0.0, 1e-12 * s.totalPower)
+                << "DC after mean removal";
         }
     }
 }
@@ -186,8 +188,8 @@ TEST(NoiseSpectrum, AnalyticSpectrumIntegratesToAnalyticVariance) {
     singleF0.F0Min = singleF0.F0Max = 0.07;
     GaborParams lowF0 = isotropicParams();  // F0 < a: the cross term exp(-2 pi F0^2 / a^2) matters
     lowF0.F0 = 0.02;
-    for (const GaborParams& p :
-         {anisotropicParams(), isotropicParams(), bandLimitedParams(), fullCircle, singleF0, lowF0}) {
+    for (const GaborParams& p : {anisotropicParams(), isotropicParams(), bandLimitedParams(),
+                                 fullCircle, singleF0, lowF0}) {
         const double fMax = std::max(p.F0, p.F0Max) + 6.0 * p.a;
         const int side = 2 * static_cast<int>(std::ceil(fMax / (p.a / 4.0)));
         const SpectrumImage s = analyticSpectrumImage(p, side, side, side * p.a / 4.0);

@@ -50,25 +50,12 @@ VarianceMeasurement measureVariance(GaborParams p, int seeds) {
     const GridSamplingError e = gridSamplingError(p, d, kSide, kSide);
     m.ratioSd = e.varianceSd() / std::sqrt(seeds);
     m.meanSd = e.meanSd() / std::sqrt(seeds);
-    std::printf("  %s, %d impulses, %s seeding: variance / analytic = %.4f (sd %.4f), mean / sigma = "
-                "%.4f (sd %.4f)\n",
+    std::printf("  %s, %d impulses, %s seeding: variance / analytic = %.4f (sd %.4f), "
+                "mean / sigma = %.4f (sd %.4f)\n",
                 std::string(toString(p.type)).c_str(), p.impulsesPerKernel,
                 std::string(toString(p.seeding)).c_str(), m.ratio, m.ratioSd, m.meanOverSigma,
                 m.meanSd);
     return m;
-}
-
-GaborParams modeParams(NoiseType type) {
-    switch (type) {
-        case NoiseType::Anisotropic: return anisotropicParams();
-        case NoiseType::Isotropic: return isotropicParams();
-        case NoiseType::BandLimited: return bandLimitedParams();
-    }
-    return {};
-}
-
-std::string modeName(const ::testing::TestParamInfo<NoiseType>& info) {
-    return std::string(toString(info.param));
 }
 
 // The truncated kernel (5% envelope cut) carries exp(-2 pi a^2 r^2) = 0.25% less energy, so the
@@ -146,7 +133,7 @@ TEST_P(NoiseVariance, PaperSeedingMatchesAnalytic) {
 INSTANTIATE_TEST_SUITE_P(Modes, NoiseVariance,
                          ::testing::Values(NoiseType::Anisotropic, NoiseType::Isotropic,
                                            NoiseType::BandLimited),
-                         modeName);
+                         ModeName());
 
 }  // namespace
 }  // namespace gabor::test
