@@ -66,6 +66,14 @@ struct NoiseOptions {
 
 bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
 
+std::string rampNameList() {
+    std::string names;
+    for (std::string_view n : colorRampNames()) {
+        names += (names.empty() ? "" : ", ") + std::string(n);
+    }
+    return names;
+}
+
 std::string lowerExtension(const fs::path& p) {
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -109,8 +117,11 @@ gabor::GaborParams buildParams(const NoiseOptions& o) {
     // A flag the chosen type ignores would silently give a different noise than asked for.
     const std::string typeName(gabor::toString(p.type));
     if (p.type != gabor::NoiseType::BandLimited) {
-        if (given(o.F0RangeOpt)) fail("--F0-range: only used by --type bandlimited, not " + typeName);
-        if (given(o.w0RangeOpt)) fail("--w0-range: only used by --type bandlimited, not " + typeName);
+        for (const auto& [opt, flag] : {std::pair{o.F0RangeOpt, "--F0-range"},
+                                        std::pair{o.w0RangeOpt, "--w0-range"}}) {
+            if (given(opt)) fail(fmt::format("{}: only used by --type bandlimited, not {}", flag,
+                                             typeName));
+        }
     } else {
         if (given(o.F0Opt)) fail("--F0: bandlimited noise takes its frequencies from --F0-range");
         if (given(o.w0Opt)) fail("--w0: bandlimited noise takes its orientations from --w0-range");
@@ -210,8 +221,8 @@ OutputPlan planOutputs(const NoiseOptions& o, const std::optional<ColorRamp>& ra
         fail("--spectrum-zoom: only used with --spectrum FILE");
     }
     if (!plan.png && !plan.spectrum && (ramp || o.height)) {
-        fail(std::string(o.height ? "--height" : ramp && given(o.rampOpt) ? "--ramp" : "--colormap") +
-             ": no PNG is written (-o is .exr with --no-preview)");
+        const char* flag = o.height ? "--height" : given(o.rampOpt) ? "--ramp" : "--colormap";
+        fail(std::string(flag) + ": no PNG is written (-o is .exr with --no-preview)");
     }
 
     auto same = [](const fs::path& x, const fs::path& y) {
@@ -289,18 +300,20 @@ int runNoise(const NoiseOptions& o) {
         }
         spectrumOptions.zoom = o.spectrumZoom;
     } else {
-        spectrumOptions.zoom = automaticSpectrumZoom(params, o.scale, std::min(width, kMaxSpectrumTile),
-                                                     std::min(height, kMaxSpectrumTile));
+        spectrumOptions.zoom =
+            automaticSpectrumZoom(params, o.scale, std::min(width, kMaxSpectrumTile),
+                                  std::min(height, kMaxSpectrumTile));
     }
 
     std::optional<ColorRamp> ramp;
-    if (given(o.colormapOpt) && given(o.rampOpt)) fail("--ramp: cannot be combined with --colormap");
+    if (given(o.colormapOpt) && given(o.rampOpt)) {
+        fail("--ramp: cannot be combined with --colormap");
+    }
     if (given(o.colormapOpt)) {
         ramp = namedColorRamp(o.colormap);
         if (!ramp) {
-            std::string names;
-            for (std::string_view n : colorRampNames()) names += (names.empty() ? "" : ", ") + std::string(n);
-            fail(fmt::format("--colormap: unknown colour map '{}' ({})", o.colormap, names));
+            fail(fmt::format("--colormap: unknown colour map '{}' ({})", o.colormap,
+                             rampNameList()));
         }
     } else if (given(o.rampOpt)) {
         try {
@@ -359,7 +372,8 @@ int runNoise(const NoiseOptions& o) {
     });
     if (plan.spectrum) write(*plan.spectrum, [&] {
         DisplayImage img;
-        arena.execute([&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
+        arena.execute(
+            [&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
         writeDisplay(*plan.spectrum, img);
     });
 
@@ -430,10 +444,8 @@ Runner registerNoiseCommand(CLI::App& app) {
         sub->add_option("--spectrum-zoom", o->spectrumZoom,
                         "magnify the spectrum's centre (>= 1; default: automatic, showing up to "
                         "F0max + 3a)");
-    std::string names;
-    for (std::string_view n : colorRampNames()) names += (names.empty() ? "" : ", ") + std::string(n);
-    o->colormapOpt =
-        sub->add_option("--colormap", o->colormap, "colour noise through a named ramp: " + names);
+    o->colormapOpt = sub->add_option("--colormap", o->colormap,
+                                     "colour noise through a named ramp: " + rampNameList());
     o->rampOpt = sub->add_option("--ramp", o->ramp,
                                  "colour noise through a custom ramp, e.g. "
                                  "\"0:#000000,0.5:#ff8000,1:#ffffff\"");

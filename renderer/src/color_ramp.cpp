@@ -136,8 +136,8 @@ ColorRamp parseColorRamp(std::string_view spec) {
         }
         glm::vec3 color;
         for (int c = 0; c < 3; ++c) {
-            color[c] = static_cast<float>(hexDigit(col[1 + 2 * c]) * 16 + hexDigit(col[2 + 2 * c])) /
-                       255.0f;
+            const int byte = hexDigit(col[1 + 2 * c]) * 16 + hexDigit(col[2 + 2 * c]);
+            color[c] = static_cast<float>(byte) / 255.0f;
         }
         stops.push_back({position, color});
         ++index;

@@ -72,9 +72,8 @@ NoiseRaster renderNoise(const gabor::GaborNoise& noise, int width, int height, d
     const auto x0 = static_cast<float>(0.5 / scale);
     forEachRow(height, [&](int j) {
         const glm::vec2 start(x0, static_cast<float>((j + 0.5) / scale));
-        noise.evaluateRow(start, step,
-                          std::span<float>(raster.values).subspan(
-                              static_cast<std::size_t>(j) * width, static_cast<std::size_t>(width)));
+        const auto w = static_cast<std::size_t>(width);
+        noise.evaluateRow(start, step, std::span<float>(raster.values).subspan(j * w, w));
     });
     return raster;
 }

@@ -32,7 +32,8 @@ struct RunResult {
 class ScratchFolder {
 public:
     explicit ScratchFolder(const std::string& tag) {
-        std::string pattern = (fs::temp_directory_path() / ("gabortrace_" + tag + "_XXXXXX")).string();
+        std::string pattern =
+            (fs::temp_directory_path() / ("gabortrace_" + tag + "_XXXXXX")).string();
         if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
         path_ = pattern;
     }

@@ -14,7 +14,9 @@
 #include <gtest/gtest.h>
 
 #include "cli_test_util.h"
+#include "gabor/noise.h"
 #include "gabor/params.h"
+#include "gabor/statistics.h"
 
 namespace gabortrace::test {
 namespace {
@@ -246,6 +248,31 @@ TEST(NoiseCli, ExrHoldsRawNoiseMetadataAndAnalyticVariance) {
     EXPECT_EQ(png.spec.width, 256);
     EXPECT_EQ(png.spec.height, 256);
     EXPECT_EQ(png.spec.format, OIIO::TypeDesc::UINT8);
+}
+
+TEST(NoiseCli, PixelCentresAndRowOrderFollowTheScale) {
+    ScratchFolder dir("pixels");
+    ASSERT_EQ(runGabortrace(noiseArgs({"--type", "anisotropic", "--w0", "0.4", "--seed", "7",
+                                       "--res", "24", "16", "--scale", "0.37", "-o", "p.exr",
+                                       "--no-preview", "-q"}),
+                            dir.path())
+                  .exitCode,
+              0);
+    const ReadImage exr = readImage(dir / "p.exr");
+    gabor::GaborParams params;
+    params.type = gabor::NoiseType::Anisotropic;
+    params.w0 = 0.4;
+    params.seed = 7;
+    const gabor::GaborNoise noise(params);
+    const double sigma = std::sqrt(gabor::analyticVariance(params));
+    // Pixel (i, j) is the noise at ((i + 0.5) / scale, (j + 0.5) / scale), row 0 first in the
+    // file. The command's fast row path may round differently from the scalar reference.
+    for (int j = 0; j < 16; ++j) {
+        for (int i = 0; i < 24; ++i) {
+            const glm::vec2 x((i + 0.5) / 0.37, (j + 0.5) / 0.37);
+            ASSERT_NEAR(exr.at(i, j), noise.evaluateScalar(x), 1e-4 * sigma) << i << "," << j;
+        }
+    }
 }
 
 TEST(NoiseCli, HeaderParametersReproduceTheImage) {
@@ -524,7 +551,8 @@ TEST(NoiseCli, BareRunWritesThePleasantDefaultImage) {
     EXPECT_NEAR(mean(png.pixels), 0.5, 0.03);
     // The one-line summary: size, time, speed, sigma.
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    for (const char* word : {"512x512", "isotropic", " s ", "evaluations/s", "sigma", "noise.png"}) {
+    for (const char* word :
+         {"512x512", "isotropic", " s ", "evaluations/s", "sigma", "noise.png"}) {
         EXPECT_NE(r.err.find(word), std::string::npos) << word << " in: " << r.err;
     }
 }

@@ -84,9 +84,10 @@ double automaticSpectrumZoom(const gabor::GaborParams& params, double scale, int
 
 // The periodogram of the raster (gabor::measureSpectrum of the Hann-windowed, RMS-normalised
 // tile, so the image's edges leak no cross of power along the axes) beside the analytic
-// spectrum on the same frequency grid, both on a log scale (SpectrumViewOptions::decades below the analytic
-// peak), DC at the centre of each panel, frequency y growing downwards like the image's y,
-// separated by a thin white line. Grey when ramp is null, else RGB through the ramp.
+// spectrum on the same frequency grid, both on a log scale (SpectrumViewOptions::decades
+// below the analytic peak), DC at the centre of each panel, frequency y growing downwards
+// like the image's y, separated by a thin white line. Grey when ramp is null, else RGB
+// through the ramp.
 DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& params,
                           double scale, const SpectrumViewOptions& options,
                           const ColorRamp* ramp);
