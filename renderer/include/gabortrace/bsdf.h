@@ -1,0 +1,66 @@
+// The glTF 2.0 metallic-roughness BSDF (spec appendix B): a GGX specular lobe with
+// height-correlated Smith masking and Schlick Fresnel, over Lambert diffuse for the
+// dielectric (f0 = 0.04) and tinted by the base colour for the metal, mixed by metallic.
+//
+// Two departures from appendix B, both so that a white material conserves energy (the
+// furnace test): the energy single-scattering GGX loses at high roughness is put back
+// by a Kulla-Conty multiple-scattering lobe (2017), and the dielectric's diffuse base is
+// weighted by 1 - E_spec (albedo scaling, reciprocal form) instead of 1 - F(v.h), which
+// appendix B itself notes is an approximation. Directions are in the shading frame: +z is
+// the shading normal, and wo.z > 0 (the caller flips the frame to face the viewer).
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace gabortrace {
+
+// Roughness below this maps to alpha = kMinAlpha: the lobe stays a (very narrow) GGX
+// lobe instead of a delta, which keeps one code path and finite densities.
+inline constexpr float kMinAlpha = 1e-3f;
+
+// GGX pieces on their own, for tests and for the tables.
+namespace ggx {
+float alphaFromRoughness(float roughness);
+float ndf(float cosThetaH, float alpha);                      // D(h)
+float lambda(float cosTheta, float alpha);                    // Smith Lambda
+glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u);  // Heitz 2018
+float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha);   // of wi
+// Directional albedo of the single-scattering lobe with F = f0 + (1 - f0)(1 - v.h)^5
+// (tabulated once, bilinear in cos(theta_o) and roughness), and its cosine-weighted mean.
+float directionalAlbedo(float cosThetaO, float roughness, float f0);
+float averageAlbedo(float roughness, float f0);
+}  // namespace ggx
+
+struct BsdfSample {
+    glm::vec3 wi{0.0f};
+    glm::vec3 weight{0.0f};  // f * cos(theta_i) / pdf
+    float pdf = 0.0f;
+    bool valid = false;
+};
+
+class GltfBsdf {
+public:
+    // `specularWeight` scales the dielectric's specular layer as KHR_materials_specular's
+    // specularFactor does (f0 and f90 alike): 1 is plain glTF, 0 leaves pure Lambert.
+    GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
+             float specularWeight = 1.0f);
+
+    glm::vec3 eval(const glm::vec3& wo, const glm::vec3& wi) const;  // f, without the cosine
+    float pdf(const glm::vec3& wo, const glm::vec3& wi) const;
+    BsdfSample sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const;
+
+    const glm::vec3& baseColor() const { return baseColor_; }
+    float roughness() const { return roughness_; }
+
+private:
+    float specularProbability(const glm::vec3& wo) const;
+
+    glm::vec3 baseColor_;
+    float metallic_, roughness_, alpha_, specularWeight_;
+    // Per-roughness constants of the compensation lobes.
+    float dielectricAvg_, metalAvg_;
+    glm::vec3 metalMsScale_;  // Kulla-Conty F_ms / (pi (1 - E_avg))
+};
+
+}  // namespace gabortrace

@@ -1,0 +1,87 @@
+// The Embree 3 acceleration structure of a Scene: one triangle geometry per mesh
+// primitive, either baked into world space per instance or shared between the instances of
+// a mesh through Embree instancing, with alpha (MASK cutout, BLEND stochastic coverage)
+// applied by intersection filters. Closest-hit and any-hit queries return what shading
+// needs to find the surface again: instance, triangle and barycentrics.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/vec3.hpp>
+
+#include "gabortrace/scene.h"
+
+namespace gabortrace {
+
+enum class Instancing {
+    Never,   // every instance baked into world space (fastest traversal, most memory)
+    Always,  // every mesh in its own scene, every node an Embree instance
+    Auto,    // instance only meshes that several nodes share and that are large
+};
+
+struct EmbreeOptions {
+    Instancing instancing = Instancing::Auto;
+    // Auto instancing pays (memory and build time) once the duplicated triangles exceed this.
+    std::size_t autoInstanceTriangles = 4096;
+};
+
+struct RayHit {
+    float t = 0.0f;
+    std::uint32_t instance = 0;  // index into Scene::instances
+    std::uint32_t primitive = 0;  // triangle of the instance's mesh
+    float u = 0.0f, v = 0.0f;     // barycentrics of the triangle's second and third vertices
+};
+
+// Opacity of a surface point in [0, 1] for a non-opaque material (alpha times any
+// texture), called by the intersection filters.
+using OpacityFunction =
+    std::function<float(std::uint32_t instance, std::uint32_t primitive, float u, float v)>;
+
+class EmbreeScene {
+public:
+    // `scene` must outlive this object. `opacity` is needed only when some material is
+    // not opaque; without it every surface is opaque.
+    EmbreeScene(const Scene& scene, const EmbreeOptions& options = {},
+                OpacityFunction opacity = nullptr);
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    // Closest hit in (tMin, tMax). `key` seeds the stochastic coverage of BLEND materials,
+    // so a ray's decisions depend only on the ray's sample, not on the thread.
+    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
+                   std::uint64_t key, RayHit& hit) const;
+    // Any hit in (tMin, tMax).
+    bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
+                  std::uint64_t key) const;
+
+    RTCScene handle() const { return scene_; }
+    RTCDevice device() const { return device_; }
+    std::size_t instancedMeshCount() const { return instancedMeshes_; }
+
+    // Extended intersection context: Embree hands it back to the filters.
+    struct Context {
+        RTCIntersectContext rtc;
+        std::uint64_t key;
+        const EmbreeScene* owner;
+    };
+    // Whether a candidate hit is kept (public for the filter callbacks only).
+    bool acceptHit(const Context& ctx, std::uint32_t instance, std::uint32_t primitive, float u,
+                   float v) const;
+
+private:
+    const Scene& source_;
+    OpacityFunction opacity_;
+    std::vector<std::uint8_t> alphaMode_;   // per instance, AlphaMode
+    std::vector<float> alphaCutoff_;        // per instance
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+    std::vector<RTCScene> meshScenes_;  // per mesh, for instanced meshes (else null)
+    std::size_t instancedMeshes_ = 0;
+};
+
+}  // namespace gabortrace

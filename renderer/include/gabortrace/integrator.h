@@ -1,0 +1,48 @@
+// Integrators: what one camera sample sees. `path` is unidirectional path tracing with
+// next-event estimation (punctual lights, emissive triangles, environment), MIS with the
+// power heuristic between BSDF and light sampling, and Russian roulette; `albedo`,
+// `normal` and `depth` are quick views of the first hit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <glm/vec3.hpp>
+
+#include "gabortrace/camera.h"
+#include "gabortrace/embree_scene.h"
+#include "gabortrace/lights.h"
+#include "gabortrace/material.h"
+#include "gabortrace/sampler.h"
+#include "gabortrace/surface.h"
+
+namespace gabortrace {
+
+enum class IntegratorKind { Path, Albedo, Normal, Depth };
+// "path", "albedo", "normal", "depth"; throws std::invalid_argument otherwise.
+IntegratorKind parseIntegrator(const std::string& name);
+const char* integratorName(IntegratorKind kind);
+
+// Everything a sample reads; the render owns these and they outlive the render.
+struct RenderContext {
+    const Scene& scene;
+    const EmbreeScene& embree;
+    const SurfaceGeometry& geometry;
+    const MaterialSystem& materials;
+    const LightSet& lights;
+    const RenderCamera& camera;
+};
+
+struct SampleResult {
+    glm::vec3 radiance{0.0f};  // the beauty value of the chosen integrator
+    bool hit = false;          // the camera ray found a surface
+    glm::vec3 albedo{0.0f};    // first-hit base colour
+    glm::vec3 normal{0.0f};    // first-hit shading normal (world)
+    float depth = 0.0f;        // first-hit depth along the view axis
+    std::uint64_t rays = 0;    // rays traced, shadow rays included
+};
+
+SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
+                         const CameraRay& ray, PixelSampler& sampler);
+
+}  // namespace gabortrace

@@ -1,0 +1,58 @@
+// Material evaluation at a surface point: the glTF metallic-roughness inputs (factors times
+// textures times vertex colour), opacity for the alpha modes, emission, and the normal
+// after normal mapping. The BSDF (bsdf.h) is built from what this returns.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "gabortrace/scene.h"
+#include "gabortrace/surface.h"
+#include "gabortrace/textures.h"
+
+namespace gabortrace {
+
+struct ShadingInputs {
+    glm::vec3 baseColor{1.0f};
+    float opacity = 1.0f;
+    float metallic = 1.0f, roughness = 1.0f;
+    float specularWeight = 1.0f;  // 0 in diffuse-only (clay) shading
+    glm::vec3 emission{0.0f};
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+};
+
+struct MaterialOptions {
+    // Shade every material as Lambert with its base colour (no specular, no metal): a clay
+    // view for looking at lighting, and the reference case of the direct-light tests.
+    bool diffuseOnly = false;
+};
+
+class MaterialSystem {
+public:
+    // Both must outlive this object.
+    MaterialSystem(const Scene& scene, const TextureStore& textures,
+                   const MaterialOptions& options = {});
+
+    ShadingInputs evaluate(const SurfacePoint& sp) const;
+    glm::vec3 emission(const SurfacePoint& sp) const;
+    // Alpha (factor x texture x vertex colour) at barycentrics, for the intersection filter.
+    float opacity(const SurfaceGeometry& geometry, std::uint32_t instance, std::uint32_t primitive,
+                  float u, float v) const;
+
+    const Material& material(int index) const;  // -1 (or out of range) = glTF default
+    bool emissive(int index) const;
+    // The emitted radiance of a material without its texture (light selection weights).
+    glm::vec3 emissiveFactor(int index) const;
+
+private:
+    glm::vec4 sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc) const;
+
+    const Scene& scene_;
+    const TextureStore& textures_;
+    MaterialOptions options_;
+    Material default_;
+};
+
+}  // namespace gabortrace

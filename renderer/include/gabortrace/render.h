@@ -1,0 +1,48 @@
+// The render loop: samples every pixel of the window in progressive passes over 16x16
+// tiles with TBB. Each sample's random numbers depend only on pixel, sample index and
+// seed, and each pixel adds its samples in index order, so the image is bit-identical for
+// any thread count. Cancellation (SIGINT) stops between tiles; the film then holds every
+// finished sample and says how many each pixel got.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+
+#include "gabortrace/film.h"
+#include "gabortrace/integrator.h"
+
+namespace gabortrace {
+
+struct RenderSettings {
+    int width = 0, height = 0;  // full image
+    PixelRect window;           // empty = the full image (the --crop rectangle otherwise)
+    int spp = 16;
+    std::uint64_t seed = 0;
+    int maxDepth = 8;
+    IntegratorKind integrator = IntegratorKind::Path;
+    int threads = 0;  // 0 = TBB's default (all cores)
+    int tileSize = 16;
+};
+
+struct RenderProgress {
+    std::uint64_t samplesDone = 0, samplesTotal = 0;
+    std::uint64_t rays = 0;
+    double seconds = 0.0;
+};
+// Called from worker threads after each tile; must be thread-safe and cheap.
+using ProgressCallback = std::function<void(const RenderProgress&)>;
+
+struct RenderStats {
+    double seconds = 0.0;
+    std::uint64_t rays = 0;
+    std::uint64_t samples = 0;
+    std::uint64_t invalidSamples = 0;  // non-finite radiance, dropped
+    bool cancelled = false;
+};
+
+Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
+                 const ProgressCallback& progress = nullptr,
+                 const std::atomic<bool>* cancel = nullptr, RenderStats* stats = nullptr);
+
+}  // namespace gabortrace

@@ -1,0 +1,61 @@
+// Surface points: everything shading needs at a ray hit, reconstructed from the Scene
+// (world position, geometric and interpolated normals, texture coordinates, vertex colour,
+// tangent), with the normals turned to face the incoming ray (every surface is shaded on
+// both sides).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "gabortrace/embree_scene.h"
+#include "gabortrace/scene.h"
+
+namespace gabortrace {
+
+struct SurfacePoint {
+    glm::vec3 position{0.0f};
+    glm::vec3 geometricNormal{0.0f, 0.0f, 1.0f};  // unit, facing the incoming ray
+    glm::vec3 shadingNormal{0.0f, 0.0f, 1.0f};    // unit, same side as geometricNormal
+    glm::vec2 uv[2]{};
+    glm::vec4 color{1.0f};
+    glm::vec4 tangent{0.0f};  // world xyz + handedness; zero when the mesh has none
+    glm::vec3 dpdu{0.0f}, dpdv{0.0f};  // from TEXCOORD_0, for normal maps without tangents
+    bool frontFacing = true;           // the ray hit the side the file's normals point to
+    int material = -1;
+    std::uint32_t instance = 0, primitive = 0;
+};
+
+class SurfaceGeometry {
+public:
+    explicit SurfaceGeometry(const Scene& scene);  // `scene` must outlive this object
+
+    // The surface at `hit` of a ray travelling along `direction`.
+    SurfacePoint at(const RayHit& hit, const glm::vec3& direction) const;
+
+    // World position and unit geometric normal (as wound) at barycentrics of a triangle,
+    // and the triangle's world area: what area-light sampling needs.
+    void triangle(std::uint32_t instance, std::uint32_t primitive, glm::vec3 p[3]) const;
+    // Texture coordinates and vertex colour at barycentrics (the alpha test needs only these).
+    glm::vec2 uvAt(std::uint32_t instance, std::uint32_t primitive, int set, float u, float v) const;
+    glm::vec4 colorAt(std::uint32_t instance, std::uint32_t primitive, float u, float v) const;
+
+    int materialOf(std::uint32_t instance) const;
+
+private:
+    const Scene& scene_;
+    std::vector<glm::mat3> normalToWorld_;  // inverse transpose of each instance's 3x3
+    std::vector<float> handedness_;         // sign of each instance's determinant
+};
+
+// The origin of a ray leaving `p` toward `direction`, pushed off the surface along the
+// geometric normal by an amount that grows with the coordinates (float spacing).
+glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& geometricNormal,
+                          const glm::vec3& direction);
+
+}  // namespace gabortrace

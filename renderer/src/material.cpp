@@ -1,0 +1,124 @@
+#include "gabortrace/material.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace gabortrace {
+namespace {
+
+glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
+    const glm::vec3 t = ref.uvTransform * glm::vec3(uv, 1.0f);
+    return {t.x, t.y};
+}
+
+}  // namespace
+
+MaterialSystem::MaterialSystem(const Scene& scene, const TextureStore& textures,
+                               const MaterialOptions& options)
+    : scene_(scene), textures_(textures), options_(options) {}
+
+const Material& MaterialSystem::material(int index) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= scene_.materials.size()) return default_;
+    return scene_.materials[index];
+}
+
+glm::vec3 MaterialSystem::emissiveFactor(int index) const {
+    const Material& m = material(index);
+    return glm::max(m.emissiveFactor * m.emissiveStrength, glm::vec3(0.0f));
+}
+
+bool MaterialSystem::emissive(int index) const {
+    return glm::length(emissiveFactor(index)) > 0.0f;
+}
+
+glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp,
+                                 ColorEncoding enc) const {
+    if (!ref.present()) return glm::vec4(1.0f);
+    return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc);
+}
+
+glm::vec3 MaterialSystem::emission(const SurfacePoint& sp) const {
+    const Material& m = material(sp.material);
+    glm::vec3 e = emissiveFactor(sp.material);
+    if (e == glm::vec3(0.0f)) return e;
+    if (m.emissiveTexture.present()) e *= glm::vec3(sample(m.emissiveTexture, sp, ColorEncoding::Srgb));
+    return e;
+}
+
+float MaterialSystem::opacity(const SurfaceGeometry& geometry, std::uint32_t instance,
+                              std::uint32_t primitive, float u, float v) const {
+    const int index = geometry.materialOf(instance);
+    const Material& m = material(index);
+    float a = m.baseColorFactor.a * geometry.colorAt(instance, primitive, u, v).a;
+    if (m.baseColorTexture.present()) {
+        SurfacePoint sp;
+        sp.uv[0] = geometry.uvAt(instance, primitive, 0, u, v);
+        sp.uv[1] = geometry.uvAt(instance, primitive, 1, u, v);
+        a *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb).a;
+    }
+    return std::clamp(a, 0.0f, 1.0f);
+}
+
+ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp) const {
+    const Material& m = material(sp.material);
+    ShadingInputs s;
+    glm::vec4 base = m.baseColorFactor * sp.color;
+    if (m.baseColorTexture.present()) base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb);
+    s.baseColor = glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
+    s.opacity = std::clamp(base.a, 0.0f, 1.0f);
+    s.metallic = m.metallicFactor;
+    s.roughness = m.roughnessFactor;
+    if (m.metallicRoughnessTexture.present()) {
+        const glm::vec4 mr = sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear);
+        s.roughness *= mr.g;
+        s.metallic *= mr.b;
+    }
+    s.metallic = std::clamp(s.metallic, 0.0f, 1.0f);
+    s.roughness = std::clamp(s.roughness, 0.0f, 1.0f);
+    if (options_.diffuseOnly) {
+        s.metallic = 0.0f;
+        s.specularWeight = 0.0f;
+    }
+    s.emission = emission(sp);
+
+    s.normal = sp.shadingNormal;
+    if (m.normalTexture.present()) {
+        // The tangent frame as the file defines it (front side), then flipped with the
+        // surface, so a normal map bumps the same way seen from either side.
+        const float side = sp.frontFacing ? 1.0f : -1.0f;
+        const glm::vec3 n = side * sp.shadingNormal;
+        glm::vec3 t(0.0f);
+        float w = 1.0f;
+        if (sp.tangent != glm::vec4(0.0f)) {
+            t = glm::vec3(sp.tangent);
+            w = sp.tangent.w;
+        } else if (glm::length(sp.dpdu) > 0.0f) {
+            // glTF's v runs down the image while the map's +Y is up: +Y is along -dp/dv.
+            t = sp.dpdu;
+            w = glm::dot(glm::cross(n, t), -sp.dpdv) < 0.0f ? -1.0f : 1.0f;
+        }
+        t -= n * glm::dot(n, t);
+        const float tl = glm::length(t);
+        if (tl > 1e-12f) {
+            t /= tl;
+            const glm::vec3 b = glm::cross(n, t) * w;
+            glm::vec3 tn = glm::vec3(sample(m.normalTexture, sp, ColorEncoding::Linear)) * 2.0f -
+                           glm::vec3(1.0f);
+            tn.x *= m.normalTexture.scale;
+            tn.y *= m.normalTexture.scale;
+            glm::vec3 mapped = tn.x * t + tn.y * b + tn.z * n;
+            const float ml = glm::length(mapped);
+            if (ml > 1e-12f && std::isfinite(ml)) {
+                mapped = side * mapped / ml;
+                // Keep the viewer-side convention of the geometry.
+                if (glm::dot(mapped, sp.geometricNormal) > 0.0f) s.normal = mapped;
+            }
+        }
+    }
+    return s;
+}
+
+}  // namespace gabortrace

@@ -1,0 +1,101 @@
+#include "gabortrace/render.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "gabortrace/sampling.h"
+
+namespace gabortrace {
+
+Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
+                 const ProgressCallback& progress, const std::atomic<bool>* cancel,
+                 RenderStats* stats) {
+    if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.tileSize <= 0) {
+        throw std::invalid_argument("renderImage: bad settings");
+    }
+    PixelRect window = settings.window;
+    if (window.empty()) window = {0, 0, settings.width, settings.height};
+    Film film(settings.width, settings.height, window);
+
+    const int ts = settings.tileSize;
+    const int tilesX = (window.width() + ts - 1) / ts;
+    const int tilesY = (window.height() + ts - 1) / ts;
+    const int tiles = tilesX * tilesY;
+    const std::uint64_t total = static_cast<std::uint64_t>(window.width()) * window.height() *
+                                static_cast<std::uint64_t>(settings.spp);
+
+    std::atomic<std::uint64_t> samplesDone{0}, rays{0};
+    std::atomic<bool> stopped{false};
+    const auto t0 = std::chrono::steady_clock::now();
+    auto seconds = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+
+    auto renderTile = [&](int tile, int s0, int s1) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) {
+            stopped.store(true, std::memory_order_relaxed);
+            return;
+        }
+        const int x0 = window.x0 + (tile % tilesX) * ts, y0 = window.y0 + (tile / tilesX) * ts;
+        const int x1 = std::min(x0 + ts, window.x1), y1 = std::min(y0 + ts, window.y1);
+        std::uint64_t tileRays = 0;
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                for (int s = s0; s < s1; ++s) {
+                    PixelSampler sampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
+                                         static_cast<std::uint32_t>(s), settings.seed);
+                    sampler.setDimension(PixelSampler::kFilmDimension);
+                    const glm::vec2 offset = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
+                    const glm::vec2 filmPos(x + 0.5f + offset.x, y + 0.5f + offset.y);
+                    const SampleResult r = traceSample(ctx, settings.integrator, settings.maxDepth,
+                                                       ctx.camera.generateRay(filmPos), sampler);
+                    tileRays += r.rays;
+                    film.add(x, y, r);
+                }
+            }
+        }
+        const std::uint64_t n = static_cast<std::uint64_t>(x1 - x0) * (y1 - y0) * (s1 - s0);
+        const std::uint64_t done = samplesDone.fetch_add(n, std::memory_order_relaxed) + n;
+        const std::uint64_t raysNow = rays.fetch_add(tileRays, std::memory_order_relaxed) + tileRays;
+        if (progress) progress({done, total, raysNow, seconds()});
+    };
+
+    auto run = [&] {
+        // Progressive passes (1, 1, 2, 4, ... up to 16 samples per pixel each), so an
+        // interrupted render has every pixel sampled about equally.
+        int start = 0, size = 1;
+        while (start < settings.spp && !stopped.load()) {
+            const int end = std::min(settings.spp, start + size);
+            tbb::parallel_for(
+                tbb::blocked_range<int>(0, tiles, 1),
+                [&](const tbb::blocked_range<int>& r) {
+                    for (int t = r.begin(); t < r.end(); ++t) renderTile(t, start, end);
+                },
+                tbb::simple_partitioner());
+            if (start > 0) size = std::min(size * 2, 16);
+            start = end;
+        }
+    };
+    if (settings.threads > 0) {
+        tbb::task_arena arena(settings.threads);
+        arena.execute(run);
+    } else {
+        run();
+    }
+
+    if (stats) {
+        stats->seconds = seconds();
+        stats->rays = rays.load();
+        stats->samples = samplesDone.load();
+        stats->invalidSamples = film.invalidSamples();
+        stats->cancelled = samplesDone.load() < total;
+    }
+    return film;
+}
+
+}  // namespace gabortrace
