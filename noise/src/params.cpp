@@ -24,22 +24,25 @@ std::string validateParams(const GaborParams& p) {
         return describe("impulses", p.impulsesPerKernel,
                         "must lie in [1, " + std::to_string(kMaxImpulsesPerKernel) + "]");
     }
+    // NaN or inf is bad input in every field, also in one the chosen type does not read: it can
+    // only come from a bug or a bad value, and would surface the day the type changes.
+    if (!finite(p.F0)) return describe("F0", p.F0, "must be finite and >= 0");
+    if (!finite(p.w0)) return describe("w0", p.w0, "must be a finite number");
+    if (!finite(p.F0Min)) return describe("F0-range min", p.F0Min, "must be finite and >= 0");
+    if (!finite(p.F0Max)) return describe("F0-range max", p.F0Max, "must be finite and >= 0");
+    if (!finite(p.w0Min)) return describe("w0-range min", p.w0Min, "must be finite");
+    if (!finite(p.w0Max)) return describe("w0-range max", p.w0Max, "must be finite");
     switch (p.type) {
         case NoiseType::Anisotropic:
         case NoiseType::Isotropic:
-            if (!finite(p.F0) || p.F0 < 0.0) return describe("F0", p.F0, "must be finite and >= 0");
-            if (!finite(p.w0)) return describe("w0", p.w0, "must be a finite number");
+            if (p.F0 < 0.0) return describe("F0", p.F0, "must be finite and >= 0");
             break;
         case NoiseType::BandLimited:
-            if (!finite(p.F0Min) || p.F0Min < 0.0)
-                return describe("F0-range min", p.F0Min, "must be finite and >= 0");
-            if (!finite(p.F0Max) || p.F0Max < 0.0)
-                return describe("F0-range max", p.F0Max, "must be finite and >= 0");
+            if (p.F0Min < 0.0) return describe("F0-range min", p.F0Min, "must be finite and >= 0");
+            if (p.F0Max < 0.0) return describe("F0-range max", p.F0Max, "must be finite and >= 0");
             if (p.F0Min > p.F0Max)
                 return describe("F0-range", p.F0Min, "min must not exceed max " +
                                                          std::to_string(p.F0Max));
-            if (!finite(p.w0Min)) return describe("w0-range min", p.w0Min, "must be finite");
-            if (!finite(p.w0Max)) return describe("w0-range max", p.w0Max, "must be finite");
             if (p.w0Min > p.w0Max)
                 return describe("w0-range", p.w0Min, "min must not exceed max " +
                                                          std::to_string(p.w0Max));
