@@ -44,11 +44,19 @@ std::vector<BadCase> badCases() {
     for (NoiseType t : {NoiseType::Anisotropic, NoiseType::Isotropic}) {
         const std::string type(toString(t));
         for (double v : {-0.01, -kInf, kNaN, kInf}) {
-            add(type + " F0 = " + std::to_string(v), [v, t](GaborParams& p) { p.type = t; p.F0 = v; },
+            add(type + " F0 = " + std::to_string(v),
+                [v, t](GaborParams& p) {
+                    p.type = t;
+                    p.F0 = v;
+                },
                 "F0");
         }
         for (double v : {kNaN, kInf}) {
-            add(type + " w0 = " + std::to_string(v), [v, t](GaborParams& p) { p.type = t; p.w0 = v; },
+            add(type + " w0 = " + std::to_string(v),
+                [v, t](GaborParams& p) {
+                    p.type = t;
+                    p.w0 = v;
+                },
                 "w0");
         }
     }
