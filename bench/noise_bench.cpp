@@ -1,0 +1,96 @@
+// Evaluations per second of the 2D Gabor noise, single-threaded, for each mode at 1, 4, 16
+// and 64 impulses per kernel: the plain scalar reference (evaluateScalar), the SIMD per-point
+// path (evaluate) and the SIMD row path (evaluateRow over 512-pixel rows), all in one binary
+// so that their ratios come from one run. The points are a 512 x 512 image at scale 1 (pixel
+// centres at (i + 0.5, j + 0.5)) with the default a = 0.05, cycled row by row.
+// Figures and the command line: docs/performance.md.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <glm/vec2.hpp>
+
+#include "gabor/noise.h"
+#include "noise_simd.h"
+
+namespace {
+
+using gabor::GaborNoise;
+using gabor::GaborParams;
+using gabor::NoiseType;
+
+constexpr int kImageSize = 512;
+
+GaborParams benchParams(NoiseType type, int impulses) {
+    GaborParams p;  // defaults: K = 1, a = 0.05, F0 = 0.0625, w0 = pi / 4
+    p.type = type;
+    p.impulsesPerKernel = impulses;
+    if (type == NoiseType::BandLimited) {
+        p.F0Min = 0.03;
+        p.F0Max = 0.09;
+        p.w0Min = 0.0;
+        p.w0Max = 3.141592653589793;
+    }
+    return p;
+}
+
+enum class Method { Scalar, Evaluate, Row };
+
+// One iteration evaluates one image row of kImageSize pixels; rows cycle through the image.
+void runRow(benchmark::State& state, NoiseType type, int impulses, Method method) {
+    const GaborNoise noise(benchParams(type, impulses));
+    std::vector<float> row(kImageSize);
+    int y = 0;
+    for (auto _ : state) {
+        const glm::vec2 start(0.5f, static_cast<float>(y) + 0.5f);
+        const glm::vec2 step(1.0f, 0.0f);
+        switch (method) {
+            case Method::Scalar:
+                for (int i = 0; i < kImageSize; ++i) {
+                    row[i] = noise.evaluateScalar(start + static_cast<float>(i) * step);
+                }
+                break;
+            case Method::Evaluate:
+                for (int i = 0; i < kImageSize; ++i) {
+                    row[i] = noise.evaluate(start + static_cast<float>(i) * step);
+                }
+                break;
+            case Method::Row: noise.evaluateRow(start, step, row); break;
+        }
+        benchmark::DoNotOptimize(row.data());
+        benchmark::ClobberMemory();
+        y = (y + 1) % kImageSize;
+    }
+    state.SetItemsProcessed(state.iterations() * kImageSize);
+}
+
+const char* methodName(Method m) {
+    switch (m) {
+        case Method::Scalar: return "scalar";
+        case Method::Evaluate: return "evaluate";
+        case Method::Row: return "row";
+    }
+    return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+        for (int impulses : {1, 4, 16, 64}) {
+            for (Method method : {Method::Scalar, Method::Evaluate, Method::Row}) {
+                const std::string name = std::string(gabor::toString(type)) + "/" +
+                                         methodName(method) + "/" + std::to_string(impulses);
+                benchmark::RegisterBenchmark(name.c_str(), runRow, type, impulses, method)
+                    ->Unit(benchmark::kMicrosecond);
+            }
+        }
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::AddCustomContext("highway_target", gabor::detail::simdTargetName());
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -1,0 +1,614 @@
+// Per-target SIMD code of the Gabor noise fast paths: cell seeds, Poisson counts and impulses
+// drawn in vector lanes (LCG jump-ahead), neighbourhood gathering, and the kernel sums of
+// evaluate() and evaluateRow(). Included once per Highway target through foreach_target.h.
+//
+// Every quantity the scalar reference computes and then compares (u, v, weight, offsets,
+// squared distances against r^2, Poisson products against exp(-mean)) is computed here with
+// the same float/double operations in the same order and without contraction into FMAs, so
+// the fast paths keep and drop exactly the impulses evaluateScalar keeps and drops; only the
+// transcendental functions and the order of the final sum differ, by float rounding.
+
+// Per-target include guard (the Highway idiom: the toggle flips once per target).
+#if defined(GABOR_NOISE_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef GABOR_NOISE_SIMD_INL_H_
+#undef GABOR_NOISE_SIMD_INL_H_
+#else
+#define GABOR_NOISE_SIMD_INL_H_
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <numbers>
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include "neighbourhood.h"
+#include "noise_simd.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace gabor::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::CappedTag<float, kMaxLanes>;
+using DU = hn::RebindToUnsigned<DF>;
+using DI = hn::RebindToSigned<DF>;
+using DD = hn::CappedTag<double, kMaxLanes / 2>;
+using DDU = hn::Rebind<std::uint32_t, DD>;
+using DDI = hn::Rebind<std::int32_t, DD>;
+using VF = hn::Vec<DF>;
+using VU = hn::Vec<DU>;
+using MF = hn::Mask<DF>;
+
+inline constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
+// Largest number of cells gathered around one point: extent 4, i.e. 9 x 9 cells.
+inline constexpr int kMaxExtent = 4;
+inline constexpr std::size_t kMaxCells = (2 * kMaxExtent + 1) * (2 * kMaxExtent + 1);
+
+// ------------------------------------------------------------------ seeds
+
+template <class D>
+HWY_INLINE hn::Vec<D> MixBitsV(D d, hn::Vec<D> h) {
+    h = hn::Xor(h, hn::ShiftRight<16>(h));
+    h = hn::Mul(h, hn::Set(d, 0x85ebca6bu));
+    h = hn::Xor(h, hn::ShiftRight<13>(h));
+    h = hn::Mul(h, hn::Set(d, 0xc2b2ae35u));
+    return hn::Xor(h, hn::ShiftRight<16>(h));
+}
+
+template <class D>
+HWY_INLINE hn::Vec<D> SpreadBitsV(D d, hn::Vec<D> v) {
+    v = hn::And(v, hn::Set(d, 0xffffu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<8>(v)), hn::Set(d, 0x00ff00ffu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<4>(v)), hn::Set(d, 0x0f0f0f0fu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<2>(v)), hn::Set(d, 0x33333333u));
+    return hn::And(hn::Or(v, hn::ShiftLeft<1>(v)), hn::Set(d, 0x55555555u));
+}
+
+// cellSeed2D (gabor/random.h) of cells (x, y) in lanes.
+HWY_INLINE VU CellSeedsV(const NoiseConstants& k, VU x, VU y) {
+    const DU du;
+    const VU offset = hn::Set(du, k.seed);
+    VU s;
+    if (k.seeding == Seeding::Paper) {
+        s = hn::Add(hn::Or(SpreadBitsV(du, x), hn::ShiftLeft<1>(SpreadBitsV(du, y))), offset);
+    } else {
+        const VU h = MixBitsV(du, hn::Xor(hn::Mul(x, hn::Set(du, 0x9e3779b1u)),
+                                          MixBitsV(du, hn::Add(y, offset))));
+        s = MixBitsV(du, hn::Add(h, offset));
+    }
+    return hn::IfThenElse(hn::Eq(s, hn::Zero(du)), hn::Set(du, 1u), s);
+}
+
+// seeds[i] = cellSeed2D(ix[i], iy[i]) for i < n, and 0 (an empty stream, see PoissonCounts)
+// up to the next multiple of kMaxLanes. ix and iy must be readable that far.
+HWY_INLINE void CellSeeds(const NoiseConstants& k, const std::int32_t* HWY_RESTRICT ix,
+                          const std::int32_t* HWY_RESTRICT iy, std::size_t n,
+                          std::uint32_t* HWY_RESTRICT seeds) {
+    const DU du;
+    const std::size_t lanes = hn::Lanes(du);
+    for (std::size_t i = 0; i < (n + kMaxLanes - 1) / kMaxLanes * kMaxLanes; i += lanes) {
+        const VU x = hn::LoadU(du, reinterpret_cast<const std::uint32_t*>(ix + i));
+        const VU y = hn::LoadU(du, reinterpret_cast<const std::uint32_t*>(iy + i));
+        const auto valid = hn::FirstN(du, i < n ? n - i : 0);
+        hn::StoreU(hn::IfThenElseZero(valid, CellSeedsV(k, x, y)), du, seeds + i);
+    }
+}
+
+// ------------------------------------------------------------------ Poisson counts
+
+// Lcg::uniformDouble of LCG states in lanes: double(s) * 2^-32, exactly.
+HWY_INLINE hn::Vec<DD> UnitDouble(hn::Vec<DDU> s) {
+    const DD dd;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+    // AVX-512 converts unsigned integers directly (Highway 1.0 has no u32 -> f64 promotion).
+    const hn::Vec<DD> value{_mm512_cvtepu32_pd(s.raw)};
+    return hn::Mul(value, hn::Set(dd, 0x1p-32));
+#else
+    // s - 2^31 converts exactly as a signed integer; y 2^-32 + 1/2 has at most 32 significant
+    // bits, so the fused multiply-add is exact too.
+    const DDI di;
+    const auto centred = hn::BitCast(di, hn::Xor(s, hn::Set(DDU(), 0x80000000u)));
+    return hn::MulAdd(hn::PromoteTo(dd, centred), hn::Set(dd, 0x1p-32), hn::Set(dd, 0.5));
+#endif
+}
+
+// Knuth's Poisson draw (Lcg::poisson) for n cells at once, one cell per double lane: counts[i]
+// and the LCG state after the draw, seeds[i] * a^(counts[i] + 1). The running products are
+// multiplied in the same order as the scalar loop, so the counts are identical. seeds must
+// hold 0 from n to the next multiple of kMaxLanes: that stream is all zeros and ends at once.
+HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
+                              std::size_t n, std::int32_t* HWY_RESTRICT counts,
+                              std::uint32_t* HWY_RESTRICT states) {
+    const DD dd;
+    const DDU du;
+    const std::size_t lanes = hn::Lanes(dd);
+    const auto threshold = hn::Set(dd, k.expMinusMean);
+    const auto one = hn::Set(dd, 1.0);
+    HWY_ALIGN double countLanes[2 * kMaxLanes];
+    for (std::size_t c0 = 0; c0 < n; c0 += 2 * lanes) {
+        const auto seedA = hn::LoadU(du, seeds + c0);
+        const auto seedB = hn::LoadU(du, seeds + c0 + lanes);
+        std::uint32_t power = kLcgMultiplier;  // a^j for draw j
+        auto tA = UnitDouble(hn::Mul(seedA, hn::Set(du, power)));
+        auto tB = UnitDouble(hn::Mul(seedB, hn::Set(du, power)));
+        auto kA = hn::Zero(dd);
+        auto kB = hn::Zero(dd);
+        // One iteration of `while (t > e && k < cap) { ++k; t *= uniform(); }` in every lane.
+        // Lanes that have finished keep multiplying by values in [0, 1), so their t stays <= e.
+        auto step = [&] {
+            const auto activeA = hn::Gt(tA, threshold);
+            const auto activeB = hn::Gt(tB, threshold);
+            kA = hn::IfThenElse(activeA, hn::Add(kA, one), kA);
+            kB = hn::IfThenElse(activeB, hn::Add(kB, one), kB);
+            power *= kLcgMultiplier;
+            const auto next = hn::Set(du, power);
+            tA = hn::Mul(tA, UnitDouble(hn::Mul(seedA, next)));
+            tB = hn::Mul(tB, UnitDouble(hn::Mul(seedB, next)));
+        };
+        int steps = 0;
+        while (!hn::AllFalse(dd, hn::Or(hn::Gt(tA, threshold), hn::Gt(tB, threshold)))) {
+            if (steps + 2 <= k.cap) {
+                step();
+                step();
+                steps += 2;
+            } else if (steps < k.cap) {
+                step();
+                ++steps;
+            } else {
+                break;
+            }
+        }
+        hn::Store(kA, dd, countLanes);
+        hn::Store(kB, dd, countLanes + lanes);
+        const std::size_t end = std::min(n - c0, 2 * lanes);
+        for (std::size_t i = 0; i < end; ++i) {
+            const auto count = static_cast<std::int32_t>(countLanes[i]);
+            counts[c0 + i] = count;
+            states[c0 + i] = seeds[c0 + i] * lcgPowerFast(static_cast<std::size_t>(count) + 1);
+        }
+    }
+}
+
+// ------------------------------------------------------------------ impulses
+
+// Lcg::uniform of LCG states in lanes: float(s) * 2^-32 (the conversion rounds to nearest as
+// the scalar cast does).
+HWY_INLINE VF UnitFloat(VU s) {
+    const DF df;
+    return hn::Mul(hn::ConvertTo(df, s), hn::Set(df, 0x1p-32f));
+}
+
+constexpr int drawsPerImpulse(NoiseType type) {
+    return type == NoiseType::Anisotropic ? 3 : type == NoiseType::Isotropic ? 4 : 5;
+}
+
+// The raw draws of a block of up to Lanes impulses of one cell. freq is drawn only by
+// band-limited noise and angle only by isotropic and band-limited noise (else zero).
+struct ImpulseBlock {
+    VF u, v, weight, freq, angle;
+    MF valid;  // lanes that are impulses of the cell
+};
+
+// Draws the impulses of a cell whose stream is at `state` after its Poisson draw and that
+// holds `count` impulses, a block of Lanes impulses at a time, and hands each block to
+// sink(block). The draws are those of GaborNoise::cellImpulses, in the same stream order.
+template <NoiseType kType, class Sink>
+HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, int count,
+                                 Sink&& sink) {
+    const DF df;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
+    const std::uint32_t stride = jump.stride[lanes];
+    auto draw = [&](VU base, int component) {
+        return UnitFloat(hn::Mul(base, hn::Load(du, jump.lane[component])));
+    };
+    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
+        const VU base = hn::Set(du, state);
+        ImpulseBlock b;
+        b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
+        b.u = draw(base, 0);
+        b.v = draw(base, 1);
+        // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform.
+        b.weight = hn::Add(hn::Set(df, -1.0f), hn::Mul(hn::Set(df, 2.0f), draw(base, 2)));
+        b.freq = hn::Zero(df);
+        b.angle = hn::Zero(df);
+        if constexpr (kType == NoiseType::Isotropic) {
+            b.angle = hn::Add(hn::Set(df, k.angleLo), hn::Mul(hn::Set(df, k.angleSpan), draw(base, 3)));
+        } else if constexpr (kType == NoiseType::BandLimited) {
+            b.freq = hn::Add(hn::Set(df, k.freqLo), hn::Mul(hn::Set(df, k.freqSpan), draw(base, 3)));
+            b.angle = hn::Add(hn::Set(df, k.angleLo), hn::Mul(hn::Set(df, k.angleSpan), draw(base, 4)));
+        }
+        sink(b);
+        state *= stride;
+    }
+}
+
+// Appends the lanes of v selected by m at dst (which must have a vector of slack past it).
+HWY_INLINE void AppendSelected(VF v, MF m, float* HWY_RESTRICT dst) {
+    hn::StoreU(hn::Compress(v, m), DF(), dst);
+}
+
+// The frequency vector F0 (cos w0, sin w0) of impulses with draws (angle, freq).
+template <NoiseType kType>
+HWY_INLINE void FrequencyOf(const NoiseConstants& k, VF angle, VF freq, VF& fx, VF& fy) {
+    const DF df;
+    if constexpr (kType == NoiseType::Anisotropic) {
+        fx = hn::Set(df, k.fx0);
+        fy = hn::Set(df, k.fy0);
+    } else {
+        const VF f = kType == NoiseType::BandLimited ? freq : hn::Set(df, k.F0);
+        fx = hn::Mul(f, hn::Cos(df, angle));
+        fy = hn::Mul(f, hn::Sin(df, angle));
+    }
+}
+
+// Replaces the (angle, F0) draws that gathering stores in the fx and fy arrays by the
+// frequency vector, over [0, n) with n a multiple of the lane count.
+template <NoiseType kType>
+HWY_INLINE void FinishFrequencies(const NoiseConstants& k, float* HWY_RESTRICT fx,
+                                  float* HWY_RESTRICT fy, std::size_t n) {
+    const DF df;
+    for (std::size_t i = 0; i < n; i += hn::Lanes(df)) {
+        VF x, y;
+        FrequencyOf<kType>(k, hn::Load(df, fx + i), hn::Load(df, fy + i), x, y);
+        hn::Store(x, df, fx + i);
+        hn::Store(y, df, fy + i);
+    }
+}
+
+// Zeroes dst[from, to), to - from < kMaxLanes (the padding after a gather).
+HWY_INLINE void ZeroTail(float* HWY_RESTRICT dst, std::size_t from, std::size_t to) {
+    const DF df;
+    for (std::size_t i = from; i < to; i += hn::Lanes(df)) hn::StoreU(hn::Zero(df), df, dst + i);
+}
+
+// ------------------------------------------------------------------ neighbourhood
+
+// The cell offsets (di, dj) of a (2e + 1)^2 neighbourhood, rows from the lowest, as
+// evaluateScalar loops over them; padded with zeros to a multiple of kMaxLanes.
+struct CellOffsets {
+    alignas(64) std::int32_t di[kMaxCells + kMaxLanes];
+    alignas(64) std::int32_t dj[kMaxCells + kMaxLanes];
+};
+
+constexpr CellOffsets makeCellOffsets(int extent) {
+    CellOffsets t{};
+    std::size_t c = 0;
+    for (int dj = -extent; dj <= extent; ++dj) {
+        for (int di = -extent; di <= extent; ++di, ++c) {
+            t.di[c] = di;
+            t.dj[c] = dj;
+        }
+    }
+    return t;
+}
+
+inline constexpr CellOffsets kCellOffsets[kMaxExtent + 1] = {
+    makeCellOffsets(0), makeCellOffsets(1), makeCellOffsets(2), makeCellOffsets(3),
+    makeCellOffsets(4)};
+
+// Gathers the impulses within sqrt(cullRadius2) of x from its (2 extent + 1)^2 cells (see
+// gatherNeighbourhood in neighbourhood.h). Stores dx, dy, weight and the raw frequency draws
+// (angle in the fx array, freq in the fy array); FinishFrequencies turns them into F.
+template <NoiseType kType>
+HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int extent,
+                          NeighbourhoodImpulses& out) {
+    const DF df;
+    const DI di;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    extent = std::clamp(extent, 0, kMaxExtent);
+    const int side = 2 * extent + 1;
+    const auto cells = static_cast<std::size_t>(side * side);
+    out.reserve(cells * static_cast<std::size_t>(k.cap));
+
+    // As evaluateScalar: xc = x / r, base = floor(xc), frac = xc - base.
+    const float xcx = x.x / k.r, xcy = x.y / k.r;
+    const float basex = std::floor(xcx), basey = std::floor(xcy);
+    const float fracx = xcx - basex, fracy = xcy - basey;
+    const int cx = static_cast<int>(basex), cy = static_cast<int>(basey);
+
+    // Seeds of the cells, in lanes; a cell that lies wholly beyond the cut gets the empty
+    // stream (seed 0) instead. Its nearest point is (ex, ey) cells away; every impulse in it
+    // has (dx^2 + dy^2) / r^2 >= ex^2 + ey^2 up to a few float roundings (~1e-6), far inside
+    // the 1e-4 margin, so the cut would drop all of them anyway.
+    const CellOffsets& offsets = kCellOffsets[extent];
+    const float reach2 = cullRadius2 / k.r2 * (1.0f + 1e-4f);
+    const VF fx = hn::Set(df, fracx), fy = hn::Set(df, fracy);
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    HWY_ALIGN std::uint32_t seeds[kMaxCells + kMaxLanes];
+    HWY_ALIGN std::int32_t counts[kMaxCells + kMaxLanes];
+    HWY_ALIGN std::uint32_t states[kMaxCells + kMaxLanes];
+    const std::size_t cellsPadded = (cells + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+    for (std::size_t i = 0; i < cellsPadded; i += lanes) {
+        const auto oi = hn::Load(di, offsets.di + i), oj = hn::Load(di, offsets.dj + i);
+        const VU seed = CellSeedsV(k, hn::BitCast(du, hn::Add(hn::Set(di, cx), oi)),
+                                   hn::BitCast(du, hn::Add(hn::Set(di, cy), oj)));
+        const VF oiF = hn::ConvertTo(df, oi), ojF = hn::ConvertTo(df, oj);
+        const VF ex = hn::Max(zero, hn::Max(hn::Sub(oiF, fx), hn::Sub(fx, hn::Add(oiF, one))));
+        const VF ey = hn::Max(zero, hn::Max(hn::Sub(ojF, fy), hn::Sub(fy, hn::Add(ojF, one))));
+        const VF near2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey));
+        const auto keep = hn::And(hn::FirstN(df, i < cells ? cells - i : 0),
+                                  hn::Le(near2, hn::Set(df, reach2)));
+        hn::Store(hn::IfThenElseZero(hn::RebindMask(du, keep), seed), du, seeds + i);
+    }
+    PoissonCounts(k, seeds, cells, counts, states);
+
+    float* HWY_RESTRICT dx = out.dx();
+    float* HWY_RESTRICT dy = out.dy();
+    float* HWY_RESTRICT weight = out.weight();
+    float* HWY_RESTRICT angle = out.fx();
+    float* HWY_RESTRICT freq = out.fy();
+    const VF r = hn::Set(df, k.r);
+    const VF cull = hn::Set(df, cullRadius2);
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+        if (counts[c] == 0) continue;
+        // As evaluateScalar: dx = (frac.x - di - u) r, d2 = dx dx + dy dy.
+        const VF ox = hn::Set(df, fracx - static_cast<float>(offsets.di[c]));
+        const VF oy = hn::Set(df, fracy - static_cast<float>(offsets.dj[c]));
+        DrawCellImpulses<kType>(k, states[c], counts[c], [&](const ImpulseBlock& b) {
+            const VF ddx = hn::Mul(hn::Sub(ox, b.u), r);
+            const VF ddy = hn::Mul(hn::Sub(oy, b.v), r);
+            const VF d2 = hn::Add(hn::Mul(ddx, ddx), hn::Mul(ddy, ddy));
+            const MF keep = hn::And(b.valid, hn::Lt(d2, cull));
+            AppendSelected(ddx, keep, dx + n);
+            AppendSelected(ddy, keep, dy + n);
+            AppendSelected(b.weight, keep, weight + n);
+            if constexpr (kType != NoiseType::Anisotropic) AppendSelected(b.angle, keep, angle + n);
+            if constexpr (kType == NoiseType::BandLimited) AppendSelected(b.freq, keep, freq + n);
+            n += hn::CountTrue(df, keep);
+        });
+    }
+    const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
+    const std::size_t padded = (n + block - 1) / block * block;
+    for (float* a : {dx, dy, weight, angle, freq}) ZeroTail(a, n, padded);
+    out.count = n;
+    out.paddedCount = padded;
+}
+
+template <NoiseType kType>
+HWY_INLINE void GatherT(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int extent,
+                        NeighbourhoodImpulses& out) {
+    GatherRaw<kType>(k, x, cullRadius2, extent, out);
+    FinishFrequencies<kType>(k, out.fx(), out.fy(), out.paddedCount);
+}
+
+// The body of gatherNeighbourhood(): see neighbourhood.h.
+HWY_INLINE void Gather(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int extent,
+                       NeighbourhoodImpulses& out) {
+    switch (k.type) {
+        case NoiseType::Anisotropic: return GatherT<NoiseType::Anisotropic>(k, x, cullRadius2, extent, out);
+        case NoiseType::Isotropic: return GatherT<NoiseType::Isotropic>(k, x, cullRadius2, extent, out);
+        case NoiseType::BandLimited: return GatherT<NoiseType::BandLimited>(k, x, cullRadius2, extent, out);
+    }
+}
+
+// ------------------------------------------------------------------ kernel sums
+
+// K sum_i w_i exp(-pi a^2 |d_i|^2) cos(2 pi F_i . d_i) over impulses from GatherRaw (cut
+// already), with the frequency vectors made from the raw draws on the fly.
+template <NoiseType kType>
+HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const VF minusPiA2 = hn::Set(df, -k.piA2);
+    const VF twoPi = hn::Set(df, kTwoPi);
+    const float* HWY_RESTRICT dx = imp.dx();
+    const float* HWY_RESTRICT dy = imp.dy();
+    const float* HWY_RESTRICT weight = imp.weight();
+    const float* HWY_RESTRICT angle = imp.fx();
+    const float* HWY_RESTRICT freq = imp.fy();
+    auto term = [&](std::size_t j) {
+        const VF x = hn::Load(df, dx + j), y = hn::Load(df, dy + j);
+        VF fx, fy;
+        FrequencyOf<kType>(k, hn::Load(df, angle + j), hn::Load(df, freq + j), fx, fy);
+        const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
+        const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fx, x), hn::Mul(fy, y)));
+        const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
+        return hn::Mul(hn::Mul(hn::Load(df, weight + j), envelope), hn::Cos(df, phase));
+    };
+    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
+    std::size_t i = 0;
+    for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
+        sum0 = hn::Add(sum0, term(i));
+        sum1 = hn::Add(sum1, term(i + lanes));
+    }
+    for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, term(i));
+    return k.K * hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+}
+
+template <NoiseType kType>
+HWY_INLINE float EvaluatePointT(const NoiseConstants& k, glm::vec2 x,
+                                NeighbourhoodImpulses& scratch) {
+    GatherRaw<kType>(k, x, k.r2, 1, scratch);
+    return SumKernels<kType>(k, scratch);
+}
+
+HWY_INLINE float EvaluatePointImpl(const NoiseConstants& k, glm::vec2 x,
+                                   NeighbourhoodImpulses& scratch) {
+    switch (k.type) {
+        case NoiseType::Anisotropic: return EvaluatePointT<NoiseType::Anisotropic>(k, x, scratch);
+        case NoiseType::Isotropic: return EvaluatePointT<NoiseType::Isotropic>(k, x, scratch);
+        case NoiseType::BandLimited: return EvaluatePointT<NoiseType::BandLimited>(k, x, scratch);
+    }
+    return 0.0f;
+}
+
+// ------------------------------------------------------------------ rows
+
+// Cell columns whose streams are drawn together (3 cells each) in evaluateRow.
+inline constexpr int kRowChunkColumns = 32;
+
+// evaluateRow for a step along x (step.y == 0, 0 < |step.x| < r / 2, coordinates within
+// +-2^22 r; the caller checks). Each cell of the band the row crosses is drawn once; each of
+// its impulses adds its kernel to the pixels of its support, vectorised across pixels. A
+// pixel's sum runs over its 3x3 cells in a fixed order (columns ascending, rows ascending,
+// stream order), so its value depends on nothing but its own position: not on the row's
+// length, where it starts, or how an image is split into rows.
+template <NoiseType kType>
+HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float stepX,
+                             float* HWY_RESTRICT out, std::size_t n, RowScratch& s) {
+    const DF df;
+    const DI di;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::size_t padded = n + 2 * kMaxLanes;
+    float* HWY_RESTRICT frac = s.frac.ensure(padded);
+    float* HWY_RESTRICT cellRel = s.cellRel.ensure(padded);
+    float* HWY_RESTRICT acc = s.acc.ensure(padded);
+    std::int32_t* HWY_RESTRICT cellIndex = s.cellIndex.ensure(padded);
+
+    // Pixels in ascending x: sorted index j is pixel i = j (step > 0) or n - 1 - j.
+    const bool ascending = stepX > 0.0f;
+    const VF vr = hn::Set(df, k.r);
+    const VF vStart = hn::Set(df, start.x);
+    const VF vStep = hn::Set(df, stepX);
+    for (std::size_t j = 0; j < n; j += lanes) {
+        const auto jj = hn::Iota(di, static_cast<std::int32_t>(j));
+        const auto ii = ascending ? jj : hn::Sub(hn::Set(di, static_cast<std::int32_t>(n - 1)), jj);
+        // As the caller's start + float(i) * step, then evaluateScalar's x / r, floor, frac.
+        const VF xs = hn::Add(vStart, hn::Mul(hn::ConvertTo(df, ii), vStep));
+        const VF xc = hn::Div(xs, vr);
+        const VF base = hn::Floor(xc);
+        hn::Store(hn::Sub(xc, base), df, frac + j);
+        hn::Store(hn::ConvertTo(di, base), di, cellIndex + j);
+    }
+    const std::int32_t cellMin = cellIndex[0], cellMax = cellIndex[n - 1];
+    for (std::size_t j = 0; j < n; ++j) cellRel[j] = static_cast<float>(cellIndex[j] - cellMin);
+    std::fill(frac + n, frac + padded, 0.0f);
+    std::fill(cellRel + n, cellRel + padded, 0.0f);
+    std::fill(acc, acc + padded, 0.0f);
+
+    const float yc = start.y / k.r;
+    const float baseY = std::floor(yc);
+    const float fracY = yc - baseY;
+    const auto cellY = static_cast<std::int32_t>(baseY);
+
+    // Index window of an impulse, from its position; the exact cut decides inside it. Its
+    // margin covers the rounding of pixel positions and of x / r (a few 1e-7 relative).
+    const double as = std::abs(static_cast<double>(stepX));
+    const double firstX = std::min(static_cast<double>(start.x),
+                                   static_cast<double>(start.x + static_cast<float>(n - 1) * stepX));
+    const double reach = static_cast<double>(k.r) * (1.0 + 1e-5) +
+                         4e-6 * (std::abs(static_cast<double>(start.x)) + static_cast<double>(n) * as);
+
+    const int maxColumnImpulses = 3 * k.cap;
+    const std::size_t columnCapacity = static_cast<std::size_t>(maxColumnImpulses) + 2 * kMaxLanes;
+    float* HWY_RESTRICT impU = s.u.ensure(columnCapacity);
+    float* HWY_RESTRICT impDy = s.dy.ensure(columnCapacity);
+    float* HWY_RESTRICT impW = s.weight.ensure(columnCapacity);
+    float* HWY_RESTRICT impFx = s.fx.ensure(columnCapacity);
+    float* HWY_RESTRICT impFy = s.fy.ensure(columnCapacity);
+    const std::size_t chunkCells = 3 * kRowChunkColumns + kMaxLanes;
+    std::int32_t* HWY_RESTRICT chunkX = s.cellX.ensure(chunkCells);
+    std::int32_t* HWY_RESTRICT chunkY = s.cellY.ensure(chunkCells);
+    std::int32_t* HWY_RESTRICT counts = s.counts.ensure(chunkCells);
+    std::uint32_t* HWY_RESTRICT seeds = s.seeds.ensure(chunkCells);
+    std::uint32_t* HWY_RESTRICT states = s.states.ensure(chunkCells);
+
+    const VF vr2 = hn::Set(df, k.r2);
+    const VF minusPiA2 = hn::Set(df, -k.piA2);
+    const VF twoPi = hn::Set(df, kTwoPi);
+    std::size_t lo = 0, hi = 0;  // pixels whose cell column is within 1 of column c
+    for (std::int32_t chunk = cellMin - 1; chunk <= cellMax + 1; chunk += kRowChunkColumns) {
+        const int columns = std::min(kRowChunkColumns, cellMax + 2 - chunk);
+        std::size_t cells = 0;
+        for (int col = 0; col < columns; ++col) {
+            for (int dj = -1; dj <= 1; ++dj, ++cells) {
+                chunkX[cells] = chunk + col;
+                chunkY[cells] = cellY + dj;
+            }
+        }
+        std::fill(chunkX + cells, chunkX + cells + kMaxLanes, 0);
+        std::fill(chunkY + cells, chunkY + cells + kMaxLanes, 0);
+        CellSeeds(k, chunkX, chunkY, cells, seeds);
+        std::fill(seeds + cells, seeds + cells + kMaxLanes, 0u);
+        PoissonCounts(k, seeds, cells, counts, states);
+
+        for (int col = 0; col < columns; ++col) {
+            const std::int32_t c = chunk + col;
+            while (lo < n && cellIndex[lo] < c - 1) ++lo;
+            while (hi < n && cellIndex[hi] <= c + 1) ++hi;
+            if (lo >= hi) continue;
+
+            // The column's impulses that reach the row: dy^2 < r^2 (dx^2 >= 0 cannot help).
+            std::size_t m = 0;
+            for (int dj = -1; dj <= 1; ++dj) {
+                const std::size_t cell = static_cast<std::size_t>(3 * col + dj + 1);
+                if (counts[cell] == 0) continue;
+                const VF oy = hn::Set(df, fracY - static_cast<float>(dj));
+                DrawCellImpulses<kType>(k, states[cell], counts[cell], [&](const ImpulseBlock& b) {
+                    const VF ddy = hn::Mul(hn::Sub(oy, b.v), vr);
+                    const MF keep = hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2));
+                    AppendSelected(b.u, keep, impU + m);
+                    AppendSelected(ddy, keep, impDy + m);
+                    AppendSelected(b.weight, keep, impW + m);
+                    if constexpr (kType != NoiseType::Anisotropic) {
+                        AppendSelected(b.angle, keep, impFx + m);
+                    }
+                    if constexpr (kType == NoiseType::BandLimited) AppendSelected(b.freq, keep, impFy + m);
+                    m += hn::CountTrue(df, keep);
+                });
+            }
+            if (m == 0) continue;
+            const std::size_t mPadded = (m + lanes - 1) / lanes * lanes;
+            ZeroTail(impFx, m, mPadded);
+            ZeroTail(impFy, m, mPadded);
+            FinishFrequencies<kType>(k, impFx, impFy, mPadded);
+
+            const VF cF = hn::Set(df, static_cast<float>(c - cellMin));
+            for (std::size_t q = 0; q < m; ++q) {
+                const float u = impU[q], dy = impDy[q];
+                const double centre = (static_cast<double>(c) + u) * k.r;
+                const double jFrom = std::floor((centre - reach - firstX) / as) - 1.0;
+                const double jTo = std::ceil((centre + reach - firstX) / as) + 2.0;
+                const std::size_t j0 = static_cast<std::size_t>(
+                    std::clamp(jFrom, static_cast<double>(lo), static_cast<double>(hi)));
+                const std::size_t j1 = static_cast<std::size_t>(
+                    std::clamp(jTo, static_cast<double>(lo), static_cast<double>(hi)));
+                if (j0 >= j1) continue;
+                const VF vu = hn::Set(df, u);
+                const VF dy2 = hn::Set(df, dy * dy);
+                const VF fxv = hn::Set(df, impFx[q]);
+                const VF fydy = hn::Set(df, impFy[q] * dy);
+                const VF w = hn::Set(df, impW[q]);
+                for (std::size_t j = j0; j < j1; j += lanes) {
+                    // As evaluateScalar: dx = (frac - (c - own cell) - u) r, d2 = dx^2 + dy^2.
+                    const VF cellOffset = hn::Sub(cF, hn::LoadU(df, cellRel + j));
+                    const VF dx = hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
+                    const VF d2 = hn::Add(hn::Mul(dx, dx), dy2);
+                    const MF inside = hn::And(hn::Lt(d2, vr2), hn::FirstN(df, j1 - j));
+                    const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
+                    const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fxv, dx), fydy));
+                    const VF value = hn::Mul(hn::Mul(w, envelope), hn::Cos(df, phase));
+                    const VF sum = hn::Add(hn::LoadU(df, acc + j), hn::IfThenElseZero(inside, value));
+                    hn::StoreU(sum, df, acc + j);
+                }
+            }
+        }
+    }
+    for (std::size_t j = 0; j < n; ++j) out[ascending ? j : n - 1 - j] = k.K * acc[j];
+}
+
+HWY_INLINE void EvaluateRowImpl(const NoiseConstants& k, glm::vec2 start, float stepX,
+                                float* HWY_RESTRICT out, std::size_t n, RowScratch& s) {
+    switch (k.type) {
+        case NoiseType::Anisotropic: return EvaluateRowT<NoiseType::Anisotropic>(k, start, stepX, out, n, s);
+        case NoiseType::Isotropic: return EvaluateRowT<NoiseType::Isotropic>(k, start, stepX, out, n, s);
+        case NoiseType::BandLimited: return EvaluateRowT<NoiseType::BandLimited>(k, start, stepX, out, n, s);
+    }
+}
+
+// ------------------------------------------------------------------ exported entry points
+
+inline const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace gabor::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // GABOR_NOISE_SIMD_INL_H_
