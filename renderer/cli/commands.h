@@ -11,5 +11,6 @@ namespace gabortrace::cli {
 using Runner = std::function<int()>;
 
 Runner registerNoiseCommand(CLI::App& app);
+Runner registerRenderCommand(CLI::App& app);
 
 }  // namespace gabortrace::cli

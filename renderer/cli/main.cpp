@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
         commands.emplace_back(app.get_subcommands({}).back(), std::move(run));
     };
     add(gabortrace::cli::registerNoiseCommand(app));
+    add(gabortrace::cli::registerRenderCommand(app));
 
     try {
         app.parse(argc, argv);

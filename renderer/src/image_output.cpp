@@ -91,6 +91,22 @@ void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
 
     OIIO::ImageSpec s(spec.width, spec.height, static_cast<int>(nc), toOiio(spec.type));
     s.channelnames = spec.channels;
+    if (!spec.channelTypes.empty()) {
+        if (spec.channelTypes.size() != nc) {
+            throw std::runtime_error(path.string() + ": internal error, channel type count mismatch");
+        }
+        for (PixelType t : spec.channelTypes) s.channelformats.push_back(toOiio(t));
+    }
+    s.x = spec.x;
+    s.y = spec.y;
+    s.full_x = 0;
+    s.full_y = 0;
+    s.full_width = spec.fullWidth > 0 ? spec.fullWidth : spec.width;
+    s.full_height = spec.fullHeight > 0 ? spec.fullHeight : spec.height;
+    if (spec.fullWidth <= 0 && spec.fullHeight <= 0) {
+        s.full_x = spec.x;
+        s.full_y = spec.y;
+    }
     s.alpha_channel = -1;
     for (std::size_t c = 0; c < nc; ++c) {
         if (spec.channels[c] == "A" || spec.channels[c].ends_with(".A")) {

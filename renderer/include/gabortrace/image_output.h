@@ -36,6 +36,10 @@ struct ImageSpecOut {
     std::vector<std::string> channels;  // e.g. {"Y"} or {"R","G","B","A"}
     PixelType type = PixelType::Float;
     Metadata metadata;
+    // Optional, for multi-layer EXRs; the defaults keep the plain behaviour above.
+    std::vector<PixelType> channelTypes;  // one per channel (Float/Half); empty = `type`
+    int x = 0, y = 0;                     // data window origin in the display window
+    int fullWidth = 0, fullHeight = 0;    // display window; 0 = width, height
 };
 
 // Writes `pixels` (row-major, channel-interleaved, row 0 at the top, linear floats; for

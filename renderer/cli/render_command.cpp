@@ -1,0 +1,303 @@
+// `gabortrace render`: path traces a glTF scene (by default the project's scenes/default.gltf)
+// to a multi-layer EXR and a PNG preview. Every flag is checked, the environment read, the
+// outputs probed and the scene loaded before any pixel is traced; Ctrl-C stops the render
+// between tiles and writes what is done, marked partial.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "command_line.h"
+#include "commands.h"
+#include "gabortrace/camera.h"
+#include "gabortrace/gltf_loader.h"
+#include "gabortrace/prepared_scene.h"
+#include "gabortrace/progress.h"
+#include "gabortrace/render.h"
+#include "gabortrace/render_output.h"
+#include "gabortrace/resources.h"
+
+namespace gabortrace::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kMaxResolution = 16384;
+constexpr int kMaxSpp = 1 << 20;
+constexpr int kMaxThreads = 1024;
+constexpr int kMaxDepth = 1024;
+constexpr int kDefaultHeight = 540;
+
+struct RenderOptions {
+    std::string scene;
+    std::string output = "out/render.exr";
+    int spp = 64;
+    std::vector<int> res;
+    int threads = 0;
+    std::uint64_t seed = 0;
+    std::string camera;
+    std::vector<int> crop;
+    int maxDepth = 8;
+    std::string integrator = "path";
+    std::string env;
+    bool half = false, quiet = false;
+};
+
+[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+
+// Set by SIGINT; lock-free, so the handler may touch it.
+std::atomic<bool> gInterrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void onInterrupt(int) {
+    gInterrupted.store(true);
+    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+// Installs the SIGINT handler for the duration of the render.
+class InterruptScope {
+public:
+    InterruptScope() {
+        gInterrupted.store(false);
+        previous_ = std::signal(SIGINT, onInterrupt);
+    }
+    ~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+    InterruptScope(const InterruptScope&) = delete;
+    InterruptScope& operator=(const InterruptScope&) = delete;
+
+private:
+    void (*previous_)(int) = SIG_DFL;
+};
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+// glTF has no environment light; a file may name a lat-long image for gabortrace in its
+// top-level extras ({"extras": {"gabortrace": {"environment": "sky.hdr"}}}), relative to
+// the file. Anything unreadable here is ignored: the loader has already vetted the file.
+std::optional<fs::path> environmentHint(const fs::path& scene) {
+    std::ifstream f(scene, std::ios::binary);
+    if (!f) return std::nullopt;
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {
+        // .glb: the JSON chunk follows the 12-byte header and its own 8-byte header.
+        std::uint32_t length = 0;
+        std::copy_n(text.data() + 12, 4, reinterpret_cast<char*>(&length));
+        if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return std::nullopt;
+        text = text.substr(20, length);
+    }
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    const auto extras = j.find("extras");
+    if (extras == j.end() || !extras->is_object()) return std::nullopt;
+    const auto ours = extras->find("gabortrace");
+    if (ours == extras->end() || !ours->is_object()) return std::nullopt;
+    const auto env = ours->find("environment");
+    if (env == ours->end() || !env->is_string()) return std::nullopt;
+    return scene.parent_path() / env->get<std::string>();
+}
+
+int runRender(const RenderOptions& o) {
+    // --- flags, before any work -----------------------------------------------------------
+    if (o.spp < 1 || o.spp > kMaxSpp) {
+        fail(fmt::format("--spp = {}: must lie in [1, {}]", o.spp, kMaxSpp));
+    }
+    if (!o.res.empty()) {
+        if (o.res.size() != 2) fail("--res: expects two values, W H");
+        for (int v : o.res) {
+            if (v < 1 || v > kMaxResolution) {
+                fail(fmt::format("--res {} {}: each must lie in [1, {}]", o.res[0], o.res[1],
+                                 kMaxResolution));
+            }
+        }
+    }
+    if (o.threads < 0 || o.threads > kMaxThreads) {
+        fail(fmt::format("--threads = {}: must lie in [0, {}] (0 = all cores)", o.threads,
+                         kMaxThreads));
+    }
+    if (o.maxDepth < 0 || o.maxDepth > kMaxDepth) {
+        fail(fmt::format("--max-depth = {}: must lie in [0, {}]", o.maxDepth, kMaxDepth));
+    }
+    if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
+    IntegratorKind integrator;
+    try {
+        integrator = parseIntegrator(o.integrator);
+    } catch (const std::invalid_argument& e) {
+        fail(std::string("--integrator: ") + e.what());
+    }
+    const fs::path exrPath = o.output;
+    if (lower(exrPath.extension().string()) != ".exr") {
+        fail("-o " + o.output + ": the output must be an .exr file (a .png preview is written beside it)");
+    }
+    const fs::path pngPath = previewPathFor(exrPath);
+
+    const bool defaultScene = o.scene.empty();
+    const fs::path scenePath = defaultScene ? scenesDirectory() / "default.gltf" : fs::path(o.scene);
+    if (!fs::exists(scenePath)) {
+        fail(scenePath.string() + ": no such scene file" +
+             (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)" : ""));
+    }
+
+    std::optional<tbb::global_control> threadLimit;
+    if (o.threads > 0) {
+        threadLimit.emplace(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(o.threads));
+    }
+
+    // The environment: --env, else the file's hint, else (decided later) the default sky.
+    std::optional<Environment> environment;
+    std::string environmentName = "none";
+    if (!o.env.empty()) {
+        if (!fs::is_regular_file(o.env)) fail("--env " + o.env + ": no such file");
+        try {
+            environment = Environment::fromFile(o.env);
+        } catch (const std::exception& e) {
+            fail(std::string("--env: ") + e.what());
+        }
+        environmentName = o.env;
+    }
+    checkOutputWritable(exrPath);
+    checkOutputWritable(pngPath);
+
+    // --- the scene ------------------------------------------------------------------------
+    const Scene scene = loadGltf(scenePath);
+    if (!o.quiet) {
+        for (const std::string& w : scene.warnings) fmt::print(stderr, "gabortrace: warning: {}\n", w);
+    }
+    if (!environment) {
+        if (const auto hint = environmentHint(scenePath)) {
+            try {
+                environment = Environment::fromFile(*hint);
+            } catch (const std::exception& e) {
+                fail(scenePath.string() + ": extras.gabortrace.environment: " + e.what());
+            }
+            environmentName = hint->string();
+        }
+    }
+
+    std::optional<Camera> fileCamera;
+    if (!o.camera.empty() || !scene.cameras.empty()) fileCamera = selectCamera(scene, o.camera, 1.0f);
+    int width, height;
+    if (!o.res.empty()) {
+        width = o.res[0];
+        height = o.res[1];
+    } else {
+        const float aspect =
+            fileCamera && fileCamera->aspectRatio > 0.0f ? fileCamera->aspectRatio : 16.0f / 9.0f;
+        height = kDefaultHeight;
+        width = std::clamp(static_cast<int>(std::lround(kDefaultHeight * aspect)), 1, kMaxResolution);
+    }
+    PixelRect window{0, 0, width, height};
+    if (!o.crop.empty()) {
+        window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
+        if (window.x0 < 0 || window.y0 < 0 || window.x1 > width || window.y1 > height ||
+            window.empty()) {
+            fail(fmt::format("--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}",
+                             o.crop[0], o.crop[1], o.crop[2], o.crop[3], width, height));
+        }
+    }
+    const Camera camera = fileCamera ? *fileCamera
+                                     : defaultCamera(scene.worldBounds,
+                                                     static_cast<float>(width) / static_cast<float>(height));
+
+    PreparedScene prepared(scene, std::move(environment), camera, width, height);
+    if (prepared.usesDefaultEnvironment()) environmentName = "default sky (the scene has no lights)";
+
+    // --- render ---------------------------------------------------------------------------
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.window = window;
+    settings.spp = o.spp;
+    settings.seed = o.seed;
+    settings.maxDepth = o.maxDepth;
+    settings.integrator = integrator;
+    settings.threads = o.threads;
+
+    ProgressBar bar(!o.quiet);
+    RenderStats stats;
+    Film film = [&] {
+        InterruptScope interrupts;
+        return renderImage(
+            prepared.context(), settings, [&bar](const RenderProgress& p) { bar.update(p); },
+            &gInterrupted, &stats);
+    }();
+    bar.finish(stats);
+
+    // --- output ---------------------------------------------------------------------------
+    Metadata md;
+    md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
+    md.set("gabortrace:version", GABORTRACE_VERSION);
+    md.set("gabortrace:commandLine", recordedCommandLine());
+    md.set("gabortrace:scene", fs::absolute(scenePath).lexically_normal().string());
+    md.set("gabortrace:spp", o.spp);
+    md.set("gabortrace:samplesCompleted", static_cast<long long>(film.minSampleCount()));
+    md.set("gabortrace:seed", std::to_string(o.seed));
+    md.set("gabortrace:resolution", fmt::format("{}x{}", width, height));
+    md.set("gabortrace:crop", fmt::format("{} {} {} {}", window.x0, window.y0, window.x1, window.y1));
+    md.set("gabortrace:renderTime", stats.seconds);
+    md.set("gabortrace:rays", static_cast<long long>(stats.rays));
+    md.set("gabortrace:integrator", integratorName(integrator));
+    md.set("gabortrace:maxDepth", o.maxDepth);
+    md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
+    md.set("gabortrace:environment", environmentName);
+    md.set("gabortrace:pixelFilter", "gaussian sigma 0.5 px");
+    md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
+    md.set("gabortrace:partial", stats.cancelled ? 1 : 0);
+    writeRenderExr(exrPath, film, o.half, md);
+    writePreviewPng(pngPath, film);
+    if (!o.quiet) {
+        fmt::print(stderr, "gabortrace: wrote {} and {}{}\n", exrPath.string(), pngPath.string(),
+                   stats.cancelled ? " (interrupted: partial render)" : "");
+    }
+    return stats.cancelled ? 130 : 0;
+}
+
+}  // namespace
+
+Runner registerRenderCommand(CLI::App& app) {
+    auto o = std::make_shared<RenderOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "render", "path trace a glTF 2.0 scene to a multi-layer EXR and a PNG preview");
+    sub->add_option("scene", o->scene, "a .gltf or .glb file (default: scenes/default.gltf)");
+    sub->add_option("-o,--output", o->output, "output .exr (the .png preview goes beside it)")
+        ->capture_default_str();
+    sub->add_option("--spp", o->spp, fmt::format("samples per pixel, 1..{}", kMaxSpp))
+        ->capture_default_str();
+    sub->add_option("--res", o->res,
+                    fmt::format("W H, 1..{} each (default: {} high at the camera's aspect)",
+                                kMaxResolution, kDefaultHeight))
+        ->expected(2)
+        ->type_name("W H");
+    sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")->capture_default_str();
+    sub->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    sub->add_option("--camera", o->camera, "camera index or name (default: the file's first)");
+    sub->add_option("--crop", o->crop, "render only pixels X0 <= x < X1, Y0 <= y < Y1")
+        ->expected(4)
+        ->type_name("X0 Y0 X1 Y1");
+    sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
+    sub->add_option("--integrator", o->integrator, "path | albedo | normal | depth")
+        ->capture_default_str();
+    sub->add_option("--env", o->env, "lat-long environment image (.exr, .hdr)");
+    sub->add_flag("--half", o->half, "half-float EXR layers (sampleCount stays float)");
+    sub->add_flag("-q,--quiet", o->quiet, "no progress bar or summary on stderr");
+    return [o] { return runRender(*o); };
+}
+
+}  // namespace gabortrace::cli
