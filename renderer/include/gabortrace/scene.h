@@ -69,7 +69,8 @@ struct Material {
 };
 
 // One triangle primitive of a glTF mesh, in its own (object) space. Optional attributes are
-// empty when the file does not provide them (normals are always filled: generated if absent).
+// empty when the file does not provide them (normals are always filled: generated flat if
+// absent, as glTF requires, with the triangles' vertices un-shared for it).
 struct Mesh {
     std::string name;
     std::vector<glm::vec3> positions;
@@ -118,6 +119,9 @@ struct Bounds {
     glm::vec3 lo{1e30f}, hi{-1e30f};
     bool empty() const { return lo.x > hi.x; }
     void extend(glm::vec3 p);
+    void extend(const Bounds& b);
+    glm::vec3 center() const { return 0.5f * (lo + hi); }  // meaningless when empty()
+    glm::vec3 diagonal() const { return hi - lo; }         // meaningless when empty()
 };
 
 struct Scene {

@@ -1,0 +1,31 @@
+// The glTF extensions the loader understands. Adding one means adding its name here and
+// reading it where its object lives (materials, textures, nodes); the loader refuses files
+// that require anything else and warns about files that merely use something else.
+#include <algorithm>
+
+#include "gltf_internal.h"
+
+namespace gabortrace {
+
+const std::vector<std::string_view>& supportedGltfExtensions() {
+    static const std::vector<std::string_view> kSupported = {
+        "KHR_lights_punctual",              // gltf_nodes.cpp (lights placed by nodes)
+        "KHR_materials_emissive_strength",  // gltf_materials.cpp
+        "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
+        // The project's procedural-noise extension (DESIGN.md §6: a top-level array of
+        // Gabor noise definitions referenced from textureInfo) is registered here when the
+        // filtered-texture issue implements it; until then such files load with their
+        // fallback textures and a warning.
+    };
+    return kSupported;
+}
+
+namespace gltf {
+
+bool isSupportedExtension(std::string_view name) {
+    const auto& list = supportedGltfExtensions();
+    return std::find(list.begin(), list.end(), name) != list.end();
+}
+
+}  // namespace gltf
+}  // namespace gabortrace

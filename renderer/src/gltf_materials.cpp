@@ -1,0 +1,263 @@
+// glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
+// emissive with KHR_materials_emissive_strength, alpha modes), and KHR_texture_transform
+// as a uv matrix per texture reference.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "gltf_internal.h"
+
+namespace gabortrace::gltf {
+namespace {
+
+const tinygltf::Value* findExtension(const tinygltf::ExtensionMap& map, const char* name) {
+    const auto it = map.find(name);
+    return it == map.end() ? nullptr : &it->second;
+}
+
+double finiteNumber(const Context& ctx, double v, const std::string& field) {
+    if (!std::isfinite(v)) ctx.fail(field, "is not a finite number");
+    return v;
+}
+
+// Factors are specified in [0, 1]; values just outside (rounding in exporters) are clamped.
+float unitFactor(const Context& ctx, double v, const std::string& field) {
+    return static_cast<float>(std::clamp(finiteNumber(ctx, v, field), 0.0, 1.0));
+}
+
+std::optional<double> numberMember(const Context& ctx, const tinygltf::Value& obj,
+                                   const char* key, const std::string& path) {
+    if (!obj.Has(key)) return std::nullopt;
+    const tinygltf::Value& v = obj.Get(key);
+    const std::string field = fmt::format("{}.{}", path, key);
+    if (!v.IsNumber()) ctx.fail(field, "expected a number");
+    return finiteNumber(ctx, v.GetNumberAsDouble(), field);
+}
+
+std::optional<glm::vec2> vec2Member(const Context& ctx, const tinygltf::Value& obj,
+                                    const char* key, const std::string& path) {
+    if (!obj.Has(key)) return std::nullopt;
+    const tinygltf::Value& v = obj.Get(key);
+    const std::string field = fmt::format("{}.{}", path, key);
+    if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+        ctx.fail(field, "expected an array of 2 numbers");
+    return glm::vec2(finiteNumber(ctx, v.Get(0).GetNumberAsDouble(), field),
+                     finiteNumber(ctx, v.Get(1).GetNumberAsDouble(), field));
+}
+
+WrapMode wrapMode(int mode) {
+    switch (mode) {
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return WrapMode::ClampToEdge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return WrapMode::MirroredRepeat;
+        default: return WrapMode::Repeat;  // values were checked in pass 1
+    }
+}
+
+TextureRef textureRef(Context& ctx, const Scene& scene, int index,
+                      int texCoord, const tinygltf::ExtensionMap& extensions,
+                      const std::string& field) {
+    TextureRef ref;
+    if (index < 0) return ref;
+    if (static_cast<std::size_t>(index) >= scene.textures.size())
+        ctx.fail(field + ".index", fmt::format("index {} out of range ({} textures)", index,
+                                               scene.textures.size()));
+    if (scene.textures[static_cast<std::size_t>(index)].image < 0) {
+        ctx.warn(fmt::format("{}: textures[{}] has no image source; ignored", field, index));
+        return ref;
+    }
+    int set = texCoord;
+    if (const tinygltf::Value* tt = findExtension(extensions, "KHR_texture_transform")) {
+        const std::string path = field + ".extensions.KHR_texture_transform";
+        if (!tt->IsObject()) ctx.fail(path, "expected an object");
+        const glm::vec2 offset = vec2Member(ctx, *tt, "offset", path).value_or(glm::vec2(0.0f));
+        const glm::vec2 scale = vec2Member(ctx, *tt, "scale", path).value_or(glm::vec2(1.0f));
+        const float rotation = static_cast<float>(numberMember(ctx, *tt, "rotation", path)
+                                                      .value_or(0.0));
+        ref.uvTransform = textureTransformMatrix(offset, rotation, scale);
+        if (tt->Has("texCoord")) {
+            const tinygltf::Value& tc = tt->Get("texCoord");
+            if (!tc.IsInt() || tc.GetNumberAsInt() < 0)
+                ctx.fail(path + ".texCoord", "expected a non-negative integer");
+            set = tc.GetNumberAsInt();
+        }
+    }
+    if (set < 0 || set > 1) {
+        ctx.warn(fmt::format("{} uses TEXCOORD_{}; only TEXCOORD_0 and TEXCOORD_1 are loaded, so "
+                             "the texture is ignored",
+                             field, set));
+        return ref;
+    }
+    ref.texture = index;
+    ref.texCoord = set;
+    return ref;
+}
+
+// tinygltf's image callback, wrapping its stb_image decoder so a failure names the image.
+bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                 int width, int height, const unsigned char* bytes, int size, void*) {
+    std::string inner;
+    if (tinygltf::LoadImageData(image, index, &inner, warn, width, height, bytes, size, nullptr))
+        return true;
+    if (err)
+        *err += fmt::format("images[{}]: cannot decode {}{} bytes (stb_image reads PNG and "
+                            "JPEG)\n",
+                            index, image->uri.empty() ? "its " : "'" + image->uri + "': ", size);
+    return false;
+}
+
+}  // namespace
+
+tinygltf::LoadImageDataFunction imageDecoder() { return &decodeImage; }
+
+}  // namespace gabortrace::gltf
+
+namespace gabortrace {
+
+glm::mat3 textureTransformMatrix(glm::vec2 offset, float rotation, glm::vec2 scale) {
+    // The extension's T * R * S with R = [cos sin; -sin cos] (row-major, as its spec writes
+    // it); glm is column-major, so each line below is one column.
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    return glm::mat3(glm::vec3(c * scale.x, -s * scale.x, 0.0f),
+                     glm::vec3(s * scale.y, c * scale.y, 0.0f),
+                     glm::vec3(offset.x, offset.y, 1.0f));
+}
+
+}  // namespace gabortrace
+
+namespace gabortrace::gltf {
+
+void loadImages(Context& ctx, tinygltf::Model& model, Scene& scene) {
+    scene.images.reserve(model.images.size());
+    for (std::size_t i = 0; i < model.images.size(); ++i) {
+        tinygltf::Image& im = model.images[i];
+        const std::string field = fmt::format("images[{}]", i);
+        const bool external = !im.uri.empty() && !isDataUri(im.uri);
+        if (im.image.empty()) {
+            if (external)
+                ctx.fail(field + ".uri", fmt::format("could not read '{}' ({})", im.uri,
+                                                     resolveUri(ctx, im.uri).string()));
+            ctx.fail(field, "has no decoded image data");
+        }
+        if (im.width < 1 || im.height < 1 || im.component < 1 || im.component > 4 ||
+            (im.bits != 8 && im.bits != 16))
+            ctx.fail(field, fmt::format("decoded to an unusable {}x{}x{} image of {} bits",
+                                        im.width, im.height, im.component, im.bits));
+        const std::size_t expected = static_cast<std::size_t>(im.width) *
+                                     static_cast<std::size_t>(im.height) *
+                                     static_cast<std::size_t>(im.component) *
+                                     static_cast<std::size_t>(im.bits / 8);
+        if (im.image.size() != expected)
+            ctx.fail(field, fmt::format("decoded {} bytes, expected {}", im.image.size(),
+                                        expected));
+        Image out;
+        out.name = !im.name.empty() ? im.name : external ? im.uri : fmt::format("image[{}]", i);
+        out.width = im.width;
+        out.height = im.height;
+        out.channels = im.component;
+        out.bitsPerChannel = im.bits;
+        out.data = std::move(im.image);
+        scene.images.push_back(std::move(out));
+    }
+}
+
+void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene) {
+    scene.textures.reserve(model.textures.size());
+    for (std::size_t i = 0; i < model.textures.size(); ++i) {
+        const tinygltf::Texture& tex = model.textures[i];
+        Texture out;
+        if (tex.source >= 0 && static_cast<std::size_t>(tex.source) >= scene.images.size())
+            ctx.fail(fmt::format("textures[{}].source", i),
+                     fmt::format("index {} out of range ({} images)", tex.source,
+                                 scene.images.size()));
+        out.image = tex.source;
+        if (tex.sampler >= 0) {
+            if (static_cast<std::size_t>(tex.sampler) >= model.samplers.size())
+                ctx.fail(fmt::format("textures[{}].sampler", i),
+                         fmt::format("index {} out of range ({} samplers)", tex.sampler,
+                                     model.samplers.size()));
+            const tinygltf::Sampler& s = model.samplers[static_cast<std::size_t>(tex.sampler)];
+            out.sampler.wrapS = wrapMode(s.wrapS);
+            out.sampler.wrapT = wrapMode(s.wrapT);
+            out.sampler.nearestMag = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+        }
+        scene.textures.push_back(out);
+    }
+}
+
+void loadMaterials(Context& ctx, const tinygltf::Model& model, Scene& scene) {
+    scene.materials.reserve(model.materials.size());
+    for (std::size_t i = 0; i < model.materials.size(); ++i) {
+        const tinygltf::Material& m = model.materials[i];
+        const std::string field = fmt::format("materials[{}]", i);
+        const std::string pbrField = field + ".pbrMetallicRoughness";
+        const tinygltf::PbrMetallicRoughness& pbr = m.pbrMetallicRoughness;
+        Material out;
+        out.name = m.name.empty() ? field : m.name;
+
+        if (pbr.baseColorFactor.size() != 4)
+            ctx.fail(pbrField + ".baseColorFactor",
+                     fmt::format("has {} elements, expected 4", pbr.baseColorFactor.size()));
+        for (int k = 0; k < 4; ++k)
+            out.baseColorFactor[k] = unitFactor(ctx, pbr.baseColorFactor[static_cast<size_t>(k)],
+                                                pbrField + ".baseColorFactor");
+        out.metallicFactor = unitFactor(ctx, pbr.metallicFactor, pbrField + ".metallicFactor");
+        out.roughnessFactor = unitFactor(ctx, pbr.roughnessFactor, pbrField + ".roughnessFactor");
+        if (m.emissiveFactor.size() != 3)
+            ctx.fail(field + ".emissiveFactor",
+                     fmt::format("has {} elements, expected 3", m.emissiveFactor.size()));
+        for (int k = 0; k < 3; ++k)
+            out.emissiveFactor[k] = unitFactor(ctx, m.emissiveFactor[static_cast<size_t>(k)],
+                                               field + ".emissiveFactor");
+        if (const tinygltf::Value* es =
+                findExtension(m.extensions, "KHR_materials_emissive_strength")) {
+            const std::string path = field + ".extensions.KHR_materials_emissive_strength";
+            if (!es->IsObject()) ctx.fail(path, "expected an object");
+            const double strength = numberMember(ctx, *es, "emissiveStrength", path).value_or(1.0);
+            if (strength < 0.0) ctx.fail(path + ".emissiveStrength", "is negative");
+            out.emissiveStrength = static_cast<float>(strength);
+        }
+
+        out.baseColorTexture =
+            textureRef(ctx, scene, pbr.baseColorTexture.index,
+                       pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions,
+                       pbrField + ".baseColorTexture");
+        out.metallicRoughnessTexture =
+            textureRef(ctx, scene, pbr.metallicRoughnessTexture.index,
+                       pbr.metallicRoughnessTexture.texCoord,
+                       pbr.metallicRoughnessTexture.extensions,
+                       pbrField + ".metallicRoughnessTexture");
+        out.normalTexture = textureRef(ctx, scene, m.normalTexture.index,
+                                       m.normalTexture.texCoord, m.normalTexture.extensions,
+                                       field + ".normalTexture");
+        out.normalTexture.scale = static_cast<float>(
+            finiteNumber(ctx, m.normalTexture.scale, field + ".normalTexture.scale"));
+        out.occlusionTexture = textureRef(ctx, scene, m.occlusionTexture.index,
+                                          m.occlusionTexture.texCoord,
+                                          m.occlusionTexture.extensions,
+                                          field + ".occlusionTexture");
+        out.occlusionTexture.scale =
+            unitFactor(ctx, m.occlusionTexture.strength, field + ".occlusionTexture.strength");
+        out.emissiveTexture = textureRef(ctx, scene, m.emissiveTexture.index,
+                                         m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
+                                         field + ".emissiveTexture");
+
+        if (m.alphaMode == "MASK")
+            out.alphaMode = AlphaMode::Mask;
+        else if (m.alphaMode == "BLEND")
+            out.alphaMode = AlphaMode::Blend;
+        else if (m.alphaMode == "OPAQUE")
+            out.alphaMode = AlphaMode::Opaque;
+        else
+            ctx.fail(field + ".alphaMode", fmt::format("'{}' is not OPAQUE, MASK or BLEND",
+                                                       m.alphaMode));
+        const double cutoff = finiteNumber(ctx, m.alphaCutoff, field + ".alphaCutoff");
+        if (cutoff < 0.0) ctx.fail(field + ".alphaCutoff", "is negative");
+        out.alphaCutoff = static_cast<float>(cutoff);
+        out.doubleSided = m.doubleSided;
+        scene.materials.push_back(std::move(out));
+    }
+}
+
+}  // namespace gabortrace::gltf

@@ -1,0 +1,334 @@
+// The glTF node hierarchy: checked to be a forest, walked from the chosen scene's roots
+// (iteratively, so deep chains cannot exhaust the stack), giving mesh instances, cameras
+// (KHR camera nodes) and KHR_lights_punctual lights their world transforms.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/matrix.hpp>
+
+#include "gltf_internal.h"
+
+namespace gabortrace::gltf {
+namespace {
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+double finiteValue(const Context& ctx, double v, const std::string& field) {
+    if (!std::isfinite(v)) ctx.fail(field, "is not a finite number");
+    return v;
+}
+
+glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const std::string& p) {
+    glm::mat4 m(1.0f);
+    if (!node.matrix.empty()) {
+        if (node.matrix.size() != 16) ctx.fail(p + ".matrix", "expected 16 numbers");
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r)
+                m[c][r] = static_cast<float>(node.matrix[static_cast<std::size_t>(4 * c + r)]);
+        if (!finite(m)) ctx.fail(p + ".matrix", "has non-finite elements");
+        return m;
+    }
+    glm::vec3 t(0.0f), s(1.0f);
+    glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
+    if (!node.translation.empty()) {
+        if (node.translation.size() != 3) ctx.fail(p + ".translation", "expected 3 numbers");
+        for (int k = 0; k < 3; ++k)
+            t[k] = static_cast<float>(finiteValue(ctx, node.translation[static_cast<size_t>(k)],
+                                                  p + ".translation"));
+    }
+    if (!node.scale.empty()) {
+        if (node.scale.size() != 3) ctx.fail(p + ".scale", "expected 3 numbers");
+        for (int k = 0; k < 3; ++k)
+            s[k] = static_cast<float>(
+                finiteValue(ctx, node.scale[static_cast<size_t>(k)], p + ".scale"));
+    }
+    if (!node.rotation.empty()) {
+        if (node.rotation.size() != 4) ctx.fail(p + ".rotation", "expected 4 numbers");
+        double r[4];
+        for (int k = 0; k < 4; ++k)
+            r[k] = finiteValue(ctx, node.rotation[static_cast<size_t>(k)], p + ".rotation");
+        const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+        if (!(len > 1e-6))
+            ctx.fail(p + ".rotation", "is not a unit quaternion (its length is 0)");
+        // glTF stores (x, y, z, w); glm's constructor takes w first. Exporters write
+        // quaternions rounded to float, so renormalise.
+        q = glm::quat(static_cast<float>(r[3] / len), static_cast<float>(r[0] / len),
+                      static_cast<float>(r[1] / len), static_cast<float>(r[2] / len));
+    }
+    glm::mat4 trs = glm::mat4_cast(q);
+    trs[0] *= s.x;
+    trs[1] *= s.y;
+    trs[2] *= s.z;
+    trs[3] = glm::vec4(t, 1.0f);
+    return trs;
+}
+
+std::string nodeName(const tinygltf::Model& model, int i) {
+    const std::string& name = model.nodes[static_cast<std::size_t>(i)].name;
+    return name.empty() ? fmt::format("nodes[{}]", i) : name;
+}
+
+// Parent of every node (-1 for roots), after checking that no node has two parents.
+std::vector<int> parents(const Context& ctx, const tinygltf::Model& model) {
+    std::vector<int> parent(model.nodes.size(), -1);
+    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+        for (int c : model.nodes[i].children) {
+            if (c < 0 || static_cast<std::size_t>(c) >= model.nodes.size())
+                ctx.fail(fmt::format("nodes[{}].children", i),
+                         fmt::format("index {} out of range ({} nodes)", c, model.nodes.size()));
+            if (static_cast<std::size_t>(c) == i)
+                ctx.fail(fmt::format("nodes[{}].children", i),
+                         fmt::format("nodes[{}] is its own child (a cycle)", c));
+            int& p = parent[static_cast<std::size_t>(c)];
+            if (p != -1)
+                ctx.fail(fmt::format("nodes[{}].children", i),
+                         fmt::format("nodes[{}] is already a child of nodes[{}]: the node "
+                                     "hierarchy must be a forest",
+                                     c, p));
+            p = static_cast<int>(i);
+        }
+    }
+    return parent;
+}
+
+// With at most one parent each, a node unreachable from the roots lies on or under a
+// cycle; walking up its parents finds the cycle, which is reported parent to child.
+void checkAcyclic(const Context& ctx, const tinygltf::Model& model,
+                  const std::vector<int>& parent) {
+    const std::size_t n = model.nodes.size();
+    std::vector<std::uint8_t> reached(n, 0);
+    std::vector<int> stack;
+    for (std::size_t i = 0; i < n; ++i)
+        if (parent[i] == -1) stack.push_back(static_cast<int>(i));
+    while (!stack.empty()) {
+        const int i = stack.back();
+        stack.pop_back();
+        reached[static_cast<std::size_t>(i)] = 1;
+        for (int c : model.nodes[static_cast<std::size_t>(i)].children) stack.push_back(c);
+    }
+    for (std::size_t start = 0; start < n; ++start) {
+        if (reached[start]) continue;
+        std::vector<int> walk;
+        std::vector<std::uint8_t> onWalk(n, 0);
+        int u = static_cast<int>(start);
+        while (!onWalk[static_cast<std::size_t>(u)]) {
+            onWalk[static_cast<std::size_t>(u)] = 1;
+            walk.push_back(u);
+            u = parent[static_cast<std::size_t>(u)];
+        }
+        // u is the first node seen twice: the cycle is walk from u onward, child to parent.
+        std::vector<int> cycle(std::find(walk.begin(), walk.end(), u), walk.end());
+        std::reverse(cycle.begin(), cycle.end());
+        std::string path;
+        for (int c : cycle) path += fmt::format("nodes[{}] -> ", c);
+        path += fmt::format("nodes[{}]", cycle.front());
+        ctx.fail(fmt::format("nodes[{}].children", cycle.back()),
+                 fmt::format("the node hierarchy has a cycle: {}", path));
+    }
+}
+
+// The roots to instantiate: the default scene's, else scene 0's, else every root node.
+std::vector<int> sceneRoots(const Context& ctx, const tinygltf::Model& model,
+                            const std::vector<int>& parent) {
+    int chosen = model.defaultScene;
+    if (chosen >= 0 && static_cast<std::size_t>(chosen) >= model.scenes.size())
+        ctx.fail("scene", fmt::format("index {} out of range ({} scenes)", chosen,
+                                      model.scenes.size()));
+    if (chosen < 0 && !model.scenes.empty()) chosen = 0;
+    std::vector<int> roots;
+    if (chosen < 0) {
+        for (std::size_t i = 0; i < parent.size(); ++i)
+            if (parent[i] == -1) roots.push_back(static_cast<int>(i));
+        return roots;
+    }
+    const std::string field = fmt::format("scenes[{}].nodes", chosen);
+    std::vector<std::uint8_t> listed(model.nodes.size(), 0);
+    for (int r : model.scenes[static_cast<std::size_t>(chosen)].nodes) {
+        if (r < 0 || static_cast<std::size_t>(r) >= model.nodes.size())
+            ctx.fail(field, fmt::format("index {} out of range ({} nodes)", r, model.nodes.size()));
+        if (parent[static_cast<std::size_t>(r)] != -1)
+            ctx.fail(field, fmt::format("nodes[{}] is not a root node (it is a child of nodes[{}])",
+                                        r, parent[static_cast<std::size_t>(r)]));
+        if (listed[static_cast<std::size_t>(r)])
+            ctx.fail(field, fmt::format("nodes[{}] is listed twice", r));
+        listed[static_cast<std::size_t>(r)] = 1;
+        roots.push_back(r);
+    }
+    return roots;
+}
+
+Camera makeCamera(const Context& ctx, const tinygltf::Model& model, int index, int node,
+                  const glm::mat4& world) {
+    const tinygltf::Camera& c = model.cameras[static_cast<std::size_t>(index)];
+    const std::string field = fmt::format("cameras[{}]", index);
+    Camera out;
+    out.name = !c.name.empty() ? c.name : nodeName(model, node);
+    if (c.type == "perspective") {
+        const auto& p = c.perspective;
+        const std::string pf = field + ".perspective";
+        out.type = Camera::Type::Perspective;
+        const double yfov = finiteValue(ctx, p.yfov, pf + ".yfov");
+        if (!(yfov > 0.0 && yfov < std::numbers::pi))
+            ctx.fail(pf + ".yfov", fmt::format("{} is outside (0, pi)", yfov));
+        const double aspect = finiteValue(ctx, p.aspectRatio, pf + ".aspectRatio");
+        if (aspect < 0.0) ctx.fail(pf + ".aspectRatio", "is negative");
+        const double znear = finiteValue(ctx, p.znear, pf + ".znear");
+        if (!(znear > 0.0)) ctx.fail(pf + ".znear", fmt::format("{} is not positive", znear));
+        out.yfov = static_cast<float>(yfov);
+        out.aspectRatio = static_cast<float>(aspect);
+        out.znear = static_cast<float>(znear);
+    } else {
+        const auto& o = c.orthographic;
+        const std::string of = field + ".orthographic";
+        out.type = Camera::Type::Orthographic;
+        const double xmag = finiteValue(ctx, o.xmag, of + ".xmag");
+        const double ymag = finiteValue(ctx, o.ymag, of + ".ymag");
+        if (xmag == 0.0) ctx.fail(of + ".xmag", "is zero");
+        if (ymag == 0.0) ctx.fail(of + ".ymag", "is zero");
+        const double znear = finiteValue(ctx, o.znear, of + ".znear");
+        if (znear < 0.0) ctx.fail(of + ".znear", "is negative");
+        out.xmag = static_cast<float>(std::abs(xmag));
+        out.ymag = static_cast<float>(std::abs(ymag));
+        out.znear = static_cast<float>(znear);
+    }
+    // Cameras ignore scale: orthonormalise the node's axes (keeping -Z as the view axis).
+    const glm::vec3 back = glm::vec3(world[2]), up = glm::vec3(world[1]);
+    const glm::vec3 z = glm::normalize(back);
+    const glm::vec3 x = glm::normalize(glm::cross(up, z));
+    if (!(glm::length(back) > 0.0f) || !std::isfinite(x.x) || !std::isfinite(z.x))
+        ctx.fail(fmt::format("nodes[{}]", node), "camera node has a degenerate transform");
+    out.cameraToWorld = glm::mat4(glm::vec4(x, 0.0f), glm::vec4(glm::cross(z, x), 0.0f),
+                                  glm::vec4(z, 0.0f), world[3]);
+    return out;
+}
+
+Light makeLight(const Context& ctx, const tinygltf::Model& model, int index, int node,
+                const glm::mat4& world) {
+    const tinygltf::Light& l = model.lights[static_cast<std::size_t>(index)];
+    const std::string field = fmt::format("extensions.KHR_lights_punctual.lights[{}]", index);
+    Light out;
+    out.name = !l.name.empty() ? l.name : fmt::format("lights[{}]", index);
+    if (l.type == "point")
+        out.type = Light::Type::Point;
+    else if (l.type == "spot")
+        out.type = Light::Type::Spot;
+    else if (l.type == "directional")
+        out.type = Light::Type::Directional;
+    else
+        ctx.fail(field + ".type", fmt::format("'{}' is not point, spot or directional", l.type));
+    if (!l.color.empty()) {
+        if (l.color.size() != 3) ctx.fail(field + ".color", "expected 3 numbers");
+        for (int k = 0; k < 3; ++k) {
+            const double v = finiteValue(ctx, l.color[static_cast<size_t>(k)], field + ".color");
+            if (v < 0.0) ctx.fail(field + ".color", "has a negative component");
+            out.color[k] = static_cast<float>(v);
+        }
+    }
+    const double intensity = finiteValue(ctx, l.intensity, field + ".intensity");
+    if (intensity < 0.0) ctx.fail(field + ".intensity", "is negative");
+    out.intensity = static_cast<float>(intensity);
+    const double range = finiteValue(ctx, l.range, field + ".range");
+    if (range < 0.0) ctx.fail(field + ".range", "is negative");
+    out.range = static_cast<float>(range);
+    if (out.type == Light::Type::Spot) {
+        const double inner =
+            finiteValue(ctx, l.spot.innerConeAngle, field + ".spot.innerConeAngle");
+        const double outer =
+            finiteValue(ctx, l.spot.outerConeAngle, field + ".spot.outerConeAngle");
+        if (!(inner >= 0.0 && inner < outer && outer <= std::numbers::pi / 2 + 1e-6))
+            ctx.fail(field + ".spot",
+                     fmt::format("cone angles inner {} and outer {} are not 0 <= inner < outer "
+                                 "<= pi/2",
+                                 inner, outer));
+        out.innerConeAngle = static_cast<float>(inner);
+        out.outerConeAngle = static_cast<float>(outer);
+    }
+    out.position = glm::vec3(world[3]);
+    const glm::vec3 dir = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
+    const float len = glm::length(dir);
+    if (out.type != Light::Type::Point && !(len > 0.0f && std::isfinite(len)))
+        ctx.fail(fmt::format("nodes[{}]", node), "light node has a degenerate transform");
+    if (len > 0.0f && std::isfinite(len)) out.direction = dir / len;
+    return out;
+}
+
+}  // namespace
+
+void placeNodes(Context& ctx, const tinygltf::Model& model,
+                const std::vector<std::vector<int>>& meshPrimitives, Scene& scene) {
+    const std::vector<int> parent = parents(ctx, model);
+    checkAcyclic(ctx, model, parent);
+    const std::vector<int> roots = sceneRoots(ctx, model, parent);
+
+    struct PlacedCamera {
+        int camera;
+        Camera value;
+    };
+    std::vector<PlacedCamera> cameras;
+
+    // Depth-first in file order: children pushed in reverse so they pop in order.
+    std::vector<std::pair<int, glm::mat4>> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+        stack.emplace_back(*it, glm::mat4(1.0f));
+    while (!stack.empty()) {
+        const auto [i, parentWorld] = stack.back();
+        stack.pop_back();
+        const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(i)];
+        const std::string field = fmt::format("nodes[{}]", i);
+        const glm::mat4 world = parentWorld * localTransform(ctx, node, field);
+        if (!finite(world)) ctx.fail(field, "world transform overflows to non-finite values");
+
+        if (node.skin >= 0)
+            ctx.warnOnce("skins", "skins are not supported; skinned meshes are rendered unskinned");
+        if (node.mesh >= 0) {
+            if (static_cast<std::size_t>(node.mesh) >= meshPrimitives.size())
+                ctx.fail(field + ".mesh", fmt::format("index {} out of range ({} meshes)",
+                                                      node.mesh, meshPrimitives.size()));
+            // A zero scale is glTF's way of hiding a subtree: such instances have no area.
+            if (glm::determinant(glm::mat3(world)) != 0.0f)
+                for (int m : meshPrimitives[static_cast<std::size_t>(node.mesh)])
+                    scene.instances.push_back(Instance{m, world, nodeName(model, i)});
+        }
+        if (node.camera >= 0) {
+            if (static_cast<std::size_t>(node.camera) >= model.cameras.size())
+                ctx.fail(field + ".camera", fmt::format("index {} out of range ({} cameras)",
+                                                        node.camera, model.cameras.size()));
+            cameras.push_back({node.camera, makeCamera(ctx, model, node.camera, i, world)});
+        }
+        if (const auto ext = node.extensions.find("KHR_lights_punctual");
+            ext != node.extensions.end()) {
+            const tinygltf::Value& v = ext->second;
+            const std::string lf = field + ".extensions.KHR_lights_punctual.light";
+            if (!v.IsObject() || !v.Get("light").IsInt()) ctx.fail(lf, "expected an integer");
+            const int light = v.Get("light").GetNumberAsInt();
+            if (light < 0 || static_cast<std::size_t>(light) >= model.lights.size())
+                ctx.fail(lf, fmt::format("index {} out of range ({} lights)", light,
+                                         model.lights.size()));
+            scene.lights.push_back(makeLight(ctx, model, light, i, world));
+        }
+        for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
+            stack.emplace_back(*c, world);
+    }
+
+    const auto byIndex = [](const PlacedCamera& x, const PlacedCamera& y) {
+        return x.camera < y.camera;
+    };
+    std::stable_sort(cameras.begin(), cameras.end(), byIndex);
+    for (auto& c : cameras) scene.cameras.push_back(std::move(c.value));
+
+    for (const Instance& inst : scene.instances)
+        for (const glm::vec3& p : scene.meshes[static_cast<std::size_t>(inst.mesh)].positions)
+            scene.worldBounds.extend(glm::vec3(inst.objectToWorld * glm::vec4(p, 1.0f)));
+}
+
+}  // namespace gabortrace::gltf
