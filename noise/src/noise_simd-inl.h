@@ -116,54 +116,72 @@ HWY_INLINE hn::Vec<DD> UnitDouble(hn::Vec<DDU> s) {
 #endif
 }
 
-// Knuth's Poisson draw (Lcg::poisson) for n cells at once, one cell per double lane: counts[i]
-// and the LCG state after the draw, seeds[i] * a^(counts[i] + 1). The running products are
-// multiplied in the same order as the scalar loop, so the counts are identical. seeds must
-// hold 0 from n to the next multiple of kMaxLanes: that stream is all zeros and ends at once.
-HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
-                              std::size_t n, std::int32_t* HWY_RESTRICT counts,
-                              std::uint32_t* HWY_RESTRICT states) {
+// Knuth's Poisson draw (Lcg::poisson) in every lane: `while (t > e && k < cap) { ++k;
+// t *= uniform(); }`, with the products multiplied in the scalar loop's order so that the
+// counts are identical. Lanes that have finished keep multiplying by values in [0, 1), so
+// their t stays <= e. Draws a group of one or two vectors of cells; stores the counts.
+template <bool kTwoVectors>
+HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
+                             double* HWY_RESTRICT countLanes) {
     const DD dd;
     const DDU du;
     const std::size_t lanes = hn::Lanes(dd);
     const auto threshold = hn::Set(dd, k.expMinusMean);
     const auto one = hn::Set(dd, 1.0);
+    const auto seedA = hn::LoadU(du, seeds);
+    const auto seedB = kTwoVectors ? hn::LoadU(du, seeds + lanes) : hn::Zero(du);
+    std::uint32_t power = kLcgMultiplier;  // a^j for draw j
+    auto tA = UnitDouble(hn::Mul(seedA, hn::Set(du, power)));
+    auto tB = UnitDouble(hn::Mul(seedB, hn::Set(du, power)));
+    auto activeA = hn::Gt(tA, threshold);
+    auto activeB = hn::Gt(tB, threshold);
+    auto kA = hn::Zero(dd);
+    auto kB = hn::Zero(dd);
+    auto step = [&] {
+        power *= kLcgMultiplier;
+        const auto next = hn::Set(du, power);
+        kA = hn::IfThenElse(activeA, hn::Add(kA, one), kA);
+        tA = hn::Mul(tA, UnitDouble(hn::Mul(seedA, next)));
+        activeA = hn::Gt(tA, threshold);
+        if constexpr (kTwoVectors) {
+            kB = hn::IfThenElse(activeB, hn::Add(kB, one), kB);
+            tB = hn::Mul(tB, UnitDouble(hn::Mul(seedB, next)));
+            activeB = hn::Gt(tB, threshold);
+        }
+    };
+    auto anyActive = [&] {
+        if constexpr (kTwoVectors) return !hn::AllFalse(dd, hn::Or(activeA, activeB));
+        return !hn::AllFalse(dd, activeA);
+    };
+    int steps = 0;
+    while (anyActive()) {
+        if (steps + 2 <= k.cap) {
+            step();
+            step();
+            steps += 2;
+        } else {
+            for (; steps < k.cap; ++steps) step();
+            break;
+        }
+    }
+    hn::Store(kA, dd, countLanes);
+    if constexpr (kTwoVectors) hn::Store(kB, dd, countLanes + lanes);
+}
+
+// Poisson counts of n cells, a cell per double lane: counts[i], and the LCG state after the
+// draw, seeds[i] * a^(counts[i] + 1). seeds must hold 0 from n to the next multiple of
+// kMaxLanes: that stream is all zeros and ends at once.
+HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
+                              std::size_t n, std::int32_t* HWY_RESTRICT counts,
+                              std::uint32_t* HWY_RESTRICT states) {
+    const std::size_t lanes = hn::Lanes(DD());
     HWY_ALIGN double countLanes[2 * kMaxLanes];
     for (std::size_t c0 = 0; c0 < n; c0 += 2 * lanes) {
-        const auto seedA = hn::LoadU(du, seeds + c0);
-        const auto seedB = hn::LoadU(du, seeds + c0 + lanes);
-        std::uint32_t power = kLcgMultiplier;  // a^j for draw j
-        auto tA = UnitDouble(hn::Mul(seedA, hn::Set(du, power)));
-        auto tB = UnitDouble(hn::Mul(seedB, hn::Set(du, power)));
-        auto kA = hn::Zero(dd);
-        auto kB = hn::Zero(dd);
-        // One iteration of `while (t > e && k < cap) { ++k; t *= uniform(); }` in every lane.
-        // Lanes that have finished keep multiplying by values in [0, 1), so their t stays <= e.
-        auto step = [&] {
-            const auto activeA = hn::Gt(tA, threshold);
-            const auto activeB = hn::Gt(tB, threshold);
-            kA = hn::IfThenElse(activeA, hn::Add(kA, one), kA);
-            kB = hn::IfThenElse(activeB, hn::Add(kB, one), kB);
-            power *= kLcgMultiplier;
-            const auto next = hn::Set(du, power);
-            tA = hn::Mul(tA, UnitDouble(hn::Mul(seedA, next)));
-            tB = hn::Mul(tB, UnitDouble(hn::Mul(seedB, next)));
-        };
-        int steps = 0;
-        while (!hn::AllFalse(dd, hn::Or(hn::Gt(tA, threshold), hn::Gt(tB, threshold)))) {
-            if (steps + 2 <= k.cap) {
-                step();
-                step();
-                steps += 2;
-            } else if (steps < k.cap) {
-                step();
-                ++steps;
-            } else {
-                break;
-            }
+        if (n - c0 <= lanes) {
+            PoissonGroup<false>(k, seeds + c0, countLanes);
+        } else {
+            PoissonGroup<true>(k, seeds + c0, countLanes);
         }
-        hn::Store(kA, dd, countLanes);
-        hn::Store(kB, dd, countLanes + lanes);
         const std::size_t end = std::min(n - c0, 2 * lanes);
         for (std::size_t i = 0; i < end; ++i) {
             const auto count = static_cast<std::int32_t>(countLanes[i]);
@@ -175,23 +193,24 @@ HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_
 
 // ------------------------------------------------------------------ impulses
 
-// Lcg::uniform of LCG states in lanes: float(s) * 2^-32 (the conversion rounds to nearest as
-// the scalar cast does).
-HWY_INLINE VF UnitFloat(VU s) {
-    const DF df;
-    return hn::Mul(hn::ConvertTo(df, s), hn::Set(df, 0x1p-32f));
-}
-
 constexpr int drawsPerImpulse(NoiseType type) {
     return type == NoiseType::Anisotropic ? 3 : type == NoiseType::Isotropic ? 4 : 5;
 }
 
-// The raw draws of a block of up to Lanes impulses of one cell. freq is drawn only by
+// The draws of a block of up to Lanes impulses of one cell. The positions are kept as the
+// integers float(state) = u 2^32; OffsetTimesR turns them into offsets. freq is drawn only by
 // band-limited noise and angle only by isotropic and band-limited noise (else zero).
 struct ImpulseBlock {
-    VF u, v, weight, freq, angle;
+    VF u32, v32;  // u 2^32, v 2^32 (exact integers in float)
+    VF weight, freq, angle;
     MF valid;  // lanes that are impulses of the cell
 };
+
+// (origin - u) r as evaluateScalar computes it, from u 2^32: the product by -2^-32 is exact,
+// so the fused multiply-add rounds exactly as origin - u does.
+HWY_INLINE VF OffsetTimesR(VF origin, VF u32, VF r) {
+    return hn::Mul(hn::MulAdd(u32, hn::Set(DF(), -0x1p-32f), origin), r);
+}
 
 // Draws the impulses of a cell whose stream is at `state` after its Poisson draw and that
 // holds `count` impulses, a block of Lanes impulses at a time, and hands each block to
@@ -204,24 +223,30 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
     const std::size_t lanes = hn::Lanes(df);
     const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
     const std::uint32_t stride = jump.stride[lanes];
+    // float(state) of component `component` of each lane's impulse (rounded as the scalar cast).
     auto draw = [&](VU base, int component) {
-        return UnitFloat(hn::Mul(base, hn::Load(du, jump.lane[component])));
+        return hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[component])));
     };
+    const VF scale = hn::Set(df, 0x1p-32f);
     for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
         const VU base = hn::Set(du, state);
         ImpulseBlock b;
         b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.u = draw(base, 0);
-        b.v = draw(base, 1);
-        // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform.
-        b.weight = hn::Add(hn::Set(df, -1.0f), hn::Mul(hn::Set(df, 2.0f), draw(base, 2)));
+        b.u32 = draw(base, 0);
+        b.v32 = draw(base, 1);
+        // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u
+        // is exact, so one fused multiply-add rounds as the scalar sum does.
+        b.weight = hn::MulAdd(draw(base, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
         b.freq = hn::Zero(df);
         b.angle = hn::Zero(df);
         if constexpr (kType == NoiseType::Isotropic) {
-            b.angle = hn::Add(hn::Set(df, k.angleLo), hn::Mul(hn::Set(df, k.angleSpan), draw(base, 3)));
+            b.angle = hn::Add(hn::Set(df, k.angleLo),
+                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 3), scale)));
         } else if constexpr (kType == NoiseType::BandLimited) {
-            b.freq = hn::Add(hn::Set(df, k.freqLo), hn::Mul(hn::Set(df, k.freqSpan), draw(base, 3)));
-            b.angle = hn::Add(hn::Set(df, k.angleLo), hn::Mul(hn::Set(df, k.angleSpan), draw(base, 4)));
+            b.freq = hn::Add(hn::Set(df, k.freqLo),
+                             hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(base, 3), scale)));
+            b.angle = hn::Add(hn::Set(df, k.angleLo),
+                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 4), scale)));
         }
         sink(b);
         state *= stride;
@@ -321,11 +346,13 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     const float reach2 = cullRadius2 / k.r2 * (1.0f + 1e-4f);
     const VF fx = hn::Set(df, fracx), fy = hn::Set(df, fracy);
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
-    HWY_ALIGN std::uint32_t seeds[kMaxCells + kMaxLanes];
+    // Only the cells within reach are drawn, packed (in order) so that fewer lanes idle.
+    HWY_ALIGN std::uint32_t seeds[kMaxCells + 2 * kMaxLanes];
+    HWY_ALIGN std::int32_t live[kMaxCells + 2 * kMaxLanes];
     HWY_ALIGN std::int32_t counts[kMaxCells + kMaxLanes];
     HWY_ALIGN std::uint32_t states[kMaxCells + kMaxLanes];
-    const std::size_t cellsPadded = (cells + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
-    for (std::size_t i = 0; i < cellsPadded; i += lanes) {
+    std::size_t liveCells = 0;
+    for (std::size_t i = 0; i < cells; i += lanes) {
         const auto oi = hn::Load(di, offsets.di + i), oj = hn::Load(di, offsets.dj + i);
         const VU seed = CellSeedsV(k, hn::BitCast(du, hn::Add(hn::Set(di, cx), oi)),
                                    hn::BitCast(du, hn::Add(hn::Set(di, cy), oj)));
@@ -333,11 +360,16 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const VF ex = hn::Max(zero, hn::Max(hn::Sub(oiF, fx), hn::Sub(fx, hn::Add(oiF, one))));
         const VF ey = hn::Max(zero, hn::Max(hn::Sub(ojF, fy), hn::Sub(fy, hn::Add(ojF, one))));
         const VF near2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey));
-        const auto keep = hn::And(hn::FirstN(df, i < cells ? cells - i : 0),
-                                  hn::Le(near2, hn::Set(df, reach2)));
-        hn::Store(hn::IfThenElseZero(hn::RebindMask(du, keep), seed), du, seeds + i);
+        const auto keep = hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2)));
+        hn::StoreU(hn::Compress(seed, hn::RebindMask(du, keep)), du, seeds + liveCells);
+        hn::StoreU(hn::Compress(hn::Iota(di, static_cast<std::int32_t>(i)), hn::RebindMask(di, keep)),
+                   di, live + liveCells);
+        liveCells += hn::CountTrue(df, keep);
     }
-    PoissonCounts(k, seeds, cells, counts, states);
+    for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
+        hn::StoreU(hn::Zero(du), du, seeds + i);
+    }
+    PoissonCounts(k, seeds, liveCells, counts, states);
 
     float* HWY_RESTRICT dx = out.dx();
     float* HWY_RESTRICT dy = out.dy();
@@ -347,14 +379,15 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     const VF r = hn::Set(df, k.r);
     const VF cull = hn::Set(df, cullRadius2);
     std::size_t n = 0;
-    for (std::size_t c = 0; c < cells; ++c) {
-        if (counts[c] == 0) continue;
+    for (std::size_t l = 0; l < liveCells; ++l) {
+        if (counts[l] == 0) continue;
+        const auto c = static_cast<std::size_t>(live[l]);
         // As evaluateScalar: dx = (frac.x - di - u) r, d2 = dx dx + dy dy.
         const VF ox = hn::Set(df, fracx - static_cast<float>(offsets.di[c]));
         const VF oy = hn::Set(df, fracy - static_cast<float>(offsets.dj[c]));
-        DrawCellImpulses<kType>(k, states[c], counts[c], [&](const ImpulseBlock& b) {
-            const VF ddx = hn::Mul(hn::Sub(ox, b.u), r);
-            const VF ddy = hn::Mul(hn::Sub(oy, b.v), r);
+        DrawCellImpulses<kType>(k, states[l], counts[l], [&](const ImpulseBlock& b) {
+            const VF ddx = OffsetTimesR(ox, b.u32, r);
+            const VF ddy = OffsetTimesR(oy, b.v32, r);
             const VF d2 = hn::Add(hn::Mul(ddx, ddx), hn::Mul(ddy, ddy));
             const MF keep = hn::And(b.valid, hn::Lt(d2, cull));
             AppendSelected(ddx, keep, dx + n);
@@ -543,9 +576,9 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                 if (counts[cell] == 0) continue;
                 const VF oy = hn::Set(df, fracY - static_cast<float>(dj));
                 DrawCellImpulses<kType>(k, states[cell], counts[cell], [&](const ImpulseBlock& b) {
-                    const VF ddy = hn::Mul(hn::Sub(oy, b.v), vr);
+                    const VF ddy = OffsetTimesR(oy, b.v32, vr);
                     const MF keep = hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2));
-                    AppendSelected(b.u, keep, impU + m);
+                    AppendSelected(hn::Mul(b.u32, hn::Set(df, 0x1p-32f)), keep, impU + m);
                     AppendSelected(ddy, keep, impDy + m);
                     AppendSelected(b.weight, keep, impW + m);
                     if constexpr (kType != NoiseType::Anisotropic) {
