@@ -1,0 +1,186 @@
+// The filtered Gabor kernel (DESIGN.md §4) and the per-footprint set-up of filtered evaluation.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "gabor/filter.h"
+
+namespace gabor {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+bool allFinite(const glm::dmat2& m) {
+    return std::isfinite(m[0][0]) && std::isfinite(m[0][1]) && std::isfinite(m[1][0]) &&
+           std::isfinite(m[1][1]);
+}
+
+double quadraticForm(const glm::dmat2& m, glm::dvec2 v) {
+    return m[0][0] * v.x * v.x + (m[1][0] + m[0][1]) * v.x * v.y + m[1][1] * v.y * v.y;
+}
+
+// Smallest eigenvalue of a symmetric 2x2 matrix, clamped at 0 (M is positive semi-definite).
+double smallestEigenvalue(const glm::dmat2& m) {
+    const double half = 0.5 * (m[0][0] + m[1][1]);
+    const double d = 0.5 * (m[0][0] - m[1][1]);
+    return std::max(0.0, half - std::sqrt(d * d + m[1][0] * m[1][0]));
+}
+
+// The matrices of DESIGN §4 for B = 2 pi Sigma_f, written so that small footprints lose no
+// precision: N = I + a^2 B, G = N^-1 = Q / a^2, Q = a^2 G, M = A - A Q A = G B (G and B commute),
+// det(a^2 P) = det N = 1 + a^2 tr B + a^4 det B.
+struct FilterMatrices {
+    glm::dmat2 G, Q, M;
+    double detN;
+};
+
+FilterMatrices filterMatrices(double a, const glm::dmat2& sigmaF, double detSigmaF) {
+    const double a2 = a * a;
+    const glm::dmat2 B = 2.0 * kPi * sigmaF;
+    const double detB = 4.0 * kPi * kPi * std::max(0.0, detSigmaF);
+    FilterMatrices fm;
+    fm.detN = 1.0 + a2 * (B[0][0] + B[1][1]) + a2 * a2 * detB;
+    const double nxx = 1.0 + a2 * B[0][0], nyy = 1.0 + a2 * B[1][1], nxy = a2 * B[1][0];
+    fm.G = glm::dmat2(nyy, -nxy, -nxy, nxx) / fm.detN;
+    fm.Q = a2 * fm.G;
+    fm.M = fm.G * B;
+    // G B is symmetric in exact arithmetic; make it so in floating point too.
+    const double mxy = 0.5 * (fm.M[1][0] + fm.M[0][1]);
+    fm.M[1][0] = fm.M[0][1] = mxy;
+    return fm;
+}
+
+}  // namespace
+
+std::string validateFilterOptions(const FilterOptions& o) {
+    std::ostringstream s;
+    if (!std::isfinite(o.sigmaPixels) || std::abs(o.sigmaPixels) > 1e3) {
+        s << "sigma-pixels = " << o.sigmaPixels << ": must be finite, |sigma| <= 1000";
+    } else if (!(o.relativeCut >= 1e-12 && o.relativeCut < 1.0)) {
+        s << "relative-cut = " << o.relativeCut << ": must lie in [1e-12, 1)";
+    } else if (!(o.minAmplitude >= 1e-9 && o.minAmplitude < 1.0)) {
+        s << "min-amplitude = " << o.minAmplitude << ": must lie in [1e-9, 1)";
+    }
+    return s.str();
+}
+
+glm::dmat2 footprintCovariance(const glm::dmat2& J, double sigmaPixels) {
+    return sigmaPixels * sigmaPixels * (J * glm::transpose(J));
+}
+
+FilteredKernel filterKernel(double K, double a, glm::dvec2 F, const glm::dmat2& sigmaF) {
+    const double detS = sigmaF[0][0] * sigmaF[1][1] - sigmaF[1][0] * sigmaF[0][1];
+    const FilterMatrices fm = filterMatrices(a, sigmaF, detS);
+    FilteredKernel k;
+    k.envelope = fm.Q;
+    k.frequency = fm.G * F;  // Q A F
+    // F^T A F - F'^T P F' = F^T M F; K' = K exp(-pi F^T M F) / sqrt(det(a^2 P)).
+    k.amplitude = K * std::exp(-kPi * quadraticForm(fm.M, F)) / std::sqrt(fm.detN);
+    return k;
+}
+
+double evaluateKernel(const FilteredKernel& k, glm::dvec2 x) {
+    return k.amplitude * std::exp(-kPi * quadraticForm(k.envelope, x)) *
+           std::cos(2.0 * kPi * (k.frequency.x * x.x + k.frequency.y * x.y));
+}
+
+FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
+                                 const FilterOptions& options) {
+    if (std::string error = validateFilterOptions(options); !error.empty()) {
+        throw std::invalid_argument(error);
+    }
+    const GaborParams& p = noise.params();
+    const double sigma2 = options.sigmaPixels * options.sigmaPixels;
+    const glm::dmat2 S = footprintCovariance(J, options.sigmaPixels);
+    const double detJ = J[0][0] * J[1][1] - J[1][0] * J[0][1];
+    const double detS = sigma2 * sigma2 * detJ * detJ;
+    if (!allFinite(J) || !allFinite(S) || !std::isfinite(detS)) {
+        mode_ = Mode::Mean;
+        return;
+    }
+    if (S[0][0] == 0.0 && S[1][1] == 0.0) {  // S is positive semi-definite: S = 0
+        mode_ = Mode::Unfiltered;
+        maxAmplitudeRatio_ = 1.0;
+        maxRelativeDeviation_ = 1.0;
+        halfExtent_ = glm::dvec2(noise.radius());
+        return;
+    }
+
+    const double a = p.a, a2 = a * a;
+    const FilterMatrices fm = filterMatrices(a, S, detS);
+    const double ratioAtZero = 1.0 / std::sqrt(fm.detN);  // K'/K of a kernel with F = 0
+    double minExponent;  // smallest pi F^T M F over the kernels the noise can draw
+    switch (p.type) {
+        case NoiseType::Anisotropic:
+            minExponent =
+                kPi * quadraticForm(fm.M, p.F0 * glm::dvec2(std::cos(p.w0), std::sin(p.w0)));
+            break;
+        case NoiseType::Isotropic:
+            minExponent = kPi * p.F0 * p.F0 * smallestEigenvalue(fm.M);
+            break;
+        case NoiseType::BandLimited:
+        default:
+            minExponent = kPi * p.F0Min * p.F0Min * smallestEigenvalue(fm.M);
+            break;
+    }
+    maxAmplitudeRatio_ = ratioAtZero * std::exp(-minExponent);
+    // sigma^2 >= lambda E[w^2] K^2 / (4 a^2), and each filtered kernel's energy is at most
+    // K'max^2 integral exp(-2 pi d^T Q d) = K'max^2 sqrt(det P) / 2, so sigma'^2 / sigma^2 <=
+    // 2 (K'max/K)^2 a^2 sqrt(det P) = 2 (K'max/K)^2 sqrt(det N).
+    maxRelativeDeviation_ = maxAmplitudeRatio_ * std::sqrt(2.0 * std::sqrt(fm.detN));
+
+    const double cutRelative = -std::log(options.relativeCut);
+    const double cutAbsolute = std::log(ratioAtZero / options.minAmplitude);
+    // The largest exponent u = pi d^T Q d any kept kernel can have.
+    const double support = std::min(cutRelative, cutAbsolute - minExponent);
+    if (!(support > 0.0)) {
+        mode_ = Mode::Mean;
+        halfExtent_ = glm::dvec2(0.0);
+        return;
+    }
+    mode_ = Mode::Filtered;
+    support_ = support / kPi;  // the ellipse d^T Q d <= support_
+    sQxx_ = fm.Q[0][0];
+    sQxy_ = fm.Q[1][0];
+    sDetQ_ = fm.Q[0][0] * fm.Q[1][1] - fm.Q[1][0] * fm.Q[1][0];
+    // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = (I + a^2 B) / a^2.
+    const double pxx = (1.0 + a2 * 2.0 * kPi * S[0][0]) / a2;
+    const double pyy = (1.0 + a2 * 2.0 * kPi * S[1][1]) / a2;
+    halfExtent_ = glm::dvec2(std::sqrt(support_ * pxx), std::sqrt(support_ * pyy));
+
+    const auto f = [](double v) { return static_cast<float>(v); };
+    c_.qxx = f(kPi * fm.Q[0][0]);
+    c_.qxy = f(kPi * fm.Q[1][0]);
+    c_.qyy = f(kPi * fm.Q[1][1]);
+    c_.mxx = f(kPi * fm.M[0][0]);
+    c_.mxy = f(kPi * fm.M[1][0]);
+    c_.myy = f(kPi * fm.M[1][1]);
+    c_.gxx = f(2.0 * kPi * fm.G[0][0]);
+    c_.gxy = f(2.0 * kPi * 0.5 * (fm.G[1][0] + fm.G[0][1]));
+    c_.gyy = f(2.0 * kPi * fm.G[1][1]);
+    c_.cutRelative = f(cutRelative);
+    c_.cutAbsolute = f(cutAbsolute);
+    c_.amplitude = f(p.K * ratioAtZero);
+}
+
+void FootprintFilter::rowExtent(double dyLo, double dyHi, double& dxLo, double& dxHi) const {
+    dyLo = std::max(dyLo, -halfExtent_.y);
+    dyHi = std::min(dyHi, halfExtent_.y);
+    if (mode_ != Mode::Filtered || dyLo > dyHi) {
+        dxLo = 1.0;
+        dxHi = -1.0;
+        return;
+    }
+    // For a given dy the ellipse spans dx = c(dy) +- w(dy): c linear, w concave, largest at dy = 0.
+    const double slope = -sQxy_ / sQxx_;
+    const double dyNearest = std::clamp(0.0, dyLo, dyHi);
+    const double w =
+        std::sqrt(std::max(0.0, sQxx_ * support_ - sDetQ_ * dyNearest * dyNearest)) / sQxx_;
+    const double c0 = slope * dyLo, c1 = slope * dyHi;
+    dxLo = std::max(std::min(c0, c1) - w, -halfExtent_.x);
+    dxHi = std::min(std::max(c0, c1) + w, halfExtent_.x);
+}
+
+}  // namespace gabor

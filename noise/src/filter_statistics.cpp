@@ -1,0 +1,121 @@
+// Second-order statistics of filtered Gabor noise: its variance and power spectrum for a given
+// footprint, the closed forms that tests and experiments hold filtered evaluation against.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "gabor/filter.h"
+#include "gabor/statistics.h"
+
+namespace gabor {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+bool allFinite(const glm::dmat2& m) {
+    return std::isfinite(m[0][0]) && std::isfinite(m[0][1]) && std::isfinite(m[1][0]) &&
+           std::isfinite(m[1][1]);
+}
+
+// A symmetric 2x2 matrix X as F^T X F = |F|^2 (half + amp cos(2 w - phase)) for F at angle w.
+struct AngularForm {
+    double xx, xy, yy;
+    double at(double F0, double w) const {
+        const double c = std::cos(w), s = std::sin(w);
+        return F0 * F0 * (xx * c * c + 2.0 * xy * c * s + yy * s * s);
+    }
+    double half() const { return 0.5 * (xx + yy); }
+    double amplitude() const { return std::hypot(0.5 * (xx - yy), xy); }
+};
+
+// Mean of exp(-2 pi F^T X F) over the orientation w of F uniform on the whole circle, |F| = F0:
+// exp(-2 pi F0^2 half) I0(2 pi F0^2 amp), written with the scaled Bessel function to stay finite.
+double circleMean(const AngularForm& X, double F0) {
+    const double z = 2.0 * kPi * F0 * F0 * X.amplitude();
+    return std::exp(-2.0 * kPi * F0 * F0 * X.half() + z) * besselI0Scaled(z);
+}
+
+constexpr std::array<double, 8> kGlNodes = {-0.9602898564975363, -0.7966664774136267,
+                                            -0.5255324099163290, -0.1834346424956498,
+                                            0.1834346424956498,  0.5255324099163290,
+                                            0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGlWeights = {0.1012285362903763, 0.2223810344533745,
+                                              0.3137066458778873, 0.3626837833783620,
+                                              0.3626837833783620, 0.3137066458778873,
+                                              0.2223810344533745, 0.1012285362903763};
+
+// Mean of g over [lo, hi] by composite 8-point Gauss-Legendre; g(lo) when the range is empty.
+template <class G>
+double meanOver(double lo, double hi, int panels, G&& g) {
+    if (!(hi > lo)) return g(lo);
+    const double h = (hi - lo) / panels;
+    double sum = 0.0;
+    for (int p = 0; p < panels; ++p) {
+        const double mid = lo + (p + 0.5) * h;
+        for (std::size_t k = 0; k < kGlNodes.size(); ++k) {
+            sum += kGlWeights[k] * g(mid + 0.5 * h * kGlNodes[k]);
+        }
+    }
+    return sum / (2.0 * panels);
+}
+
+// E_F[exp(-2 pi F^T X F)] over the noise's distribution of frequency vectors.
+double meanOverFrequencies(const GaborParams& p, const AngularForm& X) {
+    switch (p.type) {
+        case NoiseType::Anisotropic: return std::exp(-2.0 * kPi * X.at(p.F0, p.w0));
+        case NoiseType::Isotropic: return circleMean(X, p.F0);
+        case NoiseType::BandLimited: break;
+    }
+    // Panels sized to the integrand's sharpest feature: in F0 a Gaussian of width about
+    // 1 / sqrt(2 pi (half + amp)), in w a peak of width about 1 / sqrt(2 pi F0^2 amp).
+    const double curvature = 2.0 * kPi * (X.half() + X.amplitude());
+    const int panelsF = std::clamp(
+        static_cast<int>(std::ceil(2.0 * (p.F0Max - p.F0Min) * std::sqrt(curvature) + 1.0)), 1,
+        512);
+    if (p.w0Max - p.w0Min >= 2.0 * kPi * (1.0 - 1e-12)) {
+        return meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) { return circleMean(X, F0); });
+    }
+    const double zMax = 2.0 * kPi * p.F0Max * p.F0Max * X.amplitude();
+    const int panelsW = std::clamp(
+        static_cast<int>(std::ceil(2.0 * (p.w0Max - p.w0Min) * (1.0 + std::sqrt(zMax)))), 1, 512);
+    return meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+        return meanOver(p.w0Min, p.w0Max, panelsW,
+                        [&](double w) { return std::exp(-2.0 * kPi * X.at(F0, w)); });
+    });
+}
+
+}  // namespace
+
+double analyticFilteredVariance(const GaborParams& p, const glm::dmat2& J, double sigmaPixels) {
+    const glm::dmat2 S = footprintCovariance(J, sigmaPixels);
+    if (!allFinite(S)) return 0.0;  // filtered evaluation returns the mean there
+    const double a2 = p.a * p.a;
+    const double detJ = J[0][0] * J[1][1] - J[1][0] * J[0][1];
+    const double detB = std::pow(2.0 * kPi * sigmaPixels * sigmaPixels * detJ, 2.0);
+    const glm::dmat2 B = 2.0 * kPi * S;
+    const double detN = 1.0 + a2 * (B[0][0] + B[1][1]) + a2 * a2 * detB;
+    if (!std::isfinite(detN)) return 0.0;
+    // G = (I + a^2 B)^-1 = Q / a^2 and M = G B, as in filter_kernel.cpp.
+    const double nxx = 1.0 + a2 * B[0][0], nyy = 1.0 + a2 * B[1][1], nxy = a2 * B[1][0];
+    const glm::dmat2 G = glm::dmat2(nyy, -nxy, -nxy, nxx) / detN;
+    const glm::dmat2 M = G * B;
+    const AngularForm m{M[0][0], 0.5 * (M[1][0] + M[0][1]), M[1][1]};
+    // F'^T P F' = F^T Q F / a^4 = F^T G F / a^2.
+    const AngularForm mg{m.xx + G[0][0] / a2, m.xy + G[1][0] / a2, m.yy + G[1][1] / a2};
+    const double bracket = meanOverFrequencies(p, m) + meanOverFrequencies(p, mg);
+    // lambda E[w^2] K'^2 / (4 sqrt(det Q)) with K'^2 = K^2 exp(-2 pi F^T M F) / det N and
+    // sqrt(det Q) = a^2 / sqrt(det N).
+    return impulseDensity(p) / 3.0 * p.K * p.K / (4.0 * a2 * std::sqrt(detN)) * bracket;
+}
+
+double filteredSpectrum(const GaborParams& p, glm::dvec2 f, const glm::dmat2& J,
+                        double sigmaPixels) {
+    const glm::dmat2 S = footprintCovariance(J, sigmaPixels);
+    if (!allFinite(S)) return 0.0;
+    const double fSf = S[0][0] * f.x * f.x + (S[1][0] + S[0][1]) * f.x * f.y + S[1][1] * f.y * f.y;
+    // |G_filter(f)|^2 = exp(-4 pi^2 f^T Sigma_f f).
+    return analyticSpectrum(p, f) * std::exp(-4.0 * kPi * kPi * fSf);
+}
+
+}  // namespace gabor

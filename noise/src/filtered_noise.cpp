@@ -1,0 +1,82 @@
+// Filtered evaluation of Gabor noise: the sparse-convolution sum over the cells that the
+// footprint's support ellipse meets, each impulse contributing its filtered kernel.
+#include <cmath>
+
+#include <glm/common.hpp>
+
+#include "filtered_noise_internal.h"
+#include "gabor/filter.h"
+
+namespace gabor {
+
+namespace {
+
+// Beyond 2^24 cells from the origin a float point has no fractional cell position left (and
+// the cell index would soon overflow): such points, and non-finite ones, get the mean.
+bool usable(glm::vec2 x, float r) {
+    const float limit = 0x1p24f * r;
+    return std::abs(x.x) < limit && std::abs(x.y) < limit;  // false for NaN too
+}
+
+}  // namespace
+
+float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,
+                            float ox, float oy, float r, int& kernels) {
+    // ox, oy: the point's offset from the cell's corner, in cell units.
+    float sum = 0.0f;
+    for (int i = 0; i < imp.count; ++i) {
+        const float dx = (ox - imp.u[i]) * r;
+        const float dy = (oy - imp.v[i]) * r;
+        const float u = c.qxx * dx * dx + 2.0f * c.qxy * dx * dy + c.qyy * dy * dy;
+        if (u >= c.cutRelative) continue;
+        const float fx = imp.fx[i], fy = imp.fy[i];
+        const float t = u + c.mxx * fx * fx + 2.0f * c.mxy * fx * fy + c.myy * fy * fy;
+        if (t >= c.cutAbsolute) continue;
+        const float px = c.gxx * fx + c.gxy * fy;
+        const float py = c.gxy * fx + c.gyy * fy;
+        sum += imp.weight[i] * std::exp(-t) * std::cos(px * dx + py * dy);
+        ++kernels;
+    }
+    return sum;
+}
+
+float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& fp,
+                             FilterStats* stats) {
+    if (stats) *stats = FilterStats{0, 0, 0, fp.mode()};
+    if (!usable(x, noise.radius()) || fp.mode() == FootprintFilter::Mode::Mean) return 0.0f;
+    if (fp.mode() == FootprintFilter::Mode::Unfiltered) return noise.evaluate(x);
+    int cells = 0, impulses = 0, kernels = 0;
+    CellImpulses imp;
+    const float sum = forEachSupportCell(
+        noise, x, fp, [&](glm::ivec2 cell, float ox, float oy) {
+            noise.cellImpulses(cell, imp);
+            ++cells;
+            impulses += imp.count;
+            return filteredCellSumScalar(fp.coefficients(), imp, ox, oy, noise.radius(), kernels);
+        });
+    if (stats) {
+        stats->cells = cells;
+        stats->impulses = impulses;
+        stats->kernels = kernels;
+    }
+    return fp.coefficients().amplitude * sum;
+}
+
+float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
+                       FilterStats* stats) {
+    return evaluateFilteredScalar(noise, x, footprint, stats);
+}
+
+float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const glm::mat2& J,
+                       const FilterOptions& options) {
+    return evaluateFiltered(noise, x, FootprintFilter(noise, glm::dmat2(J), options));
+}
+
+float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const glm::mat2& J,
+                       float sigmaPixels) {
+    FilterOptions options;
+    options.sigmaPixels = sigmaPixels;
+    return evaluateFiltered(noise, x, J, options);
+}
+
+}  // namespace gabor

@@ -1,0 +1,53 @@
+// Shared by the scalar and SIMD filtered evaluators: the walk over the cells that the
+// footprint's support ellipse meets, row by row, so a long thin footprint visits a thin band of
+// cells rather than its whole bounding box.
+#pragma once
+
+#include <cmath>
+
+#include <glm/common.hpp>
+#include <glm/vec2.hpp>
+
+#include "gabor/filter.h"
+#include "gabor/noise.h"
+
+namespace gabor {
+
+// Calls cellSum(cell, ox, oy) for every cell of side r holding impulses whose filtered kernel
+// can reach x, where (ox, oy) is x's offset from the cell's corner in cell units; returns the sum
+// of what it returns. Offsets are formed from x's fractional cell position, as the unfiltered
+// evaluator does, so they keep their precision far from the origin.
+template <class CellSum>
+float forEachSupportCell(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& fp,
+                         CellSum&& cellSum) {
+    const float r = noise.radius();
+    const glm::vec2 xc = x / r;
+    const glm::vec2 base = glm::floor(xc);
+    const glm::vec2 frac = xc - base;
+    const glm::ivec2 cell(base);
+    const double invR = 1.0 / r;
+    const glm::dvec2 h = fp.supportHalfExtent() * invR;  // in cell units
+    // Impulse y (cell units, relative to the base cell) lies in [frac.y - h.y, frac.y + h.y].
+    const int jLo = static_cast<int>(std::floor(frac.y - h.y));
+    const int jHi = static_cast<int>(std::floor(frac.y + h.y));
+    float sum = 0.0f;
+    for (int dj = jLo; dj <= jHi; ++dj) {
+        // d = x - impulse; impulses of this row have d.y in [(frac.y - dj - 1) r, (frac.y - dj) r].
+        double dxLo, dxHi;
+        fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
+        if (dxLo > dxHi) continue;
+        const int iLo = static_cast<int>(std::floor(frac.x - dxHi * invR));
+        const int iHi = static_cast<int>(std::floor(frac.x - dxLo * invR));
+        const float oy = frac.y - static_cast<float>(dj);
+        for (int di = iLo; di <= iHi; ++di) {
+            sum += cellSum(cell + glm::ivec2(di, dj), frac.x - static_cast<float>(di), oy);
+        }
+    }
+    return sum;
+}
+
+// Sum over one cell's impulses of w exp(-t) cos(phase), counting the kernels kept.
+float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,
+                            float ox, float oy, float r, int& kernels);
+
+}  // namespace gabor
