@@ -15,6 +15,7 @@
 
 #include <glm/common.hpp>
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include "gabor/noise.h"
 #include "gabor/statistics.h"
@@ -315,6 +316,41 @@ std::vector<Config> allConfigs() {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllModes, FastPathTest, testing::ValuesIn(allConfigs()), configName);
+
+// The dispatcher picks the best target of the machine running the tests; every other
+// target compiled in (SSSE3 to AVX-512 and the scalar fallback on x86) must agree too, since
+// another machine will run it.
+TEST(FastPathTargets, EveryCompiledTargetMatchesScalar) {
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+    ASSERT_FALSE(targets.empty());
+    for (std::int64_t target : targets) {
+        hwy::SetSupportedTargetsForTest(target);
+        EXPECT_STREQ(detail::simdTargetName(), hwy::TargetName(target));
+        for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+            for (int impulses : {4, 64}) {
+                const GaborNoise noise(makeParams({type, Seeding::Mixed, impulses}));
+                const double tolerance = kToleranceSigmas * std::sqrt(analyticVariance(noise.params()));
+                const float r = noise.radius();
+                std::mt19937 gen(static_cast<std::uint32_t>(impulses));
+                std::uniform_real_distribution<float> coord(-300.0f * r, 300.0f * r);
+                for (int i = 0; i < 60; ++i) {
+                    const glm::vec2 x(coord(gen), coord(gen));
+                    EXPECT_NEAR(noise.evaluate(x), noise.evaluateScalar(x), tolerance)
+                        << hwy::TargetName(target) << " " << toString(type) << " at " << x.x << ", " << x.y;
+                }
+                std::vector<float> row(70);
+                const glm::vec2 start(coord(gen), coord(gen)), step(0.8f, 0.0f);
+                noise.evaluateRow(start, step, row);
+                for (std::size_t i = 0; i < row.size(); ++i) {
+                    const glm::vec2 x = start + static_cast<float>(i) * step;
+                    EXPECT_NEAR(row[i], noise.evaluateScalar(x), tolerance)
+                        << hwy::TargetName(target) << " " << toString(type) << " row pixel " << i;
+                }
+            }
+        }
+    }
+    hwy::SetSupportedTargetsForTest(0);
+}
 
 // Prints, after all tests of the run, the largest difference they saw (the figure quoted in
 // kToleranceSigmas' comment) and the Highway target that produced it.
