@@ -3,6 +3,8 @@
 // against the analytic variance, and the scaled Bessel function the isotropic spectrum uses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -148,6 +150,59 @@ TEST(NoiseSpectrum, IsotropicRadialAverageMatchesAnalyticShape) {
     std::printf("  isotropic radial correlation %.4f (against a ring at 0.9 F0: %.4f)\n", c, cs);
     EXPECT_GT(c, 0.99);
     EXPECT_LT(cs, 0.99);
+}
+
+// ... and isotropic in angle: the power splits evenly between four sectors of orientation
+// (mod pi, the periodogram of real data being symmetric). Each sector of the ring holds ~650
+// bins per tile, 2600 over the 4 tiles: the fraction's sd is ~0.005 (measured 0.243-0.257); we
+// allow 0.03. Orientations covering a quarter of the circle put ~0.45 in two sectors and ~0.05
+// in the others.
+TEST(NoiseSpectrum, IsotropicPowerIsEvenInAngle) {
+    const SpectrumImage s = averagedPeriodogram(isotropicParams(), 4, 128, 0.5);
+    std::array<double, 4> sector{};
+    for (int j = 0; j < s.height; ++j) {
+        for (int i = 0; i < s.width; ++i) {
+            const glm::dvec2 f = s.frequency(i, j);
+            if (f.x == 0.0 && f.y == 0.0) continue;
+            double angle = std::atan2(f.y, f.x);
+            if (angle < 0.0) angle += kPi;
+            sector[std::min(3, static_cast<int>(angle / (kPi / 4.0)))] += s.at(i, j);
+        }
+    }
+    const double total = sector[0] + sector[1] + sector[2] + sector[3];
+    for (int k = 0; k < 4; ++k) {
+        std::printf("  isotropic: sector %d holds %.4f of the power\n", k, sector[k] / total);
+        EXPECT_NEAR(sector[k] / total, 0.25, 0.03) << "sector " << k;
+    }
+}
+
+// radialAverage itself, on a synthetic spectrum whose density is |f|: ring b spans
+// [b, b + 1) * nyquist / bins, so its mean must lie in that interval (and near its middle);
+// measured and analytic spectra share this function, so a fault in it would cancel above.
+TEST(NoiseSpectrum, RadialAverageBinsByRadius) {
+    SpectrumImage s;
+    s.width = 64;
+    s.height = 48;
+    s.binWidth = {0.01, 0.02};
+    s.density.resize(64 * 48);
+    for (int j = 0; j < s.height; ++j) {
+        for (int i = 0; i < s.width; ++i) {
+            const glm::dvec2 f = s.frequency(i, j);
+            s.density[j * s.width + i] = std::sqrt(f.x * f.x + f.y * f.y);
+        }
+    }
+    const int bins = 12;
+    const double nyquist = std::min(0.01 * 32, 0.02 * 24);  // 0.32
+    const std::vector<double> rings = radialAverage(s, bins);
+    ASSERT_EQ(rings.size(), static_cast<std::size_t>(bins));
+    const double w = nyquist / bins;
+    for (int b = 0; b < bins; ++b) {
+        EXPECT_GE(rings[b], b * w) << "ring " << b;
+        EXPECT_LT(rings[b], (b + 1) * w) << "ring " << b;
+        if (b > 0) {
+            EXPECT_NEAR(rings[b], (b + 0.5) * w, 0.2 * w) << "ring " << b;
+        }
+    }
 }
 
 // Parseval: the periodogram's total power is the tile's population variance (mean removed).
