@@ -29,8 +29,7 @@ def write_heatmap(path, title, flip_map, abs_error, abs_max, valid, flip_label="
         (axes[1], abs_error, "inferno", 0.0, abs_max, "|ΔY|, linear luminance"),
     ]
     for ax, data, cmap_name, lo, hi, label in panels:
-        cmap = plt.get_cmap(cmap_name).copy()
-        cmap.set_bad("#808080")
+        cmap = plt.get_cmap(cmap_name).with_extremes(bad="#808080")
         shown = np.ma.masked_array(data, mask=None if valid is None else ~valid)
         im = ax.imshow(shown, cmap=cmap, vmin=lo, vmax=hi, interpolation="nearest")
         ax.set_title(label)

@@ -83,7 +83,7 @@ def _table(results, region, label):
             best[key] = min(values) if better == "low" else max(values)
     pixels = entries[0]["metrics"][region]["pixels"]
     rows = [f'<h3 id="table-{_e(region)}">{_e(label)} <span class="meta">({pixels} pixels)'
-            f'</span></h3>', '<table><thead><tr><th class="name">image</th><th>spp</th>'
+            f'</span></h3>', '<table><thead><tr><th class="name">mode</th><th>spp</th>'
             '<th>time</th>' + "".join(f"<th>{_e(h)}</th>" for _, h, _, _ in COLUMNS)
             + "</tr></thead><tbody>"]
     for e in entries:
@@ -140,9 +140,10 @@ def render(results, outputs):
         '<figure id="montage">',
         f'<img id="montage-img" src="{_src(outputs["montage"])}" alt="montage: ground truth, '
         'unfiltered and filtered renders with zoomed crops">',
-        "<figcaption>Montage: the ground truth, then unfiltered at each spp, then filtered at "
-        "each spp (display previews); the rows below are nearest-neighbour zooms of the "
-        "marked regions.</figcaption>", "</figure>",
+        "<figcaption>Montage (display previews): one row per mode, the ground truth first, "
+        "then that mode at each spp, equal spp one above the other; below, nearest-neighbour "
+        f'zooms of the marked regions. <a href="{_src(outputs["montage"])}">Full size</a>'
+        "</figcaption>", "</figure>",
         '<figure id="plot">',
         f'<img id="plot-img" src="{_src(outputs["plot_png"])}" alt="error against render '
         'time, unfiltered and filtered">',

@@ -159,8 +159,8 @@ def load(directory):
     images = [_image(directory, obj, f"images[{i}].") for i, obj in enumerate(images_raw)]
     names = [ground_truth.name] + [im.name for im in images]
     for i, im in enumerate(images):
-        if names.count(im.name) > 1:
-            _fail(f"images[{i}].name", f"'{im.name}' is used twice")
+        if im.name in names[:i + 1]:
+            _fail(f"images[{i}].name", f"'{im.name}' is already the name of another image")
     for i, im in enumerate(images):
         if any(o.mode == im.mode and o.spp == im.spp for o in images[:i]):
             _fail(f"images[{i}]", f"a second {im.mode} image at {im.spp} spp")

@@ -57,7 +57,8 @@ def band_masks(height=HEIGHT, width=WIDTH):
     return valid, {"near": near, "middle": middle, "far": far}
 
 
-def write_run(directory, crops=None, cxx=True):
+def write_run(directory, crops=None, cxx=True, unfiltered_spp=UNFILTERED_SPP,
+              filtered_spp=FILTERED_SPP):
     """Writes the images, masks and manifest.json; returns the manifest dict."""
     os.makedirs(directory, exist_ok=True)
     gt = ground_truth()
@@ -73,9 +74,9 @@ def write_run(directory, crops=None, cxx=True):
     save("gt", gt)
     images = []
     cxx_metrics = {}
-    for mode, spps, make, rate in (("unfiltered", UNFILTERED_SPP, unfiltered,
+    for mode, spps, make, rate in (("unfiltered", unfiltered_spp, unfiltered,
                                     UNFILTERED_SECONDS_PER_SPP),
-                                   ("filtered", FILTERED_SPP, filtered,
+                                   ("filtered", filtered_spp, filtered,
                                     FILTERED_SECONDS_PER_SPP)):
         for spp in spps:
             name = f"{mode}_{spp}spp"

@@ -172,12 +172,19 @@ def test_no_staging_folder_is_left_behind(run):
 
 def test_crops_from_the_manifest_are_used(tmp_path):
     crops = [{"name": "corner", "x": 40, "y": 30, "w": 16, "h": 12}]
-    synthetic.write_run(str(tmp_path), crops=crops, cxx=False)
+    synthetic.write_run(str(tmp_path), crops=crops, cxx=False, unfiltered_spp=(1, 4),
+                        filtered_spp=(1,))
     result = run_report(tmp_path)
     assert result.returncode == 0, result.stderr
     results = json.loads((tmp_path / "results.json").read_text())
     assert results["crops"] == crops
     assert "cxx_check" not in results["images"][0]
+    # Two unfiltered points that never reach filtered 1 spp: the power law through them.
+    finding = results["findings"][0]
+    assert finding["match"] is None
+    assert finding["slope"] == pytest.approx(-0.5, abs=0.01)  # RMS 0.2 / sqrt(spp)
+    assert finding["extrapolated_spp"] == pytest.approx((0.2 / 0.06) ** 2, rel=0.03)
+    assert "about 11 spp" in finding["sentence"]
 
 
 def test_plane_run_with_signed_grey_images_and_no_masks(tmp_path):
