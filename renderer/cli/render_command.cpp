@@ -113,6 +113,38 @@ std::optional<fs::path> environmentHint(const fs::path& scene) {
     return scene.parent_path() / env->get<std::string>();
 }
 
+// Output folders created while probing, removed (when still empty) if the run fails.
+class FolderGuard {
+public:
+    void probe(const std::string& flag, const fs::path& p) {
+        for (fs::path d = fs::absolute(p).parent_path(); !d.empty() && !fs::exists(d);
+             d = d.parent_path()) {
+            made_.push_back(d);
+        }
+        try {
+            checkOutputWritable(p);
+        } catch (const std::exception& e) {
+            removeMade();
+            fail(flag + ": " + e.what());
+        }
+    }
+    void removeMade() {
+        std::sort(made_.begin(), made_.end());
+        for (auto it = made_.rbegin(); it != made_.rend(); ++it) {
+            std::error_code ec;
+            fs::remove(*it, ec);  // only removes empty folders
+        }
+        made_.clear();
+    }
+
+private:
+    std::vector<fs::path> made_;
+};
+
+int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::path& scenePath,
+                   const fs::path& exrPath, const fs::path& pngPath,
+                   std::optional<Environment> environment, std::string environmentName);
+
 int runRender(const RenderOptions& o) {
     // --- flags, before any work -----------------------------------------------------------
     if (o.spp < 1 || o.spp > kMaxSpp) {
@@ -172,9 +204,23 @@ int runRender(const RenderOptions& o) {
         }
         environmentName = o.env;
     }
-    checkOutputWritable(exrPath);
-    checkOutputWritable(pngPath);
+    // Probing the outputs creates missing folders; any failure before the images are
+    // written removes the ones made here, so a failed run leaves nothing behind.
+    FolderGuard folders;
+    folders.probe("-o", exrPath);
+    folders.probe("-o (preview)", pngPath);
+    try {
+        return renderAndWrite(o, integrator, scenePath, exrPath, pngPath, std::move(environment),
+                              environmentName);
+    } catch (...) {
+        folders.removeMade();
+        throw;
+    }
+}
 
+int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::path& scenePath,
+                   const fs::path& exrPath, const fs::path& pngPath,
+                   std::optional<Environment> environment, std::string environmentName) {
     // --- the scene ------------------------------------------------------------------------
     const Scene scene = loadGltf(scenePath);
     if (!o.quiet) {
@@ -261,7 +307,13 @@ int runRender(const RenderOptions& o) {
     md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
     md.set("gabortrace:partial", stats.cancelled ? 1 : 0);
     writeRenderExr(exrPath, film, o.half, md);
-    writePreviewPng(pngPath, film);
+    try {
+        writePreviewPng(pngPath, film);
+    } catch (...) {
+        std::error_code ec;
+        fs::remove(exrPath, ec);  // both outputs or neither
+        throw;
+    }
     if (!o.quiet) {
         fmt::print(stderr, "gabortrace: wrote {} and {}{}\n", exrPath.string(), pngPath.string(),
                    stats.cancelled ? " (interrupted: partial render)" : "");
