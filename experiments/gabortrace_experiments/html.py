@@ -10,8 +10,8 @@ LAYOUT = {
     "page_width": 1280,
     "margin": 20,
     "summary_height": 240,
-    "montage": {"top": 240, "box_height": 600, "width": 1240, "height": 555},
-    "plot": {"top": 840, "box_height": 500, "width": 1240, "height": 455},
+    "montage": {"top": 240, "box_height": 840, "width": 1240, "height": 795},
+    "plot": {"top": 1080, "box_height": 500, "width": 1240, "height": 455},
 }
 
 _CSS = """
@@ -104,8 +104,8 @@ def _cxx_section(results):
     checks = [(e["name"], e["cxx_check"]) for e in results["images"] if e.get("cxx_check")]
     if not checks:
         return ""
-    worst = max(abs(c["rel_diff"]) for _, check in checks for c in check.values()
-                if c["rel_diff"] is not None) if checks else 0.0
+    worst = max((abs(c["rel_diff"]) for _, check in checks for c in check.values()),
+                default=0.0)
     lines = ["<h2>C++ figures</h2>",
              f"<p>The C++ command's own RMSE, relative MSE and PSNR agree with these to a "
              f"relative difference of at most {worst:.2g} (details in results.json, "

@@ -91,7 +91,20 @@ FIGURES = ("pixels", "rmse", "rel_mse", "psnr", "ssim", "flip_hdr",
            "display_rmse", "display_psnr", "display_ssim", "flip_ldr")
 
 
-def region_figures(ref, linear, display, flip_hdr_map, flip_ldr_map, region):
+class Maps:
+    """The per-pixel maps of one image against the reference, computed once for all regions:
+    SSIM of linear and of display luminance, HDR and LDR FLIP."""
+
+    def __init__(self, ref, linear, display, flip_hdr, flip_ldr):
+        self.ssim = ssim_module.ssim_map(luminance(linear), ref.linear_y, ref.data_range,
+                                         ref.valid)
+        self.display_ssim = ssim_module.ssim_map(luminance(display), ref.display_y, 1.0,
+                                                 ref.valid)
+        self.flip_hdr = flip_hdr
+        self.flip_ldr = flip_ldr
+
+
+def region_figures(ref, linear, display, maps, region):
     """Every figure of one image over one region (HxW bool that already excludes invalid
     pixels). Linear: RMSE, rel. MSE, PSNR (peak ref.peak), SSIM of luminance (range
     ref.data_range), mean HDR FLIP. Display: RMSE, PSNR (peak 1), SSIM (range 1), LDR FLIP."""
@@ -100,18 +113,15 @@ def region_figures(ref, linear, display, flip_hdr_map, flip_ldr_map, region):
         return {key: (0 if key == "pixels" else None) for key in FIGURES}
     m = mse(linear, ref.linear, region)
     d = mse(display, ref.display, region)
-    weights = ref.valid
     return {
         "pixels": count,
         "rmse": math.sqrt(m),
         "rel_mse": rel_mse(linear, ref.linear, region),
         "psnr": psnr_from_mse(m, ref.peak),
-        "ssim": ssim_module.ssim(luminance(linear), ref.linear_y, ref.data_range,
-                                 weights=weights, region=region),
-        "flip_hdr": float(np.mean(flip_hdr_map[region])),
+        "ssim": ssim_module.mean_over(maps.ssim, ref.valid, region),
+        "flip_hdr": float(np.mean(maps.flip_hdr[region])),
         "display_rmse": math.sqrt(d),
         "display_psnr": psnr_from_mse(d, 1.0),
-        "display_ssim": ssim_module.ssim(luminance(display), ref.display_y, 1.0,
-                                         weights=weights, region=region),
-        "flip_ldr": float(np.mean(flip_ldr_map[region])),
+        "display_ssim": ssim_module.mean_over(maps.display_ssim, ref.valid, region),
+        "flip_ldr": float(np.mean(maps.flip_ldr[region])),
     }

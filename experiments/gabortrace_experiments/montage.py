@@ -35,12 +35,15 @@ def write_montage(path, ground_truth, rows, crops):
     tile_px = int(np.clip(width, 192, 512))
     dpi = 100
     tile_w = tile_px / dpi
+    # Text and lines grow with the tiles: the page shows the montage scaled to its width.
+    scale = tile_px / 192
+    font = 9 * scale
     heights = [tile_w * height / width] * len(rows)
     for c in crops:
         heights += [min(tile_w * c["h"] / c["w"], 2.0 * tile_w)] * len(rows)
-    title_h = 0.42
-    fig, axes = plt.subplots(len(heights), columns, squeeze=False,
-                             figsize=(tile_w * columns + 0.5, sum(heights) + title_h * len(heights)),
+    title_h = 0.42 * scale
+    size = (tile_w * columns + 0.5, sum(heights) + title_h * len(heights))
+    fig, axes = plt.subplots(len(heights), columns, squeeze=False, figsize=size,
                              gridspec_kw={"height_ratios": heights}, constrained_layout=True)
     for ax in axes.ravel():
         ax.set_xticks([])
@@ -58,19 +61,20 @@ def write_montage(path, ground_truth, rows, crops):
                 title, image = cell
                 if crop is None:
                     ax.imshow(image, interpolation="nearest")
-                    ax.set_title(title)
+                    ax.set_title(title, fontsize=font)
                     for k, c in enumerate(crops):
                         ax.add_patch(Rectangle(
                             (c["x"] - 0.5, c["y"] - 0.5), c["w"], c["h"], fill=False,
-                            linewidth=1.2, edgecolor=CROP_COLOURS[k % len(CROP_COLOURS)]))
+                            linewidth=1.2 * scale,
+                            edgecolor=CROP_COLOURS[k % len(CROP_COLOURS)]))
                 else:
                     ax.imshow(image[crop["y"]:crop["y"] + crop["h"],
                                     crop["x"]:crop["x"] + crop["w"]], interpolation="nearest")
                     for side in ax.spines.values():
                         side.set_edgecolor(colour)
-                        side.set_linewidth(2)
+                        side.set_linewidth(2 * scale)
             first = line[0]
             first.set_ylabel(label if crop is None else f"{label}\nzoom: {crop['name']}",
-                             color="black" if crop is None else colour)
+                             color="black" if crop is None else colour, fontsize=font)
     fig.savefig(path, dpi=dpi, metadata=PNG_METADATA)
     plt.close(fig)

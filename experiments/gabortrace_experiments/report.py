@@ -21,6 +21,8 @@ from .errors import ReportError
 
 RESULTS_SCHEMA = "gabortrace-compare-results/1"
 CXX_CHECKED = ("rmse", "rel_mse", "psnr")
+MANIFEST_FIELDS = ("kind", "scene", "camera", "resolution", "seed", "pixel_filter_sigma",
+                   "command_line", "software")
 
 DEFINITIONS = {
     "RMSE": "square root of the mean of (x − y)² over the region's pixels and the colour "
@@ -119,7 +121,6 @@ def _csv(results):
 
 
 def _versions():
-    import flip_evaluator  # noqa: F401
     import matplotlib
     import OpenImageIO
     from importlib import metadata
@@ -190,8 +191,8 @@ def run(directory):
                                                                linear + offset, "HDR")
         ldr_map, flip_parameters["ldr"] = flip_metric.flip_map(gt_display, display, "LDR")
         entry = _entry(im)
-        entry["metrics"] = {name: metrics.region_figures(ref, linear, display, hdr_map,
-                                                         ldr_map, region)
+        maps = metrics.Maps(ref, linear, display, hdr_map, ldr_map)
+        entry["metrics"] = {name: metrics.region_figures(ref, linear, display, maps, region)
                             for name, region in regions}
         if im.name in man.cxx_metrics:
             entry["cxx_check"] = _cxx_check(entry["metrics"]["all"], man.cxx_metrics[im.name])
@@ -207,9 +208,7 @@ def run(directory):
     abs_scale = heatmap.shared_abs_scale(abs_errors.values(), valid)
     results = {
         "schema": RESULTS_SCHEMA,
-        "manifest": {k: man.raw.get(k) for k in ("kind", "scene", "camera", "resolution", "seed",
-                                                  "pixel_filter_sigma", "command_line",
-                                                  "software")},
+        "manifest": {k: man.raw.get(k) for k in MANIFEST_FIELDS},
         "machine": man.machine,
         "ground_truth": _entry(man.ground_truth),
         "regions": [{"name": name, "pixels": int(np.count_nonzero(r))} for name, r in regions],
@@ -268,5 +267,6 @@ def run(directory):
             os.replace(os.path.join(staging, name), os.path.join(directory, name))
     finally:
         shutil.rmtree(staging, ignore_errors=True)
-    progress(f"done in {time.monotonic() - started:.1f} s: {os.path.join(directory, 'report.html')}")
+    page = os.path.join(directory, "report.html")
+    progress(f"done in {time.monotonic() - started:.1f} s: {page}")
     return results

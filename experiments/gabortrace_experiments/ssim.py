@@ -38,8 +38,11 @@ def ssim_map(x, y, data_range, weights=None):
     taps = gaussian_taps()
     w = np.ones_like(x) if weights is None else np.asarray(weights, dtype=np.float64)
     norm = _filter_valid(w, taps)
+
+    def mean(a):
+        return _filter_valid(w * a, taps) / norm
+
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = lambda a: _filter_valid(w * a, taps) / norm  # noqa: E731
         mu_x, mu_y = mean(x), mean(y)
         var_x = mean(x * x) - mu_x * mu_x
         var_y = mean(y * y) - mu_y * mu_y
@@ -61,7 +64,11 @@ def centre_mask(mask):
 def ssim(x, y, data_range, weights=None, region=None):
     """Mean SSIM over window centres that lie in `region` (HxW bool; default all) and in
     `weights`; None when no window centre qualifies."""
-    s = ssim_map(x, y, data_range, weights)
+    return mean_over(ssim_map(x, y, data_range, weights), weights, region)
+
+
+def mean_over(s, weights=None, region=None):
+    """The mean of an ssim_map over the window centres in `region` and `weights`."""
     if s is None:
         return None
     keep = np.isfinite(s)

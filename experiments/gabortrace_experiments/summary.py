@@ -42,6 +42,7 @@ def time_to_quality(entries, metric, region="all"):
               "match": None, "match_spp": None, "match_time_s": None, "time_ratio": None,
               "extrapolated_spp": None, "extrapolated_time_s": None,
               "best_unfiltered": unfiltered[-1]["name"],
+              "best_unfiltered_spp": unfiltered[-1]["spp"],
               "best_unfiltered_value": _value(unfiltered[-1], region, metric)}
     for e in unfiltered:
         if _value(e, region, metric) <= target:
@@ -72,8 +73,9 @@ def sentence(t, region_label=None):
         if t["time_ratio"] is not None:
             text += f": {t['time_ratio']:.1f}× the render time"
         return text + "."
+    best = f"{t['best_unfiltered_spp']} spp"
     text = (f"{where}nfiltered never reaches the {label} of {ref}, {_fmt(t['target'])}: "
-            f"its best, {t['best_unfiltered'].replace('_', ' ')}, has {_fmt(t['best_unfiltered_value'])}")
+            f"its best, {best}, has {_fmt(t['best_unfiltered_value'])}")
     if t["extrapolated_spp"] is not None:
         text += (f"; extrapolating its last two points (error ∝ spp^{t['slope']:.2f}), it would "
                  f"need about {t['extrapolated_spp']:.0f} spp "

@@ -58,11 +58,11 @@ def band_masks(height=HEIGHT, width=WIDTH):
 
 
 def write_run(directory, crops=None, cxx=True, unfiltered_spp=UNFILTERED_SPP,
-              filtered_spp=FILTERED_SPP):
+              filtered_spp=FILTERED_SPP, width=WIDTH, height=HEIGHT):
     """Writes the images, masks and manifest.json; returns the manifest dict."""
     os.makedirs(directory, exist_ok=True)
-    gt = ground_truth()
-    valid, masks = band_masks()
+    gt = ground_truth(width, height)
+    valid, masks = band_masks(height, width)
 
     def save(name, linear, sky_error=0.0):
         linear = linear.copy()
@@ -95,7 +95,7 @@ def write_run(directory, crops=None, cxx=True, unfiltered_spp=UNFILTERED_SPP,
 
     manifest = {
         "schema": "gabortrace-compare/1", "kind": "scene", "scene": "synthetic bands",
-        "camera": 0, "resolution": [WIDTH, HEIGHT], "seed": 1, "pixel_filter_sigma": 0.5,
+        "camera": 0, "resolution": [width, height], "seed": 1, "pixel_filter_sigma": 0.5,
         "command_line": "synthetic.py", "software": "gabortrace tests",
         "machine": {"cpu": "test cpu", "cores": 2, "threads": 2},
         "ground_truth": {"name": "gt", "exr": "gt.exr", "png": "gt.png", "spp": 256,

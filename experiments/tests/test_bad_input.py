@@ -91,7 +91,7 @@ class _InProcess:
 
 @pytest.mark.parametrize("label,change,words", CASES, ids=[c[0] for c in CASES])
 def test_bad_manifest_fails_with_one_line_naming_the_field(run_dir, capsys, label, change,
-                                                            words):
+                                                           words):
     _edit(run_dir, change)
     before = sorted(os.listdir(run_dir))
     _assert_clean_failure(run_dir, before, _InProcess(run_dir, capsys), words)

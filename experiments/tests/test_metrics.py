@@ -113,7 +113,9 @@ def _figures(gt, test, valid, region):
     ref = metrics.Reference(gt, np.clip(gt, 0, 1), valid)
     hdr, _ = flip_metric.flip_map(gt, test, "HDR")
     ldr, _ = flip_metric.flip_map(np.clip(gt, 0, 1), np.clip(test, 0, 1), "LDR")
-    return metrics.region_figures(ref, test, np.clip(test, 0, 1), hdr, ldr, region)
+    display = np.clip(test, 0, 1)
+    maps = metrics.Maps(ref, test, display, hdr, ldr)
+    return metrics.region_figures(ref, test, display, maps, region)
 
 
 def test_a_perturbation_outside_a_mask_leaves_the_masked_figures_unchanged():

@@ -217,8 +217,8 @@ def test_plane_run_with_signed_grey_images_and_no_masks(tmp_path):
     result = run_report(tmp_path)
     assert result.returncode == 0, result.stderr
     results = json.loads((tmp_path / "results.json").read_text())
-    assert lowest < 0 and results["settings"]["hdr_flip_offset"] == pytest.approx(-lowest,
-                                                                                rel=1e-5)
+    assert lowest < 0
+    assert results["settings"]["hdr_flip_offset"] == pytest.approx(-lowest, rel=1e-5)
     assert [r["name"] for r in results["regions"]] == ["all"]
     rmse = {e["name"]: e["metrics"]["all"]["rmse"] for e in results["images"]}
     assert rmse["unfiltered_1"] == pytest.approx(0.5, rel=1e-5)
