@@ -258,6 +258,33 @@ HWY_INLINE void AppendSelected(VF v, MF m, float* HWY_RESTRICT dst) {
     hn::StoreU(hn::Compress(v, m), DF(), dst);
 }
 
+// sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
+// three parts, the first two short enough that q times them is exact for |x| < 1e4), then
+// minimax polynomials on [-pi/4, pi/4] (the classic single-precision ones) and the quadrant's
+// swap and signs. Within 2 ulp of the correctly rounded values over that range.
+HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
+    const DF df;
+    const DI di;
+    const VF q = hn::Round(hn::Mul(x, hn::Set(df, 0.636619772367581343f)));
+    VF t = hn::MulAdd(q, hn::Set(df, -1.5703125f), x);
+    t = hn::MulAdd(q, hn::Set(df, -4.837512969970703125e-4f), t);
+    t = hn::MulAdd(q, hn::Set(df, -7.549789948768648e-8f), t);
+    const VF z = hn::Mul(t, t);
+    VF sp = hn::MulAdd(z, hn::Set(df, -1.9515295891e-4f), hn::Set(df, 8.3321608736e-3f));
+    sp = hn::MulAdd(z, sp, hn::Set(df, -1.6666654611e-1f));
+    const VF sinT = hn::MulAdd(hn::Mul(t, z), sp, t);
+    VF cp = hn::MulAdd(z, hn::Set(df, 2.443315711809948e-5f), hn::Set(df, -1.388731625493765e-3f));
+    cp = hn::MulAdd(z, cp, hn::Set(df, 4.166664568298827e-2f));
+    const VF cosT = hn::MulAdd(hn::Mul(z, z), cp, hn::MulAdd(z, hn::Set(df, -0.5f), hn::Set(df, 1.0f)));
+    const auto qi = hn::ConvertTo(di, q);
+    const auto odd = hn::RebindMask(df, hn::Ne(hn::And(qi, hn::Set(di, 1)), hn::Zero(di)));
+    const auto signMask = hn::Set(di, static_cast<std::int32_t>(0x80000000u));
+    const VF sinSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(qi), signMask));
+    const VF cosSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(hn::Add(qi, hn::Set(di, 1))), signMask));
+    sine = hn::Xor(hn::IfThenElse(odd, cosT, sinT), sinSign);
+    cosine = hn::Xor(hn::IfThenElse(odd, sinT, cosT), cosSign);
+}
+
 // The frequency vector F0 (cos w0, sin w0) of impulses with draws (angle, freq).
 template <NoiseType kType>
 HWY_INLINE void FrequencyOf(const NoiseConstants& k, VF angle, VF freq, VF& fx, VF& fy) {
@@ -267,8 +294,10 @@ HWY_INLINE void FrequencyOf(const NoiseConstants& k, VF angle, VF freq, VF& fx, 
         fy = hn::Set(df, k.fy0);
     } else {
         const VF f = kType == NoiseType::BandLimited ? freq : hn::Set(df, k.F0);
-        fx = hn::Mul(f, hn::Cos(df, angle));
-        fy = hn::Mul(f, hn::Sin(df, angle));
+        VF sine, cosine;
+        SinCos(angle, sine, cosine);
+        fx = hn::Mul(f, cosine);
+        fy = hn::Mul(f, sine);
     }
 }
 
@@ -424,35 +453,32 @@ HWY_INLINE void Gather(const NoiseConstants& k, glm::vec2 x, float cullRadius2, 
 
 // ------------------------------------------------------------------ kernel sums
 
+// w exp(-pi a^2 |d|^2) cos(2 pi F . d) of the gathered impulses [j, j + Lanes).
+template <NoiseType kType>
+HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, std::size_t j) {
+    const DF df;
+    const VF x = hn::Load(df, imp.dx() + j), y = hn::Load(df, imp.dy() + j);
+    VF fx, fy;
+    FrequencyOf<kType>(k, hn::Load(df, imp.fx() + j), hn::Load(df, imp.fy() + j), fx, fy);
+    const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
+    const VF phase = hn::Mul(hn::Set(df, kTwoPi), hn::Add(hn::Mul(fx, x), hn::Mul(fy, y)));
+    const VF envelope = hn::Exp(df, hn::Mul(hn::Set(df, -k.piA2), d2));
+    return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), hn::Cos(df, phase));
+}
+
 // K sum_i w_i exp(-pi a^2 |d_i|^2) cos(2 pi F_i . d_i) over impulses from GatherRaw (cut
 // already), with the frequency vectors made from the raw draws on the fly.
 template <NoiseType kType>
 HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
-    const VF minusPiA2 = hn::Set(df, -k.piA2);
-    const VF twoPi = hn::Set(df, kTwoPi);
-    const float* HWY_RESTRICT dx = imp.dx();
-    const float* HWY_RESTRICT dy = imp.dy();
-    const float* HWY_RESTRICT weight = imp.weight();
-    const float* HWY_RESTRICT angle = imp.fx();
-    const float* HWY_RESTRICT freq = imp.fy();
-    auto term = [&](std::size_t j) {
-        const VF x = hn::Load(df, dx + j), y = hn::Load(df, dy + j);
-        VF fx, fy;
-        FrequencyOf<kType>(k, hn::Load(df, angle + j), hn::Load(df, freq + j), fx, fy);
-        const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
-        const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fx, x), hn::Mul(fy, y)));
-        const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
-        return hn::Mul(hn::Mul(hn::Load(df, weight + j), envelope), hn::Cos(df, phase));
-    };
     VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
     std::size_t i = 0;
     for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(i));
-        sum1 = hn::Add(sum1, term(i + lanes));
+        sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
+        sum1 = hn::Add(sum1, KernelTerms<kType>(k, imp, i + lanes));
     }
-    for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, term(i));
+    for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
     return k.K * hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 

@@ -194,6 +194,7 @@ TEST_P(FastPathTest, GatherGivesTheScalarImpulses) {
     const float r = noise_.radius();
     detail::NeighbourhoodImpulses gathered;
     CellImpulses cell;
+    const auto maxF0 = static_cast<float>(std::max(noise_.params().F0, noise_.params().F0Max));
     for (glm::vec2 x : {glm::vec2(13.7f, -2.2f), glm::vec2(-4e3f * r, 77.0f), glm::vec2(0.0f, 0.0f)}) {
         detail::gatherNeighbourhood(noise_, x, std::numeric_limits<float>::infinity(), gathered);
         // evaluateScalar's offsets, cell by cell in the same order.
@@ -210,8 +211,9 @@ TEST_P(FastPathTest, GatherGivesTheScalarImpulses) {
                     EXPECT_EQ(gathered.dx()[n], (frac.x - static_cast<float>(di) - cell.u[i]) * r);
                     EXPECT_EQ(gathered.dy()[n], (frac.y - static_cast<float>(dj) - cell.v[i]) * r);
                     EXPECT_EQ(gathered.weight()[n], cell.weight[i]);
-                    EXPECT_NEAR(gathered.fx()[n], cell.fx[i], 1e-6f);
-                    EXPECT_NEAR(gathered.fy()[n], cell.fy[i], 1e-6f);
+                    // Highway's sin/cos against libm's: within a few ulp of |F|.
+                    EXPECT_NEAR(gathered.fx()[n], cell.fx[i], 4e-7f * maxF0);
+                    EXPECT_NEAR(gathered.fy()[n], cell.fy[i], 4e-7f * maxF0);
                 }
             }
         }
