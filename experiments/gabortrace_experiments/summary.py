@@ -14,11 +14,7 @@ def _value(entry, region, metric):
 
 
 def _fmt_time(seconds):
-    if seconds >= 100:
-        return f"{seconds:.0f} s"
-    if seconds >= 1:
-        return f"{seconds:.2f} s".replace(".00 s", " s")
-    return f"{seconds:.3g} s"
+    return f"{seconds:.0f} s" if seconds >= 100 else f"{seconds:.3g} s"
 
 
 def _fmt(value):
@@ -43,6 +39,7 @@ def time_to_quality(entries, metric, region="all"):
               "extrapolated_spp": None, "extrapolated_time_s": None,
               "best_unfiltered": unfiltered[-1]["name"],
               "best_unfiltered_spp": unfiltered[-1]["spp"],
+              "best_unfiltered_time_s": unfiltered[-1]["time_s"],
               "best_unfiltered_value": _value(unfiltered[-1], region, metric)}
     for e in unfiltered:
         if _value(e, region, metric) <= target:
@@ -67,19 +64,20 @@ def sentence(t, region_label=None):
     label = METRIC_LABELS.get(t["metric"], t["metric"])
     where = f"In the {region_label} region, u" if region_label else "U"
     ref = f"filtered {t['reference_spp']} spp ({_fmt_time(t['reference_time_s'])})"
-    if t["match"] is not None:
-        text = (f"{where}nfiltered needs {t['match_spp']} spp ({_fmt_time(t['match_time_s'])}) "
-                f"to reach the {label} of {ref}")
-        if t["time_ratio"] is not None:
-            text += f": {t['time_ratio']:.1f}× the render time"
+    if t["match"] is None:
+        best = f"{t['best_unfiltered_spp']} spp ({_fmt_time(t['best_unfiltered_time_s'])})"
+        text = (f"{where}nfiltered never reaches the {label} of filtered {t['reference_spp']} "
+                f"spp ({_fmt(t['target'])} in {_fmt_time(t['reference_time_s'])}): its best, "
+                f"{best}, has {_fmt(t['best_unfiltered_value'])}")
+        if t["extrapolated_spp"] is not None:
+            text += (f"; extrapolating its last two points (error ∝ spp^{t['slope']:.2f}), it "
+                     f"would need about {t['extrapolated_spp']:.0f} spp "
+                     f"(about {_fmt_time(t['extrapolated_time_s'])})")
         return text + "."
-    best = f"{t['best_unfiltered_spp']} spp"
-    text = (f"{where}nfiltered never reaches the {label} of {ref}, {_fmt(t['target'])}: "
-            f"its best, {best}, has {_fmt(t['best_unfiltered_value'])}")
-    if t["extrapolated_spp"] is not None:
-        text += (f"; extrapolating its last two points (error ∝ spp^{t['slope']:.2f}), it would "
-                 f"need about {t['extrapolated_spp']:.0f} spp "
-                 f"(about {_fmt_time(t['extrapolated_time_s'])})")
+    text = (f"{where}nfiltered needs {t['match_spp']} spp ({_fmt_time(t['match_time_s'])}) "
+            f"to reach the {label} of {ref}")
+    if t["time_ratio"] is not None:
+        text += f": {t['time_ratio']:.1f}× the render time"
     return text + "."
 
 
