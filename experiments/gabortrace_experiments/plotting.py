@@ -14,4 +14,4 @@ plt.rcParams.update({
 })
 
 PNG_METADATA = {"Software": None}
-SVG_METADATA = {"Date": None}
+SVG_METADATA = {"Date": None, "Creator": "gabortrace report"}
