@@ -19,3 +19,4 @@ set(GABORTRACE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared t
 add_subdirectory(noise)
 add_subdirectory(cli)
 add_subdirectory(renderer)
+add_subdirectory(experiments)
