@@ -19,16 +19,34 @@ Environment::Environment(std::vector<float> rgb, int width, int height)
     for (float& v : rgb_) {
         if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
     }
-    std::vector<float> weights(static_cast<std::size_t>(width) * height);
+    std::vector<float> lum(static_cast<std::size_t>(width) * height);
     double sum = 0.0, solidAngle = 0.0;
     for (int y = 0; y < height; ++y) {
         const float sinTheta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / height);
         for (int x = 0; x < width; ++x) {
             const std::size_t i = static_cast<std::size_t>(y) * width + x;
-            const float lum = luminance({rgb_[3 * i], rgb_[3 * i + 1], rgb_[3 * i + 2]});
-            weights[i] = lum * sinTheta;
-            sum += static_cast<double>(lum) * sinTheta;
+            lum[i] = luminance({rgb_[3 * i], rgb_[3 * i + 1], rgb_[3 * i + 2]});
+            sum += static_cast<double>(lum[i]) * sinTheta;
             solidAngle += sinTheta;
+        }
+    }
+    // eval() interpolates bilinearly, so inside a pixel the radiance can reach its
+    // neighbours' values. Weighting each pixel by the brightest of its 3x3 neighbourhood
+    // keeps radiance / pdf bounded next to a small bright source (no fireflies from the
+    // dim side of a sun's edge) at the price of a little over-sampling around it.
+    std::vector<float> weights(lum.size());
+    for (int y = 0; y < height; ++y) {
+        const float sinTheta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / height);
+        for (int x = 0; x < width; ++x) {
+            float m = 0.0f;
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int yy = std::clamp(y + dy, 0, height - 1);
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xx = ((x + dx) % width + width) % width;
+                    m = std::max(m, lum[static_cast<std::size_t>(yy) * width + xx]);
+                }
+            }
+            weights[static_cast<std::size_t>(y) * width + x] = m * sinTheta;
         }
     }
     averageLuminance_ = solidAngle > 0.0 ? static_cast<float>(sum / solidAngle) : 0.0f;
@@ -72,7 +90,7 @@ Environment Environment::fromFile(const std::filesystem::path& path) {
 }
 
 Environment Environment::defaultSky() {
-    const int w = 64, h = 32;
+    const int w = 128, h = 64;
     std::vector<float> rgb(static_cast<std::size_t>(w) * h * 3);
     const glm::vec3 zenith(0.45f, 0.62f, 1.0f), horizon(1.0f, 1.0f, 1.0f), ground(0.3f, 0.28f, 0.26f);
     for (int y = 0; y < h; ++y) {
