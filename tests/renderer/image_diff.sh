@@ -25,7 +25,9 @@ diff="$outdir/$name.diff.exr"
 rm -f "$render" "$beauty" "$diff"
 
 "$exe" render "$@" --quiet --half -o "$render" || { echo "$name: render failed"; exit 1; }
-"$oiiotool" "$render" --ch R,G,B,A -d half -o "$beauty" || { echo "$name: cannot extract beauty"; exit 1; }
+# Beauty only, with a fixed header, so an unchanged image gives a byte-identical reference.
+"$oiiotool" "$render" --ch R,G,B,A -d half --eraseattrib ".*" --nosoftwareattrib \
+    --attrib DateTime "2000:01:01 00:00:00" -o "$beauty" || { echo "$name: cannot extract beauty"; exit 1; }
 
 if [ "${GABORTRACE_UPDATE_REFERENCES:-0}" = "1" ]; then
     mkdir -p "$(dirname "$reference")" && cp "$beauty" "$reference" || exit 1
