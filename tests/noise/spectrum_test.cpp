@@ -88,9 +88,9 @@ glm::ivec2 peakBin(const SpectrumImage& s, glm::dvec2 dir) {
 // tiles, so a bin is 0.0125 = a / 4 wide and the spectral peak, exp(-2 pi |f - F|^2 / a^2), has a
 // standard deviation of 0.28 a = 1.13 bins. Averaged over 32 tiles and summed over 3 x 3 bins,
 // the estimate's noise is about 1/sqrt(32 * 9) = 6%, while a bin one step further from F than the
-// peak bin is down by 30% or more: the peak is found within one bin. With w0 = 30 degrees, a
-// swapped axis or a mirrored y would move it by 1.8 bins in each axis, w0 taken in degrees by
-// 4 bins, F0 without its 2 pi by ten.
+// peak bin is down by 30% or more: the peak is found within one bin. F sits at (4.3, 2.5) bins;
+// with w0 = 30 degrees a swapped axis or a mirrored y moves it by 1.8 bins in each axis, w0 read
+// as degrees by 2.5 bins, a phase missing its 2 pi by 3.6 bins.
 TEST(NoiseSpectrum, AnisotropicPeriodogramPeaksAtPlusMinusF) {
     const GaborParams p = anisotropicParams();
     const SpectrumImage s = averagedPeriodogram(p, 32, 32, 0.4);
@@ -107,11 +107,16 @@ TEST(NoiseSpectrum, AnisotropicPeriodogramPeaksAtPlusMinusF) {
     }
     // And the whole 2D shape: averaged periodogram against analyticSpectrumImage. The
     // periodogram's own noise (18% per bin over 32 tiles) and the tile's leakage (a Fejer kernel
-    // one bin wide) bound the correlation at about 0.97; a peak one bin off would take it to 0.8.
+    // one bin wide) keep the correlation below 1 (measured 0.98); the analytic spectrum of the
+    // mirrored orientation -w0, whose peaks lie 5 bins away, must not match.
     const SpectrumImage analytic = analyticSpectrumImage(p, 32, 32, 0.4);
     const double c = pearson(s.density, analytic.density);
-    std::printf("  anisotropic 2D correlation %.4f\n", c);
+    GaborParams mirrored = p;
+    mirrored.w0 = -p.w0;
+    const double cm = pearson(s.density, analyticSpectrumImage(mirrored, 32, 32, 0.4).density);
+    std::printf("  anisotropic 2D correlation %.4f (with the mirrored orientation: %.4f)\n", c, cm);
     EXPECT_GT(c, 0.9);
+    EXPECT_LT(cm, 0.3);
 }
 
 // Band-limited noise with a partial orientation range [0.3, 2.0] rad and F0 in [0.04, 0.1]: the

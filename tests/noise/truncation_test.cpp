@@ -80,13 +80,16 @@ class NoiseTruncation : public ::testing::TestWithParam<NoiseType> {};
 // Campbell's theorem, variance lambda E[w^2] int_{|x|>r} g^2 = lambda E[w^2] kernelEnergy(r, inf):
 // each such kernel is below 5% of K (exp(-pi a^2 r^2) = 0.05) and their energy is
 // exp(-2 pi a^2 r^2) = 0.25% of the kernel's, so the RMS error is about sqrt(0.0025) = 5% of
-// sigma (4.7% when the oscillating part J0(4 pi F0 r) is included). Over 3000 points 0.29 r apart
-// on average the RMS estimate has a relative sd of about sqrt(2.13 / 3000) / 2 = 1.3% (the error
-// is a near-Gaussian shot noise: excess kurtosis 0.13 at 64 impulses); we require the measured
-// RMS within [0.85, 1.15] of the prediction: the bound holds (1.15 x 4.7-5% of sigma) and is
-// tight. A cut at 10% of the envelope (r = 0.86 / a) would double the error; one at 2.5% halve it.
-// The largest error over the points stays below 6 predicted RMS (a Gaussian reaches 4.1 once in
-// 3000 draws).
+// sigma (4.7% when the oscillating part J0(4 pi F0 r) is included). Over 3000 random points in
+// (32 r)^2, 0.58 r apart on average, the RMS estimate has a relative sd of about
+// sqrt(2.13 / 3000) / 2 = 1.3% (the error is a near-Gaussian shot noise: its excess kurtosis is
+// that of the noise, 0.13 at 64 impulses; nearby points add some correlation); we require the
+// measured RMS within [0.85, 1.15] of the prediction: the bound holds (1.15 x 4.7-5% of sigma)
+// and is tight. A radius for a 10% cut (r = 0.86 / a) doubles the error to 0.10 sigma, which the
+// check of the prediction against 5% +- 0.4% catches; an evaluator cutting its kernels at 0.9 r
+// gives 1.9 times the predicted error.
+// The largest error over the points stays below 6 predicted RMS (the largest of 3000 Gaussian
+// draws is typically 3.6 sd; measured 3.6-4.1).
 TEST_P(NoiseTruncation, ErrorMatchesTheEnergyBeyondTheRadius) {
     const GaborParams p = modeParams(GetParam());
     const GaborNoise noise(p);

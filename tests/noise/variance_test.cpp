@@ -16,8 +16,8 @@ namespace {
 
 // Samples 0.93 r apart: neighbours are nearly uncorrelated (rho(0.93 r) = exp(-1.3) cos(...)),
 // so almost every evaluation is an independent sample (gridSamplingError() gives 3000-4000
-// effective samples per 64 x 64 grid against 4096 evaluations; samples r / 4 apart would give
-// 3x fewer per evaluation), and 0.93 is not commensurate with the cells, so samples fall at
+// effective samples per 64 x 64 grid against 4096 evaluations; samples 0.37 r apart give 3x
+// fewer per evaluation), and 0.93 is not commensurate with the cells, so samples fall at
 // every position inside a cell. A 96 x 96 grid spans 89 x 89 cells around the origin, negative
 // cell indices included.
 constexpr double kSpacingInRadii = 0.93;
