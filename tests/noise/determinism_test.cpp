@@ -237,9 +237,11 @@ bool sameImpulses(const CellImpulses& a, const CellImpulses& b) {
            a.fx == b.fx && a.fy == b.fy;
 }
 
-// The paper seeding's flaw, which DESIGN.md's pitfall is about: offset s + 1 reproduces offset s
-// with every cell moved one step along the Morton curve, so images of consecutive offsets are
-// near copies of each other (same cells, rearranged). Mixed seeding has no such relation.
+// What Morton code + offset does relate (DESIGN.md §3's pitfall blames it for a variance bias,
+// which variance_test does not find; this relation it does have): offset s + 1 reproduces
+// offset s with every cell moved one step along the Morton curve, so images of consecutive
+// offsets are near copies of each other (same cells, rearranged). Mixed seeding has no such
+// relation.
 TEST(NoiseSeeding, ConsecutivePaperOffsetsShiftTheCellsAlongTheMortonCurve) {
     GaborParams p = isotropicParams();
     p.seeding = Seeding::Paper;
