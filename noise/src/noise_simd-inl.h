@@ -3,10 +3,12 @@
 // evaluate() and evaluateRow(). Included once per Highway target through foreach_target.h.
 //
 // Every quantity the scalar reference computes and then compares (u, v, weight, offsets,
-// squared distances against r^2, Poisson products against exp(-mean)) is computed here with
-// the same float/double operations in the same order and without contraction into FMAs, so
-// the fast paths keep and drop exactly the impulses evaluateScalar keeps and drops; only the
-// transcendental functions and the order of the final sum differ, by float rounding.
+// squared distances against r^2, Poisson products against exp(-mean)) comes out here with the
+// same float/double value: the same operations in the same order, fused multiply-adds only
+// where the product is exact, and no implicit contraction (the including file must turn it
+// off, as noise_fast.cpp does). So the fast paths keep and drop exactly the impulses
+// evaluateScalar keeps and drops; only the transcendental functions and the order of the
+// final sum differ, by float rounding.
 
 // Per-target include guard (the Highway idiom: the toggle flips once per target).
 #if defined(GABOR_NOISE_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
@@ -261,7 +263,8 @@ HWY_INLINE void AppendSelected(VF v, MF m, float* HWY_RESTRICT dst) {
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
 // minimax polynomials on [-pi/4, pi/4] (the classic single-precision ones) and the quadrant's
-// swap and signs. Within 2 ulp of the correctly rounded values over that range.
+// swap and signs. Measured against double sin/cos: within 1.6 ulp for |x| < 2 pi, and an
+// absolute error below 1e-7 for |x| < 1e4.
 HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     const DF df;
     const DI di;
@@ -583,10 +586,9 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                 chunkY[cells] = cellY + dj;
             }
         }
-        std::fill(chunkX + cells, chunkX + cells + kMaxLanes, 0);
+        std::fill(chunkX + cells, chunkX + cells + kMaxLanes, 0);  // read, then masked off
         std::fill(chunkY + cells, chunkY + cells + kMaxLanes, 0);
         CellSeeds(k, chunkX, chunkY, cells, seeds);
-        std::fill(seeds + cells, seeds + cells + kMaxLanes, 0u);
         PoissonCounts(k, seeds, cells, counts, states);
 
         for (int col = 0; col < columns; ++col) {
