@@ -52,9 +52,16 @@ FilterMatrices filterMatrices(double a, const glm::dmat2& sigmaF, double detSigm
     return fm;
 }
 
+// Checked per point, so the common case must not build a message.
+bool validOptions(const FilterOptions& o) {
+    return std::abs(o.sigmaPixels) <= 1e3 && o.relativeCut >= 1e-12 && o.relativeCut < 1.0 &&
+           o.minAmplitude >= 1e-9 && o.minAmplitude < 1.0;  // false for NaN too
+}
+
 }  // namespace
 
 std::string validateFilterOptions(const FilterOptions& o) {
+    if (validOptions(o)) return {};
     std::ostringstream s;
     if (!std::isfinite(o.sigmaPixels) || std::abs(o.sigmaPixels) > 1e3) {
         s << "sigma-pixels = " << o.sigmaPixels << ": must be finite, |sigma| <= 1000";
@@ -86,11 +93,36 @@ double evaluateKernel(const FilteredKernel& k, glm::dvec2 x) {
            std::cos(2.0 * kPi * (k.frequency.x * x.x + k.frequency.y * x.y));
 }
 
+namespace {
+
+// A support wider than this many kernel radii is answered by the mean rather than walked.
+constexpr double kMaxSupportInRadii = 1e5;
+
+// log of a cut option: the defaults are constants, since the set-up runs once per point.
+double logOfOption(double v) {
+    if (v == 0.05) return -2.995732273553991;  // log(0.05)
+    if (v == 0.01) return -4.605170185988091;  // log(0.01)
+    return std::log(v);
+}
+
+// The anisotropic kernels' frequency vector, remembered per thread (two libm calls per point
+// otherwise).
+glm::dvec2 frequencyVector(double F0, double w0) {
+    thread_local double lastF0 = 0.0, lastW0 = 0.0;
+    thread_local glm::dvec2 last(0.0);
+    if (F0 != lastF0 || w0 != lastW0) {
+        lastF0 = F0;
+        lastW0 = w0;
+        last = F0 * glm::dvec2(std::cos(w0), std::sin(w0));
+    }
+    return last;
+}
+
+}  // namespace
+
 FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
                                  const FilterOptions& options) {
-    if (std::string error = validateFilterOptions(options); !error.empty()) {
-        throw std::invalid_argument(error);
-    }
+    if (!validOptions(options)) throw std::invalid_argument(validateFilterOptions(options));
     const GaborParams& p = noise.params();
     const double sigma2 = options.sigmaPixels * options.sigmaPixels;
     const glm::dmat2 S = footprintCovariance(J, options.sigmaPixels);
@@ -102,42 +134,38 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     }
     if (S[0][0] == 0.0 && S[1][1] == 0.0) {  // S is positive semi-definite: S = 0
         mode_ = Mode::Unfiltered;
-        maxAmplitudeRatio_ = 1.0;
-        maxRelativeDeviation_ = 1.0;
         halfExtent_ = glm::dvec2(noise.radius());
+        supportRadius2_ = halfExtent_.x * halfExtent_.x;
         return;
     }
 
     const double a = p.a, a2 = a * a;
     const FilterMatrices fm = filterMatrices(a, S, detS);
-    const double ratioAtZero = 1.0 / std::sqrt(fm.detN);  // K'/K of a kernel with F = 0
-    double minExponent;  // smallest pi F^T M F over the kernels the noise can draw
-    switch (p.type) {
+    detN_ = fm.detN;
+    glm::dvec2 F(0.0);  // anisotropic noise: the one frequency vector
+    switch (p.type) {   // the smallest pi F^T M F over the kernels the noise can draw
         case NoiseType::Anisotropic:
-            minExponent =
-                kPi * quadraticForm(fm.M, p.F0 * glm::dvec2(std::cos(p.w0), std::sin(p.w0)));
+            F = frequencyVector(p.F0, p.w0);
+            minExponent_ = kPi * quadraticForm(fm.M, F);
             break;
         case NoiseType::Isotropic:
-            minExponent = kPi * p.F0 * p.F0 * smallestEigenvalue(fm.M);
+            minExponent_ = kPi * p.F0 * p.F0 * smallestEigenvalue(fm.M);
             break;
         case NoiseType::BandLimited:
         default:
-            minExponent = kPi * p.F0Min * p.F0Min * smallestEigenvalue(fm.M);
+            minExponent_ = kPi * p.F0Min * p.F0Min * smallestEigenvalue(fm.M);
             break;
     }
-    maxAmplitudeRatio_ = ratioAtZero * std::exp(-minExponent);
-    // sigma^2 >= lambda E[w^2] K^2 / (4 a^2), and each filtered kernel's energy is at most
-    // K'max^2 integral exp(-2 pi d^T Q d) = K'max^2 sqrt(det P) / 2, so sigma'^2 / sigma^2 <=
-    // 2 (K'max/K)^2 a^2 sqrt(det P) = 2 (K'max/K)^2 sqrt(det N).
-    maxRelativeDeviation_ = maxAmplitudeRatio_ * std::sqrt(2.0 * std::sqrt(fm.detN));
 
-    const double cutRelative = -std::log(options.relativeCut);
-    const double cutAbsolute = std::log(ratioAtZero / options.minAmplitude);
+    const double cutRelative = -logOfOption(options.relativeCut);
+    // log(K'/K at F = 0) = -log(det N) / 2; a kernel is kept while log(K'/K) > log(minAmplitude).
+    const double logRatioAtZero = -0.5 * std::log(fm.detN);
+    logMaxAmplitudeRatio_ = logRatioAtZero - minExponent_;
+    const double cutAbsolute = logRatioAtZero - logOfOption(options.minAmplitude);
     // The largest exponent u = pi d^T Q d any kept kernel can have.
-    const double support = std::min(cutRelative, cutAbsolute - minExponent);
+    const double support = std::min(cutRelative, cutAbsolute - minExponent_);
     if (!(support > 0.0)) {
         mode_ = Mode::Mean;
-        halfExtent_ = glm::dvec2(0.0);
         return;
     }
     mode_ = Mode::Filtered;
@@ -145,10 +173,21 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     sQxx_ = fm.Q[0][0];
     sQxy_ = fm.Q[1][0];
     sDetQ_ = fm.Q[0][0] * fm.Q[1][1] - fm.Q[1][0] * fm.Q[1][0];
-    // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = (I + a^2 B) / a^2.
-    const double pxx = (1.0 + a2 * 2.0 * kPi * S[0][0]) / a2;
-    const double pyy = (1.0 + a2 * 2.0 * kPi * S[1][1]) / a2;
+    // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = (I + a^2 B) / a^2;
+    // its semi-axes are sqrt(s lambda(P)).
+    const double invA2 = 1.0 / a2;
+    const double pxx = invA2 + 2.0 * kPi * S[0][0];
+    const double pyy = invA2 + 2.0 * kPi * S[1][1];
+    const double pxy = 2.0 * kPi * S[1][0];
     halfExtent_ = glm::dvec2(std::sqrt(support_ * pxx), std::sqrt(support_ * pyy));
+    if (std::max(halfExtent_.x, halfExtent_.y) > kMaxSupportInRadii * noise.radius()) {
+        mode_ = Mode::Mean;  // reachable only with minAmplitude far below its default
+        return;
+    }
+    const double mid = 0.5 * (pxx + pyy), half = 0.5 * (pxx - pyy);
+    const double spread = std::sqrt(half * half + pxy * pxy);
+    supportRadius2_ = support_ * (mid + spread);
+    supportAxisRatio2_ = std::max(mid - spread, 0.0) / (mid + spread);
 
     const auto f = [](double v) { return static_cast<float>(v); };
     c_.qxx = f(kPi * fm.Q[0][0]);
@@ -162,7 +201,31 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     c_.gyy = f(2.0 * kPi * fm.G[1][1]);
     c_.cutRelative = f(cutRelative);
     c_.cutAbsolute = f(cutAbsolute);
-    c_.amplitude = f(p.K * ratioAtZero);
+    c_.amplitude = f(p.K / std::sqrt(fm.detN));
+    if (p.type == NoiseType::Anisotropic) {
+        c_.constantFrequency = true;
+        const glm::dvec2 Fp = 2.0 * kPi * (fm.G * F);
+        c_.phaseX = f(Fp.x);
+        c_.phaseY = f(Fp.y);
+        c_.exponent = f(minExponent_);
+    }
+}
+
+double FootprintFilter::supportRadius() const { return std::sqrt(supportRadius2_); }
+
+double FootprintFilter::supportAxisRatio() const { return std::sqrt(supportAxisRatio2_); }
+
+double FootprintFilter::maxAmplitudeRatio() const {
+    if (mode_ == Mode::Unfiltered) return 1.0;
+    return detN_ > 0.0 ? std::exp(logMaxAmplitudeRatio_) : 0.0;
+}
+
+double FootprintFilter::maxRelativeDeviation() const {
+    // sigma^2 >= lambda E[w^2] K^2 / (4 a^2), and each filtered kernel's energy is at most
+    // K'max^2 integral exp(-2 pi d^T Q d) = K'max^2 sqrt(det P) / 2, so sigma'^2 / sigma^2 <=
+    // 2 (K'max/K)^2 a^2 sqrt(det P) = 2 (K'max/K)^2 sqrt(det N).
+    if (mode_ == Mode::Unfiltered) return 1.0;
+    return maxAmplitudeRatio() * std::sqrt(2.0 * std::sqrt(detN_));
 }
 
 void FootprintFilter::rowExtent(double dyLo, double dyHi, double& dxLo, double& dxHi) const {

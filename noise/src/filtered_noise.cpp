@@ -9,16 +9,10 @@
 
 namespace gabor {
 
-namespace {
-
-// Beyond 2^24 cells from the origin a float point has no fractional cell position left (and
-// the cell index would soon overflow): such points, and non-finite ones, get the mean.
-bool usable(glm::vec2 x, float r) {
+bool usablePoint(glm::vec2 x, float r) {
     const float limit = 0x1p24f * r;
     return std::abs(x.x) < limit && std::abs(x.y) < limit;  // false for NaN too
 }
-
-}  // namespace
 
 float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,
                             float ox, float oy, float r, int& kernels) {
@@ -43,7 +37,7 @@ float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellIm
 float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& fp,
                              FilterStats* stats) {
     if (stats) *stats = FilterStats{0, 0, 0, fp.mode()};
-    if (!usable(x, noise.radius()) || fp.mode() == FootprintFilter::Mode::Mean) return 0.0f;
+    if (!usablePoint(x, noise.radius()) || fp.mode() == FootprintFilter::Mode::Mean) return 0.0f;
     if (fp.mode() == FootprintFilter::Mode::Unfiltered) return noise.evaluate(x);
     int cells = 0, impulses = 0, kernels = 0;
     CellImpulses imp;
@@ -60,11 +54,6 @@ float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const Footpri
         stats->kernels = kernels;
     }
     return fp.coefficients().amplitude * sum;
-}
-
-float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
-                       FilterStats* stats) {
-    return evaluateFilteredScalar(noise, x, footprint, stats);
 }
 
 float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const glm::mat2& J,

@@ -46,6 +46,10 @@ float forEachSupportCell(const GaborNoise& noise, glm::vec2 x, const FootprintFi
     return sum;
 }
 
+// Beyond 2^24 cells from the origin a float point has no fractional cell position left (and
+// the cell index would soon overflow): such points, and non-finite ones, get the mean.
+bool usablePoint(glm::vec2 x, float r);
+
 // Sum over one cell's impulses of w exp(-t) cos(phase), counting the kernels kept.
 float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,
                             float ox, float oy, float r, int& kernels);

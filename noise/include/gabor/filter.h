@@ -26,6 +26,8 @@ struct FilterOptions {
     // and the 5% relative cut is tighter). When every kernel of the noise falls below it, the
     // point returns the mean 0 without visiting a cell. This is what keeps large footprints
     // cheap; what it drops is bounded in docs/filtering.md and tested in filter_support_test.
+    // (A support wider than 1e5 kernel radii, possible only with a far smaller minAmplitude, is
+    // answered by the mean too.)
     double minAmplitude = 0.01;
 };
 
@@ -64,14 +66,24 @@ public:
                     const FilterOptions& options = {});
 
     Mode mode() const { return mode_; }
-    // Upper bound of K'/K over every kernel the noise can draw (exact for anisotropic noise).
-    double maxAmplitudeRatio() const { return maxAmplitudeRatio_; }
+    // Upper bound of K'/K over every kernel the noise can draw (exact for anisotropic noise);
+    // 0 when J is not finite.
+    double maxAmplitudeRatio() const;
+    double logMaxAmplitudeRatio() const { return logMaxAmplitudeRatio_; }
     // Half-extent, in noise units, of the box around the point that holds every impulse whose
     // filtered kernel reaches it (the support ellipse's bounding box); 0 in Mean mode.
     glm::dvec2 supportHalfExtent() const { return halfExtent_; }
+    // Largest semi-axis of the support ellipse: a circle of this radius around the point holds
+    // every impulse that counts.
+    double supportRadius() const;
+    double supportRadius2() const { return supportRadius2_; }
+    // Smallest over largest semi-axis of the support ellipse (1 for a round footprint), and
+    // its square.
+    double supportAxisRatio() const;
+    double supportAxisRatio2() const { return supportAxisRatio2_; }
     // Upper bound, relative to the unfiltered noise's standard deviation, of the standard
     // deviation of the filtered noise at this footprint: what returning the mean would miss.
-    double maxRelativeDeviation() const { return maxRelativeDeviation_; }
+    double maxRelativeDeviation() const;
 
     // Per-kernel coefficients in float, pi and 2 pi folded in, for the evaluators: with d the
     // offset from impulse to point and F the impulse's frequency vector,
@@ -85,6 +97,10 @@ public:
         float cutRelative;    // -ln(relativeCut)
         float cutAbsolute;    // ln(amplitude / minAmplitude)
         float amplitude;      // K / sqrt(det(I + a^2 B)): K'/K for F = 0, times K
+        // Anisotropic noise: every kernel has the same F, so its phase gradient G F and its
+        // exponent pi F^T M F are constants.
+        bool constantFrequency = false;
+        float phaseX = 0.0f, phaseY = 0.0f, exponent = 0.0f;
     };
     const Coefficients& coefficients() const { return c_; }
 
@@ -95,17 +111,20 @@ public:
 private:
     Mode mode_ = Mode::Mean;
     Coefficients c_{};
-    double maxAmplitudeRatio_ = 0.0;
-    double maxRelativeDeviation_ = 0.0;
+    double detN_ = 0.0;         // det(I + a^2 B) = det(a^2 P)
+    double minExponent_ = 0.0;  // smallest pi F^T M F over the noise's kernels
+    double logMaxAmplitudeRatio_ = 0.0;
     glm::dvec2 halfExtent_{0.0};
+    double supportRadius2_ = 0.0;
+    double supportAxisRatio2_ = 1.0;
     // Support ellipse d^T Q d <= support_, for the row extents.
     double sQxx_ = 0.0, sQxy_ = 0.0, sDetQ_ = 0.0, support_ = 0.0;
 };
 
 // What one filtered evaluation did: observable so tests can check the support and early exit.
 struct FilterStats {
-    int cells = 0;     // cells whose impulses were generated
-    int impulses = 0;  // impulses looked at
+    int cells = 0;     // cells examined (the SIMD path culls the out-of-reach ones unseen)
+    int impulses = 0;  // impulses generated and looked at
     int kernels = 0;   // kernels inside their cut, evaluated
     FootprintFilter::Mode mode = FootprintFilter::Mode::Mean;
 };
@@ -122,7 +141,9 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const glm::mat2& J,
 // The same with the footprint's set-up done by the caller (it must come from the same noise).
 float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
                        FilterStats* stats = nullptr);
-// Plain one-impulse-at-a-time version of the same sum, the reference for the SIMD path.
+// The fast path is SIMD (Highway, dynamic dispatch) over the neighbourhood's impulses; very wide
+// supports (beyond 9 x 9 cells) fall back to the scalar walk below. This is the plain
+// one-impulse-at-a-time version of the same sum, the reference for the SIMD path.
 float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x,
                              const FootprintFilter& footprint, FilterStats* stats = nullptr);
 

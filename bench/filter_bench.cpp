@@ -1,0 +1,104 @@
+// Cost of filtered against unfiltered Gabor noise, single-threaded, for each mode over a sweep
+// of footprint sizes: the pixel filter mapped to noise space is an isotropic Gaussian of
+// standard deviation sigma = sigma_p |J| from 0.01 r to 100 r (r = kernel radius), plus a
+// 10:1 footprint of the same major axis. Every filtered evaluation includes its per-point
+// set-up (FootprintFilter), as a renderer pays it per pixel. Unfiltered evaluate() and the
+// scalar filtered walk run in the same binary, so the ratios come from one run.
+// Figures and the command line: docs/performance.md ("Filtered noise").
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <glm/glm.hpp>
+
+#include "gabor/filter.h"
+#include "gabor/noise.h"
+
+namespace {
+
+using gabor::GaborNoise;
+using gabor::GaborParams;
+using gabor::NoiseType;
+
+constexpr int kPoints = 1024;
+constexpr double kSigmaP = 0.5;
+// sigma / r of the sweep.
+constexpr double kSizes[] = {0.01, 0.03, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 2.0, 3.0, 10.0, 100.0};
+
+GaborParams benchParams(NoiseType type) {
+    GaborParams p;  // K = 1, a = 0.05 (r = 19.5), F0 = 0.0625, w0 = pi / 4, 64 impulses
+    p.type = type;
+    if (type == NoiseType::BandLimited) {
+        p.F0Min = 0.03;
+        p.F0Max = 0.09;
+        p.w0Min = 0.0;
+        p.w0Max = 3.141592653589793;
+    }
+    return p;
+}
+
+std::vector<glm::vec2> points() {
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<float> u(-5000.0f, 5000.0f);
+    std::vector<glm::vec2> p(kPoints);
+    for (auto& x : p) x = glm::vec2(u(rng), u(rng));
+    return p;
+}
+
+enum class Method { Unfiltered, Filtered, FilteredScalar };
+
+// One iteration evaluates kPoints scattered points.
+void run(benchmark::State& state, NoiseType type, Method method, double sizeInRadii,
+         double aspect) {
+    const GaborNoise noise(benchParams(type));
+    const std::vector<glm::vec2> xs = points();
+    const double s = sizeInRadii * noise.radius() / kSigmaP;
+    const double c = std::cos(0.6), sn = std::sin(0.6);
+    const glm::mat2 J(glm::dmat2(c, sn, -sn, c) * glm::dmat2(s, 0.0, 0.0, s * aspect));
+    gabor::FilterOptions options;
+    options.sigmaPixels = kSigmaP;
+    double sum = 0.0;
+    for (auto _ : state) {
+        for (const glm::vec2& x : xs) {
+            switch (method) {
+                case Method::Unfiltered: sum += noise.evaluate(x); break;
+                case Method::Filtered: sum += gabor::evaluateFiltered(noise, x, J, options); break;
+                case Method::FilteredScalar:
+                    sum += gabor::evaluateFilteredScalar(
+                        noise, x, gabor::FootprintFilter(noise, glm::dmat2(J), options));
+                    break;
+            }
+        }
+        benchmark::DoNotOptimize(sum);
+    }
+    state.SetItemsProcessed(state.iterations() * kPoints);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+        const std::string mode(gabor::toString(type));
+        benchmark::RegisterBenchmark(("unfiltered/" + mode).c_str(), run, type,
+                                     Method::Unfiltered, 0.0, 1.0);
+        for (double size : kSizes) {
+            for (double aspect : {1.0, 0.1}) {
+                char name[96];
+                std::snprintf(name, sizeof name, "filtered/%s/sigma=%gr/aspect=%g", mode.c_str(),
+                              size, 1.0 / aspect);
+                benchmark::RegisterBenchmark(name, run, type, Method::Filtered, size, aspect);
+            }
+            char name[96];
+            std::snprintf(name, sizeof name, "filtered_scalar/%s/sigma=%gr", mode.c_str(), size);
+            benchmark::RegisterBenchmark(name, run, type, Method::FilteredScalar, size, 1.0);
+        }
+    }
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

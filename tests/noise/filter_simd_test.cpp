@@ -1,0 +1,61 @@
+// The SIMD filtered evaluator (one gather of up to 9 x 9 cells, or a walk of single-cell
+// gathers beyond) against the scalar walk: same kernels kept, same sum to float rounding, over
+// round, long and rank-1 footprints, in every mode, with both cut sets.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <glm/glm.hpp>
+
+#include "filter_test_util.h"
+#include "gabor/filter.h"
+#include "gabor/statistics.h"
+
+namespace gabor {
+namespace {
+
+TEST(FilterSimd, MatchesTheScalarWalk) {
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (NoiseType mode : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+        const GaborParams p = test::filterTestParams(mode);
+        const GaborNoise noise(p);
+        const double r = noise.radius(), sigma = std::sqrt(analyticVariance(p));
+        double sum2 = 0.0, maxDiff = 0.0;
+        int n = 0, keptDiffers = 0, walked = 0;
+        for (int trial = 0; trial < 60; ++trial) {
+            const double s1 = r * std::pow(10.0, -2.0 + 2.7 * unit(rng));
+            const double s2 = trial % 4 == 0 ? 0.0 : s1 * std::pow(10.0, -2.0 * unit(rng));
+            const double th = 6.283 * unit(rng);
+            const glm::dmat2 J =
+                glm::dmat2(std::cos(th), std::sin(th), -std::sin(th), std::cos(th)) *
+                glm::dmat2(s1, 0.0, 0.0, s2);
+            const FilterOptions options = trial % 3 ? FilterOptions{} : test::untruncatedOptions();
+            const FootprintFilter fp(noise, J, options);
+            for (int i = 0; i < 20; ++i) {
+                const glm::vec2 x(4000.0 * unit(rng) - 2000.0, 4000.0 * unit(rng) - 2000.0);
+                FilterStats fast, slow;
+                const double a = evaluateFiltered(noise, x, fp, &fast);
+                const double b = evaluateFilteredScalar(noise, x, fp, &slow);
+                ASSERT_TRUE(std::isfinite(a));
+                keptDiffers += fast.kernels != slow.kernels;
+                walked += fast.cells > 81;  // wider than the 9 x 9 gather: the cell-by-cell walk
+                sum2 += (a - b) * (a - b);
+                maxDiff = std::max(maxDiff, std::abs(a - b));
+                ++n;
+            }
+        }
+        // A kernel on the edge of the amplitude cut can flip between the two (their F differ
+        // by a rounding of cos and sin); it weighs at most minAmplitude K there.
+        EXPECT_LE(keptDiffers, n / 100) << toString(mode);
+        EXPECT_GT(walked, 0) << toString(mode);  // both SIMD paths were exercised
+        EXPECT_LT(walked, n / 2) << toString(mode);
+        EXPECT_LT(std::sqrt(sum2 / n), 1e-4 * sigma) << toString(mode);
+        EXPECT_LT(maxDiff, 0.011 * p.K) << toString(mode);
+    }
+}
+
+}  // namespace
+}  // namespace gabor
