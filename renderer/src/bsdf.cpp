@@ -180,7 +180,7 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (metallic_ < 1.0f) {
         const float spec =
             specularWeight_ * (kDielectricF0 + (1.0f - kDielectricF0) * c5) * microfacet;
-        const float eo = specularWeight_ * ggx::directionalAlbedo(wo.z, roughness_, kDielectricF0);
+        const float eo = outgoing(wo.z).dielectric;
         const float ei = specularWeight_ * ggx::directionalAlbedo(wi.z, roughness_, kDielectricF0);
         const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) /
                            std::max(1.0f - dielectricAvg_, 1e-6f);
@@ -188,7 +188,7 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     }
     if (metallic_ > 0.0f) {
         const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
-        const float eo = ggx::directionalAlbedo(wo.z, roughness_, 1.0f);
+        const float eo = outgoing(wo.z).metal;
         const float ei = ggx::directionalAlbedo(wi.z, roughness_, 1.0f);
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
         f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms);
@@ -196,33 +196,44 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     return f;
 }
 
-float GltfBsdf::specularProbability(const glm::vec3& wo) const {
-    // Expected energy of the two sampled shapes (visible normals vs. cosine) from the tables.
-    const float ed = specularWeight_ * ggx::directionalAlbedo(wo.z, roughness_, kDielectricF0);
-    const float em = ggx::directionalAlbedo(wo.z, roughness_, 1.0f);
-    const glm::vec3 metalSs(ggx::directionalAlbedo(wo.z, roughness_, baseColor_.r),
-                            ggx::directionalAlbedo(wo.z, roughness_, baseColor_.g),
-                            ggx::directionalAlbedo(wo.z, roughness_, baseColor_.b));
-    const float spec = (1.0f - metallic_) * ed + metallic_ * luminance(metalSs);
-    const float diffuse = (1.0f - metallic_) * (1.0f - ed) * luminance(baseColor_) +
-                          metallic_ * luminance(metalMsScale_) * kPi * (1.0f - em) *
-                              std::max(1.0f - metalAvg_, 1e-6f);
+const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
+    if (outgoing_.cosTheta == cosThetaO) return outgoing_;
+    OutgoingTerms& o = outgoing_;
+    o.cosTheta = cosThetaO;
+    o.dielectric = specularWeight_ * ggx::directionalAlbedo(cosThetaO, roughness_, kDielectricF0);
+    o.metal = ggx::directionalAlbedo(cosThetaO, roughness_, 1.0f);
+    // Expected energy of the two sampled shapes (visible normals vs. cosine).
+    float spec = (1.0f - metallic_) * o.dielectric;
+    float diffuse = (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
+    if (metallic_ > 0.0f) {
+        const glm::vec3 metalSs(ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.r),
+                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.g),
+                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.b));
+        spec += metallic_ * luminance(metalSs);
+        diffuse += metallic_ * luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
+                   std::max(1.0f - metalAvg_, 1e-6f);
+    }
     const float total = spec + diffuse;
-    if (!(total > 0.0f)) return 0.5f;
-    if (spec <= 0.0f) return 0.0f;  // pure Lambert: every sample from the cosine lobe
-    return std::clamp(spec / total, 0.02f, 0.98f);
+    if (!(total > 0.0f)) {
+        o.specularProbability = 0.5f;
+    } else if (spec <= 0.0f) {
+        o.specularProbability = 0.0f;  // pure Lambert: every sample from the cosine lobe
+    } else {
+        o.specularProbability = std::clamp(spec / total, 0.02f, 0.98f);
+    }
+    return o;
 }
 
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
-    const float ps = specularProbability(wo);
+    const float ps = outgoing(wo.z).specularProbability;
     return ps * ggx::reflectionPdf(wo, wi, alpha_) + (1.0f - ps) * cosineHemispherePdf(wi.z);
 }
 
 BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const {
     BsdfSample s;
     if (wo.z <= 0.0f) return s;
-    const float ps = specularProbability(wo);
+    const float ps = outgoing(wo.z).specularProbability;
     if (uLobe < ps) {
         const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha_, u);
         s.wi = 2.0f * glm::dot(wo, h) * h - wo;

@@ -22,29 +22,66 @@ Distribution1D::Distribution1D(std::span<const float> weights)
     } else {
         integral_ = static_cast<float>(sum / static_cast<double>(n));
     }
-    cdf_.resize(n + 1);
     probability_.resize(n);
-    cdf_[0] = 0.0;
+    for (std::size_t i = 0; i < n; ++i) probability_[i] = static_cast<float>(weights_[i] / sum);
+
+    // Vose's construction of the alias table: bins below the mean lend their remainder to
+    // bins above it, so every bin of the table holds exactly 1/n of the probability.
+    aliasThreshold_.assign(n, 1.0f);
+    alias_.resize(n);
+    std::vector<double> scaled(n);
+    std::vector<std::uint32_t> small, large;
     for (std::size_t i = 0; i < n; ++i) {
-        probability_[i] = static_cast<float>(weights_[i] / sum);
-        cdf_[i + 1] = cdf_[i] + weights_[i] / sum;
+        alias_[i] = static_cast<std::uint32_t>(i);
+        scaled[i] = weights_[i] / sum * static_cast<double>(n);
+        (scaled[i] < 1.0 ? small : large).push_back(static_cast<std::uint32_t>(i));
     }
-    cdf_[n] = 1.0;
+    while (!small.empty() && !large.empty()) {
+        const std::uint32_t s = small.back(), l = large.back();
+        small.pop_back();
+        aliasThreshold_[s] = static_cast<float>(scaled[s]);
+        alias_[s] = l;
+        scaled[l] -= 1.0 - scaled[s];
+        if (scaled[l] < 1.0) {
+            large.pop_back();
+            small.push_back(l);
+        }
+    }
+    // What is left is 1 up to rounding: such bins keep themselves.
+    for (std::uint32_t i : small) aliasThreshold_[i] = weights_[i] > 0.0f ? 1.0f : 0.0f;
+    for (std::uint32_t i : large) aliasThreshold_[i] = 1.0f;
+    for (std::size_t i = 0; i < n; ++i) {
+        // A bin of zero weight always defers to its alias; if rounding left it with itself as
+        // alias, point it at some bin that has weight.
+        if (weights_[i] == 0.0f && alias_[i] == i) {
+            aliasThreshold_[i] = 0.0f;
+            for (std::size_t j = 0; j < n; ++j) {
+                if (weights_[j] > 0.0f) {
+                    alias_[i] = static_cast<std::uint32_t>(j);
+                    break;
+                }
+            }
+        }
+    }
 }
 
 std::size_t Distribution1D::sampleDiscrete(float u, float* probability, float* remapped) const {
-    // The last bin whose cdf start is <= u; bins of zero weight are never chosen because
-    // their start equals the next bin's start.
-    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), static_cast<double>(u));
-    std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, (it - cdf_.begin()) - 1));
-    i = std::min(i, weights_.size() - 1);
-    while (probability_[i] == 0.0f && i > 0) --i;  // u == 1 - ulp landing past the last bin
-    if (probability) *probability = probability_[i];
-    if (remapped) {
-        const double width = cdf_[i + 1] - cdf_[i];
-        const double r = width > 0.0 ? (u - cdf_[i]) / width : 0.0;
-        *remapped = std::clamp(static_cast<float>(r), 0.0f, 0x1.fffffep-1f);
+    const std::size_t n = weights_.size();
+    const float x = u * static_cast<float>(n);
+    const std::size_t cell = std::min(static_cast<std::size_t>(x), n - 1);
+    const float f = std::clamp(x - static_cast<float>(cell), 0.0f, 0x1.fffffep-1f);
+    const float t = aliasThreshold_[cell];
+    std::size_t i;
+    float r;
+    if (f < t) {
+        i = cell;
+        r = f / t;
+    } else {
+        i = alias_[cell];
+        r = (f - t) / (1.0f - t);
     }
+    if (probability) *probability = probability_[i];
+    if (remapped) *remapped = std::clamp(r, 0.0f, 0x1.fffffep-1f);
     return i;
 }
 

@@ -30,7 +30,8 @@ void filterFunction(const RTCFilterFunctionNArguments* args) {
         const std::uint32_t inst = RTCHitN_instID(args->hit, args->N, i, 0);
         const std::uint32_t instance =
             inst != RTC_INVALID_GEOMETRY_ID ? inst : instanceOfGeometry;
-        if (!ctx->owner->acceptHit(*ctx, instance, RTCHitN_primID(args->hit, args->N, i),
+        const std::uint64_t key = ctx->keys[RTCRayN_id(args->ray, args->N, i)];
+        if (!ctx->owner->acceptHit(key, instance, RTCHitN_primID(args->hit, args->N, i),
                                    RTCHitN_u(args->hit, args->N, i),
                                    RTCHitN_v(args->hit, args->N, i))) {
             args->valid[i] = 0;
@@ -151,7 +152,7 @@ EmbreeScene::~EmbreeScene() {
     if (device_) rtcReleaseDevice(device_);
 }
 
-bool EmbreeScene::acceptHit(const Context& ctx, std::uint32_t instance, std::uint32_t primitive,
+bool EmbreeScene::acceptHit(std::uint64_t key, std::uint32_t instance, std::uint32_t primitive,
                             float u, float v) const {
     if (instance >= alphaMode_.size() || !opacity_) return true;
     const auto mode = static_cast<AlphaMode>(alphaMode_[instance]);
@@ -161,7 +162,7 @@ bool EmbreeScene::acceptHit(const Context& ctx, std::uint32_t instance, std::uin
     // Stochastic coverage: a hash of the ray's key and the triangle, so the same ray always
     // makes the same choice and separate rays make independent ones.
     const std::uint64_t h =
-        mixBits(ctx.key ^ mixBits((static_cast<std::uint64_t>(instance) << 32) | primitive));
+        mixBits(key ^ mixBits((static_cast<std::uint64_t>(instance) << 32) | primitive));
     return PixelSampler::toUnit(h) < alpha;
 }
 
@@ -169,7 +170,7 @@ bool EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
                             float tMax, std::uint64_t key, RayHit& hit) const {
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
-    ctx.key = key;
+    ctx.keys = &key;
     ctx.owner = this;
     RTCRayHit rh;
     rh.ray.org_x = origin.x;
@@ -200,7 +201,7 @@ bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, 
                            float tMax, std::uint64_t key) const {
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
-    ctx.key = key;
+    ctx.keys = &key;
     ctx.owner = this;
     RTCRay ray;
     ray.org_x = origin.x;
@@ -217,6 +218,49 @@ bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, 
     ray.flags = 0;
     rtcOccluded1(scene_, &ctx.rtc, &ray);
     return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
+void EmbreeScene::intersect16(const bool active[kPacketSize], const glm::vec3 origins[kPacketSize],
+                              const glm::vec3 directions[kPacketSize], const float tMin[kPacketSize],
+                              const std::uint64_t keys[kPacketSize], RayHit hits[kPacketSize],
+                              bool hit[kPacketSize]) const {
+    Context ctx;
+    rtcInitIntersectContext(&ctx.rtc);
+    ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    ctx.keys = keys;
+    ctx.owner = this;
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[kPacketSize];
+    for (int k = 0; k < kPacketSize; ++k) {
+        valid[k] = active[k] ? -1 : 0;
+        const glm::vec3& o = active[k] ? origins[k] : origins[0];
+        const glm::vec3& d = active[k] ? directions[k] : glm::vec3(0.0f, 0.0f, 1.0f);
+        rh.ray.org_x[k] = o.x;
+        rh.ray.org_y[k] = o.y;
+        rh.ray.org_z[k] = o.z;
+        rh.ray.dir_x[k] = d.x;
+        rh.ray.dir_y[k] = d.y;
+        rh.ray.dir_z[k] = d.z;
+        rh.ray.tnear[k] = active[k] ? tMin[k] : 0.0f;
+        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+        rh.ray.time[k] = 0.0f;
+        rh.ray.mask[k] = ~0u;
+        rh.ray.id[k] = static_cast<unsigned>(k);
+        rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene_, &ctx.rtc, &rh);
+    for (int k = 0; k < kPacketSize; ++k) {
+        hit[k] = active[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        if (!hit[k]) continue;
+        hits[k].t = rh.ray.tfar[k];
+        hits[k].instance =
+            rh.hit.instID[0][k] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0][k] : rh.hit.geomID[k];
+        hits[k].primitive = rh.hit.primID[k];
+        hits[k].u = rh.hit.u[k];
+        hits[k].v = rh.hit.v[k];
+    }
 }
 
 }  // namespace gabortrace

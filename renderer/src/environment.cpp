@@ -122,36 +122,50 @@ glm::vec3 Environment::uvToDirection(glm::vec2 uv) {
     return {s * std::sin(phi), std::cos(theta), -s * std::cos(phi)};
 }
 
-glm::vec3 Environment::eval(const glm::vec3& direction) const {
-    const glm::vec2 uv = directionToUv(direction);
+glm::vec3 Environment::lookup(glm::vec2 uv) const {
     // Bilinear between pixel centres, wrapping in longitude and clamping at the poles.
-    const float x = uv.x * width_ - 0.5f, y = std::clamp(uv.y * height_ - 0.5f, 0.0f, height_ - 1.0f);
-    const int x0 = static_cast<int>(std::floor(x));
+    const float x = uv.x * width_ - 0.5f;
+    const float y = std::clamp(uv.y * height_ - 0.5f, 0.0f, height_ - 1.0f);
+    const int fx0 = static_cast<int>(std::floor(x));
+    const float fx = x - fx0;
+    const int x0 = fx0 < 0 ? fx0 + width_ : (fx0 >= width_ ? fx0 - width_ : fx0);
+    const int x1 = x0 + 1 == width_ ? 0 : x0 + 1;
     const int y0 = std::min(static_cast<int>(y), height_ - 1);
     const int y1 = std::min(y0 + 1, height_ - 1);
-    const float fx = x - x0, fy = y - y0;
+    const float fy = y - y0;
     auto px = [&](int xi, int yi) {
-        xi = ((xi % width_) + width_) % width_;
-        const std::size_t i = (static_cast<std::size_t>(yi) * width_ + xi) * 3;
-        return glm::vec3(rgb_[i], rgb_[i + 1], rgb_[i + 2]);
+        const float* p = &rgb_[(static_cast<std::size_t>(yi) * width_ + xi) * 3];
+        return glm::vec3(p[0], p[1], p[2]);
     };
-    return (1.0f - fy) * ((1.0f - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) +
-           fy * ((1.0f - fx) * px(x0, y1) + fx * px(x0 + 1, y1));
+    return (1.0f - fy) * ((1.0f - fx) * px(x0, y0) + fx * px(x1, y0)) +
+           fy * ((1.0f - fx) * px(x0, y1) + fx * px(x1, y1));
 }
 
-glm::vec3 Environment::sample(glm::vec2 u, float* pdf) const {
-    float pdfUv = 0.0f;
-    const glm::vec2 uv = distribution_.sample(u, &pdfUv);
-    const float sinTheta = std::sin(kPi * uv.y);
-    *pdf = sinTheta > 0.0f ? pdfUv / (2.0f * kPi * kPi * sinTheta) : 0.0f;
-    return uvToDirection(uv);
-}
-
-float Environment::pdf(const glm::vec3& direction) const {
-    const glm::vec2 uv = directionToUv(direction);
+float Environment::pdfAt(glm::vec2 uv) const {
     const float sinTheta = std::sin(kPi * uv.y);
     if (!(sinTheta > 0.0f)) return 0.0f;
     return distribution_.pdf(uv) / (2.0f * kPi * kPi * sinTheta);
 }
+
+glm::vec3 Environment::eval(const glm::vec3& direction) const {
+    return lookup(directionToUv(direction));
+}
+
+glm::vec3 Environment::eval(const glm::vec3& direction, float* pdf) const {
+    const glm::vec2 uv = directionToUv(direction);
+    *pdf = pdfAt(uv);
+    return lookup(uv);
+}
+
+glm::vec3 Environment::sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const {
+    float pdfUv = 0.0f;
+    const glm::vec2 uv = distribution_.sample(u, &pdfUv);
+    const float sinTheta = std::sin(kPi * uv.y);
+    *pdf = sinTheta > 0.0f ? pdfUv / (2.0f * kPi * kPi * sinTheta) : 0.0f;
+    if (radiance) *radiance = lookup(uv);
+    return uvToDirection(uv);
+}
+
+float Environment::pdf(const glm::vec3& direction) const { return pdfAt(directionToUv(direction)); }
 
 }  // namespace gabortrace

@@ -40,15 +40,24 @@ constexpr std::uint32_t kLightDimension = 1;
 constexpr std::uint32_t kBsdfDimension = 8;
 constexpr std::uint32_t kRouletteDimension = 11;
 
+// Closest hit of the camera ray: the one traced by the caller, or a query now.
+bool cameraHit(const RenderContext& ctx, const CameraRay& ray, PixelSampler& sampler,
+               const PrimaryHit* primary, RayHit& hit) {
+    const std::uint64_t key = sampler.nextBits();
+    if (primary) {
+        hit = primary->rayHit;
+        return primary->hit;
+    }
+    return ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, key, hit);
+}
+
 SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const CameraRay& ray,
-                          PixelSampler& sampler) {
+                          PixelSampler& sampler, const PrimaryHit* primary) {
     SampleResult r;
     sampler.startVertex(0);
     RayHit hit;
     r.rays = 1;
-    if (!ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, sampler.nextBits(), hit)) {
-        return r;
-    }
+    if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
     const SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
     const ShadingInputs sh = ctx.materials.evaluate(sp);
     r.hit = true;
@@ -70,8 +79,9 @@ bool finite(const glm::vec3& v) {
 }  // namespace
 
 SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
-                         const CameraRay& cameraRay, PixelSampler& sampler) {
-    if (kind != IntegratorKind::Path) return firstHitView(ctx, kind, cameraRay, sampler);
+                         const CameraRay& cameraRay, PixelSampler& sampler,
+                         const PrimaryHit* primary) {
+    if (kind != IntegratorKind::Path) return firstHitView(ctx, kind, cameraRay, sampler, primary);
 
     SampleResult r;
     const Environment* env = ctx.lights.environment();
@@ -86,10 +96,17 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         const std::uint32_t vertexBase = sampler.dimension();
         RayHit hit;
         ++r.rays;
-        if (!ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit)) {
+        const bool found = depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
+                                      : ctx.embree.intersect(origin, dir, tMin, kInf,
+                                                             sampler.nextBits(), hit);
+        if (!found) {
             if (env) {
-                const glm::vec3 le = env->eval(dir);
-                const float w = depth == 0 ? 1.0f : powerHeuristic(prevPdf, ctx.lights.environmentPdf(dir));
+                float envPdf = 0.0f;
+                const glm::vec3 le = env->eval(dir, &envPdf);
+                const float w =
+                    depth == 0
+                        ? 1.0f
+                        : powerHeuristic(prevPdf, ctx.lights.environmentSelectionProbability() * envPdf);
                 L += beta * le * w;
             }
             break;

@@ -121,9 +121,8 @@ LightSample LightSet::sample(const glm::vec3& p, float uSelect, glm::vec2 u) con
             return s;
         case Entry::Kind::Environment: {
             float pdf = 0.0f;
-            s.direction = environment_->sample(u, &pdf);
+            s.direction = environment_->sample(u, &pdf, &s.radiance);
             if (!(pdf > 0.0f)) return s;
-            s.radiance = environment_->eval(s.direction);
             s.pdf = pdf * pSelect;
             s.valid = true;
             return s;
@@ -173,6 +172,11 @@ float LightSet::environmentPdf(const glm::vec3& direction) const {
     if (environmentEntry_ < 0) return 0.0f;
     return selection_.discreteProbability(static_cast<std::size_t>(environmentEntry_)) *
            environment_->pdf(direction);
+}
+
+float LightSet::environmentSelectionProbability() const {
+    if (environmentEntry_ < 0) return 0.0f;
+    return selection_.discreteProbability(static_cast<std::size_t>(environmentEntry_));
 }
 
 }  // namespace gabortrace

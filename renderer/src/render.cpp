@@ -12,6 +12,43 @@
 
 namespace gabortrace {
 
+void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
+                       std::uint64_t seed, PrimaryBlock& block) {
+    bool active[PrimaryBlock::kSize] = {};
+    glm::vec3 origins[PrimaryBlock::kSize], directions[PrimaryBlock::kSize];
+    float tMin[PrimaryBlock::kSize];
+    std::uint64_t keys[PrimaryBlock::kSize];
+    RayHit hits[PrimaryBlock::kSize];
+    bool hit[PrimaryBlock::kSize];
+    int n = 0;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x, ++n) {
+            PixelSampler& sampler = block.samplers[n];
+            sampler = PixelSampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
+                                   static_cast<std::uint32_t>(sampleIndex), seed);
+            sampler.setDimension(PixelSampler::kFilmDimension);
+            const glm::vec2 offset = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
+            block.x[n] = x;
+            block.y[n] = y;
+            block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});
+            // The alpha key the path integrator draws for its camera ray (vertex 0).
+            PixelSampler probe = sampler;
+            probe.startVertex(0);
+            keys[n] = probe.nextBits();
+            active[n] = true;
+            origins[n] = block.rays[n].origin;
+            directions[n] = block.rays[n].direction;
+            tMin[n] = block.rays[n].tMin;
+        }
+    }
+    block.count = n;
+    ctx.embree.intersect16(active, origins, directions, tMin, keys, hits, hit);
+    for (int k = 0; k < n; ++k) {
+        block.hits[k].hit = hit[k];
+        block.hits[k].rayHit = hits[k];
+    }
+}
+
 Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
                  const ProgressCallback& progress, const std::atomic<bool>* cancel,
                  RenderStats* stats) {
@@ -44,18 +81,21 @@ Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
         const int x0 = window.x0 + (tile % tilesX) * ts, y0 = window.y0 + (tile / tilesX) * ts;
         const int x1 = std::min(x0 + ts, window.x1), y1 = std::min(y0 + ts, window.y1);
         std::uint64_t tileRays = 0;
-        for (int y = y0; y < y1; ++y) {
-            for (int x = x0; x < x1; ++x) {
-                for (int s = s0; s < s1; ++s) {
-                    PixelSampler sampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
-                                         static_cast<std::uint32_t>(s), settings.seed);
-                    sampler.setDimension(PixelSampler::kFilmDimension);
-                    const glm::vec2 offset = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
-                    const glm::vec2 filmPos(x + 0.5f + offset.x, y + 0.5f + offset.y);
-                    const SampleResult r = traceSample(ctx, settings.integrator, settings.maxDepth,
-                                                       ctx.camera.generateRay(filmPos), sampler);
-                    tileRays += r.rays;
-                    film.add(x, y, r);
+        PrimaryBlock block;
+        // Sample index outermost: each pixel still adds its samples in index order, and the
+        // camera rays of a 4x4 block go to Embree as one coherent packet.
+        for (int s = s0; s < s1; ++s) {
+            for (int by = y0; by < y1; by += 4) {
+                for (int bx = x0; bx < x1; bx += 4) {
+                    tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, x1), std::min(by + 4, y1), s,
+                                      settings.seed, block);
+                    for (int k = 0; k < block.count; ++k) {
+                        const SampleResult r =
+                            traceSample(ctx, settings.integrator, settings.maxDepth, block.rays[k],
+                                        block.samplers[k], &block.hits[k]);
+                        tileRays += r.rays;
+                        film.add(block.x[k], block.y[k], r);
+                    }
                 }
             }
         }

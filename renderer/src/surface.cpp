@@ -17,6 +17,13 @@ SurfaceGeometry::SurfaceGeometry(const Scene& scene) : scene_(scene) {
         normalToWorld_.push_back(det != 0.0f ? glm::transpose(glm::inverse(m)) : m);
         handedness_.push_back(det < 0.0f ? -1.0f : 1.0f);
     }
+    needsDpdu_.reserve(scene.meshes.size());
+    for (const Mesh& mesh : scene.meshes) {
+        const bool mapped = mesh.material >= 0 &&
+                            static_cast<std::size_t>(mesh.material) < scene.materials.size() &&
+                            scene.materials[mesh.material].normalTexture.present();
+        needsDpdu_.push_back(mapped && mesh.tangents.empty() && !mesh.texcoords[0].empty());
+    }
 }
 
 int SurfaceGeometry::materialOf(std::uint32_t instance) const {
@@ -105,7 +112,7 @@ SurfacePoint SurfaceGeometry::at(const RayHit& hit, const glm::vec3& direction) 
         sp.tangent = glm::vec4(linear * glm::vec3(t), (t.w < 0.0f ? -1.0f : 1.0f) * handedness_[hit.instance]);
     }
     const auto& tc = mesh.texcoords[0];
-    if (!tc.empty()) {
+    if (needsDpdu_[inst.mesh]) {
         const glm::vec2 d1 = tc[idx[1]] - tc[idx[0]], d2 = tc[idx[2]] - tc[idx[0]];
         const float det = d1.x * d2.y - d1.y * d2.x;
         if (std::abs(det) > 1e-20f) {

@@ -86,11 +86,21 @@ TEST(RenderDistribution, DiscreteAndContinuousFollowTheWeights) {
     double integral = 0.0;
     for (int i = 0; i < 1000; ++i) integral += d.continuousPdf((i + 0.5f) / 1000) / 1000.0;
     EXPECT_NEAR(integral, 1.0, 1e-5);
-    float pdf = 0;
-    const float x = d.sampleContinuous(0.9f, &pdf);
-    EXPECT_FLOAT_EQ(pdf, d.continuousPdf(x));
-    EXPECT_GE(x, 0.6f);  // in the last non-empty bin
-    EXPECT_LT(x, 0.8f);
+    // Continuous samples report their density, never land in empty bins, and are spread
+    // uniformly inside each bin (mean offset 1/2).
+    std::vector<double> offsetSum(w.size(), 0.0);
+    for (int i = 0; i < n; ++i) {
+        float pdf = 0;
+        std::size_t bin = 0;
+        const float x = d.sampleContinuous((i + 0.5f) / n, &pdf, &bin);
+        ASSERT_GT(w[bin], 0.0f);
+        ASSERT_EQ(static_cast<std::size_t>(x * w.size()), bin);
+        EXPECT_FLOAT_EQ(pdf, d.continuousPdf(x));
+        offsetSum[bin] += x * w.size() - bin;
+    }
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        if (counts[k] > 0) EXPECT_NEAR(offsetSum[k] / counts[k], 0.5, 0.01) << k;
+    }
     // All-zero weights fall back to uniform instead of dividing by zero.
     const Distribution1D z(std::vector<float>(4, 0.0f));
     EXPECT_FLOAT_EQ(z.discreteProbability(2), 0.25f);

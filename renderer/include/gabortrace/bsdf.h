@@ -39,6 +39,7 @@ struct BsdfSample {
     bool valid = false;
 };
 
+// Built per path vertex and used by one thread (it memoises lookups for the last wo).
 class GltfBsdf {
 public:
     // `specularWeight` scales the dielectric's specular layer as KHR_materials_specular's
@@ -54,13 +55,22 @@ public:
     float roughness() const { return roughness_; }
 
 private:
-    float specularProbability(const glm::vec3& wo) const;
+    // Table lookups that depend on wo only, memoised: a path vertex evaluates the BSDF for
+    // one wo several times (light sample, BSDF sample, MIS densities).
+    struct OutgoingTerms {
+        float cosTheta = -1.0f;
+        float dielectric = 0.0f;  // specular albedo of the dielectric layer at wo
+        float metal = 0.0f;       // single-scattering albedo of white metal at wo
+        float specularProbability = 0.5f;
+    };
+    const OutgoingTerms& outgoing(float cosThetaO) const;
 
     glm::vec3 baseColor_;
     float metallic_, roughness_, alpha_, specularWeight_;
     // Per-roughness constants of the compensation lobes.
     float dielectricAvg_, metalAvg_;
     glm::vec3 metalMsScale_;  // Kulla-Conty F_ms / (pi (1 - E_avg))
+    mutable OutgoingTerms outgoing_;
 };
 
 }  // namespace gabortrace

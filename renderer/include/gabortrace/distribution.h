@@ -1,9 +1,10 @@
 // Piecewise-constant distributions for importance sampling: 1D over [0, 1) (light
-// selection, rows of an image) and 2D over [0, 1)^2 (environment maps), each with its
-// inverse-CDF sampler and the density of any point.
+// selection, rows of an image) and 2D over [0, 1)^2 (environment maps), sampled in
+// constant time by Walker's alias method, with the density of any point.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -20,8 +21,9 @@ public:
     std::size_t size() const { return weights_.size(); }
     float integral() const { return integral_; }  // mean weight (the integral over [0, 1))
 
-    // Picks bin i with probability weight_i / sum; `remapped` returns u rescaled to [0, 1)
-    // inside the bin, so one random number serves both the choice and a continuous offset.
+    // Picks bin i with probability weight_i / sum; `remapped` returns a fresh uniform number
+    // in [0, 1) made from the bits of u the choice did not use, so one random number serves
+    // both the choice and a continuous offset (with about 24 - log2(n) bits left for it).
     std::size_t sampleDiscrete(float u, float* probability = nullptr, float* remapped = nullptr) const;
     float discreteProbability(std::size_t i) const { return probability_[i]; }
 
@@ -32,7 +34,8 @@ public:
 private:
     std::vector<float> weights_;
     std::vector<float> probability_;
-    std::vector<double> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
+    std::vector<float> aliasThreshold_;  // per bin: keep it when the fraction is below this
+    std::vector<std::uint32_t> alias_;   // else take this bin
     float integral_ = 0.0f;
 };
 

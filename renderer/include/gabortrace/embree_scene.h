@@ -59,6 +59,15 @@ public:
     bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
                   std::uint64_t key) const;
 
+    // Closest hits of up to 16 coherent rays (camera rays of a 4x4 pixel block) in one
+    // Embree packet query, which is several times faster than 16 single queries for such
+    // rays. Rays with active[k] false are ignored; hit[k] says whether ray k hit.
+    static constexpr int kPacketSize = 16;
+    void intersect16(const bool active[kPacketSize], const glm::vec3 origins[kPacketSize],
+                     const glm::vec3 directions[kPacketSize], const float tMin[kPacketSize],
+                     const std::uint64_t keys[kPacketSize], RayHit hits[kPacketSize],
+                     bool hit[kPacketSize]) const;
+
     RTCScene handle() const { return scene_; }
     RTCDevice device() const { return device_; }
     std::size_t instancedMeshCount() const { return instancedMeshes_; }
@@ -66,11 +75,11 @@ public:
     // Extended intersection context: Embree hands it back to the filters.
     struct Context {
         RTCIntersectContext rtc;
-        std::uint64_t key;
+        const std::uint64_t* keys;  // indexed by the ray's id (its lane in a packet)
         const EmbreeScene* owner;
     };
     // Whether a candidate hit is kept (public for the filter callbacks only).
-    bool acceptHit(const Context& ctx, std::uint32_t instance, std::uint32_t primitive, float u,
+    bool acceptHit(std::uint64_t key, std::uint32_t instance, std::uint32_t primitive, float u,
                    float v) const;
 
 private:

@@ -28,8 +28,11 @@ public:
     static Environment defaultSky();
 
     glm::vec3 eval(const glm::vec3& direction) const;
-    // A direction drawn with density `pdf` (solid angle) close to proportional to radiance.
-    glm::vec3 sample(glm::vec2 u, float* pdf) const;
+    // Radiance and the density pdf() would give, from one direction-to-uv mapping.
+    glm::vec3 eval(const glm::vec3& direction, float* pdf) const;
+    // A direction drawn with density `pdf` (solid angle) close to proportional to radiance,
+    // and the radiance from it when `radiance` is given.
+    glm::vec3 sample(glm::vec2 u, float* pdf, glm::vec3* radiance = nullptr) const;
     float pdf(const glm::vec3& direction) const;
 
     // Mean radiance luminance over the sphere (for light selection).
@@ -41,6 +44,9 @@ public:
     static glm::vec3 uvToDirection(glm::vec2 uv);
 
 private:
+    glm::vec3 lookup(glm::vec2 uv) const;
+    float pdfAt(glm::vec2 uv) const;
+
     std::vector<float> rgb_;
     int width_, height_;
     Distribution2D distribution_;

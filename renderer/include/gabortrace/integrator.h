@@ -42,7 +42,16 @@ struct SampleResult {
     std::uint64_t rays = 0;    // rays traced, shadow rays included
 };
 
+// The camera ray's closest hit, when the caller has traced it already (in a packet).
+struct PrimaryHit {
+    bool hit = false;
+    RayHit rayHit;
+};
+
+// One camera sample. `sampler` must be at the state the render loop leaves it in (film
+// dimensions drawn); with `primary`, the camera ray is not traced again.
 SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
-                         const CameraRay& ray, PixelSampler& sampler);
+                         const CameraRay& ray, PixelSampler& sampler,
+                         const PrimaryHit* primary = nullptr);
 
 }  // namespace gabortrace

@@ -44,6 +44,8 @@ public:
     // the emissive triangle hit at `hitPoint`, or toward the environment.
     float trianglePdf(const glm::vec3& p, const SurfacePoint& hitPoint) const;
     float environmentPdf(const glm::vec3& direction) const;
+    // The environment's share of light selection (its pdf is this times Environment::pdf).
+    float environmentSelectionProbability() const;
 
     const Environment* environment() const { return environment_; }
 

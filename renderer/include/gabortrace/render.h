@@ -41,6 +41,21 @@ struct RenderStats {
     bool cancelled = false;
 };
 
+// The first stage of the render loop (public for the benchmark): the camera rays of one
+// sample index over a block of up to 4x4 pixels, each with its Gaussian filter offset and
+// its sampler, traced together as one Embree packet.
+struct PrimaryBlock {
+    static constexpr int kSize = 16;
+    int count = 0;
+    int x[kSize], y[kSize];
+    CameraRay rays[kSize];
+    PrimaryHit hits[kSize];
+    PixelSampler samplers[kSize];
+};
+// Pixels [x0, x1) x [y0, y1), at most 4 x 4.
+void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
+                       std::uint64_t seed, PrimaryBlock& block);
+
 Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
                  const ProgressCallback& progress = nullptr,
                  const std::atomic<bool>* cancel = nullptr, RenderStats* stats = nullptr);

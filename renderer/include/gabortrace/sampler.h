@@ -30,6 +30,7 @@ public:
     // vertex draws fewer of them (e.g. an alpha test that was skipped).
     static constexpr std::uint32_t kDimensionsPerVertex = 16;
 
+    PixelSampler() = default;  // a placeholder, to be assigned before use
     PixelSampler(std::uint32_t px, std::uint32_t py, std::uint32_t sampleIndex, std::uint64_t seed)
         : key_(mixBits(mixBits(mixBits(seed + 0x2545f4914f6cdd1dULL) ^
                                ((static_cast<std::uint64_t>(py) << 32) | px)) ^
@@ -57,7 +58,7 @@ public:
     }
 
 private:
-    std::uint64_t key_;
+    std::uint64_t key_ = 0;
     std::uint32_t dimension_ = kFirstPathDimension;
 };
 

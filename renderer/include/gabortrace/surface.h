@@ -25,7 +25,8 @@ struct SurfacePoint {
     glm::vec2 uv[2]{};
     glm::vec4 color{1.0f};
     glm::vec4 tangent{0.0f};  // world xyz + handedness; zero when the mesh has none
-    glm::vec3 dpdu{0.0f}, dpdv{0.0f};  // from TEXCOORD_0, for normal maps without tangents
+    // From TEXCOORD_0, filled only where a normal map has no tangents to go with it.
+    glm::vec3 dpdu{0.0f}, dpdv{0.0f};
     bool frontFacing = true;           // the ray hit the side the file's normals point to
     int material = -1;
     std::uint32_t instance = 0, primitive = 0;
@@ -51,6 +52,7 @@ private:
     const Scene& scene_;
     std::vector<glm::mat3> normalToWorld_;  // inverse transpose of each instance's 3x3
     std::vector<float> handedness_;         // sign of each instance's determinant
+    std::vector<std::uint8_t> needsDpdu_;   // per mesh: normal-mapped without tangents
 };
 
 // The origin of a ray leaving `p` toward `direction`, pushed off the surface along the

@@ -1,0 +1,291 @@
+// Ray-tracing throughput of the renderer on the default scene (scenes/default.gltf):
+//  - primary rays through the renderer's own path (camera ray with filter offset, the
+//    EmbreeScene query with its context, and the surface hit record), against a bare
+//    rtcIntersect1 loop over the same precomputed rays, and against rtcIntersect16 packets
+//    of 4x4 pixel blocks;
+//  - path tracing (camera, extension and shadow rays) at 1 and 2 threads;
+//  - flattened against instanced BVHs on a scene of many copies of one mesh.
+// Figures and command lines: docs/performance-renderer.md.
+#include <embree3/rtcore.h>
+
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gabortrace/camera.h"
+#include "gabortrace/gltf_loader.h"
+#include "gabortrace/prepared_scene.h"
+#include "gabortrace/render.h"
+#include "gabortrace/resources.h"
+#include "gabortrace/sampler.h"
+#include "gabortrace/sampling.h"
+
+namespace {
+
+using namespace gabortrace;
+
+constexpr int kWidth = 480, kHeight = 270;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct DefaultScene {
+    Scene scene;
+    Camera camera;
+    std::unique_ptr<PreparedScene> prepared;
+    std::vector<CameraRay> rays;  // one per pixel, sample 0, filter offset included
+
+    DefaultScene() {
+        const auto path = scenesDirectory() / "default.gltf";
+        scene = loadGltf(path);
+        camera = selectCamera(scene, "", static_cast<float>(kWidth) / kHeight);
+        prepared = std::make_unique<PreparedScene>(scene, Environment::fromFile(scenesDirectory() / "sky.hdr"),
+                                                   camera, kWidth, kHeight);
+        for (int y = 0; y < kHeight; ++y) {
+            for (int x = 0; x < kWidth; ++x) rays.push_back(cameraRay(x, y, 0));
+        }
+    }
+    CameraRay cameraRay(int x, int y, int s) const {
+        PixelSampler sampler(x, y, s, 0);
+        sampler.setDimension(PixelSampler::kFilmDimension);
+        const glm::vec2 o = squareToGaussian(sampler.next2D()) * 0.5f;
+        return prepared->camera().generateRay({x + 0.5f + o.x, y + 0.5f + o.y});
+    }
+};
+
+DefaultScene& defaultScene() {
+    static DefaultScene s;
+    return s;
+}
+
+// The renderer's own primary-ray stage (render.cpp's tracePrimaryBlock: samplers, Gaussian
+// filter offsets, camera rays, one Embree packet per 4x4 block, RayHit records), with or
+// without reconstructing the SurfacePoint of each hit (shading's first step).
+void BM_PrimaryRenderer(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    const RenderContext ctx = d.prepared->context();
+    const bool surface = state.range(0) != 0;
+    std::size_t hits = 0;
+    int s = 0;
+    PrimaryBlock block;
+    for (auto _ : state) {
+        for (int by = 0; by < kHeight; by += 4) {
+            for (int bx = 0; bx < kWidth; bx += 4) {
+                tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, kWidth), std::min(by + 4, kHeight), s, 0,
+                                  block);
+                for (int k = 0; k < block.count; ++k) {
+                    if (!block.hits[k].hit) continue;
+                    ++hits;
+                    if (surface) {
+                        const SurfacePoint sp = ctx.geometry.at(block.hits[k].rayHit, block.rays[k].direction);
+                        benchmark::DoNotOptimize(sp);
+                    }
+                }
+                benchmark::DoNotOptimize(block);
+            }
+        }
+        ++s;
+    }
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kWidth * kHeight,
+                                                  benchmark::Counter::kIsRate);
+    state.counters["hit%"] = 100.0 * hits / (static_cast<double>(state.iterations()) * kWidth * kHeight);
+}
+
+// The renderer's single-ray query (EmbreeScene::intersect, as bounces use it) on camera
+// rays generated per pixel, for comparison with the packet stage.
+void BM_PrimaryRendererSingle(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    const RenderContext ctx = d.prepared->context();
+    std::size_t hits = 0;
+    int s = 0;
+    for (auto _ : state) {
+        for (int y = 0; y < kHeight; ++y) {
+            for (int x = 0; x < kWidth; ++x) {
+                const CameraRay ray = d.cameraRay(x, y, s);
+                RayHit hit;
+                hits += ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, 0, hit);
+                benchmark::DoNotOptimize(hit);
+            }
+        }
+        ++s;
+    }
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kWidth * kHeight,
+                                                  benchmark::Counter::kIsRate);
+}
+
+// The same rays, precomputed, through a bare rtcIntersect1 loop.
+void BM_PrimaryBareIntersect1(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    RTCScene scene = d.prepared->embree().handle();
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        for (const CameraRay& r : d.rays) {
+            RTCRayHit rh;
+            rh.ray.org_x = r.origin.x;
+            rh.ray.org_y = r.origin.y;
+            rh.ray.org_z = r.origin.z;
+            rh.ray.dir_x = r.direction.x;
+            rh.ray.dir_y = r.direction.y;
+            rh.ray.dir_z = r.direction.z;
+            rh.ray.tnear = r.tMin;
+            rh.ray.tfar = kInf;
+            rh.ray.time = 0.0f;
+            rh.ray.mask = ~0u;
+            rh.ray.id = 0;
+            rh.ray.flags = 0;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene, &ctx, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
+                                                  benchmark::Counter::kIsRate);
+}
+
+// The same rays in packets of 16 (4 x 4 pixel blocks: the most coherent grouping).
+void BM_PrimaryBareIntersect16(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    RTCScene scene = d.prepared->embree().handle();
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        for (int by = 0; by < kHeight; by += 4) {
+            for (int bx = 0; bx < kWidth; bx += 4) {
+                alignas(64) RTCRayHit16 rh;
+                alignas(64) int valid[16];
+                for (int k = 0; k < 16; ++k) {
+                    const int x = bx + (k & 3), y = by + (k >> 2);
+                    valid[k] = (x < kWidth && y < kHeight) ? -1 : 0;
+                    const CameraRay& r = d.rays[static_cast<std::size_t>(std::min(y, kHeight - 1)) * kWidth +
+                                                std::min(x, kWidth - 1)];
+                    rh.ray.org_x[k] = r.origin.x;
+                    rh.ray.org_y[k] = r.origin.y;
+                    rh.ray.org_z[k] = r.origin.z;
+                    rh.ray.dir_x[k] = r.direction.x;
+                    rh.ray.dir_y[k] = r.direction.y;
+                    rh.ray.dir_z[k] = r.direction.z;
+                    rh.ray.tnear[k] = r.tMin;
+                    rh.ray.tfar[k] = kInf;
+                    rh.ray.time[k] = 0.0f;
+                    rh.ray.mask[k] = ~0u;
+                    rh.ray.id[k] = 0;
+                    rh.ray.flags[k] = 0;
+                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect16(valid, scene, &ctx, &rh);
+                for (int k = 0; k < 16; ++k) hits += valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+            }
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
+                                                  benchmark::Counter::kIsRate);
+}
+
+// Full path tracing of the default scene: every ray counted (camera, bounce and shadow).
+void BM_PathTrace(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    RenderSettings settings;
+    settings.width = kWidth;
+    settings.height = kHeight;
+    settings.spp = 4;
+    settings.maxDepth = 8;
+    settings.threads = static_cast<int>(state.range(0));
+    std::uint64_t rays = 0, samples = 0;
+    std::uint64_t seed = 0;
+    for (auto _ : state) {
+        settings.seed = seed++;
+        RenderStats stats;
+        renderImage(d.prepared->context(), settings, nullptr, nullptr, &stats);
+        rays += stats.rays;
+        samples += stats.samples;
+    }
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+    state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+    state.counters["rays/sample"] = static_cast<double>(rays) / static_cast<double>(samples);
+}
+
+// A 16 x 16 grid of one 8k-triangle sphere (plus a ground plane), traced with random rays
+// into the grid, with the BVH flattened or instanced; the build is timed separately.
+struct GridScene {
+    Scene scene;
+    GridScene() {
+        Mesh sphere;
+        const int seg = 96, rings = 48;
+        for (int r = 0; r <= rings; ++r) {
+            const float th = kPi * r / rings;
+            for (int s = 0; s <= seg; ++s) {
+                const float ph = 2.0f * kPi * s / seg;
+                const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+                sphere.positions.push_back(0.4f * n);
+                sphere.normals.push_back(n);
+            }
+        }
+        for (int r = 0; r < rings; ++r) {
+            for (int s = 0; s < seg; ++s) {
+                const std::uint32_t a = r * (seg + 1) + s, b = a + 1, c = a + seg + 1, e = c + 1;
+                sphere.indices.insert(sphere.indices.end(), {a, c, b, b, c, e});
+            }
+        }
+        scene.meshes.push_back(sphere);
+        for (int i = 0; i < 16; ++i) {
+            for (int j = 0; j < 16; ++j) {
+                Instance inst;
+                inst.mesh = 0;
+                inst.objectToWorld = glm::translate(glm::mat4(1.0f), glm::vec3(i - 8.0f, 0.4f, -j - 1.0f));
+                scene.instances.push_back(inst);
+            }
+        }
+    }
+};
+
+void BM_InstancingTrace(benchmark::State& state) {
+    static GridScene grid;
+    EmbreeOptions opt;
+    opt.instancing = state.range(0) ? Instancing::Always : Instancing::Never;
+    const EmbreeScene bvh(grid.scene, opt);
+    std::size_t hits = 0, n = 0;
+    for (auto _ : state) {
+        for (int k = 0; k < 65536; ++k, ++n) {
+            PixelSampler rng(k, 0, 0, 9);
+            const glm::vec2 u = rng.next2D();
+            const glm::vec3 dir = glm::normalize(glm::vec3(u.x * 2 - 1, u.y * 0.6f - 0.5f, -1.0f));
+            RayHit hit;
+            hits += bvh.intersect({0.0f, 1.0f, 1.0f}, dir, 0.0f, kInf, 0, hit);
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+}
+
+void BM_InstancingBuild(benchmark::State& state) {
+    static GridScene grid;
+    EmbreeOptions opt;
+    opt.instancing = state.range(0) ? Instancing::Always : Instancing::Never;
+    for (auto _ : state) {
+        const EmbreeScene bvh(grid.scene, opt);
+        benchmark::DoNotOptimize(bvh.handle());
+    }
+}
+
+}  // namespace
+
+BENCHMARK(BM_PrimaryRenderer)->ArgName("surface")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimaryRendererSingle)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimaryBareIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimaryBareIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PathTrace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_InstancingTrace)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_InstancingBuild)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
