@@ -65,6 +65,7 @@ private:
 // computed exactly as evaluateScalar computes them, (frac - cell offset - u) * r, so a cut at
 // r^2 keeps exactly the impulses the scalar sum keeps. fx, fy are each impulse's frequency.
 // Impulses come cell by cell (rows of cells from the lowest), in stream order within a cell.
+// extent is clamped to [0, 4] (at most 9 x 9 cells). Thread-safe for distinct `out` buffers.
 void gatherNeighbourhood(const GaborNoise& noise, glm::vec2 x, float cullRadius2,
                          NeighbourhoodImpulses& out, int extent = 1);
 
