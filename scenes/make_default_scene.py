@@ -176,11 +176,11 @@ def build_gltf():
     b = Builder()
     materials = [
         {"name": "ground", "pbrMetallicRoughness": {
-            "baseColorFactor": [0.5, 0.5, 0.5, 1.0], "metallicFactor": 0.0,
+            "baseColorFactor": [0.4, 0.4, 0.4, 1.0], "metallicFactor": 0.0,
             "roughnessFactor": 0.85}},
         {"name": "gold", "pbrMetallicRoughness": {
             "baseColorFactor": [1.0, 0.766, 0.336, 1.0], "metallicFactor": 1.0,
-            "roughnessFactor": 0.25}},
+            "roughnessFactor": 0.35}},
         {"name": "red plastic", "pbrMetallicRoughness": {
             "baseColorFactor": [0.7, 0.08, 0.06, 1.0], "metallicFactor": 0.0,
             "roughnessFactor": 0.45}},
@@ -212,7 +212,7 @@ def build_gltf():
         "extensionsUsed": ["KHR_lights_punctual"],
         "extensions": {"KHR_lights_punctual": {"lights": [
             {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.88],
-             "intensity": 3.5}]}},
+             "intensity": 5.0}]}},
         # gabortrace's renderer lights the scene with this lat-long sky unless --env says
         # otherwise (glTF has no environment of its own); other viewers ignore extras.
         "extras": {"gabortrace": {"environment": "sky.hdr"}},
@@ -240,17 +240,20 @@ def build_gltf():
 def sky_radiance(d):
     sun = [c / math.sqrt(sum(x * x for x in SUN_TOWARD)) for c in SUN_TOWARD]
     up = d[1]
+    horizon = (0.45, 0.56, 0.72)
     if up >= 0.0:
         t = math.sqrt(up)
-        zenith, horizon = (0.22, 0.42, 0.95), (0.85, 0.9, 1.0)
+        zenith = (0.07, 0.18, 0.52)
         c = [horizon[k] + (zenith[k] - horizon[k]) * t for k in range(3)]
         # A soft glow around the sun; the sun itself is the directional light.
         cos_sun = max(0.0, sum(d[k] * sun[k] for k in range(3)))
-        glow = 0.6 * cos_sun ** 16
+        glow = 0.3 * cos_sun ** 16
         c = [c[0] + glow * 1.0, c[1] + glow * 0.85, c[2] + glow * 0.6]
     else:
-        g = math.exp(10.0 * up)
-        ground, horizon = (0.18, 0.17, 0.15), (0.85, 0.9, 1.0)
+        # Below the horizon the 400 m ground hides the sky; keep it dark so that light
+        # sampling does not waste shadow rays on it.
+        g = math.exp(40.0 * up)
+        ground = (0.03, 0.03, 0.03)
         c = [ground[k] + (horizon[k] - ground[k]) * g for k in range(3)]
     return c
 
