@@ -1,0 +1,199 @@
+// Internal to noise/: what the surface, sliced and solid evaluators share. The impulse draws of
+// the 3D lattice (one definition, so cellImpulses() and every evaluator read the same streams),
+// the per-point frame and footprint set-up in the tangent plane, and the walk over the cells
+// that the filtered kernels' support ellipsoid meets.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/mat2x2.hpp>
+#include <glm/vec3.hpp>
+
+#include "gabor/filter.h"
+#include "gabor/noise.h"
+#include "gabor/random.h"
+#include "gabor/solid_noise.h"
+#include "gabor/surface_geometry.h"
+
+namespace gabor::detail {
+
+inline constexpr float kTwoPiF = 2.0f * std::numbers::pi_v<float>;
+
+// One impulse's draws, orientation unprocessed: (o0, o1) = (z, azimuth) for Sphere, o0 = the
+// angle for PlaneAngle.
+struct RawImpulse {
+    float u, v, w, weight, magnitude, o0, o1;
+};
+
+inline Lcg cellStream(const Lattice3D& lattice, glm::ivec3 cell, int& count) {
+    Lcg rng(cellSeed3D(cell.x, cell.y, cell.z, lattice.seed, lattice.seeding));
+    count = rng.poisson(lattice.expMinusMean, lattice.cap);
+    return rng;
+}
+
+// uniform(lo, hi) as Lcg computes it, with span = hi - lo computed once in float.
+inline float uniformSpan(Lcg& rng, float lo, float span) { return lo + span * rng.uniform(); }
+
+inline RawImpulse drawImpulse(const Lattice3D& lattice, Lcg& rng) {
+    RawImpulse d;
+    d.u = rng.uniform();
+    d.v = rng.uniform();
+    d.w = rng.uniform();
+    d.weight = uniformSpan(rng, -1.0f, 2.0f);
+    d.magnitude = lattice.drawsMagnitude
+                      ? uniformSpan(rng, lattice.magnitudeLo, lattice.magnitudeSpan)
+                      : lattice.magnitude;
+    d.o0 = d.o1 = 0.0f;
+    switch (lattice.orientation) {
+        case ImpulseOrientation::Fixed: break;
+        case ImpulseOrientation::Sphere:
+            d.o0 = uniformSpan(rng, -1.0f, 2.0f);
+            d.o1 = uniformSpan(rng, 0.0f, kTwoPiF);
+            break;
+        case ImpulseOrientation::PlaneAngle:
+            d.o0 = uniformSpan(rng, lattice.angleLo, lattice.angleSpan);
+            break;
+    }
+    return d;
+}
+
+// One cell's impulses into out; with Fixed orientation the direction arrays stay empty (the
+// caller knows whether its one orientation is an angle or a 3D direction).
+void drawCell(const Lattice3D& lattice, glm::ivec3 cell, CellImpulses3D& out);
+
+// E[exp(-2 pi |F|^2 / a^2)] + 1 over the distribution of |F| (F0, or uniform in [F0Min, F0Max]).
+double frequencyBracket(const GaborParams& params);
+
+// The unit vector of a Sphere draw (z, azimuth).
+inline glm::vec3 sphereDirection(float z, float azimuth) {
+    const float rho = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    return {rho * std::cos(azimuth), rho * std::sin(azimuth), z};
+}
+
+// Beyond 2^24 cells from the origin a float position has no fraction of a cell left.
+inline bool usablePoint3(glm::vec3 p, float r) {
+    const float limit = 0x1p24f * r;
+    return std::abs(p.x) < limit && std::abs(p.y) < limit && std::abs(p.z) < limit;
+}
+
+// A point's cell and its position inside it (cell units), computed as the 2D evaluators do, so
+// offsets keep their precision far from the origin.
+struct LatticePoint {
+    glm::ivec3 cell;
+    glm::vec3 frac;
+};
+inline LatticePoint locate(glm::vec3 p, float r) {
+    const glm::vec3 pc = p / r;
+    const glm::vec3 base = glm::floor(pc);
+    return {glm::ivec3(base), pc - base};
+}
+
+// Offsets of the 3 x 3 x 3 cells around a point that can hold an impulse within r of it: the
+// nearest point of the cell is closer than r (with a margin for the rounding of offsets).
+template <class CellFn>
+void forEachNearCell(const LatticePoint& lp, CellFn&& fn) {
+    for (int dk = -1; dk <= 1; ++dk) {
+        for (int dj = -1; dj <= 1; ++dj) {
+            for (int di = -1; di <= 1; ++di) {
+                const glm::vec3 o = lp.frac - glm::vec3(di, dj, dk);  // point - cell corner
+                const glm::vec3 near = o - glm::clamp(o, glm::vec3(0.0f), glm::vec3(1.0f));
+                if (glm::dot(near, near) >= 1.0f + 1e-4f) continue;
+                fn(lp.cell + glm::ivec3(di, dj, dk), o);
+            }
+        }
+    }
+}
+
+// The orthonormal frame (t, b, n) a surface evaluation works in, and the tangent-plane
+// Jacobian in it. `valid` is false for input that gets the mean (zero or non-finite normal,
+// non-finite position, a field direction that is missing or parallel to n where one is needed).
+struct PlaneFrame {
+    bool valid = false;
+    glm::vec3 t{0.0f}, b{0.0f}, n{0.0f};
+};
+
+// From the normal alone (tangentFrame), or with t along the field's tangential part.
+PlaneFrame planeFrame(const SurfacePoint& s, bool alongDirection);
+
+// M in the frame from the screen derivatives: [dpdx.t dpdy.t ; dpdx.b dpdy.b], in double.
+glm::dmat2 planeJacobian(const PlaneFrame& f, glm::vec3 dpdx, glm::vec3 dpdy);
+// The caller's M (in its frame) re-expressed in f: C M with C the rotation between the frames.
+glm::dmat2 planeJacobian(const PlaneFrame& f, const TangentFrame& caller, const glm::mat2& M);
+
+// Everything of a filtered surface evaluation that depends on the footprint alone: the 2D
+// filter's coefficients (FootprintFilter, in the plane frame), pi a^2 for the weight in h, and
+// the support ellipsoid {pi a^2 h^2 + pi d_t^T Q d_t < S} that bounds the kept kernels, as its
+// world bounding box and three slabs (its axes n, e1, e2, widened by a cell's half-diagonal)
+// that cull cells.
+struct PlaneFootprint {
+    FootprintFilter::Mode mode = FootprintFilter::Mode::Mean;
+    FootprintFilter::Coefficients c{};
+    float piA2 = 0.0f;
+    glm::dvec3 halfExtent{0.0};
+    glm::dvec3 axis[3]{};
+    double reach[3]{};
+};
+
+PlaneFootprint planeFootprint(const GaborNoise& plane, const PlaneFrame& f, const glm::dmat2& M,
+                              const FilterOptions& options);
+
+// Calls fn(cell, o) for every cell that can hold an impulse of the support, o being the point's
+// offset from the cell's corner in cell units. Columns run along the world axis closest to n, so
+// that a flat ellipsoid costs its footprint in cells, not its bounding box.
+template <class CellFn>
+void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn&& fn) {
+    const LatticePoint lp = locate(p, r);
+    const glm::dvec3 frac(lp.frac);
+    const double invR = 1.0 / r;
+    // Column axis K: the world axis most aligned with the ellipsoid's short axis n.
+    const glm::dvec3 n = fp.axis[0];
+    int K = 2;
+    if (std::abs(n.x) >= std::abs(n.y) && std::abs(n.x) >= std::abs(n.z)) {
+        K = 0;
+    } else if (std::abs(n.y) >= std::abs(n.z)) {
+        K = 1;
+    }
+    const int I = (K + 1) % 3, J = (K + 2) % 3;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        const double e = fp.halfExtent[a] * invR;
+        lo[a] = static_cast<int>(std::floor(frac[a] - e));
+        hi[a] = static_cast<int>(std::floor(frac[a] + e));
+    }
+    for (int j = lo[J]; j <= hi[J]; ++j) {
+        for (int i = lo[I]; i <= hi[I]; ++i) {
+            // Cell centre minus p, noise units, at k = 0; the k-th cell adds k r along K.
+            glm::dvec3 c0(0.0);
+            c0[I] = (i + 0.5 - frac[I]) * r;
+            c0[J] = (j + 0.5 - frac[J]) * r;
+            c0[K] = (0.5 - frac[K]) * r;
+            double kLo = lo[K], kHi = hi[K];
+            for (int s = 0; s < 3 && kLo <= kHi; ++s) {
+                const double along = glm::dot(c0, fp.axis[s]);
+                const double slope = r * fp.axis[s][K];
+                if (std::abs(slope) < 1e-12 * r) {
+                    if (std::abs(along) > fp.reach[s]) kHi = kLo - 1.0;
+                    continue;
+                }
+                double k0 = (-fp.reach[s] - along) / slope, k1 = (fp.reach[s] - along) / slope;
+                if (k0 > k1) std::swap(k0, k1);
+                kLo = std::max(kLo, std::ceil(k0));
+                kHi = std::min(kHi, std::floor(k1));
+            }
+            for (int k = static_cast<int>(kLo); k <= static_cast<int>(kHi); ++k) {
+                glm::ivec3 d(0);
+                d[I] = i;
+                d[J] = j;
+                d[K] = k;
+                fn(lp.cell + d, lp.frac - glm::vec3(d));
+            }
+        }
+    }
+}
+
+}  // namespace gabor::detail

@@ -1,0 +1,165 @@
+// Surface Gabor noise: construction, the scalar reference evaluation and filtered evaluation.
+#include "gabor/surface_noise.h"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+#include "solid_internal.h"
+
+namespace gabor {
+namespace {
+
+const GaborParams& checked(const GaborParams& p) {
+    if (std::string error = validateParams(p); !error.empty()) throw std::invalid_argument(error);
+    return p;
+}
+
+ImpulseOrientation surfaceOrientation(const GaborParams& p) {
+    switch (p.type) {
+        case NoiseType::Anisotropic: return ImpulseOrientation::Fixed;
+        case NoiseType::Isotropic: return ImpulseOrientation::Sphere;
+        case NoiseType::BandLimited: break;
+    }
+    // Over the whole circle an angle from the field is a uniform direction in the plane, which
+    // the frame-free random vector gives without reading the field at all.
+    const bool full = p.w0Max - p.w0Min >= 2.0 * std::numbers::pi * (1.0 - 1e-12);
+    return full ? ImpulseOrientation::Sphere : ImpulseOrientation::PlaneAngle;
+}
+
+}  // namespace
+
+SurfaceNoise::SurfaceNoise(const GaborParams& params)
+    : params_(checked(params)),
+      lattice_(detail::makeLattice(params, surfaceOrientation(params))),
+      plane_(params) {}
+
+void SurfaceNoise::cellImpulses(glm::ivec3 cell, CellImpulses3D& out) const {
+    detail::drawCell(lattice_, cell, out);
+    if (lattice_.orientation == ImpulseOrientation::Fixed) {
+        out.angle.assign(out.count, lattice_.fixedAngle);
+    }
+}
+
+float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
+    const float r = lattice_.r;
+    const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
+    if (!f.valid || !detail::usablePoint3(s.p, r)) return 0.0f;
+    const float r2 = r * r;
+    const auto piA2 = static_cast<float>(std::numbers::pi * params_.a * params_.a);
+    const float fx0 = lattice_.magnitude * std::cos(lattice_.fixedAngle);
+    const float fy0 = lattice_.magnitude * std::sin(lattice_.fixedAngle);
+    const glm::vec3 n = f.n;
+    float sum = 0.0f;
+    detail::forEachNearCell(detail::locate(s.p, r), [&](glm::ivec3 cell, glm::vec3 o) {
+        int count = 0;
+        Lcg rng = detail::cellStream(lattice_, cell, count);
+        for (int i = 0; i < count; ++i) {
+            const detail::RawImpulse imp = detail::drawImpulse(lattice_, rng);
+            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
+            const float d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+            if (d2 >= r2) continue;
+            float amplitude = imp.weight, phase = 0.0f;
+            switch (lattice_.orientation) {
+                case ImpulseOrientation::Sphere: {
+                    // Frame-free: v_t . d_t = v . d - (v . n)(d . n), |v_t|^2 = |v|^2 - (v . n)^2.
+                    const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
+                    const float vn = glm::dot(v, n);
+                    const float s2 = glm::dot(v, v) - vn * vn;
+                    if (!(s2 > 0.0f)) continue;
+                    const float sv = std::sqrt(s2);
+                    amplitude *= sv;
+                    phase = detail::kTwoPiF * imp.magnitude *
+                            (glm::dot(v, d) - vn * glm::dot(d, n)) / sv;
+                    break;
+                }
+                case ImpulseOrientation::Fixed:
+                    phase = detail::kTwoPiF * (fx0 * glm::dot(d, f.t) + fy0 * glm::dot(d, f.b));
+                    break;
+                case ImpulseOrientation::PlaneAngle:
+                    phase = detail::kTwoPiF * imp.magnitude *
+                            (std::cos(imp.o0) * glm::dot(d, f.t) + std::sin(imp.o0) * glm::dot(d, f.b));
+                    break;
+            }
+            sum += amplitude * std::exp(-piA2 * d2) * std::cos(phase);
+        }
+    });
+    return static_cast<float>(params_.K) * sum;
+}
+
+float SurfaceNoise::evaluate(const SurfacePoint& s) const { return evaluateScalar(s); }
+
+float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
+                                     const FilterOptions& options, FilterStats* stats) const {
+    const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
+    const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
+    return filteredInFrame(s, f, M, options, stats);
+}
+
+float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, const TangentFrame& frame,
+                                     const glm::mat2& M, const FilterOptions& options,
+                                     FilterStats* stats) const {
+    const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
+    const glm::dmat2 Mf = f.valid ? detail::planeJacobian(f, frame, M) : glm::dmat2(0.0);
+    return filteredInFrame(s, f, Mf, options, stats);
+}
+
+float SurfaceNoise::filteredInFrame(const SurfacePoint& s, const detail::PlaneFrame& f,
+                                    const glm::dmat2& M, const FilterOptions& options,
+                                    FilterStats* stats) const {
+    if (stats) *stats = FilterStats{0, 0, 0, FootprintFilter::Mode::Mean};
+    const float r = lattice_.r;
+    if (!f.valid || !detail::usablePoint3(s.p, r)) return 0.0f;
+    const detail::PlaneFootprint fp = detail::planeFootprint(plane_, f, M, options);
+    if (stats) stats->mode = fp.mode;
+    if (fp.mode == FootprintFilter::Mode::Mean) return 0.0f;
+    if (fp.mode == FootprintFilter::Mode::Unfiltered) return evaluate(s);
+
+    const FootprintFilter::Coefficients& c = fp.c;
+    const float fx0 = lattice_.magnitude * std::cos(lattice_.fixedAngle);
+    const float fy0 = lattice_.magnitude * std::sin(lattice_.fixedAngle);
+    int cells = 0, impulses = 0, kernels = 0;
+    float sum = 0.0f;
+    detail::forEachSupportCell3D(s.p, r, fp, [&](glm::ivec3 cell, glm::vec3 o) {
+        int count = 0;
+        Lcg rng = detail::cellStream(lattice_, cell, count);
+        ++cells;
+        impulses += count;
+        for (int i = 0; i < count; ++i) {
+            const detail::RawImpulse imp = detail::drawImpulse(lattice_, rng);
+            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
+            const float x = glm::dot(d, f.t), y = glm::dot(d, f.b), h = glm::dot(d, f.n);
+            const float u = c.qxx * x * x + 2.0f * c.qxy * x * y + c.qyy * y * y + fp.piA2 * h * h;
+            if (u >= c.cutRelative) continue;
+            float amplitude = imp.weight, fx = fx0, fy = fy0;
+            if (lattice_.orientation == ImpulseOrientation::Sphere) {
+                const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
+                const float vx = glm::dot(v, f.t), vy = glm::dot(v, f.b);
+                const float s2 = vx * vx + vy * vy;
+                if (!(s2 > 0.0f)) continue;
+                const float sv = std::sqrt(s2);
+                amplitude *= sv;
+                fx = imp.magnitude * vx / sv;
+                fy = imp.magnitude * vy / sv;
+            } else if (lattice_.orientation == ImpulseOrientation::PlaneAngle) {
+                fx = imp.magnitude * std::cos(imp.o0);
+                fy = imp.magnitude * std::sin(imp.o0);
+            }
+            const float t = u + c.mxx * fx * fx + 2.0f * c.mxy * fx * fy + c.myy * fy * fy;
+            if (t >= c.cutAbsolute) continue;
+            const float px = c.gxx * fx + c.gxy * fy, py = c.gxy * fx + c.gyy * fy;
+            sum += amplitude * std::exp(-t) * std::cos(px * x + py * y);
+            ++kernels;
+        }
+    });
+    if (stats) {
+        stats->cells = cells;
+        stats->impulses = impulses;
+        stats->kernels = kernels;
+    }
+    return c.amplitude * sum;
+}
+
+}  // namespace gabor

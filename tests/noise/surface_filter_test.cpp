@@ -1,0 +1,389 @@
+// Filtered surface and sliced noise: the limits (zero, tiny and huge footprints, bad input),
+// invariance under the caller's choice of tangent frame, and a Monte Carlo average of the
+// unfiltered noise over the footprint in the plane.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gabor/solid_noise.h"
+#include "gabor/statistics.h"
+#include "gabor/surface_noise.h"
+#include "surface_test_util.h"
+
+namespace gabor::test {
+namespace {
+
+const glm::dvec3 kField(1.0, 0.2, 0.0);
+
+glm::dvec3 randomUnit(std::mt19937& rng) {
+    std::normal_distribution<double> normal;
+    return glm::normalize(glm::dvec3(normal(rng), normal(rng), normal(rng)));
+}
+
+// A footprint in the plane of f: singular values s1, s2 along directions at angle theta.
+void footprint(const PlaneBasis& f, double s1, double s2, double theta, glm::dvec3& dpdx,
+               glm::dvec3& dpdy) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    dpdx = s1 * (c * f.t + s * f.b);
+    dpdy = s2 * (-s * f.t + c * f.b);
+}
+
+SurfacePoint point(glm::dvec3 p, glm::dvec3 n, glm::dvec3 field = kField) {
+    return {glm::vec3(p), glm::vec3(n), glm::vec3(field)};
+}
+
+TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> pos(-400.0, 400.0);
+    for (SurfaceMode mode : kSurfaceModes) {
+        const SurfaceNoise noise(surfaceParams(mode));
+        for (int i = 0; i < 100; ++i) {
+            const SurfacePoint s =
+                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            const float v = noise.evaluate(s);
+            ASSERT_EQ(noise.evaluateFiltered(s, glm::vec3(0.0f), glm::vec3(0.0f)), v);
+            FilterOptions none;
+            none.sigmaPixels = 0.0;
+            ASSERT_EQ(noise.evaluateFiltered(s, glm::vec3(3.0f), glm::vec3(1.0f, -2.0f, 0.5f), none),
+                      v);
+        }
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidNoise noise(solidParams(type));
+        for (int i = 0; i < 100; ++i) {
+            const SurfacePoint s =
+                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            ASSERT_EQ(noise.evaluateSliced(s, glm::vec3(0.0f), glm::vec3(0.0f)),
+                      noise.evaluate(s.p));
+        }
+    }
+}
+
+// With a footprint of 1e-4 noise units the filtered kernels are the unfiltered ones to 1e-8, so
+// the filtered sum, which splits each offset into (d_t, h) and takes the sliced kernels' phase
+// 2 pi F_n h apart, must reproduce the unfiltered 3D formulas to float rounding (the cuts agree
+// too: the filtered one is pi a^2 (|d_t|^2 + h^2) < -ln 0.05).
+TEST(SurfaceFilter, TinyFootprintTendsToTheUnfilteredNoise) {
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> pos(-400.0, 400.0);
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams p = surfaceParams(mode);
+        const SurfaceNoise noise(p);
+        const double sigma = std::sqrt(analyticSurfaceVariance(p));
+        double worst = 0.0;
+        for (int i = 0; i < 200; ++i) {
+            const SurfacePoint s =
+                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            FilterStats stats;
+            const float v = noise.evaluateFiltered(s, glm::vec3(1e-4f, 0.0f, 3e-5f),
+                                                   glm::vec3(0.0f, 5e-5f, 0.0f), {}, &stats);
+            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
+            worst = std::max(worst, std::abs(double(v) - noise.evaluateScalar(s)));
+        }
+        EXPECT_LT(worst, 1e-4 * sigma) << modeName(mode);
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidParams sp = solidParams(type);
+        const SolidNoise noise(sp);
+        const double sigma = std::sqrt(analyticSolidVariance(sp));
+        double worst = 0.0;
+        for (int i = 0; i < 200; ++i) {
+            const SurfacePoint s =
+                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            FilterStats stats;
+            const float v = noise.evaluateSliced(s, glm::vec3(1e-4f, 0.0f, 3e-5f),
+                                                 glm::vec3(0.0f, 5e-5f, 0.0f), {}, &stats);
+            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
+            worst = std::max(worst, std::abs(double(v) - noise.evaluateScalar(s.p)));
+        }
+        EXPECT_LT(worst, 1e-4 * sigma) << toString(type);
+    }
+}
+
+TEST(SurfaceFilter, BadInputGivesTheMean) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    const glm::vec3 p(12.5f, -3.0f, 40.0f), n(0.0f, 0.6f, 0.8f), dx(0.5f, 0.0f, 0.0f);
+    for (SurfaceMode mode : kSurfaceModes) {
+        const SurfaceNoise noise(surfaceParams(mode));
+        const SurfacePoint good{p, n, glm::vec3(kField)};
+        ASSERT_NE(noise.evaluate(good), 0.0f);
+        for (float bad : {nan, inf, -inf}) {
+            for (int c = 0; c < 3; ++c) {
+                SurfacePoint s = good;
+                s.p[c] = bad;
+                EXPECT_EQ(noise.evaluate(s), 0.0f);
+                EXPECT_EQ(noise.evaluateFiltered(s, dx, dx), 0.0f);
+                s = good;
+                s.n[c] = bad;
+                EXPECT_EQ(noise.evaluate(s), 0.0f);
+                EXPECT_EQ(noise.evaluateFiltered(s, dx, dx), 0.0f);
+                glm::vec3 d = dx;
+                d[c] = bad;
+                EXPECT_EQ(noise.evaluateFiltered(good, d, dx), 0.0f);
+                s = good;
+                s.direction[c] = bad;
+                // The field is read only by oriented modes.
+                if (noise.usesDirection()) {
+                    EXPECT_EQ(noise.evaluate(s), 0.0f) << modeName(mode);
+                } else {
+                    EXPECT_EQ(noise.evaluate(s), noise.evaluate(good)) << modeName(mode);
+                }
+            }
+        }
+        EXPECT_EQ(noise.evaluate({p, glm::vec3(0.0f), glm::vec3(kField)}), 0.0f);
+        EXPECT_EQ(noise.evaluate({glm::vec3(1e30f), n, glm::vec3(kField)}), 0.0f);
+        const SurfacePoint parallel{p, n, 3.0f * n};
+        EXPECT_EQ(noise.evaluate(parallel) == 0.0f, noise.usesDirection()) << modeName(mode);
+        EXPECT_EQ(validateSurfacePoint(parallel, noise.usesDirection()).empty(),
+                  !noise.usesDirection());
+    }
+    const SolidNoise solid(solidParams(NoiseType::Isotropic));
+    EXPECT_EQ(solid.evaluate(glm::vec3(nan, 1.0f, 2.0f)), 0.0f);
+    EXPECT_EQ(solid.evaluate(glm::vec3(1.0f, inf, 2.0f)), 0.0f);
+    EXPECT_EQ(solid.evaluateSliced({p, glm::vec3(0.0f), glm::vec3(0.0f)}, dx, dx), 0.0f);
+    EXPECT_EQ(solid.evaluateSliced({p, n, glm::vec3(0.0f)}, glm::vec3(inf), dx), 0.0f);
+    EXPECT_EQ(analyticSlicedVariance(solid.params(), glm::dvec3(nan), glm::dvec3(0.0),
+                                     glm::dvec3(0.0)),
+              0.0);
+    EXPECT_EQ(analyticSurfaceVariance(surfaceParams(SurfaceMode::Isotropic), glm::dvec3(0.0, 0.0, 1.0),
+                                      kField, glm::dvec3(inf), glm::dvec3(0.0)),
+              0.0);
+}
+
+TEST(SurfaceFilter, ValidationMessagesNameTheField) {
+    const glm::vec3 p(1.0f), n(0.0f, 0.0f, 1.0f);
+    EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(0.0f)}, false), "");
+    EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(1.0f, 0.0f, 0.0f)}, true), "");
+    EXPECT_EQ(validateSurfacePoint({p, glm::vec3(0.0f), glm::vec3(0.0f)}, false),
+              "normal = (0, 0, 0): must be finite and non-zero");
+    EXPECT_EQ(validateSurfacePoint({glm::vec3(std::numeric_limits<float>::infinity()), n,
+                                    glm::vec3(0.0f)},
+                                   false),
+              "position = (inf, inf, inf): must be finite");
+    EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(0.0f)}, true),
+              "direction = (0, 0, 0): must be finite and non-zero");
+    EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(0.0f, 0.0f, -2.0f)}, true),
+              "direction = (0, 0, -2): is parallel to the normal, so it gives no direction in "
+              "the tangent plane");
+    for (const std::string& message :
+         {validateSurfacePoint({p, glm::vec3(0.0f), glm::vec3(0.0f)}, false),
+          validateSurfacePoint({p, n, glm::vec3(0.0f, 0.0f, -2.0f)}, true)}) {
+        EXPECT_EQ(message.find('\n'), std::string::npos);
+    }
+}
+
+TEST(SurfaceFilter, HugeFootprintReturnsTheMeanWithoutVisitingCells) {
+    const glm::dvec3 n = glm::normalize(glm::dvec3(0.2, 0.9, -0.3));
+    const PlaneBasis f = planeBasis(n, glm::dvec3(1.0, 0.0, 0.0));
+    for (SurfaceMode mode : kSurfaceModes) {
+        const SurfaceNoise noise(surfaceParams(mode));
+        const double r = noise.radius();
+        glm::dvec3 dx, dy;
+        footprint(f, 200.0 * r, 30.0 * r, 0.7, dx, dy);
+        for (int i = 0; i < 10; ++i) {
+            FilterStats stats;
+            const float v = noise.evaluateFiltered(point(glm::dvec3(91.0 * i, 7.0 * i, -3.0 * i), n),
+                                                   glm::vec3(dx), glm::vec3(dy), {}, &stats);
+            EXPECT_EQ(v, 0.0f);
+            EXPECT_EQ(stats.mode, FootprintFilter::Mode::Mean) << modeName(mode);
+            EXPECT_EQ(stats.cells, 0);
+        }
+        // What that leaves out is small: the filtered noise's deviation there.
+        EXPECT_LT(std::sqrt(analyticSurfaceVariance(noise.params(), n, kField, dx, dy) /
+                            analyticSurfaceVariance(noise.params())),
+                  0.01);
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidNoise noise(solidParams(type));
+        const double r = noise.radius();
+        glm::dvec3 dx, dy;
+        footprint(f, 300.0 * r, 200.0 * r, 0.7, dx, dy);
+        FilterStats stats;
+        EXPECT_EQ(noise.evaluateSliced(point(glm::dvec3(5.0, 6.0, 7.0), n), glm::vec3(dx),
+                                       glm::vec3(dy), {}, &stats),
+                  0.0f);
+        EXPECT_EQ(stats.mode, FootprintFilter::Mode::Mean) << toString(type);
+        EXPECT_EQ(stats.cells, 0);
+    }
+}
+
+// Rotating (or mirroring) the caller's tangent frame about n changes M to R M and every in-plane
+// coordinate by R; the filtered value must not change beyond float rounding. Rounding: each of
+// the ~100 kernels' offsets and phases moves by ~1e-6 relative, so the sum by ~1e-5 K; the
+// tolerance is 1e-4 sigma (sigma ~ 1), while a frame-dependent orientation would change the
+// value by O(sigma).
+TEST(SurfaceFilter, ResultDoesNotDependOnTheTangentFrame) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> pos(-300.0, 300.0), angle(0.0, kTwoPi), unit(0.0, 1.0);
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams p = surfaceParams(mode);
+        const SurfaceNoise noise(p);
+        const double r = noise.radius();
+        const double sigma = std::sqrt(analyticSurfaceVariance(p));
+        double worst = 0.0;
+        for (int i = 0; i < 60; ++i) {
+            const glm::dvec3 n = randomUnit(rng);
+            const PlaneBasis f = planeBasis(n, randomUnit(rng));
+            glm::dvec3 dx, dy;
+            footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
+            const float reference = noise.evaluateFiltered(s, glm::vec3(dx), glm::vec3(dy));
+            for (int k = 0; k < 4; ++k) {
+                const double phi = angle(rng);
+                const double mirror = k == 3 ? -1.0 : 1.0;  // a left-handed frame too
+                TangentFrame frame;
+                frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
+                frame.b = glm::vec3(mirror * (-std::sin(phi) * f.t + std::cos(phi) * f.b));
+                const glm::mat2 M = tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy));
+                const float v = noise.evaluateFiltered(s, frame, M);
+                worst = std::max(worst, std::abs(double(v) - reference) / sigma);
+            }
+        }
+        std::printf("  %s: worst frame dependence %.2g sigma\n", modeName(mode).c_str(), worst);
+        EXPECT_LT(worst, 1e-4) << modeName(mode);
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidParams sp = solidParams(type);
+        const SolidNoise noise(sp);
+        const double r = noise.radius();
+        const double sigma = std::sqrt(analyticSolidVariance(sp));
+        double worst = 0.0;
+        for (int i = 0; i < 60; ++i) {
+            const glm::dvec3 n = randomUnit(rng);
+            const PlaneBasis f = planeBasis(n, randomUnit(rng));
+            glm::dvec3 dx, dy;
+            footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
+            const float reference = noise.evaluateSliced(s, glm::vec3(dx), glm::vec3(dy));
+            const double phi = angle(rng);
+            TangentFrame frame;
+            frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
+            frame.b = glm::vec3(-std::sin(phi) * f.t + std::cos(phi) * f.b);
+            const float v = noise.evaluateSliced(
+                s, frame, tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy)));
+            worst = std::max(worst, std::abs(double(v) - reference) / sigma);
+        }
+        std::printf("  sliced %s: worst frame dependence %.2g sigma\n",
+                    std::string(toString(type)).c_str(), worst);
+        EXPECT_LT(worst, 1e-4) << toString(type);
+    }
+}
+
+// The filtered value is the footprint's Gaussian average of the unfiltered noise on the plane:
+// 10^4 samples at p + sigma_p (dpdx sx + dpdy sy), sx, sy ~ N(0, 1), of an independent double
+// reference built from cellImpulses(). The closed form filters the untruncated kernels, so both
+// sides cut kernels only at 1e-5 of their peak (the reference at 1e-5 of K, the filter at 1e-5
+// of each filtered kernel's peak): what either drops is < 1e-5 K per kernel, about 1e-4 over the
+// ~450 kernels a sample sees, against a Monte Carlo standard error of ~5e-3. Asserted:
+// agreement within 4 standard errors. The modes take turns with two footprints, one stretched
+// 4:1 and one rank 1 (a line).
+struct MonteCarloCase {
+    double s1, s2, theta;
+};
+constexpr MonteCarloCase kCases[] = {{0.4, 0.1, 0.6}, {0.9, 0.0, 2.1}};
+constexpr double kMonteCarloCut = 1e-5;
+
+FilterOptions nearlyUntruncated() {
+    FilterOptions o;
+    o.relativeCut = kMonteCarloCut;
+    o.minAmplitude = kMonteCarloCut;
+    return o;
+}
+
+template <class Kernel>
+void monteCarlo(double r, double a, const std::vector<Impulse3D>& impulses, glm::dvec3 p,
+                glm::dvec3 dx, glm::dvec3 dy, double sigmaP, Kernel&& kernel, double& mean,
+                double& se) {
+    const double cut2 = -std::log(kMonteCarloCut) / (std::numbers::pi * a * a);
+    // The impulses any sample can reach: samples stay within 6 sigma_p (|dx| + |dy|) of p.
+    const double reach = std::sqrt(cut2) + 6.0 * sigmaP * (glm::length(dx) + glm::length(dy));
+    if (reach > 5.0 * r) throw std::logic_error("monteCarlo: footprint beyond the gathered cells");
+    std::vector<Impulse3D> near;
+    for (const Impulse3D& imp : impulses) {
+        if (glm::length(imp.position - p) < reach) near.push_back(imp);
+    }
+    std::mt19937 rng(99);
+    std::normal_distribution<double> normal;
+    const int n = 10000;
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const glm::dvec3 y = p + sigmaP * (normal(rng) * dx + normal(rng) * dy);
+        double v = 0.0;
+        for (const Impulse3D& imp : near) {
+            const glm::dvec3 d = y - imp.position;
+            if (glm::dot(d, d) < cut2) v += kernel(imp, y);
+        }
+        sum += v;
+        sum2 += v * v;
+    }
+    mean = sum / n;
+    se = std::sqrt((sum2 / n - mean * mean) / (n - 1));
+}
+
+TEST(SurfaceFilter, MatchesMonteCarloAverageOverTheFootprint) {
+    const FilterOptions options = nearlyUntruncated();
+    const glm::dvec3 n = glm::normalize(glm::dvec3(-0.4, 0.35, 0.85));
+    const glm::dvec3 p(-133.0, 251.0, 77.0);
+    int cases = 0;
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams gp = surfaceParams(mode);
+        const SurfaceNoise noise(gp);
+        const double r = noise.radius();
+        const PlaneBasis f = planeBasis(n, kField);  // t along the field, as SurfaceNoise's frame
+        const bool frameFree = !noise.usesDirection();
+        const std::vector<Impulse3D> impulses = impulsesAround(noise, p, 5);
+        {
+            const MonteCarloCase& c = kCases[cases % 2];
+            glm::dvec3 dx, dy;
+            footprint(f, c.s1 * r, c.s2 * r, c.theta, dx, dy);
+            double mean = 0.0, se = 0.0;
+            monteCarlo(r, gp.a, impulses, p, dx, dy, options.sigmaPixels,
+                       [&](const Impulse3D& imp, glm::dvec3 y) {
+                           return surfaceKernel(gp, imp, y, f, frameFree);
+                       },
+                       mean, se);
+            const float filtered =
+                noise.evaluateFiltered(point(p, n), glm::vec3(dx), glm::vec3(dy), options);
+            EXPECT_LE(std::abs(filtered - mean), 4.0 * se)
+                << modeName(mode) << " footprint " << c.s1 << ": filtered " << filtered
+                << ", Monte Carlo " << mean << " +- " << se;
+            ++cases;
+        }
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidParams sp = solidParams(type);
+        const SolidNoise noise(sp);
+        const double r = noise.radius();
+        const PlaneBasis f = planeBasis(n, kField);
+        const std::vector<Impulse3D> impulses = impulsesAround(noise, p, 5);
+        {
+            const MonteCarloCase& c = kCases[cases % 2];
+            glm::dvec3 dx, dy;
+            footprint(f, c.s1 * r, c.s2 * r, c.theta, dx, dy);
+            double mean = 0.0, se = 0.0;
+            monteCarlo(r, sp.noise.a, impulses, p, dx, dy, options.sigmaPixels,
+                       [&](const Impulse3D& imp, glm::dvec3 y) {
+                           return solidKernel(sp.noise, imp, y);
+                       },
+                       mean, se);
+            const float filtered =
+                noise.evaluateSliced(point(p, n), glm::vec3(dx), glm::vec3(dy), options);
+            EXPECT_LE(std::abs(filtered - mean), 4.0 * se)
+                << "sliced " << toString(type) << " footprint " << c.s1 << ": filtered "
+                << filtered << ", Monte Carlo " << mean << " +- " << se;
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 7);
+}
+
+}  // namespace
+}  // namespace gabor::test
