@@ -24,6 +24,7 @@
 #include "commands.h"
 #include "gabortrace/camera.h"
 #include "gabortrace/gltf_loader.h"
+#include "gabortrace/overlay.h"
 #include "gabortrace/prepared_scene.h"
 #include "gabortrace/progress.h"
 #include "gabortrace/render.h"
@@ -53,6 +54,8 @@ struct RenderOptions {
     int maxDepth = 8;
     std::string integrator = "path";
     std::string env;
+    std::string overlay;
+    std::string textureFilter = "analytic";
     bool half = false, quiet = false;
 };
 
@@ -113,6 +116,13 @@ std::optional<fs::path> environmentHint(const fs::path& scene) {
     return scene.parent_path() / env->get<std::string>();
 }
 
+void checkCrop(const std::vector<int>& c, int width, int height) {
+    if (c[0] < 0 || c[1] < 0 || c[2] > width || c[3] > height || c[0] >= c[2] || c[1] >= c[3]) {
+        fail(fmt::format("--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}",
+                         c[0], c[1], c[2], c[3], width, height));
+    }
+}
+
 // Output folders created while probing, removed (when still empty) if the run fails.
 class FolderGuard {
 public:
@@ -167,12 +177,18 @@ int runRender(const RenderOptions& o) {
         fail(fmt::format("--max-depth = {}: must lie in [0, {}]", o.maxDepth, kMaxDepth));
     }
     if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
+    // With --res given the crop can be checked now; otherwise once the camera sets the size.
+    if (!o.crop.empty() && !o.res.empty()) checkCrop(o.crop, o.res[0], o.res[1]);
     IntegratorKind integrator;
     try {
         integrator = parseIntegrator(o.integrator);
     } catch (const std::invalid_argument& e) {
         fail(std::string("--integrator: ") + e.what());
     }
+    if (!parseTextureFilter(o.textureFilter))
+        fail("--texture-filter " + o.textureFilter + ": expected none or analytic");
+    if (!o.overlay.empty() && !fs::is_regular_file(o.overlay))
+        fail("--overlay " + o.overlay + ": no such file");
     const fs::path exrPath = o.output;
     if (lower(exrPath.extension().string()) != ".exr") {
         fail("-o " + o.output + ": the output must be an .exr file (a .png preview is written beside it)");
@@ -222,7 +238,10 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
                    const fs::path& exrPath, const fs::path& pngPath,
                    std::optional<Environment> environment, std::string environmentName) {
     // --- the scene ------------------------------------------------------------------------
-    const Scene scene = loadGltf(scenePath);
+    std::optional<NoiseOverlay> overlay;
+    if (!o.overlay.empty()) overlay = NoiseOverlay::load(o.overlay);  // before the slow part
+    Scene scene = loadGltf(scenePath);
+    if (overlay) overlay->apply(scene);
     if (!o.quiet) {
         for (const std::string& w : scene.warnings) fmt::print(stderr, "gabortrace: warning: {}\n", w);
     }
@@ -251,18 +270,17 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     }
     PixelRect window{0, 0, width, height};
     if (!o.crop.empty()) {
+        checkCrop(o.crop, width, height);
         window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
-        if (window.x0 < 0 || window.y0 < 0 || window.x1 > width || window.y1 > height ||
-            window.empty()) {
-            fail(fmt::format("--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}",
-                             o.crop[0], o.crop[1], o.crop[2], o.crop[3], width, height));
-        }
     }
     const Camera camera = fileCamera ? *fileCamera
                                      : defaultCamera(scene.worldBounds,
                                                      static_cast<float>(width) / static_cast<float>(height));
 
-    PreparedScene prepared(scene, std::move(environment), camera, width, height);
+    MaterialOptions materialOptions;
+    materialOptions.textureFilter = *parseTextureFilter(o.textureFilter);
+    PreparedScene prepared(scene, std::move(environment), camera, width, height, EmbreeOptions{},
+                           materialOptions);
     if (prepared.usesDefaultEnvironment()) environmentName = "default sky (the scene has no lights)";
 
     // --- render ---------------------------------------------------------------------------
@@ -304,6 +322,9 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
     md.set("gabortrace:pixelFilter", "gaussian sigma 0.5 px");
+    md.set("gabortrace:textureFilter", o.textureFilter);
+    if (!o.overlay.empty())
+        md.set("gabortrace:overlay", fs::absolute(o.overlay).lexically_normal().string());
     md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
     md.set("gabortrace:partial", stats.cancelled ? 1 : 0);
     writeRenderExr(exrPath, film, o.half, md);
@@ -347,6 +368,10 @@ Runner registerRenderCommand(CLI::App& app) {
     sub->add_option("--integrator", o->integrator, "path | albedo | normal | depth")
         ->capture_default_str();
     sub->add_option("--env", o->env, "lat-long environment image (.exr, .hdr)");
+    sub->add_option("--overlay", o->overlay,
+                    "JSON putting Gabor noise on the scene's materials (docs/gltf-extension.md)");
+    sub->add_option("--texture-filter", o->textureFilter, "noise textures: none | analytic")
+        ->capture_default_str();
     sub->add_flag("--half", o->half, "half-float EXR layers (sampleCount stays float)");
     sub->add_flag("-q,--quiet", o->quiet, "no progress bar or summary on stderr");
     return [o] { return runRender(*o); };
