@@ -268,6 +268,25 @@ void BM_InstancingTrace(benchmark::State& state) {
     state.counters["rays/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
 }
 
+// The default scene's own meshes (each used once) flattened or each behind an instance:
+// what a second BVH level costs when nothing is shared.
+void BM_DefaultSceneLevels(benchmark::State& state) {
+    DefaultScene& d = defaultScene();
+    EmbreeOptions opt;
+    opt.instancing = state.range(0) ? Instancing::Always : Instancing::Never;
+    const EmbreeScene bvh(d.scene, opt);
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        for (const CameraRay& r : d.rays) {
+            RayHit hit;
+            hits += bvh.intersect(r.origin, r.direction, r.tMin, kInf, 0, hit);
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
+                                                  benchmark::Counter::kIsRate);
+}
+
 void BM_InstancingBuild(benchmark::State& state) {
     static GridScene grid;
     EmbreeOptions opt;
@@ -286,6 +305,7 @@ BENCHMARK(BM_PrimaryBareIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime(
 BENCHMARK(BM_PrimaryBareIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PathTrace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_InstancingTrace)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultSceneLevels)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_InstancingBuild)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -67,7 +67,6 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options,
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
     scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 
     const std::size_t nInst = scene.instances.size();
     alphaMode_.assign(nInst, static_cast<std::uint8_t>(AlphaMode::Opaque));
@@ -89,6 +88,17 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options,
         return false;
     };
 
+    // High-quality (spatial split) builds trace a little faster but take seconds past a
+    // million triangles (7 s for 2.4 M, measured); above that, the medium builder.
+    std::size_t flatTriangles = 0;
+    for (const Instance& inst : scene.instances) {
+        if (inst.mesh >= 0 && static_cast<std::size_t>(inst.mesh) < scene.meshes.size() &&
+            !meshIsInstanced(inst.mesh)) {
+            flatTriangles += scene.meshes[inst.mesh].triangleCount();
+        }
+    }
+    rtcSetSceneBuildQuality(scene_, flatTriangles < (std::size_t{1} << 20) ? RTC_BUILD_QUALITY_HIGH
+                                                                           : RTC_BUILD_QUALITY_MEDIUM);
     meshScenes_.assign(scene.meshes.size(), nullptr);
     for (std::size_t i = 0; i < nInst; ++i) {
         const Instance& inst = scene.instances[i];
