@@ -12,10 +12,7 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
         "KHR_lights_punctual",              // gltf_nodes.cpp (lights placed by nodes)
         "KHR_materials_emissive_strength",  // gltf_materials.cpp
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
-        // The project's procedural-noise extension (DESIGN.md §6: a top-level array of
-        // Gabor noise definitions referenced from textureInfo) is registered here when the
-        // filtered-texture issue implements it; until then such files load with their
-        // fallback textures and a warning.
+        "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)
     };
     return kSupported;
 }

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "gltf_internal.h"
+#include "gltf_noise_extension.h"
 
 namespace gabortrace {
 namespace gltf {
@@ -72,9 +73,11 @@ Scene loadGltf(const std::filesystem::path& file) {
     gltf::Context ctx(file.string(), baseDir, &scene.warnings);
 
     const gltf::FileContents contents = gltf::readGltfFile(ctx, file);
+    gltf::NoiseExtension noise;
     {
         const nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
         gltf::checkGltfJson(ctx, doc, contents);
+        noise = gltf::readNoiseExtension(ctx, doc);
     }
     tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents);
 
@@ -83,6 +86,7 @@ Scene loadGltf(const std::filesystem::path& file) {
     gltf::loadMaterials(ctx, model, scene);
     const auto meshPrimitives = gltf::loadMeshes(ctx, model, scene);
     gltf::placeNodes(ctx, model, meshPrimitives, scene);
+    gltf::applyNoiseExtension(ctx, std::move(noise), scene);
     return scene;
 }
 

@@ -14,6 +14,14 @@ glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
     return {t.x, t.y};
 }
 
+// d(uv)/d(pixel) of uv set `set` at the shading point. Ray differentials (issue 5, section 1)
+// are to provide it; until they do it is zero, which evaluates noise textures unfiltered.
+glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) {
+    (void)sp;
+    (void)set;
+    return glm::mat2(0.0f);
+}
+
 }  // namespace
 
 MaterialSystem::MaterialSystem(const Scene& scene, const TextureStore& textures,
@@ -36,8 +44,17 @@ bool MaterialSystem::emissive(int index) const {
 
 glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp,
                                  ColorEncoding enc) const {
+    if (ref.noise >= 0) return sampleNoise(ref, sp, uvJacobianAt(sp, ref.texCoord & 1));
     if (!ref.present()) return glm::vec4(1.0f);
     return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc);
+}
+
+glm::vec4 MaterialSystem::sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
+                                      const glm::mat2& uvJacobian) const {
+    const NoiseTexture& noise = scene_.noises[static_cast<std::size_t>(ref.noise)];
+    return glm::vec4(noise.evaluate(sp.uv[ref.texCoord & 1], uvJacobian, options_.textureFilter,
+                                    options_.filterSigmaPixels),
+                     1.0f);
 }
 
 glm::vec3 MaterialSystem::emission(const SurfacePoint& sp) const {
@@ -66,12 +83,13 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp) const {
     const Material& m = material(sp.material);
     ShadingInputs s;
     glm::vec4 base = m.baseColorFactor * sp.color;
-    if (m.baseColorTexture.present()) base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb);
+    if (m.baseColorTexture.present() || m.baseColorTexture.noise >= 0)
+        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb);
     s.baseColor = glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
     s.opacity = std::clamp(base.a, 0.0f, 1.0f);
     s.metallic = m.metallicFactor;
     s.roughness = m.roughnessFactor;
-    if (m.metallicRoughnessTexture.present()) {
+    if (m.metallicRoughnessTexture.present() || m.metallicRoughnessTexture.noise >= 0) {
         const glm::vec4 mr = sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear);
         s.roughness *= mr.g;
         s.metallic *= mr.b;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/mat2x2.hpp>
 #include <glm/vec3.hpp>
 
 #include "gabortrace/scene.h"
@@ -27,6 +28,10 @@ struct MaterialOptions {
     // Shade every material as Lambert with its base colour (no specular, no metal): a clay
     // view for looking at lighting, and the reference case of the direct-light tests.
     bool diffuseOnly = false;
+    // Gabor noise textures (--texture-filter): filtered by the pixel footprint, or evaluated at
+    // the hit point only. sigma is the pixel filter's, in pixels (the film's Gaussian).
+    TextureFilter textureFilter = TextureFilter::Analytic;
+    float filterSigmaPixels = 0.5f;
 };
 
 class MaterialSystem {
@@ -48,6 +53,9 @@ public:
 
 private:
     glm::vec4 sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc) const;
+    // A noise texel (linear RGB, alpha 1); uvJacobian is d(uv)/d(pixel) of the ref's uv set.
+    glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
+                          const glm::mat2& uvJacobian) const;
 
     const Scene& scene_;
     const TextureStore& textures_;

@@ -15,6 +15,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "gabortrace/noise_texture.h"
+
 namespace gabortrace {
 
 // A decoded image: 8- or 16-bit unsigned or 32-bit float samples, row 0 at the top.
@@ -45,6 +47,9 @@ struct TextureRef {
     // KHR_texture_transform as a 3x3 affine map of uv (column-major, glm): identity if absent.
     glm::mat3 uvTransform{1.0f};
     float scale = 1.0f;  // normalTexture.scale or occlusionTexture.strength
+    // Index into Scene::noises (GABORTRACE_gabor_noise, or an --overlay); -1 = none. A noise
+    // replaces the texture: texture is then -1, texCoord the noise's own, uvTransform identity.
+    int noise = -1;
 
     bool present() const { return texture >= 0; }
 };
@@ -131,6 +136,7 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<Image> images;
+    std::vector<NoiseTexture> noises;  // Gabor noise textures, referenced by TextureRef::noise
     std::vector<Camera> cameras;
     std::vector<Light> lights;
     std::vector<std::string> warnings;  // one line each, already naming the file
