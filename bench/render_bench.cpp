@@ -192,6 +192,60 @@ void BM_PrimaryBareIntersect16(benchmark::State& state) {
                                                   benchmark::Counter::kIsRate);
 }
 
+// Incoherent rays (what bounces trace): from the first hits of the camera rays, in
+// cosine-distributed directions about +Y, single queries against packets of 16.
+struct BounceRays {
+    std::vector<glm::vec3> origins, directions;
+    BounceRays() {
+        DefaultScene& d = defaultScene();
+        const EmbreeScene& bvh = d.prepared->embree();
+        for (std::size_t i = 0; i < d.rays.size(); ++i) {
+            RayHit hit;
+            if (!bvh.intersect(d.rays[i].origin, d.rays[i].direction, d.rays[i].tMin, kInf, 0, hit)) continue;
+            PixelSampler rng(static_cast<std::uint32_t>(i), 0, 0, 5);
+            const glm::vec3 c = squareToCosineHemisphere(rng.next2D());
+            origins.push_back(d.rays[i].origin + d.rays[i].direction * hit.t * 0.9999f + glm::vec3(0, 1e-3f, 0));
+            directions.push_back({c.x, c.z, c.y});
+        }
+    }
+};
+
+void BM_BounceIntersect1(benchmark::State& state) {
+    static BounceRays b;
+    const EmbreeScene& bvh = defaultScene().prepared->embree();
+    std::size_t hits = 0;
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < b.origins.size(); ++i) {
+            RayHit hit;
+            hits += bvh.intersect(b.origins[i], b.directions[i], 0.0f, kInf, 0, hit);
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * b.origins.size(),
+                                                  benchmark::Counter::kIsRate);
+}
+
+void BM_BounceIntersect16(benchmark::State& state) {
+    static BounceRays b;
+    const EmbreeScene& bvh = defaultScene().prepared->embree();
+    std::size_t hits = 0;
+    bool active[16], hit[16];
+    float tMin[16] = {};
+    std::uint64_t keys[16] = {};
+    RayHit rh[16];
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < b.origins.size(); i += 16) {
+            const std::size_t n = std::min<std::size_t>(16, b.origins.size() - i);
+            for (std::size_t k = 0; k < 16; ++k) active[k] = k < n;
+            bvh.intersect16(active, &b.origins[i], &b.directions[i], tMin, keys, rh, hit);
+            for (std::size_t k = 0; k < n; ++k) hits += hit[k];
+        }
+    }
+    benchmark::DoNotOptimize(hits);
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * b.origins.size(),
+                                                  benchmark::Counter::kIsRate);
+}
+
 // Full path tracing of the default scene: every ray counted (camera, bounce and shadow).
 void BM_PathTrace(benchmark::State& state) {
     DefaultScene& d = defaultScene();
@@ -303,6 +357,8 @@ BENCHMARK(BM_PrimaryRenderer)->ArgName("surface")->Arg(0)->Arg(1)->Unit(benchmar
 BENCHMARK(BM_PrimaryRendererSingle)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimaryBareIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimaryBareIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BounceIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BounceIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PathTrace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_InstancingTrace)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultSceneLevels)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -322,6 +322,10 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
     md.set("gabortrace:pixelFilter", "gaussian sigma 0.5 px");
+    md.set("gabortrace:layers",
+           "R,G,B: beauty (linear Rec.709); A: fraction of samples whose camera ray hit a surface; "
+           "albedo: first-hit base colour; N: first-hit shading normal (world); Z: depth of first "
+           "hits along the view axis (0 where none); sampleCount: samples in the pixel");
     md.set("gabortrace:textureFilter", o.textureFilter);
     if (!o.overlay.empty())
         md.set("gabortrace:overlay", fs::absolute(o.overlay).lexically_normal().string());
