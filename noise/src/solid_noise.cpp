@@ -8,6 +8,7 @@
 
 #include "gabor/solid_noise.h"
 #include "solid_internal.h"
+#include "surface_simd.h"
 
 namespace gabor {
 namespace {
@@ -107,6 +108,16 @@ float SolidNoise::evaluateScalar(glm::vec3 p) const {
     return static_cast<float>(params_.noise.K) * sum;
 }
 
-float SolidNoise::evaluate(glm::vec3 p) const { return evaluateScalar(p); }
+float SolidNoise::evaluate(glm::vec3 p) const {
+    if (!detail::usablePoint3(p, lattice_.r)) return 0.0f;
+    detail::Job3D job;
+    job.kind = detail::Job3DKind::SolidUnfiltered;
+    job.p = p;
+    job.K = static_cast<float>(params_.noise.K);
+    job.piA2 = static_cast<float>(std::numbers::pi * params_.noise.a * params_.noise.a);
+    job.magnitude = lattice_.magnitude;
+    job.direction = direction_;
+    return detail::evaluate3D(lattice_, job, nullptr);
+}
 
 }  // namespace gabor

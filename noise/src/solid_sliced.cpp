@@ -4,11 +4,13 @@
 // cos(2 pi F.x + phi) times a Gaussian envelope with a Gaussian gives the filtered kernel of the
 // phase-free case with the same phi, so the 2D filter's coefficients serve unchanged.
 #include <cmath>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 
 #include "gabor/solid_noise.h"
 #include "solid_internal.h"
+#include "surface_simd.h"
 
 namespace gabor {
 
@@ -16,7 +18,14 @@ float SolidNoise::evaluateSliced(const SurfacePoint& s, glm::vec3 dpdx, glm::vec
                                  const FilterOptions& options, FilterStats* stats) const {
     const detail::PlaneFrame f = detail::planeFrame(s, false);
     const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
-    return slicedInFrame(s.p, f, M, options, stats);
+    return slicedInFrame(s.p, f, M, options, stats, false);
+}
+
+float SolidNoise::evaluateSlicedScalar(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
+                                       const FilterOptions& options, FilterStats* stats) const {
+    const detail::PlaneFrame f = detail::planeFrame(s, false);
+    const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
+    return slicedInFrame(s.p, f, M, options, stats, true);
 }
 
 float SolidNoise::evaluateSliced(const SurfacePoint& s, const TangentFrame& frame,
@@ -24,18 +33,33 @@ float SolidNoise::evaluateSliced(const SurfacePoint& s, const TangentFrame& fram
                                  FilterStats* stats) const {
     const detail::PlaneFrame f = detail::planeFrame(s, false);
     const glm::dmat2 Mf = f.valid ? detail::planeJacobian(f, frame, M) : glm::dmat2(0.0);
-    return slicedInFrame(s.p, f, Mf, options, stats);
+    return slicedInFrame(s.p, f, Mf, options, stats, false);
 }
 
 float SolidNoise::slicedInFrame(glm::vec3 p, const detail::PlaneFrame& f, const glm::dmat2& M,
-                                const FilterOptions& options, FilterStats* stats) const {
+                                const FilterOptions& options, FilterStats* stats,
+                                bool scalar) const {
     if (stats) *stats = FilterStats{0, 0, 0, FootprintFilter::Mode::Mean};
     const float r = lattice_.r;
     if (!f.valid || !detail::usablePoint3(p, r)) return 0.0f;
     const detail::PlaneFootprint fp = detail::planeFootprint(plane_, f, M, options);
     if (stats) stats->mode = fp.mode;
     if (fp.mode == FootprintFilter::Mode::Mean) return 0.0f;
-    if (fp.mode == FootprintFilter::Mode::Unfiltered) return evaluate(p);
+    if (fp.mode == FootprintFilter::Mode::Unfiltered) {
+        return scalar ? evaluateScalar(p) : evaluate(p);
+    }
+    if (!scalar) {
+        detail::Job3D job;
+        job.kind = detail::Job3DKind::SlicedFiltered;
+        job.p = p;
+        job.t = f.t;
+        job.b = f.b;
+        job.n = f.n;
+        job.magnitude = lattice_.magnitude;
+        job.direction = direction_;
+        job.footprint = &fp;
+        return detail::evaluate3D(lattice_, job, stats);
+    }
 
     const FootprintFilter::Coefficients& c = fp.c;
     const bool fixed = lattice_.orientation == ImpulseOrientation::Fixed;

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "solid_internal.h"
+#include "surface_simd.h"
 
 namespace gabor {
 namespace {
@@ -89,13 +90,47 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
     return static_cast<float>(params_.K) * sum;
 }
 
-float SurfaceNoise::evaluate(const SurfacePoint& s) const { return evaluateScalar(s); }
+namespace {
+
+// The job of a surface evaluation in frame f (fast path).
+detail::Job3D surfaceJob(const GaborParams& p, const detail::Lattice3D& l,
+                         const detail::PlaneFrame& f, glm::vec3 x) {
+    detail::Job3D job;
+    job.p = x;
+    job.t = f.t;
+    job.b = f.b;
+    job.n = f.n;
+    job.K = static_cast<float>(p.K);
+    job.piA2 = static_cast<float>(std::numbers::pi * p.a * p.a);
+    job.magnitude = l.magnitude;
+    job.fx0 = l.magnitude * std::cos(l.fixedAngle);
+    job.fy0 = l.magnitude * std::sin(l.fixedAngle);
+    return job;
+}
+
+}  // namespace
+
+float SurfaceNoise::evaluate(const SurfacePoint& s) const {
+    const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
+    if (!f.valid || !detail::usablePoint3(s.p, lattice_.r)) return 0.0f;
+    detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
+    job.kind = detail::Job3DKind::SurfaceUnfiltered;
+    return detail::evaluate3D(lattice_, job, nullptr);
+}
 
 float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
                                      const FilterOptions& options, FilterStats* stats) const {
     const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
     const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
-    return filteredInFrame(s, f, M, options, stats);
+    return filteredInFrame(s, f, M, options, stats, false);
+}
+
+float SurfaceNoise::evaluateFilteredScalar(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
+                                           const FilterOptions& options,
+                                           FilterStats* stats) const {
+    const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
+    const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
+    return filteredInFrame(s, f, M, options, stats, true);
 }
 
 float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, const TangentFrame& frame,
@@ -103,19 +138,27 @@ float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, const TangentFrame& 
                                      FilterStats* stats) const {
     const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
     const glm::dmat2 Mf = f.valid ? detail::planeJacobian(f, frame, M) : glm::dmat2(0.0);
-    return filteredInFrame(s, f, Mf, options, stats);
+    return filteredInFrame(s, f, Mf, options, stats, false);
 }
 
 float SurfaceNoise::filteredInFrame(const SurfacePoint& s, const detail::PlaneFrame& f,
                                     const glm::dmat2& M, const FilterOptions& options,
-                                    FilterStats* stats) const {
+                                    FilterStats* stats, bool scalar) const {
     if (stats) *stats = FilterStats{0, 0, 0, FootprintFilter::Mode::Mean};
     const float r = lattice_.r;
     if (!f.valid || !detail::usablePoint3(s.p, r)) return 0.0f;
     const detail::PlaneFootprint fp = detail::planeFootprint(plane_, f, M, options);
     if (stats) stats->mode = fp.mode;
     if (fp.mode == FootprintFilter::Mode::Mean) return 0.0f;
-    if (fp.mode == FootprintFilter::Mode::Unfiltered) return evaluate(s);
+    if (fp.mode == FootprintFilter::Mode::Unfiltered) {
+        return scalar ? evaluateScalar(s) : evaluate(s);
+    }
+    if (!scalar) {
+        detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
+        job.kind = detail::Job3DKind::SurfaceFiltered;
+        job.footprint = &fp;
+        return detail::evaluate3D(lattice_, job, stats);
+    }
 
     const FootprintFilter::Coefficients& c = fp.c;
     const float fx0 = lattice_.magnitude * std::cos(lattice_.fixedAngle);

@@ -113,10 +113,14 @@ public:
     // tangentJacobian()); the result does not depend on the frame, up to float rounding.
     float evaluateSliced(const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M,
                          const FilterOptions& options = {}, FilterStats* stats = nullptr) const;
+    // The filtered sum one impulse at a time with no SIMD: the reference of the fast path.
+    float evaluateSlicedScalar(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
+                               const FilterOptions& options = {},
+                               FilterStats* stats = nullptr) const;
 
 private:
     float slicedInFrame(glm::vec3 p, const detail::PlaneFrame& frame, const glm::dmat2& M,
-                        const FilterOptions& options, FilterStats* stats) const;
+                        const FilterOptions& options, FilterStats* stats, bool scalar) const;
 
     SolidParams params_;
     detail::Lattice3D lattice_;

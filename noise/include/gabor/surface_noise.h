@@ -66,11 +66,15 @@ public:
     // value does not depend on which frame, up to float rounding.
     float evaluateFiltered(const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M,
                            const FilterOptions& options = {}, FilterStats* stats = nullptr) const;
+    // The filtered sum one impulse at a time with no SIMD: the reference of the fast path.
+    float evaluateFilteredScalar(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
+                                 const FilterOptions& options = {},
+                                 FilterStats* stats = nullptr) const;
 
 private:
     float filteredInFrame(const SurfacePoint& s, const detail::PlaneFrame& frame,
-                          const glm::dmat2& M, const FilterOptions& options,
-                          FilterStats* stats) const;
+                          const glm::dmat2& M, const FilterOptions& options, FilterStats* stats,
+                          bool scalar) const;
 
     GaborParams params_;
     detail::Lattice3D lattice_;

@@ -1,0 +1,492 @@
+// Per-target SIMD code of surface, sliced and solid noise: 3D cell seeds, Poisson counts and
+// impulses drawn in vector lanes (LCG jump-ahead), gathering the impulses that pass the first
+// cut (the sphere |d| < r, or the filtered support ellipsoid), and the kernel sums. Included once
+// per Highway target through foreach_target.h (by surface_fast.cpp).
+//
+// As in the 2D fast paths (noise_simd-inl.h, whose seeds, Poisson and sin/cos pieces are reused
+// here), every quantity the scalar reference compares against a cut (offsets, |d|^2, the frame
+// coordinates and the envelope exponent u) is computed with the same float operations in the same
+// order and without contraction, so both keep and drop the same impulses; values differ by the
+// rounding of exp, cos, sin and of the sum's order.
+
+#if defined(GABOR_SURFACE_SIMD_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef GABOR_SURFACE_SIMD_INL_H_
+#undef GABOR_SURFACE_SIMD_INL_H_
+#else
+#define GABOR_SURFACE_SIMD_INL_H_
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include "noise_simd-inl.h"
+#include "solid_internal.h"
+#include "surface_simd.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace gabor::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Cells whose streams are drawn together; their impulses are gathered and summed per batch.
+inline constexpr std::size_t kCellBatch = 64;
+
+// ------------------------------------------------------------------ seeds
+
+HWY_INLINE VU Spread3V(VU v) {
+    const DU du;
+    v = hn::And(v, hn::Set(du, 0x3ffu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<16>(v)), hn::Set(du, 0x030000ffu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<8>(v)), hn::Set(du, 0x0300f00fu));
+    v = hn::And(hn::Or(v, hn::ShiftLeft<4>(v)), hn::Set(du, 0x030c30c3u));
+    return hn::And(hn::Or(v, hn::ShiftLeft<2>(v)), hn::Set(du, 0x09249249u));
+}
+
+// cellSeed3D (gabor/random.h) of cells (x, y, z) in lanes.
+HWY_INLINE VU CellSeeds3DV(const Lattice3D& l, VU x, VU y, VU z) {
+    const DU du;
+    const VU offset = hn::Set(du, l.seed);
+    VU s;
+    if (l.seeding == Seeding::Paper) {
+        s = hn::Add(hn::Or(hn::Or(Spread3V(x), hn::ShiftLeft<1>(Spread3V(y))),
+                           hn::ShiftLeft<2>(Spread3V(z))),
+                    offset);
+    } else {
+        const VU golden = hn::Set(du, 0x9e3779b1u);
+        VU h = MixBitsV(du, hn::Add(z, offset));
+        h = MixBitsV(du, hn::Xor(y, hn::Mul(h, golden)));
+        h = MixBitsV(du, hn::Xor(x, hn::Mul(h, golden)));
+        s = MixBitsV(du, hn::Add(h, offset));
+    }
+    return hn::IfThenElse(hn::Eq(s, hn::Zero(du)), hn::Set(du, 1u), s);
+}
+
+// seeds[i] for i < n, and 0 (an empty stream) up to the next multiple of kMaxLanes; the cell
+// arrays must be readable that far.
+HWY_INLINE void CellSeeds3D(const Lattice3D& l, const std::int32_t* HWY_RESTRICT cx,
+                            const std::int32_t* HWY_RESTRICT cy,
+                            const std::int32_t* HWY_RESTRICT cz, std::size_t n,
+                            std::uint32_t* HWY_RESTRICT seeds) {
+    const DU du;
+    const std::size_t lanes = hn::Lanes(du);
+    const std::size_t end = (n + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+    for (std::size_t i = 0; i < end; i += lanes) {
+        const VU x = hn::LoadU(du, reinterpret_cast<const std::uint32_t*>(cx + i));
+        const VU y = hn::LoadU(du, reinterpret_cast<const std::uint32_t*>(cy + i));
+        const VU z = hn::LoadU(du, reinterpret_cast<const std::uint32_t*>(cz + i));
+        const auto valid = hn::FirstN(du, i < n ? n - i : 0);
+        hn::StoreU(hn::IfThenElseZero(valid, CellSeeds3DV(l, x, y, z)), du, seeds + i);
+    }
+}
+
+// ------------------------------------------------------------------ impulses
+
+// The draws of a block of up to Lanes impulses of one cell, as drawImpulse makes them; the
+// positions stay the integers float(state) = u 2^32, turned into offsets by OffsetTimesR.
+struct Block3D {
+    VF u32, v32, w32;
+    VF weight, magnitude, o0, o1;
+    MF valid;
+};
+
+template <ImpulseOrientation kO, bool kMag>
+constexpr int drawsPerImpulse3D() {
+    return 4 + (kMag ? 1 : 0) +
+           (kO == ImpulseOrientation::Sphere ? 2 : kO == ImpulseOrientation::PlaneAngle ? 1 : 0);
+}
+
+template <ImpulseOrientation kO, bool kMag, class Sink>
+HWY_INLINE void DrawCell3D(const Lattice3D& l, std::uint32_t state, int count, Sink&& sink) {
+    const DF df;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    const JumpTable3D& jump = kJumpTables3D[drawsPerImpulse3D<kO, kMag>() - 4];
+    const std::uint32_t stride = jump.stride[lanes];
+    auto draw = [&](VU base, int component) {
+        return hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[component])));
+    };
+    const VF scale = hn::Set(df, 0x1p-32f);
+    // lo + span u as uniformSpan computes it (no fusion); -1 + 2 u as one exact-product FMA.
+    auto span = [&](VF u32, float lo, float width) {
+        return hn::Add(hn::Set(df, lo), hn::Mul(hn::Set(df, width), hn::Mul(u32, scale)));
+    };
+    auto signedUnit = [&](VF u32) {
+        return hn::MulAdd(u32, hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
+    };
+    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
+        const VU base = hn::Set(du, state);
+        Block3D b;
+        b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
+        b.u32 = draw(base, 0);
+        b.v32 = draw(base, 1);
+        b.w32 = draw(base, 2);
+        b.weight = signedUnit(draw(base, 3));
+        int k = 4;
+        if constexpr (kMag) {
+            b.magnitude = span(draw(base, k++), l.magnitudeLo, l.magnitudeSpan);
+        } else {
+            b.magnitude = hn::Set(df, l.magnitude);
+        }
+        b.o0 = hn::Zero(df);
+        b.o1 = hn::Zero(df);
+        if constexpr (kO == ImpulseOrientation::Sphere) {
+            b.o0 = signedUnit(draw(base, k));
+            b.o1 = hn::Mul(hn::Set(df, kTwoPiF), hn::Mul(draw(base, k + 1), scale));
+        } else if constexpr (kO == ImpulseOrientation::PlaneAngle) {
+            b.o0 = span(draw(base, k), l.angleLo, l.angleSpan);
+        }
+        sink(b);
+        state *= stride;
+    }
+}
+
+// Impulses gathered from a batch of cells: (a0, a1, a2, a3) = (dx, dy, dz, |d|^2) for the
+// sphere cut, (x, y, h, u) for the ellipsoid cut, plus the draws, padded with zero weights.
+struct Gathered {
+    float* a[4];
+    float* weight;
+    float* magnitude;
+    float* o0;
+    float* o1;
+    std::size_t count = 0, padded = 0;
+};
+
+HWY_INLINE Gathered Buffers(Scratch3D& s, std::size_t capacity) {
+    Gathered g;
+    g.a[0] = s.a0.ensure(capacity);
+    g.a[1] = s.a1.ensure(capacity);
+    g.a[2] = s.a2.ensure(capacity);
+    g.a[3] = s.a3.ensure(capacity);
+    g.weight = s.weight.ensure(capacity);
+    g.magnitude = s.magnitude.ensure(capacity);
+    g.o0 = s.o0.ensure(capacity);
+    g.o1 = s.o1.ensure(capacity);
+    return g;
+}
+
+// Draws every impulse of the batch's cells and keeps those inside the first cut. kEllipsoid:
+// pi d_t^T Q d_t + pi a^2 h^2 < cutRelative in the job's frame; else |d|^2 < r^2.
+template <ImpulseOrientation kO, bool kMag, bool kEllipsoid>
+HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, std::size_t cells,
+                            Gathered& g) {
+    const DF df;
+    const std::int32_t* counts = s.counts.data();
+    const std::uint32_t* states = s.states.data();
+    const float* ox = s.ox.data();
+    const float* oy = s.oy.data();
+    const float* oz = s.oz.data();
+    const VF r = hn::Set(df, l.r);
+    const VF r2 = hn::Set(df, l.r * l.r);
+    const VF tx = hn::Set(df, job.t.x), ty = hn::Set(df, job.t.y), tz = hn::Set(df, job.t.z);
+    const VF bx = hn::Set(df, job.b.x), by = hn::Set(df, job.b.y), bz = hn::Set(df, job.b.z);
+    const VF nx = hn::Set(df, job.n.x), ny = hn::Set(df, job.n.y), nz = hn::Set(df, job.n.z);
+    const FootprintFilter::Coefficients* c = kEllipsoid ? &job.footprint->c : nullptr;
+    const VF qxx = hn::Set(df, kEllipsoid ? c->qxx : 0.0f);
+    const VF qxy2 = hn::Set(df, kEllipsoid ? 2.0f * c->qxy : 0.0f);
+    const VF qyy = hn::Set(df, kEllipsoid ? c->qyy : 0.0f);
+    const VF piA2 = hn::Set(df, kEllipsoid ? job.footprint->piA2 : 0.0f);
+    const VF cutRelative = hn::Set(df, kEllipsoid ? c->cutRelative : 0.0f);
+    std::size_t n = g.count;
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+        if (counts[cell] == 0) continue;
+        const VF vox = hn::Set(df, ox[cell]), voy = hn::Set(df, oy[cell]), voz = hn::Set(df, oz[cell]);
+        DrawCell3D<kO, kMag>(l, states[cell], counts[cell], [&](const Block3D& b) {
+            const VF dx = OffsetTimesR(vox, b.u32, r);
+            const VF dy = OffsetTimesR(voy, b.v32, r);
+            const VF dz = OffsetTimesR(voz, b.w32, r);
+            VF q0, q1, q2, q3;
+            MF keep;
+            if constexpr (kEllipsoid) {
+                // As glm::dot: (dx tx + dy ty) + dz tz; u as the scalar evaluators write it.
+                q0 = hn::Add(hn::Add(hn::Mul(dx, tx), hn::Mul(dy, ty)), hn::Mul(dz, tz));
+                q1 = hn::Add(hn::Add(hn::Mul(dx, bx), hn::Mul(dy, by)), hn::Mul(dz, bz));
+                q2 = hn::Add(hn::Add(hn::Mul(dx, nx), hn::Mul(dy, ny)), hn::Mul(dz, nz));
+                q3 = hn::Add(hn::Add(hn::Add(hn::Mul(hn::Mul(qxx, q0), q0),
+                                             hn::Mul(hn::Mul(qxy2, q0), q1)),
+                                     hn::Mul(hn::Mul(qyy, q1), q1)),
+                             hn::Mul(hn::Mul(piA2, q2), q2));
+                keep = hn::And(b.valid, hn::Lt(q3, cutRelative));
+            } else {
+                q0 = dx;
+                q1 = dy;
+                q2 = dz;
+                q3 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+                keep = hn::And(b.valid, hn::Lt(q3, r2));
+            }
+            AppendSelected(q0, keep, g.a[0] + n);
+            AppendSelected(q1, keep, g.a[1] + n);
+            AppendSelected(q2, keep, g.a[2] + n);
+            AppendSelected(q3, keep, g.a[3] + n);
+            AppendSelected(b.weight, keep, g.weight + n);
+            if constexpr (kMag) AppendSelected(b.magnitude, keep, g.magnitude + n);
+            if constexpr (kO != ImpulseOrientation::Fixed) AppendSelected(b.o0, keep, g.o0 + n);
+            if constexpr (kO == ImpulseOrientation::Sphere) AppendSelected(b.o1, keep, g.o1 + n);
+            n += hn::CountTrue(df, keep);
+        });
+    }
+    g.count = n;
+}
+
+// ------------------------------------------------------------------ kernel sums
+
+struct Dir3 {
+    VF x, y, z;
+};
+
+// The unit vector of a Sphere draw (z, azimuth), as sphereDirection.
+HWY_INLINE Dir3 SphereDir(VF z, VF azimuth) {
+    const DF df;
+    VF sine, cosine;
+    SinCos(azimuth, sine, cosine);
+    const VF rho = hn::Sqrt(hn::Max(hn::Zero(df), hn::Sub(hn::Set(df, 1.0f), hn::Mul(z, z))));
+    return {hn::Mul(rho, cosine), hn::Mul(rho, sine), z};
+}
+
+HWY_INLINE VF Dot(const Dir3& a, VF x, VF y, VF z) {
+    return hn::Add(hn::Add(hn::Mul(a.x, x), hn::Mul(a.y, y)), hn::Mul(a.z, z));
+}
+
+// The in-plane frequency (fx, fy) of surface kernels in the job's frame and their weight w s
+// (s = |v_t| for Sphere draws); ok is false where v is parallel to n.
+template <ImpulseOrientation kO>
+HWY_INLINE void SurfaceFrequency(const Job3D& job, VF w, VF mag, VF o0, VF o1, VF& fx, VF& fy,
+                                 VF& amp, MF& ok) {
+    const DF df;
+    if constexpr (kO == ImpulseOrientation::Sphere) {
+        const Dir3 v = SphereDir(o0, o1);
+        const VF vx = Dot(v, hn::Set(df, job.t.x), hn::Set(df, job.t.y), hn::Set(df, job.t.z));
+        const VF vy = Dot(v, hn::Set(df, job.b.x), hn::Set(df, job.b.y), hn::Set(df, job.b.z));
+        const VF s2 = hn::Add(hn::Mul(vx, vx), hn::Mul(vy, vy));
+        ok = hn::Gt(s2, hn::Zero(df));
+        const VF sv = hn::Sqrt(hn::Max(s2, hn::Set(df, 1e-30f)));
+        fx = hn::Div(hn::Mul(mag, vx), sv);
+        fy = hn::Div(hn::Mul(mag, vy), sv);
+        amp = hn::Mul(w, sv);
+    } else if constexpr (kO == ImpulseOrientation::PlaneAngle) {
+        VF sine, cosine;
+        SinCos(o0, sine, cosine);
+        fx = hn::Mul(mag, cosine);
+        fy = hn::Mul(mag, sine);
+        amp = w;
+        ok = hn::Eq(w, w);
+    } else {
+        fx = hn::Set(df, job.fx0);
+        fy = hn::Set(df, job.fy0);
+        amp = w;
+        ok = hn::Eq(w, w);
+    }
+}
+
+// K-free sum over the gathered impulses of one job kind; `kept` counts the kernels inside every
+// cut (filtered kinds).
+template <Job3DKind kKind, ImpulseOrientation kO, bool kMag>
+HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& kept) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const VF twoPi = hn::Set(df, kTwoPiF);
+    const VF nx = hn::Set(df, job.n.x), ny = hn::Set(df, job.n.y), nz = hn::Set(df, job.n.z);
+    const VF tx = hn::Set(df, job.t.x), ty = hn::Set(df, job.t.y), tz = hn::Set(df, job.t.z);
+    const VF bx = hn::Set(df, job.b.x), by = hn::Set(df, job.b.y), bz = hn::Set(df, job.b.z);
+    constexpr bool kFiltered =
+        kKind == Job3DKind::SurfaceFiltered || kKind == Job3DKind::SlicedFiltered;
+    const FootprintFilter::Coefficients* c = kFiltered ? &job.footprint->c : nullptr;
+    VF sum = hn::Zero(df);
+    std::size_t keptCount = 0;
+    for (std::size_t i = 0; i < g.padded; i += lanes) {
+        const VF a0 = hn::Load(df, g.a[0] + i), a1 = hn::Load(df, g.a[1] + i);
+        const VF a2 = hn::Load(df, g.a[2] + i), a3 = hn::Load(df, g.a[3] + i);
+        const VF w = hn::Load(df, g.weight + i);
+        const VF mag = kMag ? hn::Load(df, g.magnitude + i) : hn::Set(df, job.magnitude);
+        const VF o0 = kO != ImpulseOrientation::Fixed ? hn::Load(df, g.o0 + i) : hn::Zero(df);
+        const VF o1 = kO == ImpulseOrientation::Sphere ? hn::Load(df, g.o1 + i) : hn::Zero(df);
+        if constexpr (kKind == Job3DKind::SurfaceUnfiltered) {
+            // (a0, a1, a2, a3) = (dx, dy, dz, |d|^2).
+            const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
+            VF amp, phase;
+            MF ok;
+            if constexpr (kO == ImpulseOrientation::Sphere) {
+                // Frame-free, as evaluateScalar: v_t . d_t = v.d - (v.n)(d.n), |v_t|^2 = |v|^2 - (v.n)^2.
+                const Dir3 v = SphereDir(o0, o1);
+                const VF m = mag;
+                const VF vn = Dot(v, nx, ny, nz);
+                const VF s2 = hn::Sub(Dot(v, v.x, v.y, v.z), hn::Mul(vn, vn));
+                const VF sv = hn::Sqrt(hn::Max(s2, hn::Set(df, 1e-30f)));
+                const VF along = hn::Sub(Dot(v, a0, a1, a2),
+                                         hn::Mul(vn, hn::Add(hn::Add(hn::Mul(a0, nx), hn::Mul(a1, ny)),
+                                                             hn::Mul(a2, nz))));
+                // Where v is parallel to n the phase is meaningless (maybe not even finite): the
+                // lane is selected away after the product, so no NaN can reach the sum.
+                phase = hn::Div(hn::Mul(hn::Mul(twoPi, m), along), sv);
+                ok = hn::Gt(s2, hn::Zero(df));
+                amp = hn::Mul(w, sv);
+            } else {
+                const VF dt = hn::Add(hn::Add(hn::Mul(a0, tx), hn::Mul(a1, ty)), hn::Mul(a2, tz));
+                const VF db = hn::Add(hn::Add(hn::Mul(a0, bx), hn::Mul(a1, by)), hn::Mul(a2, bz));
+                VF fx, fy;
+                SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy, amp, ok);
+                phase = hn::Mul(twoPi, hn::Add(hn::Mul(fx, dt), hn::Mul(fy, db)));
+            }
+            sum = hn::Add(sum, hn::IfThenElseZero(ok, hn::Mul(hn::Mul(amp, env), hn::Cos(df, phase))));
+        } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
+            const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
+            const VF m = mag;
+            Dir3 v;
+            if constexpr (kO == ImpulseOrientation::Sphere) {
+                v = SphereDir(o0, o1);
+            } else {
+                v = {hn::Set(df, job.direction.x), hn::Set(df, job.direction.y),
+                     hn::Set(df, job.direction.z)};
+            }
+            const VF phase = hn::Mul(hn::Mul(twoPi, m), Dot(v, a0, a1, a2));
+            sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), hn::Cos(df, phase)));
+        } else {
+            // (a0, a1, a2, a3) = (x, y, h, u): frame coordinates and the envelope exponent.
+            VF fx, fy, amp, extraPhase = hn::Zero(df);
+            MF ok;
+            if constexpr (kKind == Job3DKind::SurfaceFiltered) {
+                SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy,
+                                     amp, ok);
+            } else {
+                const VF m = mag;
+                Dir3 v;
+                if constexpr (kO == ImpulseOrientation::Sphere) {
+                    v = SphereDir(o0, o1);
+                } else {
+                    v = {hn::Set(df, job.direction.x), hn::Set(df, job.direction.y),
+                         hn::Set(df, job.direction.z)};
+                }
+                const Dir3 F{hn::Mul(m, v.x), hn::Mul(m, v.y), hn::Mul(m, v.z)};
+                fx = Dot(F, tx, ty, tz);
+                fy = Dot(F, bx, by, bz);
+                extraPhase = hn::Mul(hn::Mul(twoPi, Dot(F, nx, ny, nz)), a2);
+                amp = w;
+                ok = hn::Eq(w, w);
+            }
+            const VF e = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c->mxx), fx), fx),
+                                         hn::Mul(hn::Mul(hn::Set(df, 2.0f * c->mxy), fx), fy)),
+                                 hn::Mul(hn::Mul(hn::Set(df, c->myy), fy), fy));
+            const VF t = hn::Add(a3, e);
+            const MF keep = hn::And(hn::And(ok, hn::Lt(t, hn::Set(df, c->cutAbsolute))),
+                                    hn::FirstN(df, i < g.count ? g.count - i : 0));
+            keptCount += hn::CountTrue(df, keep);
+            const VF px = hn::Add(hn::Mul(hn::Set(df, c->gxx), fx), hn::Mul(hn::Set(df, c->gxy), fy));
+            const VF py = hn::Add(hn::Mul(hn::Set(df, c->gxy), fx), hn::Mul(hn::Set(df, c->gyy), fy));
+            const VF phase = hn::Add(hn::Add(hn::Mul(px, a0), hn::Mul(py, a1)), extraPhase);
+            const VF value = hn::Mul(hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f)))),
+                                     hn::Cos(df, phase));
+            sum = hn::Add(sum, hn::IfThenElseZero(keep, hn::Mul(amp, value)));
+        }
+    }
+    kept += keptCount;
+    return hn::GetLane(hn::SumOfLanes(df, sum));
+}
+
+// ------------------------------------------------------------------ one evaluation
+
+template <ImpulseOrientation kO, bool kMag>
+HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, FilterStats* stats) {
+    const bool filtered =
+        job.kind == Job3DKind::SurfaceFiltered || job.kind == Job3DKind::SlicedFiltered;
+    const std::size_t batchSlots = kCellBatch + kMaxLanes;
+    std::int32_t* cx = s.cx.ensure(batchSlots);
+    std::int32_t* cy = s.cy.ensure(batchSlots);
+    std::int32_t* cz = s.cz.ensure(batchSlots);
+    float* ox = s.ox.ensure(batchSlots);
+    float* oy = s.oy.ensure(batchSlots);
+    float* oz = s.oz.ensure(batchSlots);
+    s.counts.ensure(batchSlots);
+    s.seeds.ensure(batchSlots);
+    s.states.ensure(batchSlots);
+    const std::size_t capacity =
+        kCellBatch * static_cast<std::size_t>(l.cap) + 2 * NeighbourhoodImpulses::kImpulseBlock +
+        2 * kMaxLanes;
+    Gathered g = Buffers(s, capacity);
+
+    NoiseConstants poisson;  // what PoissonCounts reads
+    poisson.expMinusMean = l.expMinusMean;
+    poisson.cap = l.cap;
+
+    float sum = 0.0f;
+    std::size_t cells = 0, impulses = 0, kept = 0;
+    std::size_t batch = 0;
+    auto flush = [&] {
+        if (batch == 0) return;
+        for (std::size_t i = batch; i < batch + kMaxLanes; ++i) cx[i] = cy[i] = cz[i] = 0;
+        CellSeeds3D(l, cx, cy, cz, batch, s.seeds.data());
+        PoissonCounts(poisson, s.seeds.data(), batch, s.counts.data(), s.states.data());
+        for (std::size_t i = 0; i < batch; ++i) impulses += static_cast<std::size_t>(s.counts.data()[i]);
+        cells += batch;
+        g.count = 0;
+        if (filtered) {
+            GatherBatch<kO, kMag, true>(l, job, s, batch, g);
+        } else {
+            GatherBatch<kO, kMag, false>(l, job, s, batch, g);
+        }
+        g.padded = (g.count + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+        for (float* a : {g.a[0], g.a[1], g.a[2], g.a[3], g.weight, g.magnitude, g.o0, g.o1}) {
+            ZeroTail(a, g.count, g.padded);
+        }
+        switch (job.kind) {
+            case Job3DKind::SurfaceUnfiltered:
+                sum += SumKernels<Job3DKind::SurfaceUnfiltered, kO, kMag>(job, g, kept);
+                break;
+            case Job3DKind::SurfaceFiltered:
+                sum += SumKernels<Job3DKind::SurfaceFiltered, kO, kMag>(job, g, kept);
+                break;
+            case Job3DKind::SolidUnfiltered:
+                sum += SumKernels<Job3DKind::SolidUnfiltered, kO, kMag>(job, g, kept);
+                break;
+            case Job3DKind::SlicedFiltered:
+                sum += SumKernels<Job3DKind::SlicedFiltered, kO, kMag>(job, g, kept);
+                break;
+        }
+        batch = 0;
+    };
+    auto add = [&](glm::ivec3 cell, glm::vec3 o) {
+        cx[batch] = cell.x;
+        cy[batch] = cell.y;
+        cz[batch] = cell.z;
+        ox[batch] = o.x;
+        oy[batch] = o.y;
+        oz[batch] = o.z;
+        if (++batch == kCellBatch) flush();
+    };
+    if (filtered) {
+        forEachSupportCell3D(job.p, l.r, *job.footprint, add);
+    } else {
+        forEachNearCell(locate(job.p, l.r), add);
+    }
+    flush();
+    if (stats) {
+        stats->cells = static_cast<int>(cells);
+        stats->impulses = static_cast<int>(impulses);
+        stats->kernels = static_cast<int>(kept);
+    }
+    return (filtered ? job.footprint->c.amplitude : job.K) * sum;
+}
+
+HWY_INLINE float Evaluate3DImpl(const Lattice3D& l, const Job3D& job, Scratch3D& s,
+                                FilterStats* stats) {
+    switch (l.orientation) {
+        case ImpulseOrientation::Fixed:
+            return l.drawsMagnitude ? EvaluateT<ImpulseOrientation::Fixed, true>(l, job, s, stats)
+                                    : EvaluateT<ImpulseOrientation::Fixed, false>(l, job, s, stats);
+        case ImpulseOrientation::Sphere:
+            return l.drawsMagnitude ? EvaluateT<ImpulseOrientation::Sphere, true>(l, job, s, stats)
+                                    : EvaluateT<ImpulseOrientation::Sphere, false>(l, job, s, stats);
+        case ImpulseOrientation::PlaneAngle:
+            return l.drawsMagnitude
+                       ? EvaluateT<ImpulseOrientation::PlaneAngle, true>(l, job, s, stats)
+                       : EvaluateT<ImpulseOrientation::PlaneAngle, false>(l, job, s, stats);
+    }
+    return 0.0f;
+}
+
+}  // namespace gabor::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // GABOR_SURFACE_SIMD_INL_H_
