@@ -2,6 +2,8 @@
 // to a multi-layer EXR and a PNG preview. Every flag is checked, the environment read, the
 // outputs probed and the scene loaded before any pixel is traced; Ctrl-C stops the render
 // between tiles and writes what is done, marked partial.
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -120,6 +122,22 @@ void checkCrop(const std::vector<int>& c, int width, int height) {
     if (c[0] < 0 || c[1] < 0 || c[2] > width || c[3] > height || c[0] >= c[2] || c[1] >= c[3]) {
         fail(fmt::format("--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}",
                          c[0], c[1], c[2], c[3], width, height));
+    }
+}
+
+// The film and its output copies take about this much memory per pixel; a resolution the
+// machine cannot hold is refused up front rather than failing with bad_alloc mid-way.
+constexpr double kBytesPerPixel = sizeof(double) * 10 + 12 + 4 * (12 + 3) * 2;
+
+void checkMemory(const PixelRect& window, int width, int height) {
+    const double need = kBytesPerPixel * window.width() * window.height();
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || pageSize <= 0) return;
+    const double have = static_cast<double>(pages) * static_cast<double>(pageSize);
+    if (need > 0.8 * have) {
+        fail(fmt::format("--res {} {}: the film needs about {:.1f} GB, more than this machine's "
+                         "{:.1f} GB allow (render a --crop at a time)",
+                         width, height, need / 1e9, have / 1e9));
     }
 }
 
@@ -273,6 +291,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         checkCrop(o.crop, width, height);
         window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
     }
+    checkMemory(window, width, height);
     const Camera camera = fileCamera ? *fileCamera
                                      : defaultCamera(scene.worldBounds,
                                                      static_cast<float>(width) / static_cast<float>(height));

@@ -73,7 +73,13 @@ TEST(RenderCli, BadInputIsRefusedWithOneLineAndNoOutput) {
         {{"no_such_scene.gltf"}, "no_such_scene.gltf"},
         {{"-o", "picture.png"}, "-o"},
     };
-    for (const BadCase& c : cases) {
+    std::vector<BadCase> all = cases;
+    // A resolution the machine cannot hold in memory (about 57 GB of film at 16384^2) is
+    // refused before any allocation; only checkable where memory is below that.
+    if (static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * ::sysconf(_SC_PAGE_SIZE) < 60e9) {
+        all.push_back({{"--res", "16384", "16384"}, "--res"});
+    }
+    for (const BadCase& c : all) {
         ScratchFolder dir("render_bad");
         // Write into a folder that does not exist yet: a refused run must not create it.
         Args args = renderArgs(c.args);
