@@ -128,8 +128,10 @@ glm::dmat2 planeJacobian(const PlaneFrame& f, const TangentFrame& caller, const 
 // Everything of a filtered surface evaluation that depends on the footprint alone: the 2D
 // filter's coefficients (FootprintFilter, in the plane frame), pi a^2 for the weight in h, and
 // the support ellipsoid {pi a^2 h^2 + pi d_t^T Q d_t < S} that bounds the kept kernels, as its
-// world bounding box and three slabs (its axes n, e1, e2, widened by a cell's half-diagonal)
-// that cull cells.
+// world bounding box, its three axes (n, e1, e2) with their semi-axes, and its largest semi-axis.
+// A cell is visited only if it meets the box, the slab |x . axis| <= semi-axis of every axis, and
+// the ball of the largest semi-axis: the slabs cut long thin ellipsoids down to their cells, the
+// ball round ones.
 struct PlaneFootprint {
     FootprintFilter::Mode mode = FootprintFilter::Mode::Mean;
     FootprintFilter::Coefficients c{};
@@ -137,6 +139,7 @@ struct PlaneFootprint {
     glm::dvec3 halfExtent{0.0};
     glm::dvec3 axis[3]{};
     double reach[3]{};
+    double radius = 0.0;
 };
 
 PlaneFootprint planeFootprint(const GaborNoise& plane, const PlaneFrame& f, const glm::dmat2& M,
@@ -165,6 +168,15 @@ void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn
         lo[a] = static_cast<int>(std::floor(frac[a] - e));
         hi[a] = static_cast<int>(std::floor(frac[a] + e));
     }
+    // A cell (a cube of side r) meets the slab |x . a| <= R iff its centre c has |c . a| <= R +
+    // (r / 2) |a|_1, the cube's half-width along a.
+    double reach[3];
+    for (int s = 0; s < 3; ++s) {
+        const glm::dvec3 a = fp.axis[s];
+        reach[s] = fp.reach[s] + 0.5 * r * (std::abs(a.x) + std::abs(a.y) + std::abs(a.z)) +
+                   1e-6 * r;
+    }
+    const double ball2 = fp.radius * fp.radius * (1.0 + 1e-5) + 1e-6 * r * r;
     for (int j = lo[J]; j <= hi[J]; ++j) {
         for (int i = lo[I]; i <= hi[I]; ++i) {
             // Cell centre minus p, noise units, at k = 0; the k-th cell adds k r along K.
@@ -177,15 +189,24 @@ void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn
                 const double along = glm::dot(c0, fp.axis[s]);
                 const double slope = r * fp.axis[s][K];
                 if (std::abs(slope) < 1e-12 * r) {
-                    if (std::abs(along) > fp.reach[s]) kHi = kLo - 1.0;
+                    if (std::abs(along) > reach[s]) kHi = kLo - 1.0;
                     continue;
                 }
-                double k0 = (-fp.reach[s] - along) / slope, k1 = (fp.reach[s] - along) / slope;
+                double k0 = (-reach[s] - along) / slope, k1 = (reach[s] - along) / slope;
                 if (k0 > k1) std::swap(k0, k1);
                 kLo = std::max(kLo, std::ceil(k0));
                 kHi = std::min(kHi, std::floor(k1));
             }
+            // Squared distance from p to the column's boxes in the two fixed axes.
+            auto gap = [&](double lowCorner) {  // box [lowCorner, lowCorner + r] around 0
+                return lowCorner > 0.0 ? lowCorner : std::max(0.0, -(lowCorner + r));
+            };
+            const double gI = gap(c0[I] - 0.5 * r), gJ = gap(c0[J] - 0.5 * r);
+            const double columnGap2 = gI * gI + gJ * gJ;
+            if (columnGap2 > ball2) continue;
             for (int k = static_cast<int>(kLo); k <= static_cast<int>(kHi); ++k) {
+                const double gK = gap(c0[K] - 0.5 * r + k * r);
+                if (columnGap2 + gK * gK > ball2) continue;
                 glm::ivec3 d(0);
                 d[I] = i;
                 d[J] = j;

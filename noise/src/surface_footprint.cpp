@@ -42,15 +42,14 @@ PlaneFootprint planeFootprint(const GaborNoise& plane, const PlaneFrame& f, cons
     const glm::dvec3 t(f.t), b(f.b), n(f.n);
     const glm::dvec3 e1 = std::cos(theta) * t + std::sin(theta) * b;
     const glm::dvec3 e2 = -std::sin(theta) * t + std::cos(theta) * b;
-    // A cell meets a slab |x . axis| <= R only if its centre is within R + half its diagonal.
-    const double cellRadius = 0.5 * std::sqrt(3.0) * plane.radius() * (1.0 + 1e-5);
-    const double hReach = std::sqrt(s) / a;
+    const double margin = 1.0 + 1e-6;  // for the float rounding of offsets and cuts
     fp.axis[0] = n;
     fp.axis[1] = e1;
     fp.axis[2] = e2;
-    fp.reach[0] = hReach + cellRadius;
-    fp.reach[1] = std::sqrt(s * l1) + cellRadius;
-    fp.reach[2] = std::sqrt(s * l2) + cellRadius;
+    fp.reach[0] = std::sqrt(s) / a * margin;
+    fp.reach[1] = std::sqrt(s * l1) * margin;
+    fp.reach[2] = std::sqrt(s * l2) * margin;
+    fp.radius = std::max(fp.reach[0], fp.reach[1]);
     // Bounding box of the ellipsoid s R diag(P, 1/a^2) R^T, R = [t b n]: half-extent sqrt(E_kk).
     for (int k = 0; k < 3; ++k) {
         const double ekk = pxx * t[k] * t[k] + 2.0 * pxy * t[k] * b[k] + pyy * b[k] * b[k] +

@@ -277,6 +277,114 @@ TEST(SurfaceFilter, ResultDoesNotDependOnTheTangentFrame) {
     }
 }
 
+// The whole filtered sum against an independent one in double: every impulse of a wide box of
+// cells, its kernel filtered by gabor::filterKernel in an independent frame, times
+// exp(-pi a^2 h^2) (and, sliced, the phase 2 pi F_n h), with the evaluators' cuts (relative:
+// pi a^2 h^2 + pi d^T Q d < -ln 0.05; absolute: the kernel's envelope >= 0.01 K). Footprints
+// from round to grazing (60:1, tilted out of every axis) exercise the support walk, which must
+// not miss a cell: a missed kernel would show as a difference of 0.01 to 1 K. Agreement within
+// 1e-4 sigma (float rounding; a kernel within rounding of a cut could flip, which these points
+// do not have).
+double independentFiltered(const GaborParams& gp, bool sliced, bool frameFree, double K,
+                           const std::vector<Impulse3D>& impulses, glm::dvec3 p,
+                           const PlaneBasis& f, glm::dvec3 dx, glm::dvec3 dy) {
+    const double a = gp.a, sigmaP = 0.5;
+    const glm::dmat2 M(glm::dot(dx, f.t), glm::dot(dx, f.b), glm::dot(dy, f.t), glm::dot(dy, f.b));
+    const glm::dmat2 S = footprintCovariance(M, sigmaP);
+    double sum = 0.0;
+    for (const Impulse3D& imp : impulses) {
+        const glm::dvec3 d = p - imp.position;
+        const glm::dvec2 dt(glm::dot(d, f.t), glm::dot(d, f.b));
+        const double h = glm::dot(d, f.n);
+        glm::dvec2 F;
+        double amp = imp.weight, phase0 = 0.0;
+        if (sliced) {
+            const glm::dvec3 F3 = imp.magnitude * imp.direction;
+            F = glm::dvec2(glm::dot(F3, f.t), glm::dot(F3, f.b));
+            phase0 = kTwoPi * glm::dot(F3, f.n) * h;
+        } else if (frameFree) {
+            const glm::dvec2 vt(glm::dot(imp.direction, f.t), glm::dot(imp.direction, f.b));
+            const double sv = glm::length(vt);
+            if (sv == 0.0) continue;
+            F = imp.magnitude * vt / sv;
+            amp *= sv;
+        } else {
+            F = imp.magnitude * glm::dvec2(std::cos(imp.angle), std::sin(imp.angle));
+        }
+        const FilteredKernel k = filterKernel(K, a, F, S);
+        const double eh = std::numbers::pi * a * a * h * h;
+        const double u = std::numbers::pi * glm::dot(dt, k.envelope * dt);
+        if (eh + u >= -std::log(0.05)) continue;
+        if (k.amplitude * std::exp(-eh - u) < 0.01 * std::abs(K)) continue;
+        sum += amp * k.amplitude * std::exp(-eh - u) *
+               std::cos(kTwoPi * glm::dot(k.frequency, dt) + phase0);
+    }
+    return sum;
+}
+
+TEST(SurfaceFilter, MatchesAnIndependentSumOfFilteredKernels) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> pos(-500.0, 500.0), angle(0.0, kTwoPi);
+    struct Shape {
+        double s1, s2;
+    };
+    const Shape shapes[] = {{0.2, 0.2}, {0.7, 0.3}, {1.5, 0.1}, {3.0, 0.05}};
+    double worst = 0.0;
+    int cases = 0;
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams gp = surfaceParams(mode);
+        const SurfaceNoise noise(gp);
+        const double r = noise.radius();
+        const double sigma = std::sqrt(analyticSurfaceVariance(gp));
+        for (const Shape& shape : shapes) {
+            const glm::dvec3 n = randomUnit(rng);
+            const PlaneBasis f = planeBasis(n, kField);
+            glm::dvec3 dx, dy;
+            footprint(f, shape.s1 * r, shape.s2 * r, angle(rng), dx, dy);
+            const glm::dvec3 p(pos(rng), pos(rng), pos(rng));
+            FilterStats stats;
+            const float v =
+                noise.evaluateFiltered(point(p, n), glm::vec3(dx), glm::vec3(dy), {}, &stats);
+            if (stats.mode != FootprintFilter::Mode::Filtered) continue;
+            const int reach = static_cast<int>(std::ceil(2.0 * shape.s1 + 1.0)) + 1;
+            const double ref = independentFiltered(gp, false, !noise.usesDirection(), gp.K,
+                                                   impulsesAround(noise, p, reach), p, f, dx, dy);
+            EXPECT_LT(std::abs(v - ref), 1e-4 * sigma)
+                << modeName(mode) << " footprint " << shape.s1 << " x " << shape.s2 << ": " << v
+                << " vs " << ref << " (" << stats.kernels << " kernels)";
+            worst = std::max(worst, std::abs(v - ref) / sigma);
+            ++cases;
+        }
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidParams sp = solidParams(type);
+        const SolidNoise noise(sp);
+        const double r = noise.radius();
+        const double sigma = std::sqrt(analyticSolidVariance(sp));
+        for (const Shape& shape : shapes) {
+            const glm::dvec3 n = randomUnit(rng);
+            const PlaneBasis f = planeBasis(n, randomUnit(rng));
+            glm::dvec3 dx, dy;
+            footprint(f, shape.s1 * r, shape.s2 * r, angle(rng), dx, dy);
+            const glm::dvec3 p(pos(rng), pos(rng), pos(rng));
+            FilterStats stats;
+            const float v =
+                noise.evaluateSliced(point(p, n), glm::vec3(dx), glm::vec3(dy), {}, &stats);
+            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
+            const int reach = static_cast<int>(std::ceil(2.0 * shape.s1 + 1.0)) + 1;
+            const double ref = independentFiltered(sp.noise, true, false, sp.noise.K,
+                                                   impulsesAround(noise, p, reach), p, f, dx, dy);
+            EXPECT_LT(std::abs(v - ref), 1e-4 * sigma)
+                << "sliced " << toString(type) << " footprint " << shape.s1 << " x " << shape.s2
+                << ": " << v << " vs " << ref << " (" << stats.kernels << " kernels)";
+            worst = std::max(worst, std::abs(v - ref) / sigma);
+            ++cases;
+        }
+    }
+    std::printf("  %d cases, worst difference %.2g sigma\n", cases, worst);
+    EXPECT_GE(cases, 20);
+}
+
 // The filtered value is the footprint's Gaussian average of the unfiltered noise on the plane:
 // 10^4 samples at p + sigma_p (dpdx sx + dpdy sy), sx, sy ~ N(0, 1), of an independent double
 // reference built from cellImpulses(). The closed form filters the untruncated kernels, so both
