@@ -117,8 +117,8 @@ TEST(RenderNoiseCli, BadOverlayOrFilterIsOneLineAndNoFile) {
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
         EXPECT_EQ(r.err.rfind("gabortrace: error: ", 0), 0u);
         for (const std::string& m : c.mentions) EXPECT_NE(r.err.find(m), std::string::npos) << m;
-        const std::vector<std::string> expected =
-            c.overlayText.empty() ? std::vector<std::string>{} : std::vector<std::string>{"bad.json"};
+        std::vector<std::string> expected;
+        if (!c.overlayText.empty()) expected.push_back("bad.json");
         EXPECT_EQ(dir.entries(), expected);  // no image, no folder left behind
     }
 }

@@ -5,7 +5,11 @@
 // and the example scene under scenes/ loading.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -562,7 +566,9 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
          {"materials[1].normalTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can "
           "stand in only for baseColorTexture and metallicRoughnessTexture"}},
         {"material-level unknown slot",
-         [&](json& d) { d["materials"][1]["extensions"][kExt]["emissiveTexture"] = {{"noise", 0}}; },
+         [&](json& d) {
+             d["materials"][1]["extensions"][kExt]["emissiveTexture"] = {{"noise", 0}};
+         },
          {"materials[1].extensions.GABORTRACE_gabor_noise.emissiveTexture: unknown field"}},
         {"material-level out of range",
          [&](json& d) {
@@ -571,7 +577,9 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
          {"materials[1].extensions.GABORTRACE_gabor_noise.baseColorTexture.noise: index 7 out of "
           "range"}},
         {"both places",
-         [&](json& d) { d["materials"][0]["extensions"][kExt]["baseColorTexture"] = {{"noise", 1}}; },
+         [&](json& d) {
+             d["materials"][0]["extensions"][kExt]["baseColorTexture"] = {{"noise", 1}};
+         },
          {"materials[0].extensions.GABORTRACE_gabor_noise.baseColorTexture: baseColorTexture "
           "already takes its noise from its textureInfo's extension"}},
     };
@@ -633,6 +641,24 @@ TEST(NoiseExtension, ExampleSceneLoads) {
     EXPECT_EQ(s.noises[1].definition().output.kind, NoiseOutput::Kind::Ramp);
     EXPECT_EQ(s.noises[2].definition().output.kind, NoiseOutput::Kind::Range);
     EXPECT_EQ(s.noises[0].definition().params.type, gabor::NoiseType::Anisotropic);
+}
+
+// DESIGN.md section 7: the project's scenes pass the Khronos glTF-Validator. Runs when node
+// and the gltf-validator package (on NODE_PATH) are there, skips otherwise.
+TEST(NoiseExtension, ExampleScenePassesTheKhronosValidator) {
+    if (std::system("command -v node > /dev/null 2>&1") != 0) GTEST_SKIP() << "no node";
+    const std::string command = "node " GABORTRACE_SOURCE_DIR "/tests/renderer/validate_gltf.js "
+                                GABORTRACE_SOURCE_DIR "/scenes/noise-example.gltf 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string output;
+    char buffer[512];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    const int status = ::pclose(pipe);
+    ASSERT_TRUE(WIFEXITED(status)) << output;
+    if (WEXITSTATUS(status) == 77) GTEST_SKIP() << output;
+    EXPECT_EQ(WEXITSTATUS(status), 0) << output;
+    EXPECT_NE(output.find(": 0 errors, 0 warnings"), std::string::npos) << output;
 }
 
 }  // namespace
