@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     };
     add(gabortrace::cli::registerNoiseCommand(app));
     add(gabortrace::cli::registerRenderCommand(app));
+    add(gabortrace::cli::registerPlaneCommand(app));
 
     try {
         app.parse(argc, argv);

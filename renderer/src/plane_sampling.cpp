@@ -46,14 +46,12 @@ double inverseNormalCdf(double p) {
     return p < 0.5 ? x : -x;
 }
 
-void pixelFilterOffsets(int i, int j, int n, std::uint32_t seed, double sigma,
-                        std::vector<glm::dvec2>& out) {
-    out.resize(static_cast<std::size_t>(std::max(n, 0)));
-    if (n <= 0) return;
-    // Two independent 32-bit hashes of (pixel, n, seed) for the shift.
-    const std::uint32_t h0 = gabor::mixBits(static_cast<std::uint32_t>(i) * 0x9e3779b1u ^
-                                            gabor::mixBits(static_cast<std::uint32_t>(j) + seed));
-    const std::uint32_t h1 = gabor::mixBits(h0 ^ gabor::mixBits(static_cast<std::uint32_t>(n)));
+std::vector<glm::dvec2> pixelFilterOffsets(int n, std::uint32_t seed, double sigma) {
+    std::vector<glm::dvec2> out(static_cast<std::size_t>(std::max(n, 0)));
+    if (n <= 0) return out;
+    // Two independent 32-bit hashes of (n, seed) for the shift.
+    const std::uint32_t h1 =
+        gabor::mixBits(gabor::mixBits(seed + 0x3c6ef372u) ^ static_cast<std::uint32_t>(n));
     const std::uint32_t h2 = gabor::mixBits(h1 + 0x68e31da4u);
     const double s1 = unit(h1), s2 = unit(h2);
     // Keep Phi^-1 finite: a coordinate of exactly 0 would map to -inf.
@@ -67,6 +65,7 @@ void pixelFilterOffsets(int i, int j, int n, std::uint32_t seed, double sigma,
             sigma * glm::dvec2(inverseNormalCdf(std::clamp(u, lo, hi)),
                                inverseNormalCdf(std::clamp(v, lo, hi)));
     }
+    return out;
 }
 
 }  // namespace gabortrace

@@ -30,7 +30,7 @@ TEST(PlaneSampling, InverseNormalCdfInvertsTheCdf) {
     EXPECT_TRUE(std::isnan(inverseNormalCdf(1.5)));
 }
 
-// Over many pixels, the sample mean, variance and x-y correlation of n offsets scatter far
+// Over many seeds, the sample mean, variance and x-y correlation of n offsets scatter far
 // less than for n independent draws (for which each normalised figure below is 1): the set is
 // stratified, and it has the filter's moments.
 TEST(PlaneSampling, OffsetsHaveTheFilterMomentsAndLowDiscrepancy) {
@@ -40,7 +40,7 @@ TEST(PlaneSampling, OffsetsHaveTheFilterMomentsAndLowDiscrepancy) {
         double meanErr = 0.0, varErr = 0.0, crossErr = 0.0;
         const int pixels = 100;
         for (int p = 0; p < pixels; ++p) {
-            pixelFilterOffsets(p, 7, n, 1, sigma, s);
+            s = pixelFilterOffsets(n, static_cast<std::uint32_t>(p), sigma);
             ASSERT_EQ(s.size(), static_cast<std::size_t>(n));
             double m = 0.0, v = 0.0, c = 0.0;
             for (const auto& o : s) {
@@ -62,12 +62,12 @@ TEST(PlaneSampling, OffsetsHaveTheFilterMomentsAndLowDiscrepancy) {
     }
 }
 
-TEST(PlaneSampling, OneSamplePerPixelIsARandomGaussianDraw) {
+TEST(PlaneSampling, OneSampleIsARandomGaussianDraw) {
     std::vector<glm::dvec2> s;
     double sum = 0.0, sum2 = 0.0;
-    const int pixels = 20000;
+    const int pixels = 20000;  // seeds
     for (int p = 0; p < pixels; ++p) {
-        pixelFilterOffsets(p % 200, p / 200, 1, 9, 1.0, s);
+        s = pixelFilterOffsets(1, static_cast<std::uint32_t>(p), 1.0);
         sum += s[0].x + s[0].y;
         sum2 += s[0].x * s[0].x + s[0].y * s[0].y;
     }
@@ -76,15 +76,14 @@ TEST(PlaneSampling, OneSamplePerPixelIsARandomGaussianDraw) {
     EXPECT_NEAR(sum2 / n, 1.0, 4.0 * std::sqrt(2.0 / n));
 }
 
-TEST(PlaneSampling, OffsetsDependOnlyOnPixelCountAndSeed) {
-    std::vector<glm::dvec2> a, b, c, d;
-    pixelFilterOffsets(10, 20, 16, 5, 0.5, a);
-    pixelFilterOffsets(10, 20, 16, 5, 0.5, b);
-    pixelFilterOffsets(11, 20, 16, 5, 0.5, c);
-    pixelFilterOffsets(10, 20, 16, 6, 0.5, d);
+TEST(PlaneSampling, OffsetsDependOnlyOnCountAndSeed) {
+    const auto a = pixelFilterOffsets(16, 5, 0.5), b = pixelFilterOffsets(16, 5, 0.5);
     EXPECT_EQ(a, b);
-    EXPECT_NE(a, c);
-    EXPECT_NE(a, d);
+    EXPECT_NE(a, pixelFilterOffsets(16, 6, 0.5));
+    // Different counts get different shifts, so a 4-sample set is not the 16-sample one's start.
+    const auto c = pixelFilterOffsets(4, 5, 0.5);
+    EXPECT_NE(c[0], a[0]);
+    EXPECT_TRUE(pixelFilterOffsets(0, 5, 0.5).empty());
 }
 
 }  // namespace
