@@ -145,6 +145,18 @@ struct PlaneFootprint {
 PlaneFootprint planeFootprint(const GaborNoise& plane, const PlaneFrame& f, const glm::dmat2& M,
                               const FilterOptions& options);
 
+// floor and ceil of a double already clamped to a small integer range: plain conversions, since
+// without SSE4.1 std::floor and std::ceil are library calls, and the walk makes several per
+// column of cells.
+inline int floorSmall(double x) {
+    const int i = static_cast<int>(x);
+    return i - (static_cast<double>(i) > x ? 1 : 0);
+}
+inline int ceilSmall(double x) {
+    const int i = static_cast<int>(x);
+    return i + (static_cast<double>(i) < x ? 1 : 0);
+}
+
 // Calls fn(cell, o) for every cell that can hold an impulse of the support, o being the point's
 // offset from the cell's corner in cell units. Columns run along the world axis closest to n, so
 // that a flat ellipsoid costs its footprint in cells, not its bounding box.
@@ -170,43 +182,60 @@ void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn
     }
     // A cell (a cube of side r) meets the slab |x . a| <= R iff its centre c has |c . a| <= R +
     // (r / 2) |a|_1, the cube's half-width along a.
-    double reach[3];
+    // Along the column the centre moves by r axis[K] per cell: slope[s], and its inverse
+    // (none where the slab is parallel to the column).
+    double reach[3], slope[3], invSlope[3];
     for (int s = 0; s < 3; ++s) {
         const glm::dvec3 a = fp.axis[s];
         reach[s] = fp.reach[s] + 0.5 * r * (std::abs(a.x) + std::abs(a.y) + std::abs(a.z)) +
                    1e-6 * r;
+        slope[s] = r * a[K];
+        invSlope[s] = std::abs(slope[s]) < 1e-12 * r ? 0.0 : 1.0 / slope[s];
     }
     const double ball2 = fp.radius * fp.radius * (1.0 + 1e-5) + 1e-6 * r * r;
+    const double invR2 = 1.0 / r;
+    // The slabs only pay for themselves when the ellipsoid is far from round.
+    const bool slabs = fp.reach[2] < 0.7 * fp.radius;
+    // Distance from 0 to the interval [low, low + r] (a cell's extent along one axis).
+    auto gap = [r](double low) { return low > 0.0 ? low : std::max(0.0, -(low + r)); };
     for (int j = lo[J]; j <= hi[J]; ++j) {
+        const double lowJ = (j - frac[J]) * r;
+        const double gJ = gap(lowJ);
+        if (gJ * gJ > ball2) continue;
         for (int i = lo[I]; i <= hi[I]; ++i) {
-            // Cell centre minus p, noise units, at k = 0; the k-th cell adds k r along K.
-            glm::dvec3 c0(0.0);
-            c0[I] = (i + 0.5 - frac[I]) * r;
-            c0[J] = (j + 0.5 - frac[J]) * r;
-            c0[K] = (0.5 - frac[K]) * r;
-            double kLo = lo[K], kHi = hi[K];
-            for (int s = 0; s < 3 && kLo <= kHi; ++s) {
-                const double along = glm::dot(c0, fp.axis[s]);
-                const double slope = r * fp.axis[s][K];
-                if (std::abs(slope) < 1e-12 * r) {
-                    if (std::abs(along) > reach[s]) kHi = kLo - 1.0;
-                    continue;
-                }
-                double k0 = (-reach[s] - along) / slope, k1 = (reach[s] - along) / slope;
-                if (k0 > k1) std::swap(k0, k1);
-                kLo = std::max(kLo, std::ceil(k0));
-                kHi = std::min(kHi, std::floor(k1));
-            }
-            // Squared distance from p to the column's boxes in the two fixed axes.
-            auto gap = [&](double lowCorner) {  // box [lowCorner, lowCorner + r] around 0
-                return lowCorner > 0.0 ? lowCorner : std::max(0.0, -(lowCorner + r));
-            };
-            const double gI = gap(c0[I] - 0.5 * r), gJ = gap(c0[J] - 0.5 * r);
+            const double lowI = (i - frac[I]) * r;
+            const double gI = gap(lowI);
             const double columnGap2 = gI * gI + gJ * gJ;
             if (columnGap2 > ball2) continue;
-            for (int k = static_cast<int>(kLo); k <= static_cast<int>(kHi); ++k) {
-                const double gK = gap(c0[K] - 0.5 * r + k * r);
-                if (columnGap2 + gK * gK > ball2) continue;
+            // Cells k of the column meeting the ball: [lowK + k r, lowK + (k + 1) r] within
+            // `rest` of 0 along K.
+            const double rest = std::sqrt(ball2 - columnGap2);
+            const double lowK = -frac[K] * r;
+            int kLo = std::max(lo[K], ceilSmall(std::clamp((-rest - lowK) * invR2 - 1.0,
+                                                           lo[K] - 1.0, hi[K] + 1.0)));
+            int kHi = std::min(hi[K], floorSmall(std::clamp((rest - lowK) * invR2, lo[K] - 1.0,
+                                                            hi[K] + 1.0)));
+            if (slabs) {
+                // Cell centre minus p, noise units, at k = 0; the k-th cell adds k r along K.
+                glm::dvec3 c0(0.0);
+                c0[I] = lowI + 0.5 * r;
+                c0[J] = lowJ + 0.5 * r;
+                c0[K] = lowK + 0.5 * r;
+                for (int s = 0; s < 3 && kLo <= kHi; ++s) {
+                    const double along = glm::dot(c0, fp.axis[s]);
+                    if (invSlope[s] == 0.0) {
+                        if (std::abs(along) > reach[s]) kHi = kLo - 1;
+                        continue;
+                    }
+                    double k0 = (-reach[s] - along) * invSlope[s];
+                    double k1 = (reach[s] - along) * invSlope[s];
+                    if (k0 > k1) std::swap(k0, k1);
+                    // Clamped into [kLo - 1, kHi + 1] first, so the conversions stay in range.
+                    kLo = std::max(kLo, ceilSmall(std::clamp(k0, kLo - 1.0, kHi + 1.0)));
+                    kHi = std::min(kHi, floorSmall(std::clamp(k1, kLo - 1.0, kHi + 1.0)));
+                }
+            }
+            for (int k = kLo; k <= kHi; ++k) {
                 glm::ivec3 d(0);
                 d[I] = i;
                 d[J] = j;
