@@ -87,10 +87,15 @@ struct LatticePoint {
     glm::ivec3 cell;
     glm::vec3 frac;
 };
+// p must be usable (usablePoint3), so p / r converts to int exactly.
 inline LatticePoint locate(glm::vec3 p, float r) {
     const glm::vec3 pc = p / r;
-    const glm::vec3 base = glm::floor(pc);
-    return {glm::ivec3(base), pc - base};
+    glm::ivec3 cell;
+    for (int k = 0; k < 3; ++k) {
+        const int i = static_cast<int>(pc[k]);  // floor without a library call
+        cell[k] = i - (static_cast<float>(i) > pc[k] ? 1 : 0);
+    }
+    return {cell, pc - glm::vec3(cell)};
 }
 
 // Offsets of the 3 x 3 x 3 cells around a point that can hold an impulse within r of it: the
