@@ -99,8 +99,8 @@ TEST(SlicedVariance, OnAPlaneMatchesTheClosedForm) {
         const double filtered = analyticSlicedVariance(sp, f.n, dpdx, dpdy);
         ASSERT_LT(filtered, 0.8 * unfiltered) << "the footprint must matter";
         Accumulator plain, blurred;
-        for (int j = 0; j < 120; ++j) {
-            for (int i = 0; i < 120; ++i) {
+        for (int j = 0; j < 160; ++j) {
+            for (int i = 0; i < 160; ++i) {
                 const glm::dvec3 x = kOrigin + 3.0 * r * (double(i) * f.t + double(j) * f.b);
                 const SurfacePoint pt{glm::vec3(x), glm::vec3(f.n), glm::vec3(0.0f)};
                 plain.add(noise.evaluateSliced(pt, glm::vec3(0.0f), glm::vec3(0.0f)));
