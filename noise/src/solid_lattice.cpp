@@ -28,10 +28,6 @@ Lattice3D makeLattice(const GaborParams& p, ImpulseOrientation orientation) {
     l.angleLo = static_cast<float>(p.w0Min);
     l.angleSpan = static_cast<float>(p.w0Max) - l.angleLo;
     l.fixedAngle = static_cast<float>(p.w0);
-    l.drawsPerImpulse = 4 + (l.drawsMagnitude ? 1 : 0) +
-                        (orientation == ImpulseOrientation::Sphere       ? 2
-                         : orientation == ImpulseOrientation::PlaneAngle ? 1
-                                                                         : 0);
     return l;
 }
 

@@ -70,11 +70,7 @@ SolidNoise::SolidNoise(const SolidParams& params)
                                                         ? ImpulseOrientation::Fixed
                                                         : ImpulseOrientation::Sphere)),
       direction_(unitOrZero(params.direction)),
-      plane_(planeParams(params)) {
-    lattice_.fixedX = direction_.x;
-    lattice_.fixedY = direction_.y;
-    lattice_.fixedZ = direction_.z;
-}
+      plane_(planeParams(params)) {}
 
 void SolidNoise::cellImpulses(glm::ivec3 cell, CellImpulses3D& out) const {
     detail::drawCell(lattice_, cell, out);

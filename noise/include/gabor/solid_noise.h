@@ -56,9 +56,7 @@ struct Lattice3D {
     float magnitude = 0.0f;                         // when not drawn
     float magnitudeLo = 0.0f, magnitudeSpan = 0.0f;  // band-limited: lo + span u
     float angleLo = 0.0f, angleSpan = 0.0f;          // PlaneAngle: lo + span u
-    float fixedAngle = 0.0f;                        // Fixed, in the tangent plane
-    float fixedX = 0.0f, fixedY = 0.0f, fixedZ = 1.0f;  // Fixed, in 3D
-    int drawsPerImpulse = 4;
+    float fixedAngle = 0.0f;                        // surface noise, Fixed: w0 in the plane
 };
 
 Lattice3D makeLattice(const GaborParams& params, ImpulseOrientation orientation);
