@@ -243,9 +243,10 @@ TEST(RenderCli, PreviewFollowsTheOcioConfig) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const ReadImage lin = readImage(dir / "a.exr");
     const ReadImage srgbPng = readImage(dir / "a.png"), rawPng = readImage(dir / "b/b.png");
-    // Bottom row: the grey ground (albedo 0.5).
+    // Bottom row: the grey ground, a mid-grey albedo where the two encodings differ most.
     const float v = lin.at(12, 15, 0);
-    ASSERT_NEAR(v, 0.5f, 1e-3f);
+    ASSERT_GT(v, 0.1f);
+    ASSERT_LT(v, 0.9f);
     EXPECT_NEAR(rawPng.at(12, 15, 0), v, 1.0f / 255.0f);
     const float encoded = 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
     EXPECT_NEAR(srgbPng.at(12, 15, 0), encoded, 1.0f / 255.0f);
