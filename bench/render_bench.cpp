@@ -360,6 +360,10 @@ BENCHMARK(BM_PrimaryBareIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime
 BENCHMARK(BM_BounceIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BounceIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PathTrace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The same with the process's CPU time (all threads) as the clock: rays per CPU-second at
+// 2 threads over 1 thread is the parallel efficiency, which other jobs on the machine do
+// not distort the way they distort wall-clock scaling (idle spinning counts against it).
+BENCHMARK(BM_PathTrace)->Name("BM_PathTraceCpu")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 BENCHMARK(BM_InstancingTrace)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DefaultSceneLevels)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_InstancingBuild)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
