@@ -33,16 +33,22 @@ CameraRay RenderCamera::generateRay(glm::vec2 film) const {
     const float sx = (2.0f * film.x / width_ - 1.0f) * halfWidth_;
     const float sy = (1.0f - 2.0f * film.y / height_) * halfHeight_;
     CameraRay ray;
+    const glm::vec3 ex = (2.0f * halfWidth_ / width_) * right_;
+    const glm::vec3 ey = (-2.0f * halfHeight_ / height_) * up_;
     if (type_ == Camera::Type::Perspective) {
         const glm::vec3 d = sx * right_ + sy * up_ + forward_;
         const float len = glm::length(d);
         ray.origin = position_;
         ray.direction = d / len;
         ray.tMin = znear_ * len;  // the near plane is at depth znear along the axis
+        ray.dDdx = (ex - ray.direction * glm::dot(ray.direction, ex)) / len;
+        ray.dDdy = (ey - ray.direction * glm::dot(ray.direction, ey)) / len;
     } else {
         ray.origin = position_ + sx * right_ + sy * up_;
         ray.direction = forward_;
         ray.tMin = 0.0f;  // glTF's orthographic znear may be 0; rays start on the lens plane
+        ray.dOdx = ex;
+        ray.dOdy = ey;
     }
     return ray;
 }

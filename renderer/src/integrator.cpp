@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "gabortrace/bsdf.h"
+#include "gabortrace/ray_differentials.h"
 #include "gabortrace/sampling.h"
 
 namespace gabortrace {
@@ -51,6 +52,22 @@ bool cameraHit(const RenderContext& ctx, const CameraRay& ray, PixelSampler& sam
     return ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, key, hit);
 }
 
+// The camera ray's differentials, scaled for the sample count.
+RayDifferential cameraDifferential(const RenderContext& ctx, const CameraRay& ray) {
+    RayDifferential rd{ray.origin, ray.direction, ray.dOdx, ray.dOdy, ray.dDdx, ray.dDdy};
+    scaleDifferentials(rd, ctx.differentialScale);
+    return rd;
+}
+
+// Fills the surface point's uv Jacobians (what texture filtering reads) from `ray`.
+TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferential& ray,
+                                   SurfacePoint& sp) {
+    const TextureContext tc = textureContext(ctx.scene, sp, ray);
+    sp.uvJacobian[0] = tc.J[0];
+    sp.uvJacobian[1] = tc.J[1];
+    return tc;
+}
+
 SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const CameraRay& ray,
                           PixelSampler& sampler, const PrimaryHit* primary) {
     SampleResult r;
@@ -58,7 +75,8 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     RayHit hit;
     r.rays = 1;
     if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
-    const SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
+    SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
+    attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
     const ShadingInputs sh = ctx.materials.evaluate(sp);
     r.hit = true;
     r.albedo = sh.baseColor;
@@ -90,6 +108,11 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
     float tMin = cameraRay.tMin;
     float prevPdf = 0.0f;
     glm::vec3 prevPosition(0.0f);
+    // Ray differentials along the path: exact through mirror reflections, ray cones after
+    // rough bounces (ray_differentials.h); the camera's angular spread per pixel seeds them.
+    RayDifferential rd = cameraDifferential(ctx, cameraRay);
+    const float cameraSpread = glm::length(rd.dDdy);
+    bool haveDifferentials = true;
 
     for (int depth = 0;; ++depth) {
         sampler.startVertex(depth);
@@ -111,7 +134,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             }
             break;
         }
-        const SurfacePoint sp = ctx.geometry.at(hit, dir);
+        SurfacePoint sp = ctx.geometry.at(hit, dir);
+        TextureContext tc;
+        if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
         const ShadingInputs sh = ctx.materials.evaluate(sp);
         if (depth == 0) {
             r.hit = true;
@@ -176,6 +201,20 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         origin = offsetRayOrigin(sp.position, ng, wiWorld);
         dir = wiWorld;
         tMin = 0.0f;
+        if (haveDifferentials && tc.hasDifferentials) {
+            // A sample along the mirror direction of the shading normal is a perfect
+            // specular bounce: transfer exactly; anything else widens like a ray cone.
+            if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
+                tc.normal = sh.normal;
+                rd = reflectDifferential(rd, tc);
+            } else {
+                rd = roughBounceDifferential(tc, origin, wiWorld, cameraSpread, sh.roughness);
+            }
+            rd.origin = origin;
+            rd.direction = wiWorld;
+        } else {
+            haveDifferentials = false;
+        }
 
         if (depth >= 2) {
             sampler.setDimension(vertexBase + kRouletteDimension);

@@ -14,13 +14,9 @@ glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
     return {t.x, t.y};
 }
 
-// d(uv)/d(pixel) of uv set `set` at the shading point. Ray differentials (issue 5, section 1)
-// are to provide it; until they do it is zero, which evaluates noise textures unfiltered.
-glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) {
-    (void)sp;
-    (void)set;
-    return glm::mat2(0.0f);
-}
+// d(uv)/d(pixel) of uv set `set` at the shading point, from the ray differentials (zero where
+// the integrator has none, which evaluates textures unfiltered).
+glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) { return sp.uvJacobian[set & 1]; }
 
 }  // namespace
 
@@ -46,7 +42,9 @@ glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp,
                                  ColorEncoding enc) const {
     if (ref.noise >= 0) return sampleNoise(ref, sp, uvJacobianAt(sp, ref.texCoord & 1));
     if (!ref.present()) return glm::vec4(1.0f);
-    return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc);
+    // KHR_texture_transform maps the footprint by its linear part.
+    return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc,
+                            glm::mat2(ref.uvTransform) * uvJacobianAt(sp, ref.texCoord & 1));
 }
 
 glm::vec4 MaterialSystem::sampleNoise(const TextureRef& ref, const SurfacePoint& sp,

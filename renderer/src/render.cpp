@@ -8,6 +8,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "gabortrace/ray_differentials.h"
 #include "gabortrace/sampling.h"
 
 namespace gabortrace {
@@ -49,9 +50,11 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
     }
 }
 
-Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
+Film renderImage(const RenderContext& context, const RenderSettings& settings,
                  const ProgressCallback& progress, const std::atomic<bool>* cancel,
                  RenderStats* stats) {
+    RenderContext ctx = context;
+    ctx.differentialScale = differentialScaleForSamples(settings.spp);
     if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.tileSize <= 0) {
         throw std::invalid_argument("renderImage: bad settings");
     }

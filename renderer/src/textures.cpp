@@ -157,7 +157,8 @@ TextureStore::~TextureStore() {
     if (impl_ && impl_->ts) OIIO::TextureSystem::destroy(impl_->ts, /*teardown_imagecache=*/true);
 }
 
-glm::vec4 TextureStore::lookup(int texture, glm::vec2 uv, ColorEncoding encoding) const {
+glm::vec4 TextureStore::lookup(int texture, glm::vec2 uv, ColorEncoding encoding,
+                               const glm::mat2& uvJacobian) const {
     if (texture < 0 || static_cast<std::size_t>(texture) >= impl_->entries.size()) {
         return glm::vec4(1.0f);
     }
@@ -168,8 +169,8 @@ glm::vec4 TextureStore::lookup(int texture, glm::vec2 uv, ColorEncoding encoding
     float rgba[4] = {1.0f, 1.0f, 1.0f, 1.0f};
     const int nc = std::min(e.channels, 4);
     float res[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-    if (!impl_->ts->texture(h, impl_->ts->get_perthread_info(), opt, uv.x, uv.y, 0.0f, 0.0f,
-                            0.0f, 0.0f, nc, res)) {
+    if (!impl_->ts->texture(h, impl_->ts->get_perthread_info(), opt, uv.x, uv.y, uvJacobian[0].x,
+                            uvJacobian[0].y, uvJacobian[1].x, uvJacobian[1].y, nc, res)) {
         (void)impl_->ts->geterror();
         return glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);  // magenta marks a failed lookup
     }

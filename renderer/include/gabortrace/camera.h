@@ -17,6 +17,8 @@ struct CameraRay {
     glm::vec3 origin{0.0f};
     glm::vec3 direction{0.0f, 0.0f, -1.0f};  // unit length
     float tMin = 0.0f;                       // the near plane along this ray
+    // Change of origin and direction per pixel in x and y (ray_differentials.h).
+    glm::vec3 dOdx{0.0f}, dOdy{0.0f}, dDdx{0.0f}, dDdy{0.0f};
 };
 
 class RenderCamera {

@@ -31,6 +31,8 @@ struct RenderContext {
     const MaterialSystem& materials;
     const LightSet& lights;
     const RenderCamera& camera;
+    // Scale of the camera rays' differentials: max(1/8, 1/sqrt(spp)), set by renderImage.
+    float differentialScale = 1.0f;
 };
 
 struct SampleResult {

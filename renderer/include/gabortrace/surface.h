@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/mat2x2.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -23,6 +24,8 @@ struct SurfacePoint {
     glm::vec3 geometricNormal{0.0f, 0.0f, 1.0f};  // unit, facing the incoming ray
     glm::vec3 shadingNormal{0.0f, 0.0f, 1.0f};    // unit, same side as geometricNormal
     glm::vec2 uv[2]{};
+    // d(uv)/d(pixel) per set from ray differentials (columns x, y); zero = unfiltered lookups.
+    glm::mat2 uvJacobian[2]{glm::mat2(0.0f), glm::mat2(0.0f)};
     glm::vec4 color{1.0f};
     glm::vec4 tangent{0.0f};  // world xyz + handedness; zero when the mesh has none
     // From TEXCOORD_0, filled only where a normal map has no tangents to go with it.

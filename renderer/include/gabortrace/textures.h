@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include <glm/mat2x2.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
@@ -24,8 +25,10 @@ public:
 
     // RGBA of texture `texture` (index into Scene::textures) at glTF uv (origin at the
     // image's top-left), with the texture's sampler. Grey images give grey RGB; images
-    // without alpha give alpha 1. Footprint-free for now (derivatives 0: finest level).
-    glm::vec4 lookup(int texture, glm::vec2 uv, ColorEncoding encoding) const;
+    // without alpha give alpha 1. uvJacobian (d(uv)/d(pixel), columns x and y) is the
+    // footprint OIIO filters over (dsdx, dtdx, dsdy, dtdy); zero = the finest level.
+    glm::vec4 lookup(int texture, glm::vec2 uv, ColorEncoding encoding,
+                     const glm::mat2& uvJacobian = glm::mat2(0.0f)) const;
 
     struct Impl;
 
