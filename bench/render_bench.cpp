@@ -8,6 +8,9 @@
 // Figures and command lines: docs/performance-renderer.md.
 #include <embree3/rtcore.h>
 
+#include <tbb/task_arena.h>
+
+#include <atomic>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -257,13 +260,25 @@ void BM_PathTrace(benchmark::State& state) {
     settings.threads = static_cast<int>(state.range(0));
     std::uint64_t rays = 0, samples = 0;
     std::uint64_t seed = 0;
+    // Tiles finished by each worker: shows whether the threads really ran side by side.
+    std::vector<std::atomic<std::uint64_t>> tiles(16);
+    const ProgressCallback countTiles = [&tiles](const RenderProgress&) {
+        const int t = tbb::this_task_arena::current_thread_index();
+        if (t >= 0 && t < 16) tiles[t].fetch_add(1, std::memory_order_relaxed);
+    };
     for (auto _ : state) {
         settings.seed = seed++;
         RenderStats stats;
-        renderImage(d.prepared->context(), settings, nullptr, nullptr, &stats);
+        renderImage(d.prepared->context(), settings, countTiles, nullptr, &stats);
         rays += stats.rays;
         samples += stats.samples;
     }
+    std::uint64_t total = 0, least = ~0ull;
+    for (int t = 0; t < settings.threads; ++t) {
+        total += tiles[t].load();
+        least = std::min<std::uint64_t>(least, tiles[t].load());
+    }
+    state.counters["leastThreadShare%"] = total ? 100.0 * least / total : 0.0;
     state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
     state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
     state.counters["rays/sample"] = static_cast<double>(rays) / static_cast<double>(samples);
