@@ -1,6 +1,7 @@
 // Material evaluation at a surface point: the glTF metallic-roughness inputs (factors times
 // textures times vertex colour), opacity for the alpha modes, emission, and the normal
-// after normal mapping. The BSDF (bsdf.h) is built from what this returns.
+// after normal mapping. The BSDF (bsdf.h) is built from what this returns. occlusionTexture
+// is not applied: baked ambient occlusion would darken what path tracing already occludes.
 #pragma once
 
 #include <cstdint>
