@@ -105,7 +105,9 @@ void run(benchmark::State& state, Kind kind, NoiseType type, int impulses) {
                 case Kind::Plane2DFiltered: acc += evaluateFiltered(plane, x, J2D); break;
                 case Kind::Surface: acc += surface.evaluate(q.s); break;
                 case Kind::SurfaceScalar: acc += surface.evaluateScalar(q.s); break;
-                case Kind::SurfaceFiltered: acc += surface.evaluateFiltered(q.s, q.dpdx, q.dpdy); break;
+                case Kind::SurfaceFiltered:
+                    acc += surface.evaluateFiltered(q.s, q.dpdx, q.dpdy);
+                    break;
                 case Kind::Solid: acc += solid.evaluate(q.s.p); break;
                 case Kind::SolidScalar: acc += solid.evaluateScalar(q.s.p); break;
                 case Kind::SlicedFiltered: acc += solid.evaluateSliced(q.s, q.dpdx, q.dpdy); break;

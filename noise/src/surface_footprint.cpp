@@ -35,8 +35,9 @@ PlaneFootprint planeFootprint(const GaborNoise& plane, const PlaneFrame& f, cons
     // A kept kernel has pi a^2 h^2 + pi d_t^T Q d_t below S, the smaller of the relative cut and
     // the absolute one less the smallest frequency term (FootprintFilter's own support bound;
     // adding the h term only shrinks each kernel's share of it).
-    const double S = std::min(-logOfOption(options.relativeCut),
-                              std::log(filter.maxAmplitudeRatio()) - logOfOption(options.minAmplitude));
+    const double S =
+        std::min(-logOfOption(options.relativeCut),
+                 std::log(filter.maxAmplitudeRatio()) - logOfOption(options.minAmplitude));
     const double s = std::max(S, 0.0) / kPi;
     // P = Q^-1 = I / a^2 + 2 pi Sigma_f, Sigma_f = sigma^2 M M^T: the in-plane ellipse d^T Q d <= s
     // has semi-axes sqrt(s lambda(P)) along P's eigenvectors; the h axis is sqrt(s) / a.

@@ -11,7 +11,9 @@
 namespace gabor {
 namespace {
 
-bool finite3(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite3(glm::dvec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 std::string describe(std::string_view name, glm::vec3 v, std::string_view requirement) {
     std::ostringstream s;

@@ -81,7 +81,8 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
                     break;
                 case ImpulseOrientation::PlaneAngle:
                     phase = detail::kTwoPiF * imp.magnitude *
-                            (std::cos(imp.o0) * glm::dot(d, f.t) + std::sin(imp.o0) * glm::dot(d, f.b));
+                            (std::cos(imp.o0) * glm::dot(d, f.t) +
+                             std::sin(imp.o0) * glm::dot(d, f.b));
                     break;
             }
             sum += amplitude * std::exp(-piA2 * d2) * std::cos(phase);

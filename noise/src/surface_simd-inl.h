@@ -193,7 +193,8 @@ HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, 
     std::size_t n = g.count;
     for (std::size_t cell = 0; cell < cells; ++cell) {
         if (counts[cell] == 0) continue;
-        const VF vox = hn::Set(df, ox[cell]), voy = hn::Set(df, oy[cell]), voz = hn::Set(df, oz[cell]);
+        const VF vox = hn::Set(df, ox[cell]), voy = hn::Set(df, oy[cell]);
+        const VF voz = hn::Set(df, oz[cell]);
         DrawCell3D<kO, kMag>(l, states[cell], counts[cell], [&](const Block3D& b) {
             const VF dx = OffsetTimesR(vox, b.u32, r);
             const VF dy = OffsetTimesR(voy, b.v32, r);
@@ -309,15 +310,15 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             VF amp, phase;
             MF ok;
             if constexpr (kO == ImpulseOrientation::Sphere) {
-                // Frame-free, as evaluateScalar: v_t . d_t = v.d - (v.n)(d.n), |v_t|^2 = |v|^2 - (v.n)^2.
+                // Frame-free, as evaluateScalar: v_t . d_t = v.d - (v.n)(d.n) and
+                // |v_t|^2 = |v|^2 - (v.n)^2.
                 const Dir3 v = SphereDir(o0, o1);
                 const VF m = mag;
                 const VF vn = Dot(v, nx, ny, nz);
                 const VF s2 = hn::Sub(Dot(v, v.x, v.y, v.z), hn::Mul(vn, vn));
                 const VF sv = hn::Sqrt(hn::Max(s2, hn::Set(df, 1e-30f)));
-                const VF along = hn::Sub(Dot(v, a0, a1, a2),
-                                         hn::Mul(vn, hn::Add(hn::Add(hn::Mul(a0, nx), hn::Mul(a1, ny)),
-                                                             hn::Mul(a2, nz))));
+                const VF dn = hn::Add(hn::Add(hn::Mul(a0, nx), hn::Mul(a1, ny)), hn::Mul(a2, nz));
+                const VF along = hn::Sub(Dot(v, a0, a1, a2), hn::Mul(vn, dn));
                 // Where v is parallel to n the phase is meaningless (maybe not even finite): the
                 // lane is selected away after the product, so no NaN can reach the sum.
                 phase = hn::Div(hn::Mul(hn::Mul(twoPi, m), along), sv);
@@ -330,7 +331,8 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
                 SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy, amp, ok);
                 phase = hn::Mul(twoPi, hn::Add(hn::Mul(fx, dt), hn::Mul(fy, db)));
             }
-            sum = hn::Add(sum, hn::IfThenElseZero(ok, hn::Mul(hn::Mul(amp, env), hn::Cos(df, phase))));
+            const VF value = hn::Mul(hn::Mul(amp, env), hn::Cos(df, phase));
+            sum = hn::Add(sum, hn::IfThenElseZero(ok, value));
         } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
             const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
             const VF m = mag;
@@ -373,8 +375,10 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             const MF keep = hn::And(hn::And(ok, hn::Lt(t, hn::Set(df, c->cutAbsolute))),
                                     hn::FirstN(df, i < g.count ? g.count - i : 0));
             keptCount += hn::CountTrue(df, keep);
-            const VF px = hn::Add(hn::Mul(hn::Set(df, c->gxx), fx), hn::Mul(hn::Set(df, c->gxy), fy));
-            const VF py = hn::Add(hn::Mul(hn::Set(df, c->gxy), fx), hn::Mul(hn::Set(df, c->gyy), fy));
+            const VF gxx = hn::Set(df, c->gxx), gxy = hn::Set(df, c->gxy);
+            const VF gyy = hn::Set(df, c->gyy);
+            const VF px = hn::Add(hn::Mul(gxx, fx), hn::Mul(gxy, fy));
+            const VF py = hn::Add(hn::Mul(gxy, fx), hn::Mul(gyy, fy));
             const VF phase = hn::Add(hn::Add(hn::Mul(px, a0), hn::Mul(py, a1)), extraPhase);
             const VF value = hn::Mul(hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f)))),
                                      hn::Cos(df, phase));
@@ -418,7 +422,9 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
         for (std::size_t i = batch; i < batch + kMaxLanes; ++i) cx[i] = cy[i] = cz[i] = 0;
         CellSeeds3D(l, cx, cy, cz, batch, s.seeds.data());
         PoissonCounts(poisson, s.seeds.data(), batch, s.counts.data(), s.states.data());
-        for (std::size_t i = 0; i < batch; ++i) impulses += static_cast<std::size_t>(s.counts.data()[i]);
+        for (std::size_t i = 0; i < batch; ++i) {
+            impulses += static_cast<std::size_t>(s.counts.data()[i]);
+        }
         cells += batch;
         g.count = 0;
         if (filtered) {
@@ -473,11 +479,13 @@ HWY_INLINE float Evaluate3DImpl(const Lattice3D& l, const Job3D& job, Scratch3D&
                                 FilterStats* stats) {
     switch (l.orientation) {
         case ImpulseOrientation::Fixed:
-            return l.drawsMagnitude ? EvaluateT<ImpulseOrientation::Fixed, true>(l, job, s, stats)
-                                    : EvaluateT<ImpulseOrientation::Fixed, false>(l, job, s, stats);
+            return l.drawsMagnitude
+                       ? EvaluateT<ImpulseOrientation::Fixed, true>(l, job, s, stats)
+                       : EvaluateT<ImpulseOrientation::Fixed, false>(l, job, s, stats);
         case ImpulseOrientation::Sphere:
-            return l.drawsMagnitude ? EvaluateT<ImpulseOrientation::Sphere, true>(l, job, s, stats)
-                                    : EvaluateT<ImpulseOrientation::Sphere, false>(l, job, s, stats);
+            return l.drawsMagnitude
+                       ? EvaluateT<ImpulseOrientation::Sphere, true>(l, job, s, stats)
+                       : EvaluateT<ImpulseOrientation::Sphere, false>(l, job, s, stats);
         case ImpulseOrientation::PlaneAngle:
             return l.drawsMagnitude
                        ? EvaluateT<ImpulseOrientation::PlaneAngle, true>(l, job, s, stats)

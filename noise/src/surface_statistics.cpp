@@ -14,7 +14,9 @@
 namespace gabor {
 namespace {
 
-bool finite3(glm::dvec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite3(glm::dvec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 bool frameFree(const GaborParams& p) {
     return p.type == NoiseType::Isotropic ||

@@ -87,15 +87,16 @@ StepBound stepBound(const GaborParams& p, bool frameFree, double r,
             std::min(r, std::max(glm::length(imp.position - p0), glm::length(imp.position - p1)));
         const double kw = p.K * std::abs(imp.weight);
         const double f = imp.magnitude;
-        const double normalRate = frameFree ? 1.0 + 2.0 * kPi * f * rhoMax
-                                            : 2.0 * kPi * f * rhoMax * (2.0 * u / minTangential + 1.0);
+        const double normalRate =
+            frameFree ? 1.0 + 2.0 * kPi * f * rhoMax
+                      : 2.0 * kPi * f * rhoMax * (2.0 * u / minTangential + 1.0);
         b.gradient += kw * std::exp(-kPi * a2 * rhoMin * rhoMin) *
                       (dp * (2.0 * kPi * a2 * rhoMax + 2.0 * kPi * f) + turn * normalRate);
         if (std::max(glm::length(imp.position - p0), glm::length(imp.position - p1)) >= r - e) {
             b.cut += kw * std::exp(-kPi * a2 * (r - e) * (r - e));
         }
-        b.rounding +=
-            2.0 * kw * ((2.0 * kPi * f + 2.0 * kPi * a2 * r) * e + 2.0 * kPi * f * r * 1e-6 + 0x1p-20);
+        const double phaseError = (2.0 * kPi * f + 2.0 * kPi * a2 * r) * e + 2.0 * kPi * f * r * 1e-6;
+        b.rounding += 2.0 * kw * (phaseError + 0x1p-20);
     }
     return b;
 }
@@ -131,7 +132,8 @@ TEST(SurfaceContinuity, NoJumpAcrossSpherePoles) {
                         const double theta = (j - 2.5) * h / R;
                         n[j] = std::cos(theta) * axis + std::sin(theta) * side;
                         x[j] = centre + R * n[j];
-                        v[j] = noise.evaluate({glm::vec3(x[j]), glm::vec3(n[j]), glm::vec3(kField)});
+                        v[j] = noise.evaluate(
+                            {glm::vec3(x[j]), glm::vec3(n[j]), glm::vec3(kField)});
                     }
                     const std::vector<Impulse3D> impulses = impulsesAround(noise, x[2], 2);
                     std::array<StepBound, 5> bound;
@@ -225,11 +227,13 @@ TEST(SurfaceContinuity, CubeEdgesAreCreasesNotSeams) {
         const SolidNoise noise(solidParams(type));
         const double r = noise.radius();
         for (double s : {-1.3, 0.2, 1.1}) {
-            const glm::dvec3 e = centre + 2.0 * r * glm::dvec3(1.0, 0.0, 1.0) + s * r * glm::dvec3(0, 1, 0);
-            const float a = noise.evaluateSliced({glm::vec3(e), glm::vec3(0, 0, 1), glm::vec3(0.0f)},
-                                                 glm::vec3(0.0f), glm::vec3(0.0f));
-            const float b = noise.evaluateSliced({glm::vec3(e), glm::vec3(1, 0, 0), glm::vec3(0.0f)},
-                                                 glm::vec3(0.0f), glm::vec3(0.0f));
+            const glm::dvec3 e =
+                centre + 2.0 * r * glm::dvec3(1.0, 0.0, 1.0) + s * r * glm::dvec3(0, 1, 0);
+            const glm::vec3 zero(0.0f);
+            const float a =
+                noise.evaluateSliced({glm::vec3(e), glm::vec3(0, 0, 1), zero}, zero, zero);
+            const float b =
+                noise.evaluateSliced({glm::vec3(e), glm::vec3(1, 0, 0), zero}, zero, zero);
             EXPECT_EQ(a, b) << toString(type);
             EXPECT_EQ(a, noise.evaluate(glm::vec3(e)));
         }
@@ -252,12 +256,15 @@ TEST(SurfaceContinuity, FilteredValuesIgnoreFrameFlipsAtPolesAndEquator) {
         double worst = 0.0;
         for (double azimuth : {0.3, 1.9, 4.0}) {
             const glm::dvec3 side(std::cos(azimuth), std::sin(azimuth), 0.0);
-            const glm::dvec3 smoothT(-std::sin(azimuth), std::cos(azimuth), 0.0);  // along the path's normal
+            // Perpendicular to the great circle's plane: tangent all along the path.
+            const glm::dvec3 smoothT(-std::sin(azimuth), std::cos(azimuth), 0.0);
             for (double at : {0.0, kPi / 2.0, kPi}) {  // north pole, equator, south pole
                 for (int j = 0; j < 6; ++j) {
                     const double theta = at + (j - 2.5) * h / R;
-                    const glm::dvec3 n = std::cos(theta) * glm::dvec3(0, 0, 1) + std::sin(theta) * side;
-                    const SurfacePoint s{glm::vec3(centre + R * n), glm::vec3(n), glm::vec3(kField)};
+                    const glm::dvec3 n =
+                        std::cos(theta) * glm::dvec3(0, 0, 1) + std::sin(theta) * side;
+                    const SurfacePoint s{glm::vec3(centre + R * n), glm::vec3(n),
+                                         glm::vec3(kField)};
                     const float own = noise.evaluateFiltered(s, dpdx, dpdy);
                     TangentFrame smooth{glm::vec3(smoothT), glm::vec3(glm::cross(n, smoothT))};
                     const glm::dvec3 upT = glm::cross(glm::dvec3(0, 0, 1), n);

@@ -128,8 +128,8 @@ TEST(SurfaceDeterminism, SeedsGiveIndependentPatterns) {
     int n = 0;
     for (int j = 0; j < 40; ++j) {
         for (int i = 0; i < 40; ++i, ++n) {
-            const SurfacePoint s{glm::vec3(spacing * i, spacing * j, 3.0), glm::vec3(0.2f, 0.1f, 1.0f),
-                                 glm::vec3(0.0f)};
+            const SurfacePoint s{glm::vec3(spacing * i, spacing * j, 3.0),
+                                 glm::vec3(0.2f, 0.1f, 1.0f), glm::vec3(0.0f)};
             const double va = a.evaluate(s), vb = b.evaluate(s), vc = c.evaluate(s);
             saa += va * va;
             sbb += vb * vb;
@@ -168,7 +168,9 @@ TEST(SurfaceDeterminism, InvalidParamsThrowOneLine) {
               "so the range must span 2 pi");
     sp.noise.K = std::nan("");
     EXPECT_EQ(validateSolidParams(sp), validateParams(sp.noise));
-    for (const std::string& m : {validateSolidParams(sp), validateSolidParams(solidParams(NoiseType::Anisotropic))}) {
+    sp = solidParams(NoiseType::Anisotropic);
+    sp.direction = glm::dvec3(0.0);
+    for (const std::string& m : {validateSolidParams(sp), validateParams(bad)}) {
         EXPECT_EQ(m.find('\n'), std::string::npos);
     }
 }

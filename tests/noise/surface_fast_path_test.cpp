@@ -137,7 +137,8 @@ TEST(SurfaceFastPath, ImpulseParallelToTheNormalIsHarmless) {
             if (glm::length(x - imp.position) >= noise.radius() || tried == 40) continue;
             ++tried;
             for (double sign : {1.0, -1.0}) {
-                const SurfacePoint s{glm::vec3(x), glm::vec3(sign * imp.direction), glm::vec3(0.0f)};
+                const SurfacePoint s{glm::vec3(x), glm::vec3(sign * imp.direction),
+                                     glm::vec3(0.0f)};
                 const float fast = noise.evaluate(s), scalar = noise.evaluateScalar(s);
                 ASSERT_TRUE(std::isfinite(fast));
                 ASSERT_TRUE(std::isfinite(scalar));

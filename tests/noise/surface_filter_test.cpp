@@ -51,8 +51,8 @@ TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
             ASSERT_EQ(noise.evaluateFiltered(s, glm::vec3(0.0f), glm::vec3(0.0f)), v);
             FilterOptions none;
             none.sigmaPixels = 0.0;
-            ASSERT_EQ(noise.evaluateFiltered(s, glm::vec3(3.0f), glm::vec3(1.0f, -2.0f, 0.5f), none),
-                      v);
+            ASSERT_EQ(
+                noise.evaluateFiltered(s, glm::vec3(3.0f), glm::vec3(1.0f, -2.0f, 0.5f), none), v);
         }
     }
     for (NoiseType type : kSolidTypes) {
@@ -153,8 +153,9 @@ TEST(SurfaceFilter, BadInputGivesTheMean) {
     EXPECT_EQ(analyticSlicedVariance(solid.params(), glm::dvec3(nan), glm::dvec3(0.0),
                                      glm::dvec3(0.0)),
               0.0);
-    EXPECT_EQ(analyticSurfaceVariance(surfaceParams(SurfaceMode::Isotropic), glm::dvec3(0.0, 0.0, 1.0),
-                                      kField, glm::dvec3(inf), glm::dvec3(0.0)),
+    EXPECT_EQ(analyticSurfaceVariance(surfaceParams(SurfaceMode::Isotropic),
+                                      glm::dvec3(0.0, 0.0, 1.0), kField, glm::dvec3(inf),
+                                      glm::dvec3(0.0)),
               0.0);
 }
 
@@ -190,8 +191,8 @@ TEST(SurfaceFilter, HugeFootprintReturnsTheMeanWithoutVisitingCells) {
         footprint(f, 200.0 * r, 30.0 * r, 0.7, dx, dy);
         for (int i = 0; i < 10; ++i) {
             FilterStats stats;
-            const float v = noise.evaluateFiltered(point(glm::dvec3(91.0 * i, 7.0 * i, -3.0 * i), n),
-                                                   glm::vec3(dx), glm::vec3(dy), {}, &stats);
+            const SurfacePoint s = point(glm::dvec3(91.0 * i, 7.0 * i, -3.0 * i), n);
+            const float v = noise.evaluateFiltered(s, glm::vec3(dx), glm::vec3(dy), {}, &stats);
             EXPECT_EQ(v, 0.0f);
             EXPECT_EQ(stats.mode, FootprintFilter::Mode::Mean) << modeName(mode);
             EXPECT_EQ(stats.cells, 0);

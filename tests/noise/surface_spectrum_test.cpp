@@ -86,7 +86,8 @@ TEST(SurfaceSpectrum, FixedFieldPeakMatches2DAnisotropicNoise) {
     const glm::dvec3 field(0.2, 1.0, -0.4);
     const PlaneBasis f = planeBasis(glm::dvec3(0.5, -0.3, 0.81), field);
     const glm::dvec3 origin(-311.0, 95.0, 402.0);
-    const SpectrumImage surface = averagedSpectrum([&](std::uint32_t seed, std::vector<float>& tile) {
+    using Tile = std::vector<float>;
+    const SpectrumImage surface = averagedSpectrum([&](std::uint32_t seed, Tile& tile) {
         GaborParams q = p;
         q.seed = seed;
         const SurfaceNoise noise(q);
@@ -98,7 +99,7 @@ TEST(SurfaceSpectrum, FixedFieldPeakMatches2DAnisotropicNoise) {
             }
         }
     });
-    const SpectrumImage plane = averagedSpectrum([&](std::uint32_t seed, std::vector<float>& tile) {
+    const SpectrumImage plane = averagedSpectrum([&](std::uint32_t seed, Tile& tile) {
         GaborParams q = p;
         q.seed = seed;
         const GaborNoise noise(q);

@@ -112,7 +112,9 @@ std::vector<Impulse3D> impulsesAround(const Noise& noise, glm::dvec3 x, int reac
                     e.position = (glm::dvec3(c) + glm::dvec3(imp.u[q], imp.v[q], imp.w[q])) * r;
                     e.weight = imp.weight[q];
                     e.magnitude = imp.magnitude[q];
-                    if (!imp.dirX.empty()) e.direction = glm::dvec3(imp.dirX[q], imp.dirY[q], imp.dirZ[q]);
+                    if (!imp.dirX.empty()) {
+                        e.direction = glm::dvec3(imp.dirX[q], imp.dirY[q], imp.dirZ[q]);
+                    }
                     if (!imp.angle.empty()) e.angle = imp.angle[q];
                     out.push_back(e);
                 }
