@@ -13,6 +13,7 @@
 
 #include "gabortrace/camera.h"
 #include "gabortrace/embree_scene.h"
+#include "gabortrace/plane_camera.h"
 #include "gabortrace/surface.h"
 #include "render_test_scenes.h"
 
@@ -379,6 +380,58 @@ TEST(RayDifferentials, RoughBounceSpreadsByRoughness) {
     EXPECT_NEAR(glm::length(rough.dDdy), 0.252f, 1e-6f);
     EXPECT_NEAR(glm::dot(rough.dDdx, d), 0.0f, 1e-7f);
     EXPECT_EQ(rough.dOdx, ctx.dpdx);
+}
+
+}  // namespace
+}  // namespace gabortrace
+
+namespace gabortrace {
+namespace {
+
+// The renderer's J on the scene of `gabortrace plane` (a camera above y = 0, uv = noise
+// coordinates) against PlaneCamera's closed form.
+TEST(RayDifferentials, PlaneSceneMatchesTheClosedFormJacobian) {
+    PlaneView view;  // defaults: height 1, pitch 8 degrees, fov 60, 256 x 144, scale 50
+    const PlaneCamera closed(view);
+    Scene scene;
+    Mesh plane = makePlane(300.0f);
+    for (std::size_t k = 0; k < plane.positions.size(); ++k) {
+        plane.texcoords[0][k] =
+            static_cast<float>(view.scale) * glm::vec2(plane.positions[k].x, plane.positions[k].z);
+    }
+    addInstance(scene, plane);
+    testing::computeBounds(scene);
+    const double p = view.pitchDegrees * 3.14159265358979 / 180.0;
+    const float sp = static_cast<float>(std::sin(p)), cp = static_cast<float>(std::cos(p));
+    Camera cam;
+    // Image x is world +x and the view looks along +z pitched down (a mirrored frame, which
+    // RenderCamera takes as given).
+    cam.cameraToWorld = glm::mat4(glm::vec4(1, 0, 0, 0), glm::vec4(0, cp, sp, 0),
+                                  glm::vec4(0, sp, -cp, 0),
+                                  glm::vec4(0, static_cast<float>(view.height), 0, 1));
+    const double aspect = static_cast<double>(view.width) / view.heightPixels;
+    cam.yfov = static_cast<float>(
+        2.0 * std::atan(std::tan(0.5 * view.fovDegrees * 3.14159265358979 / 180.0) / aspect));
+    Tracer tracer(scene);
+    int checked = 0;
+    for (int j = static_cast<int>(closed.horizonRow()) + 8; j < view.heightPixels; j += 7) {
+        for (int i = 3; i < view.width; i += 23) {
+            const glm::vec2 film(i + 0.5f, j + 0.5f);
+            const RayDifferential r =
+                cameraRayDifferential(cam, view.width, view.heightPixels, film);
+            const auto h = tracer.traceRay(r);
+            ASSERT_TRUE(h) << i << "," << j;
+            const TextureContext ctx = textureContext(scene, h->sp, r);
+            const glm::dmat2 Jc = closed.jacobian(glm::dvec2(film));
+            for (int k = 0; k < 2; ++k) {
+                const glm::vec2 expected(Jc[k]);
+                EXPECT_LT(relErr(ctx.J[0][k], expected), 1e-3f)
+                    << "pixel " << i << "," << j << " column " << k;
+            }
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 50);
 }
 
 }  // namespace
