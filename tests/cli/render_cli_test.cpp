@@ -51,7 +51,6 @@ struct BadCase {
 };
 
 TEST(RenderCli, BadInputIsRefusedWithOneLineAndNoOutput) {
-    const std::string box = (kAssets / "Box.gltf").string();
     const std::string furnace = (kSource / "tests/renderer/scenes/furnace_spheres.gltf").string();
     const std::vector<BadCase> cases = {
         {{"--res", "0", "48"}, "--res"},

@@ -99,7 +99,9 @@ TEST(RenderDistribution, DiscreteAndContinuousFollowTheWeights) {
         offsetSum[bin] += x * w.size() - bin;
     }
     for (std::size_t k = 0; k < w.size(); ++k) {
-        if (counts[k] > 0) EXPECT_NEAR(offsetSum[k] / counts[k], 0.5, 0.01) << k;
+        if (counts[k] > 0) {
+            EXPECT_NEAR(offsetSum[k] / counts[k], 0.5, 0.01) << k;
+        }
     }
     // All-zero weights fall back to uniform instead of dividing by zero.
     const Distribution1D z(std::vector<float>(4, 0.0f));
