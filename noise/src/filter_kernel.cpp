@@ -33,7 +33,7 @@ double smallestEigenvalue(const glm::dmat2& m) {
 // det(a^2 P) = det N = 1 + a^2 tr B + a^4 det B.
 struct FilterMatrices {
     glm::dmat2 G, Q, M;
-    double detN;
+    double detN, invDetN;
 };
 
 FilterMatrices filterMatrices(double a, const glm::dmat2& sigmaF, double detSigmaF) {
@@ -43,7 +43,8 @@ FilterMatrices filterMatrices(double a, const glm::dmat2& sigmaF, double detSigm
     FilterMatrices fm;
     fm.detN = 1.0 + a2 * (B[0][0] + B[1][1]) + a2 * a2 * detB;
     const double nxx = 1.0 + a2 * B[0][0], nyy = 1.0 + a2 * B[1][1], nxy = a2 * B[1][0];
-    fm.G = glm::dmat2(nyy, -nxy, -nxy, nxx) / fm.detN;
+    fm.invDetN = 1.0 / fm.detN;  // one division: the set-up runs once per point
+    fm.G = glm::dmat2(nyy * fm.invDetN, -nxy * fm.invDetN, -nxy * fm.invDetN, nxx * fm.invDetN);
     fm.Q = a2 * fm.G;
     fm.M = fm.G * B;
     // G B is symmetric in exact arithmetic; make it so in floating point too.
@@ -105,17 +106,28 @@ double logOfOption(double v) {
     return std::log(v);
 }
 
+// 1 / a^2, remembered per thread (a division per point otherwise).
+double inverseSquare(double a) {
+    thread_local double lastA = 0.0, last = 0.0;
+    if (a != lastA) {
+        lastA = a;
+        last = 1.0 / (a * a);
+    }
+    return last;
+}
+
 // The anisotropic kernels' frequency vector, remembered per thread (two libm calls per point
 // otherwise).
 glm::dvec2 frequencyVector(double F0, double w0) {
     thread_local double lastF0 = 0.0, lastW0 = 0.0;
-    thread_local glm::dvec2 last(0.0);
+    thread_local double lastX = 0.0, lastY = 0.0;  // plain doubles: no TLS constructor guard
     if (F0 != lastF0 || w0 != lastW0) {
         lastF0 = F0;
         lastW0 = w0;
-        last = F0 * glm::dvec2(std::cos(w0), std::sin(w0));
+        lastX = F0 * std::cos(w0);
+        lastY = F0 * std::sin(w0);
     }
-    return last;
+    return {lastX, lastY};
 }
 
 }  // namespace
@@ -169,13 +181,13 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
         return;
     }
     mode_ = Mode::Filtered;
-    support_ = support / kPi;  // the ellipse d^T Q d <= support_
+    support_ = support * (1.0 / kPi);  // the ellipse d^T Q d <= support_
     sQxx_ = fm.Q[0][0];
     sQxy_ = fm.Q[1][0];
     sDetQ_ = fm.Q[0][0] * fm.Q[1][1] - fm.Q[1][0] * fm.Q[1][0];
     // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = (I + a^2 B) / a^2;
     // its semi-axes are sqrt(s lambda(P)).
-    const double invA2 = 1.0 / a2;
+    const double invA2 = inverseSquare(a);
     const double pxx = invA2 + 2.0 * kPi * S[0][0];
     const double pyy = invA2 + 2.0 * kPi * S[1][1];
     const double pxy = 2.0 * kPi * S[1][0];
@@ -201,7 +213,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     c_.gyy = f(2.0 * kPi * fm.G[1][1]);
     c_.cutRelative = f(cutRelative);
     c_.cutAbsolute = f(cutAbsolute);
-    c_.amplitude = f(p.K / std::sqrt(fm.detN));
+    c_.amplitude = f(p.K * std::sqrt(fm.invDetN));
     if (p.type == NoiseType::Anisotropic) {
         c_.constantFrequency = true;
         const glm::dvec2 Fp = 2.0 * kPi * (fm.G * F);

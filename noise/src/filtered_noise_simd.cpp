@@ -62,13 +62,18 @@ HWY_INLINE Terms KernelTerms(const FootprintFilter::Coefficients& c, VF dx, VF d
     return k;
 }
 
-// Lanes that are impulses (not padding) and inside both cuts.
+// Lanes inside both cuts. Padding lanes (beyond imp.count) have weight 0, so they add nothing
+// even when kept; they are masked off only where kept lanes are counted.
+HWY_INLINE MF InsideCuts(const FootprintFilter::Coefficients& c, const Terms& k) {
+    const DF df;
+    return hn::And(hn::Lt(k.u, hn::Set(df, c.cutRelative)),
+                   hn::Lt(k.t, hn::Set(df, c.cutAbsolute)));
+}
+
 HWY_INLINE MF Kept(const FootprintFilter::Coefficients& c, const Terms& k, std::size_t i,
                    std::size_t count) {
     const DF df;
-    return hn::And(hn::FirstN(df, i < count ? count - i : 0),
-                   hn::And(hn::Lt(k.u, hn::Set(df, c.cutRelative)),
-                           hn::Lt(k.t, hn::Set(df, c.cutAbsolute))));
+    return hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, k));
 }
 
 // w exp(-t) cos(phase); t is clamped so that dropped lanes cannot overflow anything.
@@ -80,7 +85,7 @@ HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
 
 // Sum over the gathered impulses of w exp(-t) cos(phase), each lane masked by the cuts. Best
 // when nearly every gathered impulse is kept (round, small footprints).
-template <bool kConstantF>
+template <bool kConstantF, bool kCount>
 HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
                             detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
     const DF df;
@@ -91,8 +96,13 @@ HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
         const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
         const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
         const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
-        const MF keep = Kept(c, k, i, count);
-        keptCount += hn::CountTrue(df, keep);
+        MF keep;
+        if constexpr (kCount) {
+            keep = Kept(c, k, i, count);
+            keptCount += hn::CountTrue(df, keep);
+        } else {
+            keep = InsideCuts(c, k);
+        }
         return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), k.t, k.phase);
     };
     // Two independent sums: a point has only a few vectors of impulses, so latency dominates.
@@ -103,7 +113,7 @@ HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
         sum1 = hn::Add(sum1, term(i + lanes));
     }
     for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, term(i));
-    *kept = static_cast<int>(keptCount);
+    if constexpr (kCount) *kept = static_cast<int>(keptCount);
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
@@ -132,7 +142,7 @@ HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
         hn::StoreU(hn::Compress(k.phase, keep), df, phase + n);
         n += hn::CountTrue(df, keep);
     }
-    *kept = static_cast<int>(n);
+    if (kept) *kept = static_cast<int>(n);
     auto term = [&](std::size_t j) {
         const MF valid = hn::FirstN(df, n - j);
         const VF wj = hn::IfThenElseZero(valid, hn::LoadU(df, w + j));
@@ -149,18 +159,26 @@ HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
+template <bool kConstantF>
+HWY_INLINE float MaskedSumCounted(const FootprintFilter::Coefficients& c,
+                                  detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+    return kept ? MaskedSumT<kConstantF, true>(c, imp, sx, sy, kept)
+                : MaskedSumT<kConstantF, false>(c, imp, sx, sy, kept);
+}
+
 // The sum over gathered impulses whose offsets are from a point (sx, sy) away from the one
 // filtered: d = (dx + sx, dy + sy). Both sums are exact; `compact` only chooses the faster.
+// Stores the number of kernels kept in *kept unless it is null.
 float FilteredSum(const FootprintFilter::Coefficients& c, detail::NeighbourhoodImpulses& imp,
                   float sx, float sy, bool compact, int* kept) {
     const DF df;
     const VF vx = hn::Set(df, sx), vy = hn::Set(df, sy);
     if (c.constantFrequency) {
         return compact ? CompactedSumT<true>(c, imp, vx, vy, kept)
-                       : MaskedSumT<true>(c, imp, vx, vy, kept);
+                       : MaskedSumCounted<true>(c, imp, vx, vy, kept);
     }
     return compact ? CompactedSumT<false>(c, imp, vx, vy, kept)
-                   : MaskedSumT<false>(c, imp, vx, vy, kept);
+                   : MaskedSumCounted<false>(c, imp, vx, vy, kept);
 }
 
 }  // namespace gabor::filtered::HWY_NAMESPACE
@@ -229,12 +247,13 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     const auto cull2 = static_cast<float>(fp.supportRadius2() * (1.0 + 1e-4));
     detail::gatherNeighbourhood(noise, x, cull2, imp, extent);
     int kept = 0;
+    int* keptOut = stats ? &kept : nullptr;
     // The ellipse fills (minor / major axis) of the disc: when that is well below 1, or the
     // amplitude cut is likely to drop kernels (K'max below 0.2 K, log -1.6), compacting first
     // saves exp and cos on dropped lanes; otherwise one masked pass is cheaper.
     const bool compact = fp.supportAxisRatio2() < 0.49 || fp.logMaxAmplitudeRatio() < -1.6;
     const float sum = HWY_DYNAMIC_DISPATCH(filtered::FilteredSum)(fp.coefficients(), imp, 0.0f,
-                                                                  0.0f, compact, &kept);
+                                                                  0.0f, compact, keptOut);
     if (stats) {
         const int side = 2 * extent + 1;
         *stats = FilterStats{side * side, static_cast<int>(imp.count), kept, fp.mode()};

@@ -217,6 +217,29 @@ void probe(const std::string& flag, const fs::path& p) {
     }
 }
 
+// The processor's name as /proc/cpuinfo gives it, for the manifest's machine record.
+std::string cpuName() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            if (colon == std::string::npos) continue;
+            const auto start = line.find_first_not_of(' ', colon + 1);
+            if (start != std::string::npos) return line.substr(start);
+        }
+    }
+    return "unknown";
+}
+
+// A 0/1 mask as a single-channel EXR (the report counts a pixel where it is > 0.5).
+void writeMask(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h) {
+    std::vector<float> values(mask.size());
+    for (std::size_t p = 0; p < mask.size(); ++p) values[p] = mask[p] ? 1.0f : 0.0f;
+    Metadata m;
+    m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
+    writeFloatImage(path, values, w, h, std::move(m));
+}
+
 struct Rendered {
     std::string name;
     PlaneFilter filter;
@@ -267,10 +290,14 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
             probe("--compare", dir / ("error_" + j.name + ".png"));
         }
     }
-    // The image probes made the folder and checked it is writable; results.json goes there too.
-    if (fs::is_directory(dir / "results.json")) {
-        fail(fmt::format("--compare {}: {} is a folder", o.compare,
-                         (dir / "results.json").string()));
+    for (const char* mask : {"valid", "mask_near", "mask_middle", "mask_far"}) {
+        probe("--compare", dir / (std::string(mask) + ".exr"));
+    }
+    // The image probes made the folder and checked it is writable; the JSON files go there too.
+    for (const char* name : {"results.json", "manifest.json"}) {
+        if (fs::is_directory(dir / name)) {
+            fail(fmt::format("--compare {}: {} is a folder", o.compare, (dir / name).string()));
+        }
     }
 
     const gabor::GaborNoise noise(params);
@@ -355,6 +382,70 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
     }
     results["groundTruth"] = gt.name;
     results["images"] = list;
+
+    // The masks and manifest of docs/compare-manifest.md, so the experiments report
+    // (experiments/report.py DIR) can add PSNR, SSIM and FLIP to these figures.
+    std::vector<std::uint8_t> bandMask(mask.size());
+    for (std::size_t k = 0; k < kBandNames.size(); ++k) {
+        for (std::size_t p = 0; p < mask.size(); ++p) {
+            bandMask[p] = bands.labels[p] == static_cast<int>(k) ? 1 : 0;
+        }
+        const fs::path path = dir / (std::string("mask_") + kBandNames[k] + ".exr");
+        outputs.write(path, [&] { writeMask(path, bandMask, v.width, v.heightPixels); });
+    }
+    outputs.write(dir / "valid.exr",
+                  [&] { writeMask(dir / "valid.exr", mask, v.width, v.heightPixels); });
+    const double peak = maxValue(gtView, mask);
+    nlohmann::json manifestImages = nlohmann::json::array();
+    nlohmann::json cxx = nlohmann::json::object();
+    for (const Rendered& r : images) {
+        if (&r == &gt) continue;
+        const ImageView view{v.width, v.heightPixels, 1, r.image.values};
+        const char* mode = r.filter == PlaneFilter::None ? "unfiltered" : "filtered";
+        manifestImages.push_back({{"name", r.name},
+                                  {"mode", mode},
+                                  {"spp", r.spp},
+                                  {"exr", r.name + ".exr"},
+                                  {"png", r.name + ".png"},
+                                  {"time_s", r.seconds}});
+        const double e = rmse(view, gtView, mask);
+        cxx[r.name] = {{"rmse", finiteOrNull(e)},
+                       {"rel_mse", finiteOrNull(relativeMse(view, gtView, mask))},
+                       {"psnr", finiteOrNull(psnr(e * e, peak))}};
+    }
+    // A zoom on the far band for the report's montage: the rows just below the horizon margin.
+    int firstRow = 0;
+    while (firstRow < v.heightPixels && !mask[static_cast<std::size_t>(firstRow) * v.width]) {
+        ++firstRow;
+    }
+    const int cropH = std::max(1, std::min((v.heightPixels - firstRow) / 4, v.heightPixels / 6));
+    nlohmann::json manifest = {
+        {"schema", "gabortrace-compare/1"},
+        {"kind", "plane"},
+        {"scene", viewFlags(v) + " " + noiseFlagsString(params)},
+        {"camera", "plane"},
+        {"resolution", {v.width, v.heightPixels}},
+        {"seed", params.seed},
+        {"pixel_filter_sigma", kSigmaPixels},
+        {"command_line", recordedCommandLine()},
+        {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
+        {"machine", {{"cpu", cpuName()},
+                     {"cores", tbb::info::default_concurrency()},
+                     {"threads", threads}}},
+        {"ground_truth", {{"name", gt.name}, {"exr", gt.name + ".exr"},
+                          {"png", gt.name + ".png"}, {"spp", gt.spp}, {"time_s", gt.seconds}}},
+        {"images", manifestImages},
+        {"masks", {{{"name", "near"}, {"exr", "mask_near.exr"}},
+                   {{"name", "middle"}, {"exr", "mask_middle.exr"}},
+                   {{"name", "far"}, {"exr", "mask_far.exr"}}}},
+        {"valid_mask", "valid.exr"},
+        {"cxx_metrics", cxx}};
+    if (firstRow < v.heightPixels) {
+        manifest["crops"] = {{{"name", "far field"}, {"x", v.width / 4}, {"y", firstRow},
+                              {"w", std::max(1, v.width / 2)}, {"h", cropH}}};
+    }
+    outputs.write(dir / "manifest.json",
+                  [&] { writeTextAtomic(dir / "manifest.json", manifest.dump(2) + "\n"); });
     outputs.write(dir / "results.json",
                   [&] { writeTextAtomic(dir / "results.json", results.dump(2) + "\n"); });
 

@@ -38,6 +38,45 @@ double rmse(const ImageView& a, const ImageView& b, std::span<const std::uint8_t
     return n == 0 ? std::numeric_limits<double>::quiet_NaN() : std::sqrt(sum / n);
 }
 
+double relativeMse(const ImageView& test, const ImageView& reference,
+                   std::span<const std::uint8_t> mask) {
+    requireSameShape(test, reference);
+    if (!mask.empty() && mask.size() != test.pixelCount()) {
+        throw std::invalid_argument("image metrics: the mask differs in size from the images");
+    }
+    const auto nc = static_cast<std::size_t>(test.channels);
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < test.pixelCount(); ++p) {
+        if (!mask.empty() && mask[p] == 0) continue;
+        for (std::size_t c = 0; c < nc; ++c) {
+            const double y = reference.pixels[p * nc + c];
+            const double d = static_cast<double>(test.pixels[p * nc + c]) - y;
+            sum += d * d / (y * y + 0.01);
+        }
+        n += nc;
+    }
+    return n == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / n;
+}
+
+double psnr(double mse, double peak) {
+    if (!(mse > 0.0)) return 100.0;
+    return std::min(100.0, 10.0 * std::log10(peak * peak / mse));
+}
+
+double maxValue(const ImageView& image, std::span<const std::uint8_t> mask) {
+    if (!mask.empty() && mask.size() != image.pixelCount()) {
+        throw std::invalid_argument("image metrics: the mask differs in size from the image");
+    }
+    const auto nc = static_cast<std::size_t>(image.channels);
+    double m = -std::numeric_limits<double>::infinity();
+    for (std::size_t p = 0; p < image.pixelCount(); ++p) {
+        if (!mask.empty() && mask[p] == 0) continue;
+        for (std::size_t c = 0; c < nc; ++c) m = std::max(m, double(image.pixels[p * nc + c]));
+    }
+    return m;
+}
+
 BandErrors bandRmse(const ImageView& a, const ImageView& b, std::span<const int> labels,
                     int bands) {
     requireSameShape(a, b);

@@ -64,6 +64,17 @@ TEST(PlaneCli, DefaultCompareShowsFilteringBeatsSupersampling) {
     }
     // The pictures' claim, in numbers: just below the horizon the unfiltered image is moire of
     // full contrast, the filtered one nearly flat grey (as is the ground truth).
+    // The manifest of docs/compare-manifest.md, for the experiments report.
+    const nlohmann::json manifest = nlohmann::json::parse(readWhole(out / "manifest.json"));
+    EXPECT_EQ(manifest["schema"], "gabortrace-compare/1");
+    EXPECT_EQ(manifest["kind"], "plane");
+    EXPECT_EQ(manifest["images"].size(), 4u);
+    for (const char* mask : {"valid.exr", "mask_near.exr", "mask_middle.exr", "mask_far.exr"}) {
+        EXPECT_TRUE(fs::exists(out / mask)) << mask;
+    }
+    EXPECT_DOUBLE_EQ(manifest["cxx_metrics"]["filtered_1spp"]["rmse"].get<double>(),
+                     filtered["all"].get<double>());
+
     const double sigma = results["scene"]["noiseSigma"].get<double>();
     const int j0 = static_cast<int>(std::ceil(results["scene"]["horizonRow"].get<double>())) + 2;
     const double moire = rowSpread(readImage(out / "unfiltered_1spp.exr"), j0, j0 + 6) / sigma;

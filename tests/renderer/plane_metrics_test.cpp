@@ -24,6 +24,19 @@ TEST(ImageMetrics, RmseOverAMask) {
     EXPECT_THROW(rmse(va, vb, std::vector<std::uint8_t>(5, 1)), std::invalid_argument);
 }
 
+TEST(ImageMetrics, RelativeMseAndPsnr) {
+    const std::vector<float> test = {1, 2, 0};
+    const std::vector<float> ref = {1, 1, 0.1f};
+    const ImageView t{3, 1, 1, test}, r{3, 1, 1, ref};
+    const double expected = (0.0 + 1.0 / 1.01 + 0.01 / (0.01 + 0.01)) / 3.0;
+    EXPECT_NEAR(relativeMse(t, r), expected, 1e-7);
+    EXPECT_NEAR(relativeMse(t, r, std::vector<std::uint8_t>{0, 1, 0}), 1.0 / 1.01, 1e-7);
+    EXPECT_NEAR(psnr(0.01, 1.0), 20.0, 1e-12);
+    EXPECT_EQ(psnr(0.0, 1.0), 100.0);
+    EXPECT_EQ(maxValue(r), 1.0);
+    EXPECT_NEAR(maxValue(r, std::vector<std::uint8_t>{0, 0, 1}), 0.1, 1e-7);
+}
+
 TEST(ImageMetrics, RmsePerBandAndChannels) {
     // Two channels per pixel.
     const std::vector<float> a = {0, 0, 1, 1, 2, 2, 3, 3};

@@ -24,6 +24,18 @@ struct ImageView {
 // when the images (or the mask) differ in size.
 double rmse(const ImageView& a, const ImageView& b, std::span<const std::uint8_t> mask = {});
 
+// Mean of (test - reference)^2 / (reference^2 + 0.01) over the masked pixels and channels:
+// an error relative to the reference's magnitude that stays finite where it is 0. NaN when no
+// pixel counts.
+double relativeMse(const ImageView& test, const ImageView& reference,
+                   std::span<const std::uint8_t> mask = {});
+
+// 10 log10(peak^2 / mse), capped at 100 dB (what identical images give).
+double psnr(double mse, double peak);
+
+// The largest value of any channel over the masked pixels (-inf when none counts).
+double maxValue(const ImageView& image, std::span<const std::uint8_t> mask = {});
+
 // RMSE per band: labels[p] in [0, bands) puts pixel p in a band, a negative label leaves it
 // out. count[k] is the number of pixels of band k; rmse[k] is NaN when it is 0.
 struct BandErrors {
