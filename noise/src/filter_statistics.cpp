@@ -1,12 +1,12 @@
 // Second-order statistics of filtered Gabor noise: its variance and power spectrum for a given
 // footprint, the closed forms that tests and experiments hold filtered evaluation against.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "gabor/filter.h"
 #include "gabor/statistics.h"
+#include "quadrature.h"
 
 namespace gabor {
 namespace {
@@ -36,30 +36,6 @@ double circleMean(const AngularForm& X, double F0) {
     return std::exp(-2.0 * kPi * F0 * F0 * X.half() + z) * besselI0Scaled(z);
 }
 
-constexpr std::array<double, 8> kGlNodes = {-0.9602898564975363, -0.7966664774136267,
-                                            -0.5255324099163290, -0.1834346424956498,
-                                            0.1834346424956498,  0.5255324099163290,
-                                            0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kGlWeights = {0.1012285362903763, 0.2223810344533745,
-                                              0.3137066458778873, 0.3626837833783620,
-                                              0.3626837833783620, 0.3137066458778873,
-                                              0.2223810344533745, 0.1012285362903763};
-
-// Mean of g over [lo, hi] by composite 8-point Gauss-Legendre; g(lo) when the range is empty.
-template <class G>
-double meanOver(double lo, double hi, int panels, G&& g) {
-    if (!(hi > lo)) return g(lo);
-    const double h = (hi - lo) / panels;
-    double sum = 0.0;
-    for (int p = 0; p < panels; ++p) {
-        const double mid = lo + (p + 0.5) * h;
-        for (std::size_t k = 0; k < kGlNodes.size(); ++k) {
-            sum += kGlWeights[k] * g(mid + 0.5 * h * kGlNodes[k]);
-        }
-    }
-    return sum / (2.0 * panels);
-}
-
 // E_F[exp(-2 pi F^T X F)] over the noise's distribution of frequency vectors.
 double meanOverFrequencies(const GaborParams& p, const AngularForm& X) {
     switch (p.type) {
@@ -74,13 +50,14 @@ double meanOverFrequencies(const GaborParams& p, const AngularForm& X) {
         static_cast<int>(std::ceil(2.0 * (p.F0Max - p.F0Min) * std::sqrt(curvature) + 1.0)), 1,
         512);
     if (p.w0Max - p.w0Min >= 2.0 * kPi * (1.0 - 1e-12)) {
-        return meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) { return circleMean(X, F0); });
+        return detail::meanOver(p.F0Min, p.F0Max, panelsF,
+                                [&](double F0) { return circleMean(X, F0); });
     }
     const double zMax = 2.0 * kPi * p.F0Max * p.F0Max * X.amplitude();
     const int panelsW = std::clamp(
         static_cast<int>(std::ceil(2.0 * (p.w0Max - p.w0Min) * (1.0 + std::sqrt(zMax)))), 1, 512);
-    return meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
-        return meanOver(p.w0Min, p.w0Max, panelsW,
+    return detail::meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+        return detail::meanOver(p.w0Min, p.w0Max, panelsW,
                         [&](double w) { return std::exp(-2.0 * kPi * X.at(F0, w)); });
     });
 }

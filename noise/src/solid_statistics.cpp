@@ -1,7 +1,6 @@
 // Closed-form variance of solid noise and of sliced solid noise (unfiltered and filtered) on a
 // plane: what the tests hold the evaluators against and what a renderer normalises by.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +9,7 @@
 #include "gabor/solid_noise.h"
 #include "gabor/statistics.h"
 #include "solid_internal.h"
+#include "quadrature.h"
 
 namespace gabor {
 namespace {
@@ -18,30 +18,6 @@ constexpr double kPi = std::numbers::pi;
 
 bool finite3(glm::dvec3 v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
-constexpr std::array<double, 8> kGlNodes = {-0.9602898564975363, -0.7966664774136267,
-                                            -0.5255324099163290, -0.1834346424956498,
-                                            0.1834346424956498,  0.5255324099163290,
-                                            0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kGlWeights = {0.1012285362903763, 0.2223810344533745,
-                                              0.3137066458778873, 0.3626837833783620,
-                                              0.3626837833783620, 0.3137066458778873,
-                                              0.2223810344533745, 0.1012285362903763};
-
-// Mean of g over [lo, hi] by composite 8-point Gauss-Legendre; g(lo) for an empty range.
-template <class G>
-double meanOver(double lo, double hi, int panels, G&& g) {
-    if (!(hi > lo)) return g(lo);
-    const double h = (hi - lo) / panels;
-    double sum = 0.0;
-    for (int p = 0; p < panels; ++p) {
-        const double mid = lo + (p + 0.5) * h;
-        for (std::size_t k = 0; k < kGlNodes.size(); ++k) {
-            sum += kGlWeights[k] * g(mid + 0.5 * h * kGlNodes[k]);
-        }
-    }
-    return sum / (2.0 * panels);
 }
 
 // A symmetric 2x2 form X as F^T X F = |F|^2 (half + amp cos(2 psi - phase)) at angle psi.
@@ -136,8 +112,8 @@ double analyticSlicedVariance(const SolidParams& sp, glm::dvec3 n, glm::dvec3 dp
         const int panelsZ = std::clamp(static_cast<int>(std::ceil(4.0 * fHi / p.a)) + 4, 4, 256);
         const int panelsF =
             std::clamp(static_cast<int>(std::ceil(8.0 * (fHi - fLo) / p.a)) + 1, 1, 128);
-        mean = meanOver(fLo, fHi, panelsF, [&](double f) {
-            return meanOver(0.0, 1.0, panelsZ, [&](double z) {
+        mean = detail::meanOver(fLo, fHi, panelsF, [&](double f) {
+            return detail::meanOver(0.0, 1.0, panelsZ, [&](double z) {
                 const double rho = f * std::sqrt(std::max(0.0, 1.0 - z * z));
                 const double fn = f * z;
                 return circleMean(M, rho) +

@@ -1,11 +1,11 @@
 #include "gabor/statistics.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 
 #include "gabor/noise.h"
+#include "quadrature.h"
 
 namespace gabor {
 namespace {
@@ -27,31 +27,6 @@ double kernelPowerShapeIsotropic(double rho, double F0, double a2) {
     const double d = rho - F0;
     return 2.0 * std::exp(-2.0 * kPi * d * d / a2) * besselI0Scaled(z) +
            2.0 * std::exp(-2.0 * kPi * (rho * rho + F0 * F0) / a2);
-}
-
-// 8-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr std::array<double, 8> kGlNodes = {-0.9602898564975363, -0.7966664774136267,
-                                            -0.5255324099163290, -0.1834346424956498,
-                                            0.1834346424956498,  0.5255324099163290,
-                                            0.7966664774136267,  0.9602898564975363};
-constexpr std::array<double, 8> kGlWeights = {0.1012285362903763, 0.2223810344533745,
-                                              0.3137066458778873, 0.3626837833783620,
-                                              0.3626837833783620, 0.3137066458778873,
-                                              0.2223810344533745, 0.1012285362903763};
-
-// Mean of g over [lo, hi] by composite Gauss-Legendre with `panels` panels.
-template <class G>
-double averageOver(double lo, double hi, int panels, G&& g) {
-    if (!(hi > lo)) return g(lo);
-    const double h = (hi - lo) / panels;
-    double sum = 0.0;
-    for (int p = 0; p < panels; ++p) {
-        const double mid = lo + (p + 0.5) * h;
-        for (std::size_t k = 0; k < kGlNodes.size(); ++k) {
-            sum += kGlWeights[k] * g(mid + 0.5 * h * kGlNodes[k]);
-        }
-    }
-    return sum / (2.0 * panels);
 }
 
 bool coversFullCircle(double w0Min, double w0Max) {
@@ -119,15 +94,15 @@ double analyticSpectrum(const GaborParams& p, glm::dvec2 f) {
     const int panelsF =
         std::clamp(static_cast<int>(std::ceil(4.0 * (p.F0Max - p.F0Min) / p.a)), 1, 64);
     if (coversFullCircle(p.w0Min, p.w0Max)) {
-        return prefactor * averageOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+        return prefactor * detail::meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
                    return kernelPowerShapeIsotropic(rho, F0, a2);
                });
     }
     const int panelsW = std::clamp(
         static_cast<int>(std::ceil(2.0 * (p.w0Max - p.w0Min) * std::max(p.F0Max, 1e-12) / p.a)),
         1, 128);
-    return prefactor * averageOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
-               return averageOver(p.w0Min, p.w0Max, panelsW, [&](double w) {
+    return prefactor * detail::meanOver(p.F0Min, p.F0Max, panelsF, [&](double F0) {
+               return detail::meanOver(p.w0Min, p.w0Max, panelsW, [&](double w) {
                    return kernelPowerShape(f, F0 * glm::dvec2(std::cos(w), std::sin(w)), a2);
                });
            });
