@@ -162,7 +162,9 @@ TextureContext textureContext(const Scene& scene, const SurfacePoint& sp,
                     };
                     ctx.dndx = deriv(bx);
                     ctx.dndy = deriv(by);
-                    if (!finite(ctx.dndx) || !finite(ctx.dndy)) ctx.dndx = ctx.dndy = glm::vec3(0.0f);
+                    if (!finite(ctx.dndx) || !finite(ctx.dndy)) {
+                        ctx.dndx = ctx.dndy = glm::vec3(0.0f);
+                    }
                 }
             }
         }

@@ -47,7 +47,8 @@ Mesh makeBox(float h) {
             for (const glm::vec2& c : corners) {
                 m.positions.push_back(h * (n + c.x * t + c.y * b));
                 m.normals.push_back(n);
-                m.texcoords[0].push_back({0.5f + 0.8f * c.x + 0.3f * c.y, 0.5f - 0.2f * c.x + 1.5f * c.y});
+                m.texcoords[0].push_back(
+                    {0.5f + 0.8f * c.x + 0.3f * c.y, 0.5f - 0.2f * c.x + 1.5f * c.y});
                 m.texcoords[1].push_back({2.0f * c.x + 0.7f * c.y, 0.4f * c.y});
             }
             m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
@@ -134,7 +135,8 @@ TEST(RayDifferentials, CameraRaysMatchRenderCameraAndTheirDerivatives) {
         cam.ymag = 1.5f;
         const int w = 160, h = 90;
         const RenderCamera rc(cam, w, h);
-        for (glm::vec2 film : {glm::vec2(0.5f, 0.5f), glm::vec2(80.0f, 45.0f), glm::vec2(150.2f, 7.7f)}) {
+        for (glm::vec2 film :
+             {glm::vec2(0.5f, 0.5f), glm::vec2(80.0f, 45.0f), glm::vec2(150.2f, 7.7f)}) {
             const RayDifferential rd = cameraRayDifferential(cam, w, h, film);
             const CameraRay r = rc.generateRay(film);
             EXPECT_LT(glm::length(rd.origin - r.origin), 1e-5f);
@@ -146,8 +148,10 @@ TEST(RayDifferentials, CameraRaysMatchRenderCameraAndTheirDerivatives) {
                 const CameraRay a = rc.generateRay(film + off), b = rc.generateRay(film - off);
                 const glm::vec3 dO = (a.origin - b.origin) / (2 * e);
                 const glm::vec3 dD = (a.direction - b.direction) / (2 * e);
-                EXPECT_LT(glm::length((k ? rd.dOdy : rd.dOdx) - dO), 1e-3f * std::max(1e-2f, glm::length(dO)) + 1e-5f);
-                EXPECT_LT(glm::length((k ? rd.dDdy : rd.dDdx) - dD), 2e-3f * glm::length(dD) + 1e-6f);
+                EXPECT_LT(glm::length((k ? rd.dOdy : rd.dOdx) - dO),
+                          1e-3f * std::max(1e-2f, glm::length(dO)) + 1e-5f);
+                EXPECT_LT(glm::length((k ? rd.dDdy : rd.dDdx) - dD),
+                          2e-3f * glm::length(dD) + 1e-6f);
             }
         }
     }
@@ -171,7 +175,8 @@ TEST(RayDifferentials, TiltedPlaneAgainstTracedNeighbours) {
 TEST(RayDifferentials, SphereAgainstTracedNeighbours) {
     Scene scene;
     addInstance(scene, makeSphere(1.0f, 48, 24),
-                glm::scale(glm::translate(glm::mat4(1.0f), {0.2f, 0.0f, 0.0f}), {1.0f, 1.3f, 1.0f}));
+                glm::scale(glm::translate(glm::mat4(1.0f), {0.2f, 0.0f, 0.0f}),
+                           {1.0f, 1.3f, 1.0f}));
     testing::computeBounds(scene);
     const Camera cam = lookAt({0.0f, 1.0f, 4.0f}, {0.0f, 0.0f, 0.0f}, 0.7f);
     EXPECT_GT(checkCameraDifferentials(scene, cam, 384, 384, 0.02f), 200);
@@ -240,7 +245,8 @@ void checkMirror(const Scene& scene, const Camera& cam, int width, int height, i
                 const RayDifferential r2 = cameraRayDifferential(
                     cam, width, height, film + (k == 0 ? glm::vec2(1, 0) : glm::vec2(0, 1)));
                 Traced a1, b1;
-                if (!follow(r2, a1, b1, nullptr) || !sameTriangle(a0, a1) || !sameTriangle(b0, b1)) {
+                if (!follow(r2, a1, b1, nullptr) || !sameTriangle(a0, a1) ||
+                    !sameTriangle(b0, b1)) {
                     both = false;
                     continue;
                 }
