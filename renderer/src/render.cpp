@@ -1,12 +1,14 @@
 #include "gabortrace/render.h"
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "gabortrace/ray_differentials.h"
 #include "gabortrace/sampling.h"
@@ -108,21 +110,38 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
         if (progress) progress({done, total, raysNow, seconds()});
     };
 
-    auto run = [&] {
-        // Progressive passes (1, 1, 2, 4, ... up to 16 samples per pixel each), so an
-        // interrupted render has every pixel sampled about equally.
-        int start = 0, size = 1;
-        while (start < settings.spp && !stopped.load()) {
-            const int end = std::min(settings.spp, start + size);
-            tbb::parallel_for(
-                tbb::blocked_range<int>(0, tiles, 1),
-                [&](const tbb::blocked_range<int>& r) {
-                    for (int t = r.begin(); t < r.end(); ++t) renderTile(t, start, end);
-                },
-                tbb::simple_partitioner());
-            if (start > 0) size = std::min(size * 2, 16);
-            start = end;
+    // Progressive passes (1, 1, 2, 4, ... up to 16 samples per pixel each), so an
+    // interrupted render has every pixel sampled about equally.
+    std::vector<std::pair<int, int>> passes;
+    for (int start = 0, size = 1; start < settings.spp;) {
+        const int end = std::min(settings.spp, start + size);
+        passes.emplace_back(start, end);
+        if (start > 0) size = std::min(size * 2, 16);
+        start = end;
+    }
+    // Work items (pass, tile) are handed out in pass-major order from one counter. Passes
+    // are not separated by barriers: a tile's next pass only waits for that tile's previous
+    // pass (its pixels must add samples in index order), so a thread that loses its core for
+    // a while holds up one tile, not the whole image.
+    const std::size_t items = passes.size() * static_cast<std::size_t>(tiles);
+    std::atomic<std::size_t> next{0};
+    std::vector<std::atomic<int>> passesDone(static_cast<std::size_t>(tiles));
+    for (auto& d : passesDone) d.store(0, std::memory_order_relaxed);
+    auto worker = [&] {
+        for (;;) {
+            const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
+            if (i >= items) return;
+            const int pass = static_cast<int>(i / tiles), tile = static_cast<int>(i % tiles);
+            // The previous pass of this tile was handed out earlier, so its owner is running
+            // and finishes without waiting on us: no deadlock.
+            while (passesDone[tile].load(std::memory_order_acquire) < pass) std::this_thread::yield();
+            renderTile(tile, passes[pass].first, passes[pass].second);
+            passesDone[tile].store(pass + 1, std::memory_order_release);
         }
+    };
+    auto run = [&] {
+        const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
+        tbb::parallel_for(0, workers, [&](int) { worker(); }, tbb::simple_partitioner());
     };
     if (settings.threads > 0) {
         tbb::task_arena arena(settings.threads);
