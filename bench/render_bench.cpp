@@ -45,10 +45,11 @@ struct DefaultScene {
         const auto path = scenesDirectory() / "default.gltf";
         scene = loadGltf(path);
         camera = selectCamera(scene, "", static_cast<float>(kWidth) / kHeight);
-        prepared = std::make_unique<PreparedScene>(scene, Environment::fromFile(scenesDirectory() / "sky.hdr"),
-                                                   camera, kWidth, kHeight);
+        prepared = std::make_unique<PreparedScene>(
+            scene, Environment::fromFile(scenesDirectory() / "sky.hdr"), camera, kWidth, kHeight);
         for (int y = 0; y < kHeight; ++y) {
-            for (int x = 0; x < kWidth; ++x) rays.push_back(cameraRay(x, y, 0));
+            for (int x = 0; x < kWidth; ++x)
+                rays.push_back(cameraRay(x, y, 0));
         }
     }
     CameraRay cameraRay(int x, int y, int s) const {
@@ -77,13 +78,14 @@ void BM_PrimaryRenderer(benchmark::State& state) {
     for (auto _ : state) {
         for (int by = 0; by < kHeight; by += 4) {
             for (int bx = 0; bx < kWidth; bx += 4) {
-                tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, kWidth), std::min(by + 4, kHeight), s, 0,
-                                  block);
+                tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, kWidth), std::min(by + 4, kHeight),
+                                  s, 0, block);
                 for (int k = 0; k < block.count; ++k) {
                     if (!block.hits[k].hit) continue;
                     ++hits;
                     if (surface) {
-                        const SurfacePoint sp = ctx.geometry.at(block.hits[k].rayHit, block.rays[k].direction);
+                        const SurfacePoint sp =
+                            ctx.geometry.at(block.hits[k].rayHit, block.rays[k].direction);
                         benchmark::DoNotOptimize(sp);
                     }
                 }
@@ -92,9 +94,10 @@ void BM_PrimaryRenderer(benchmark::State& state) {
         }
         ++s;
     }
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kWidth * kHeight,
-                                                  benchmark::Counter::kIsRate);
-    state.counters["hit%"] = 100.0 * hits / (static_cast<double>(state.iterations()) * kWidth * kHeight);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * kWidth * kHeight, benchmark::Counter::kIsRate);
+    state.counters["hit%"] =
+        100.0 * hits / (static_cast<double>(state.iterations()) * kWidth * kHeight);
 }
 
 // The renderer's single-ray query (EmbreeScene::intersect, as bounces use it) on camera
@@ -115,8 +118,8 @@ void BM_PrimaryRendererSingle(benchmark::State& state) {
         }
         ++s;
     }
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * kWidth * kHeight,
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * kWidth * kHeight, benchmark::Counter::kIsRate);
 }
 
 // The same rays, precomputed, through a bare rtcIntersect1 loop.
@@ -148,8 +151,8 @@ void BM_PrimaryBareIntersect1(benchmark::State& state) {
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * d.rays.size(), benchmark::Counter::kIsRate);
 }
 
 // The same rays in packets of 16 (4 x 4 pixel blocks: the most coherent grouping).
@@ -168,8 +171,9 @@ void BM_PrimaryBareIntersect16(benchmark::State& state) {
                 for (int k = 0; k < 16; ++k) {
                     const int x = bx + (k & 3), y = by + (k >> 2);
                     valid[k] = (x < kWidth && y < kHeight) ? -1 : 0;
-                    const CameraRay& r = d.rays[static_cast<std::size_t>(std::min(y, kHeight - 1)) * kWidth +
-                                                std::min(x, kWidth - 1)];
+                    const CameraRay& r =
+                        d.rays[static_cast<std::size_t>(std::min(y, kHeight - 1)) * kWidth +
+                               std::min(x, kWidth - 1)];
                     rh.ray.org_x[k] = r.origin.x;
                     rh.ray.org_y[k] = r.origin.y;
                     rh.ray.org_z[k] = r.origin.z;
@@ -186,13 +190,14 @@ void BM_PrimaryBareIntersect16(benchmark::State& state) {
                     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
                 }
                 rtcIntersect16(valid, scene, &ctx, &rh);
-                for (int k = 0; k < 16; ++k) hits += valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+                for (int k = 0; k < 16; ++k)
+                    hits += valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
             }
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * d.rays.size(), benchmark::Counter::kIsRate);
 }
 
 // Incoherent rays (what bounces trace): from the first hits of the camera rays, in
@@ -204,10 +209,12 @@ struct BounceRays {
         const EmbreeScene& bvh = d.prepared->embree();
         for (std::size_t i = 0; i < d.rays.size(); ++i) {
             RayHit hit;
-            if (!bvh.intersect(d.rays[i].origin, d.rays[i].direction, d.rays[i].tMin, kInf, 0, hit)) continue;
+            if (!bvh.intersect(d.rays[i].origin, d.rays[i].direction, d.rays[i].tMin, kInf, 0, hit))
+                continue;
             PixelSampler rng(static_cast<std::uint32_t>(i), 0, 0, 5);
             const glm::vec3 c = squareToCosineHemisphere(rng.next2D());
-            origins.push_back(d.rays[i].origin + d.rays[i].direction * hit.t * 0.9999f + glm::vec3(0, 1e-3f, 0));
+            origins.push_back(d.rays[i].origin + d.rays[i].direction * hit.t * 0.9999f +
+                              glm::vec3(0, 1e-3f, 0));
             directions.push_back({c.x, c.z, c.y});
         }
     }
@@ -224,8 +231,8 @@ void BM_BounceIntersect1(benchmark::State& state) {
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * b.origins.size(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * b.origins.size(), benchmark::Counter::kIsRate);
 }
 
 void BM_BounceIntersect16(benchmark::State& state) {
@@ -239,14 +246,16 @@ void BM_BounceIntersect16(benchmark::State& state) {
     for (auto _ : state) {
         for (std::size_t i = 0; i < b.origins.size(); i += 16) {
             const std::size_t n = std::min<std::size_t>(16, b.origins.size() - i);
-            for (std::size_t k = 0; k < 16; ++k) active[k] = k < n;
+            for (std::size_t k = 0; k < 16; ++k)
+                active[k] = k < n;
             bvh.intersect16(active, &b.origins[i], &b.directions[i], tMin, keys, rh, hit);
-            for (std::size_t k = 0; k < n; ++k) hits += hit[k];
+            for (std::size_t k = 0; k < n; ++k)
+                hits += hit[k];
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * b.origins.size(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * b.origins.size(), benchmark::Counter::kIsRate);
 }
 
 // Full path tracing of the default scene: every ray counted (camera, bounce and shadow).
@@ -279,8 +288,10 @@ void BM_PathTrace(benchmark::State& state) {
         least = std::min<std::uint64_t>(least, tiles[t].load());
     }
     state.counters["leastThreadShare%"] = total ? 100.0 * least / total : 0.0;
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
-    state.counters["samples/s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+    state.counters["rays/s"] =
+        benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+    state.counters["samples/s"] =
+        benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
     state.counters["rays/sample"] = static_cast<double>(rays) / static_cast<double>(samples);
 }
 
@@ -295,7 +306,8 @@ struct GridScene {
             const float th = kPi * r / rings;
             for (int s = 0; s <= seg; ++s) {
                 const float ph = 2.0f * kPi * s / seg;
-                const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+                const glm::vec3 n(std::sin(th) * std::cos(ph), std::cos(th),
+                                  std::sin(th) * std::sin(ph));
                 sphere.positions.push_back(0.4f * n);
                 sphere.normals.push_back(n);
             }
@@ -311,7 +323,8 @@ struct GridScene {
             for (int j = 0; j < 16; ++j) {
                 Instance inst;
                 inst.mesh = 0;
-                inst.objectToWorld = glm::translate(glm::mat4(1.0f), glm::vec3(i - 8.0f, 0.4f, -j - 1.0f));
+                inst.objectToWorld =
+                    glm::translate(glm::mat4(1.0f), glm::vec3(i - 8.0f, 0.4f, -j - 1.0f));
                 scene.instances.push_back(inst);
             }
         }
@@ -334,7 +347,8 @@ void BM_InstancingTrace(benchmark::State& state) {
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+    state.counters["rays/s"] =
+        benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
 }
 
 // The default scene's own meshes (each used once) flattened or each behind an instance:
@@ -352,8 +366,8 @@ void BM_DefaultSceneLevels(benchmark::State& state) {
         }
     }
     benchmark::DoNotOptimize(hits);
-    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * d.rays.size(),
-                                                  benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * d.rays.size(), benchmark::Counter::kIsRate);
 }
 
 void BM_InstancingBuild(benchmark::State& state) {
@@ -368,7 +382,12 @@ void BM_InstancingBuild(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_PrimaryRenderer)->ArgName("surface")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PrimaryRenderer)
+    ->ArgName("surface")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_PrimaryRendererSingle)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimaryBareIntersect1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PrimaryBareIntersect16)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -378,9 +397,29 @@ BENCHMARK(BM_PathTrace)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealT
 // The same with the process's CPU time (all threads) as the clock: rays per CPU-second at
 // 2 threads over 1 thread is the parallel efficiency, which other jobs on the machine do
 // not distort the way they distort wall-clock scaling (idle spinning counts against it).
-BENCHMARK(BM_PathTrace)->Name("BM_PathTraceCpu")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
-BENCHMARK(BM_InstancingTrace)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_DefaultSceneLevels)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_InstancingBuild)->ArgName("instanced")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PathTrace)
+    ->Name("BM_PathTraceCpu")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK(BM_InstancingTrace)
+    ->ArgName("instanced")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DefaultSceneLevels)
+    ->ArgName("instanced")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_InstancingBuild)
+    ->ArgName("instanced")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
+#include <nlohmann/json.hpp>
 
 #include "command_line.h"
 #include "commands.h"
@@ -61,7 +61,9 @@ struct RenderOptions {
     bool half = false, quiet = false;
 };
 
-[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+[[noreturn]] void fail(const std::string& message) {
+    throw std::runtime_error(message);
+}
 
 // Set by SIGINT; lock-free, so the handler may touch it.
 std::atomic<bool> gInterrupted{false};
@@ -120,8 +122,9 @@ std::optional<fs::path> environmentHint(const fs::path& scene) {
 
 void checkCrop(const std::vector<int>& c, int width, int height) {
     if (c[0] < 0 || c[1] < 0 || c[2] > width || c[3] > height || c[0] >= c[2] || c[1] >= c[3]) {
-        fail(fmt::format("--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}",
-                         c[0], c[1], c[2], c[3], width, height));
+        fail(fmt::format(
+            "--crop {} {} {} {}: must satisfy 0 <= X0 < X1 <= {} and 0 <= Y0 < Y1 <= {}", c[0],
+            c[1], c[2], c[3], width, height));
     }
 }
 
@@ -135,9 +138,10 @@ void checkMemory(const PixelRect& window, int width, int height) {
     if (pages <= 0 || pageSize <= 0) return;
     const double have = static_cast<double>(pages) * static_cast<double>(pageSize);
     if (need > 0.8 * have) {
-        fail(fmt::format("--res {} {}: the film needs about {:.1f} GB, more than this machine's "
-                         "{:.1f} GB allow (render a --crop at a time)",
-                         width, height, need / 1e9, have / 1e9));
+        fail(
+            fmt::format("--res {} {}: the film needs about {:.1f} GB, more than this machine's "
+                        "{:.1f} GB allow (render a --crop at a time)",
+                        width, height, need / 1e9, have / 1e9));
     }
 }
 
@@ -209,15 +213,18 @@ int runRender(const RenderOptions& o) {
         fail("--overlay " + o.overlay + ": no such file");
     const fs::path exrPath = o.output;
     if (lower(exrPath.extension().string()) != ".exr") {
-        fail("-o " + o.output + ": the output must be an .exr file (a .png preview is written beside it)");
+        fail("-o " + o.output +
+             ": the output must be an .exr file (a .png preview is written beside it)");
     }
     const fs::path pngPath = previewPathFor(exrPath);
 
     const bool defaultScene = o.scene.empty();
-    const fs::path scenePath = defaultScene ? scenesDirectory() / "default.gltf" : fs::path(o.scene);
+    const fs::path scenePath =
+        defaultScene ? scenesDirectory() / "default.gltf" : fs::path(o.scene);
     if (!fs::exists(scenePath)) {
         fail(scenePath.string() + ": no such scene file" +
-             (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)" : ""));
+             (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)"
+                           : ""));
     }
 
     std::optional<tbb::global_control> threadLimit;
@@ -261,7 +268,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     Scene scene = loadGltf(scenePath);
     if (overlay) overlay->apply(scene);
     if (!o.quiet) {
-        for (const std::string& w : scene.warnings) fmt::print(stderr, "gabortrace: warning: {}\n", w);
+        for (const std::string& w : scene.warnings)
+            fmt::print(stderr, "gabortrace: warning: {}\n", w);
     }
     if (!environment) {
         if (const auto hint = environmentHint(scenePath)) {
@@ -275,7 +283,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     }
 
     std::optional<Camera> fileCamera;
-    if (!o.camera.empty() || !scene.cameras.empty()) fileCamera = selectCamera(scene, o.camera, 1.0f);
+    if (!o.camera.empty() || !scene.cameras.empty())
+        fileCamera = selectCamera(scene, o.camera, 1.0f);
     int width, height;
     if (!o.res.empty()) {
         width = o.res[0];
@@ -284,7 +293,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         const float aspect =
             fileCamera && fileCamera->aspectRatio > 0.0f ? fileCamera->aspectRatio : 16.0f / 9.0f;
         height = kDefaultHeight;
-        width = std::clamp(static_cast<int>(std::lround(kDefaultHeight * aspect)), 1, kMaxResolution);
+        width =
+            std::clamp(static_cast<int>(std::lround(kDefaultHeight * aspect)), 1, kMaxResolution);
     }
     PixelRect window{0, 0, width, height};
     if (!o.crop.empty()) {
@@ -292,15 +302,17 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
     }
     checkMemory(window, width, height);
-    const Camera camera = fileCamera ? *fileCamera
-                                     : defaultCamera(scene.worldBounds,
-                                                     static_cast<float>(width) / static_cast<float>(height));
+    const Camera camera = fileCamera
+                              ? *fileCamera
+                              : defaultCamera(scene.worldBounds, static_cast<float>(width) /
+                                                                     static_cast<float>(height));
 
     MaterialOptions materialOptions;
     materialOptions.textureFilter = *parseTextureFilter(o.textureFilter);
     PreparedScene prepared(scene, std::move(environment), camera, width, height, EmbreeOptions{},
                            materialOptions);
-    if (prepared.usesDefaultEnvironment()) environmentName = "default sky (the scene has no lights)";
+    if (prepared.usesDefaultEnvironment())
+        environmentName = "default sky (the scene has no lights)";
 
     // --- render ---------------------------------------------------------------------------
     RenderSettings settings;
@@ -333,7 +345,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:samplesCompleted", static_cast<long long>(film.minSampleCount()));
     md.set("gabortrace:seed", std::to_string(o.seed));
     md.set("gabortrace:resolution", fmt::format("{}x{}", width, height));
-    md.set("gabortrace:crop", fmt::format("{} {} {} {}", window.x0, window.y0, window.x1, window.y1));
+    md.set("gabortrace:crop",
+           fmt::format("{} {} {} {}", window.x0, window.y0, window.x1, window.y1));
     md.set("gabortrace:renderTime", stats.seconds);
     md.set("gabortrace:rays", static_cast<long long>(stats.rays));
     md.set("gabortrace:integrator", integratorName(integrator));
@@ -381,7 +394,8 @@ Runner registerRenderCommand(CLI::App& app) {
                                 kMaxResolution, kDefaultHeight))
         ->expected(2)
         ->type_name("W H");
-    sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")->capture_default_str();
+    sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
+        ->capture_default_str();
     sub->add_option("--seed", o->seed, "random seed")->capture_default_str();
     sub->add_option("--camera", o->camera, "camera index or name (default: the file's first)");
     sub->add_option("--crop", o->crop, "render only pixels X0 <= x < X1, Y0 <= y < Y1")

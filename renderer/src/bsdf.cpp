@@ -83,8 +83,9 @@ struct AlbedoTables {
                 for (int s = 0; s < kStrata * kStrata; ++s) {
                     // Jittered strata with a fixed hash, so the tables are reproducible.
                     const std::uint64_t bits = mixBits(0x51ed27ull * (i * kRoughBins + j) + s);
-                    const glm::vec2 u((s % kStrata + PixelSampler::toUnit(bits)) / kStrata,
-                                      (s / kStrata + PixelSampler::toUnit(mixBits(bits))) / kStrata);
+                    const glm::vec2 u(
+                        (s % kStrata + PixelSampler::toUnit(bits)) / kStrata,
+                        (s / kStrata + PixelSampler::toUnit(mixBits(bits))) / kStrata);
                     const glm::vec3 h = sampleVisibleNormal(wo, alpha, u);
                     const float voh = glm::dot(wo, h);
                     const glm::vec3 wi = 2.0f * voh * h - wo;

@@ -81,8 +81,9 @@ Camera defaultCamera(const Bounds& bounds, float aspect) {
         extent = bounds.hi - bounds.lo;
     }
     const float radius = std::max(0.5f * glm::length(extent), 1e-3f);
-    const float halfFov = 0.5f * std::min(cam.yfov, 2.0f * std::atan(std::tan(0.5f * cam.yfov) *
-                                                                       std::max(aspect, 1e-3f)));
+    const float halfFov =
+        0.5f *
+        std::min(cam.yfov, 2.0f * std::atan(std::tan(0.5f * cam.yfov) * std::max(aspect, 1e-3f)));
     const float distance = radius / std::sin(halfFov) * 1.02f;
     // From the front (+Z), turned 25 degrees to the right and raised 20 degrees.
     const float yaw = 0.436f, pitch = 0.349f;
@@ -115,9 +116,9 @@ Camera selectCamera(const Scene& scene, const std::string& spec, float aspect) {
         names += (i ? ", " : "") + std::to_string(i) +
                  (scene.cameras[i].name.empty() ? "" : " '" + scene.cameras[i].name + "'");
     }
-    throw std::runtime_error("--camera: no camera '" + spec + "' in " + scene.source.string() +
-                             (scene.cameras.empty() ? " (it has no cameras)"
-                                                    : " (it has " + names + ")"));
+    throw std::runtime_error(
+        "--camera: no camera '" + spec + "' in " + scene.source.string() +
+        (scene.cameras.empty() ? " (it has no cameras)" : " (it has " + names + ")"));
 }
 
 }  // namespace gabortrace

@@ -23,7 +23,8 @@ Distribution1D::Distribution1D(std::span<const float> weights)
         integral_ = static_cast<float>(sum / static_cast<double>(n));
     }
     probability_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) probability_[i] = static_cast<float>(weights_[i] / sum);
+    for (std::size_t i = 0; i < n; ++i)
+        probability_[i] = static_cast<float>(weights_[i] / sum);
 
     // Vose's construction of the alias table: bins below the mean lend their remainder to
     // bins above it, so every bin of the table holds exactly 1/n of the probability.
@@ -48,8 +49,10 @@ Distribution1D::Distribution1D(std::span<const float> weights)
         }
     }
     // What is left is 1 up to rounding: such bins keep themselves.
-    for (std::uint32_t i : small) aliasThreshold_[i] = weights_[i] > 0.0f ? 1.0f : 0.0f;
-    for (std::uint32_t i : large) aliasThreshold_[i] = 1.0f;
+    for (std::uint32_t i : small)
+        aliasThreshold_[i] = weights_[i] > 0.0f ? 1.0f : 0.0f;
+    for (std::uint32_t i : large)
+        aliasThreshold_[i] = 1.0f;
     for (std::size_t i = 0; i < n; ++i) {
         // A bin of zero weight always defers to its alias; if rounding left it with itself as
         // alias, point it at some bin that has weight.

@@ -23,13 +23,12 @@ void throwOnError(RTCDevice device, const char* what) {
 
 void filterFunction(const RTCFilterFunctionNArguments* args) {
     const auto* ctx = reinterpret_cast<const EmbreeScene::Context*>(args->context);
-    const auto instanceOfGeometry = static_cast<std::uint32_t>(
-        reinterpret_cast<std::uintptr_t>(args->geometryUserPtr));
+    const auto instanceOfGeometry =
+        static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(args->geometryUserPtr));
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         const std::uint32_t inst = RTCHitN_instID(args->hit, args->N, i, 0);
-        const std::uint32_t instance =
-            inst != RTC_INVALID_GEOMETRY_ID ? inst : instanceOfGeometry;
+        const std::uint32_t instance = inst != RTC_INVALID_GEOMETRY_ID ? inst : instanceOfGeometry;
         const std::uint64_t key = ctx->keys[RTCRayN_id(args->ray, args->N, i)];
         if (!ctx->owner->acceptHit(key, instance, RTCHitN_primID(args->hit, args->N, i),
                                    RTCHitN_u(args->hit, args->N, i),
@@ -42,9 +41,9 @@ void filterFunction(const RTCFilterFunctionNArguments* args) {
 RTCGeometry makeTriangles(RTCDevice device, const Mesh& mesh, const glm::mat4* toWorld) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree allocates these with the padding it reads past the last element.
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.positions.size()));
     for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
         const glm::vec3 p =
             toWorld ? glm::vec3(*toWorld * glm::vec4(mesh.positions[i], 1.0f)) : mesh.positions[i];
@@ -52,17 +51,16 @@ RTCGeometry makeTriangles(RTCDevice device, const Mesh& mesh, const glm::mat4* t
         v[3 * i + 1] = p.y;
         v[3 * i + 2] = p.z;
     }
-    auto* idx = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
-        mesh.triangleCount()));
+    auto* idx = static_cast<std::uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(std::uint32_t), mesh.triangleCount()));
     std::copy(mesh.indices.begin(), mesh.indices.begin() + 3 * mesh.triangleCount(), idx);
     return geom;
 }
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options,
-                         OpacityFunction opacity)
+EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options, OpacityFunction opacity)
     : source_(scene), opacity_(std::move(opacity)) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
@@ -79,8 +77,10 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options,
     }
     auto meshIsInstanced = [&](int m) {
         switch (options.instancing) {
-            case Instancing::Never: return false;
-            case Instancing::Always: return true;
+            case Instancing::Never:
+                return false;
+            case Instancing::Always:
+                return true;
             case Instancing::Auto:
                 return uses[m] > 1 && scene.meshes[m].triangleCount() * (uses[m] - 1) >=
                                           options.autoInstanceTriangles;
@@ -97,8 +97,9 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options,
             flatTriangles += scene.meshes[inst.mesh].triangleCount();
         }
     }
-    rtcSetSceneBuildQuality(scene_, flatTriangles < (std::size_t{1} << 20) ? RTC_BUILD_QUALITY_HIGH
-                                                                           : RTC_BUILD_QUALITY_MEDIUM);
+    rtcSetSceneBuildQuality(scene_, flatTriangles < (std::size_t{1} << 20)
+                                        ? RTC_BUILD_QUALITY_HIGH
+                                        : RTC_BUILD_QUALITY_MEDIUM);
     meshScenes_.assign(scene.meshes.size(), nullptr);
     for (std::size_t i = 0; i < nInst; ++i) {
         const Instance& inst = scene.instances[i];
@@ -231,9 +232,9 @@ bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, 
 }
 
 void EmbreeScene::intersect16(const bool active[kPacketSize], const glm::vec3 origins[kPacketSize],
-                              const glm::vec3 directions[kPacketSize], const float tMin[kPacketSize],
-                              const std::uint64_t keys[kPacketSize], RayHit hits[kPacketSize],
-                              bool hit[kPacketSize]) const {
+                              const glm::vec3 directions[kPacketSize],
+                              const float tMin[kPacketSize], const std::uint64_t keys[kPacketSize],
+                              RayHit hits[kPacketSize], bool hit[kPacketSize]) const {
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
     ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -84,7 +84,8 @@ Environment Environment::fromFile(const std::filesystem::path& path) {
     }
     std::vector<float> rgb(static_cast<std::size_t>(spec.width) * spec.height * 3);
     for (std::size_t i = 0; i < rgb.size() / 3; ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = pixels[i * nc + (nc >= 3 ? c : 0)];
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * i + c] = pixels[i * nc + (nc >= 3 ? c : 0)];
     }
     return Environment(std::move(rgb), spec.width, spec.height);
 }
@@ -92,7 +93,8 @@ Environment Environment::fromFile(const std::filesystem::path& path) {
 Environment Environment::defaultSky() {
     const int w = 128, h = 64;
     std::vector<float> rgb(static_cast<std::size_t>(w) * h * 3);
-    const glm::vec3 zenith(0.45f, 0.62f, 1.0f), horizon(1.0f, 1.0f, 1.0f), ground(0.3f, 0.28f, 0.26f);
+    const glm::vec3 zenith(0.45f, 0.62f, 1.0f), horizon(1.0f, 1.0f, 1.0f),
+        ground(0.3f, 0.28f, 0.26f);
     for (int y = 0; y < h; ++y) {
         const float up = std::cos(kPi * (static_cast<float>(y) + 0.5f) / h);
         const glm::vec3 c = up >= 0.0f ? horizon + (zenith - horizon) * std::sqrt(up)
@@ -166,6 +168,8 @@ glm::vec3 Environment::sample(glm::vec2 u, float* pdf, glm::vec3* radiance) cons
     return uvToDirection(uv);
 }
 
-float Environment::pdf(const glm::vec3& direction) const { return pdfAt(directionToUv(direction)); }
+float Environment::pdf(const glm::vec3& direction) const {
+    return pdfAt(directionToUv(direction));
+}
 
 }  // namespace gabortrace

@@ -24,7 +24,8 @@ void Film::add(int x, int y, const SampleResult& s) {
         ++p.invalid;
         return;
     }
-    for (int c = 0; c < 3; ++c) p.rgb[c] += s.radiance[c];
+    for (int c = 0; c < 3; ++c)
+        p.rgb[c] += s.radiance[c];
     if (s.hit) {
         p.alpha += 1.0;
         for (int c = 0; c < 3; ++c) {
@@ -38,8 +39,8 @@ void Film::add(int x, int y, const SampleResult& s) {
 
 const std::vector<std::string>& Film::channelNames() {
     static const std::vector<std::string> names = {
-        "R",        "G",        "B",   "A",   "albedo.R", "albedo.G", "albedo.B",
-        "N.X",      "N.Y",      "N.Z", "Z",   "sampleCount"};
+        "R",        "G",   "B",   "A",   "albedo.R", "albedo.G",
+        "albedo.B", "N.X", "N.Y", "N.Z", "Z",        "sampleCount"};
     return names;
 }
 
@@ -51,7 +52,8 @@ std::vector<float> Film::resolve() const {
         float* o = &out[i * nc];
         const std::uint32_t valid = p.count - p.invalid;
         if (valid > 0) {
-            for (int c = 0; c < 3; ++c) o[c] = static_cast<float>(p.rgb[c] / valid);
+            for (int c = 0; c < 3; ++c)
+                o[c] = static_cast<float>(p.rgb[c] / valid);
             o[3] = static_cast<float>(p.alpha / valid);
             // Albedo and normal average over all samples (edges blend with the background's
             // zero); depth averages over the samples that hit, 0 where none did.
@@ -68,16 +70,20 @@ std::vector<float> Film::resolve() const {
 
 std::uint64_t Film::invalidSamples() const {
     std::uint64_t n = 0;
-    for (const Pixel& p : pixels_) n += p.invalid;
+    for (const Pixel& p : pixels_)
+        n += p.invalid;
     return n;
 }
 
 std::uint32_t Film::minSampleCount() const {
     std::uint32_t m = std::numeric_limits<std::uint32_t>::max();
-    for (const Pixel& p : pixels_) m = std::min(m, p.count);
+    for (const Pixel& p : pixels_)
+        m = std::min(m, p.count);
     return pixels_.empty() ? 0 : m;
 }
 
-std::uint32_t Film::sampleCount(int x, int y) const { return at(x, y).count; }
+std::uint32_t Film::sampleCount(int x, int y) const {
+    return at(x, y).count;
+}
 
 }  // namespace gabortrace

@@ -23,10 +23,14 @@ IntegratorKind parseIntegrator(const std::string& name) {
 
 const char* integratorName(IntegratorKind kind) {
     switch (kind) {
-        case IntegratorKind::Path: return "path";
-        case IntegratorKind::Albedo: return "albedo";
-        case IntegratorKind::Normal: return "normal";
-        case IntegratorKind::Depth: return "depth";
+        case IntegratorKind::Path:
+            return "path";
+        case IntegratorKind::Albedo:
+            return "albedo";
+        case IntegratorKind::Normal:
+            return "normal";
+        case IntegratorKind::Depth:
+            return "depth";
     }
     return "path";
 }
@@ -83,9 +87,15 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     r.normal = sh.normal;
     r.depth = ctx.camera.viewDepth(sp.position);
     switch (kind) {
-        case IntegratorKind::Albedo: r.radiance = r.albedo; break;
-        case IntegratorKind::Normal: r.radiance = 0.5f * r.normal + glm::vec3(0.5f); break;
-        default: r.radiance = glm::vec3(r.depth); break;
+        case IntegratorKind::Albedo:
+            r.radiance = r.albedo;
+            break;
+        case IntegratorKind::Normal:
+            r.radiance = 0.5f * r.normal + glm::vec3(0.5f);
+            break;
+        default:
+            r.radiance = glm::vec3(r.depth);
+            break;
     }
     return r;
 }
@@ -119,9 +129,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         const std::uint32_t vertexBase = sampler.dimension();
         RayHit hit;
         ++r.rays;
-        const bool found = depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
-                                      : ctx.embree.intersect(origin, dir, tMin, kInf,
-                                                             sampler.nextBits(), hit);
+        const bool found =
+            depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
+                       : ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit);
         if (!found) {
             if (env) {
                 float envPdf = 0.0f;
@@ -129,7 +139,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                 const float w =
                     depth == 0
                         ? 1.0f
-                        : powerHeuristic(prevPdf, ctx.lights.environmentSelectionProbability() * envPdf);
+                        : powerHeuristic(prevPdf,
+                                         ctx.lights.environmentSelectionProbability() * envPdf);
                 L += beta * le * w;
             }
             break;
@@ -145,8 +156,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             r.depth = ctx.camera.viewDepth(sp.position);
         }
         if (sh.emission != glm::vec3(0.0f)) {
-            const float w =
-                depth == 0 ? 1.0f : powerHeuristic(prevPdf, ctx.lights.trianglePdf(prevPosition, sp));
+            const float w = depth == 0
+                                ? 1.0f
+                                : powerHeuristic(prevPdf, ctx.lights.trianglePdf(prevPosition, sp));
             L += beta * sh.emission * w;
         }
         if (depth >= maxDepth) break;
@@ -177,10 +189,12 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                     if (maxComponent(f) > 0.0f) {
                         const glm::vec3 o = offsetRayOrigin(sp.position, ng, ls.direction);
                         // Stop short of an area light's own surface.
-                        const float tMax = std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+                        const float tMax =
+                            std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
                         ++r.rays;
                         if (!ctx.embree.occluded(o, ls.direction, 0.0f, tMax, sampler.nextBits())) {
-                            const float w = ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
+                            const float w =
+                                ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
                             L += beta * f * (wi.z * w / ls.pdf) * ls.radiance;
                         }
                     }

@@ -63,11 +63,16 @@ LightSet::LightSet(const Scene& scene, const SurfaceGeometry& geometry,
         const float lum = luminance(l.color) * std::max(0.0f, l.intensity);
         float phi = 0.0f;
         switch (l.type) {
-            case Light::Type::Point: phi = 4.0f * kPi * lum; break;
-            case Light::Type::Spot:
-                phi = 2.0f * kPi * (1.0f - std::cos(0.5f * (l.innerConeAngle + l.outerConeAngle))) * lum;
+            case Light::Type::Point:
+                phi = 4.0f * kPi * lum;
                 break;
-            case Light::Type::Directional: phi = disk * lum; break;
+            case Light::Type::Spot:
+                phi = 2.0f * kPi * (1.0f - std::cos(0.5f * (l.innerConeAngle + l.outerConeAngle))) *
+                      lum;
+                break;
+            case Light::Type::Directional:
+                phi = disk * lum;
+                break;
         }
         if (!(phi > 0.0f)) continue;
         entries_.push_back({Entry::Kind::Punctual, static_cast<std::uint32_t>(i), 0, 0.0f});
@@ -102,9 +107,11 @@ LightSet::LightSet(const Scene& scene, const SurfaceGeometry& geometry,
         // Power estimates of different kinds of light are rough; a floor of a tenth of the mean
         // keeps every light sampled now and then.
         double mean = 0.0;
-        for (float p : power) mean += p;
+        for (float p : power)
+            mean += p;
         mean /= static_cast<double>(power.size());
-        for (float& p : power) p += static_cast<float>(0.1 * mean);
+        for (float& p : power)
+            p += static_cast<float>(0.1 * mean);
         selection_ = Distribution1D(power);
     }
 }

@@ -16,7 +16,9 @@ glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
 
 // d(uv)/d(pixel) of uv set `set` at the shading point, from the ray differentials (zero where
 // the integrator has none, which evaluates textures unfiltered).
-glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) { return sp.uvJacobian[set & 1]; }
+glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) {
+    return sp.uvJacobian[set & 1];
+}
 
 }  // namespace
 
@@ -59,7 +61,8 @@ glm::vec3 MaterialSystem::emission(const SurfacePoint& sp) const {
     const Material& m = material(sp.material);
     glm::vec3 e = emissiveFactor(sp.material);
     if (e == glm::vec3(0.0f)) return e;
-    if (m.emissiveTexture.present()) e *= glm::vec3(sample(m.emissiveTexture, sp, ColorEncoding::Srgb));
+    if (m.emissiveTexture.present())
+        e *= glm::vec3(sample(m.emissiveTexture, sp, ColorEncoding::Srgb));
     return e;
 }
 

@@ -20,8 +20,7 @@ bool sceneHasLights(const Scene& scene) {
 
 PreparedScene::PreparedScene(const Scene& scene, std::optional<Environment> environment,
                              const Camera& camera, int width, int height,
-                             const EmbreeOptions& embree,
-                             const MaterialOptions& materialOptions)
+                             const EmbreeOptions& embree, const MaterialOptions& materialOptions)
     : scene_(scene), environment_(std::move(environment)), camera_(camera, width, height) {
     if (!environment_ && !sceneHasLights(scene)) {
         environment_ = Environment::defaultSky();

@@ -51,7 +51,8 @@ void ProgressBar::update(const RenderProgress& p) {
         std::fflush(out_);
         drawn_ = true;
     } else {
-        const int tenth = p.samplesTotal ? static_cast<int>(10 * p.samplesDone / p.samplesTotal) : 10;
+        const int tenth =
+            p.samplesTotal ? static_cast<int>(10 * p.samplesDone / p.samplesTotal) : 10;
         if (tenth == lastTenth_) return;
         lastTenth_ = tenth;
         std::fputs((format(p, 30) + "\n").c_str(), out_);
@@ -66,10 +67,10 @@ void ProgressBar::finish(const RenderStats& stats) {
     const std::string line =
         fmt::format("{} in {}: {} ({}), {}", stats.cancelled ? "interrupted" : "rendered",
                     clock(stats.seconds), rate(stats.rays / s, "rays"),
-                    rate(stats.samples / s, "samples"),
-                    fmt::format("{} samples", stats.samples));
-    std::fputs(((tty_ && drawn_ ? "\r" : "") + line + std::string(tty_ ? 30 : 0, ' ') + "\n").c_str(),
-               out_);
+                    rate(stats.samples / s, "samples"), fmt::format("{} samples", stats.samples));
+    std::fputs(
+        ((tty_ && drawn_ ? "\r" : "") + line + std::string(tty_ ? 30 : 0, ' ') + "\n").c_str(),
+        out_);
     std::fflush(out_);
 }
 

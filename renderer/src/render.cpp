@@ -57,7 +57,8 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
                  RenderStats* stats) {
     RenderContext ctx = context;
     ctx.differentialScale = differentialScaleForSamples(settings.spp);
-    if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.tileSize <= 0) {
+    if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 ||
+        settings.tileSize <= 0) {
         throw std::invalid_argument("renderImage: bad settings");
     }
     PixelRect window = settings.window;
@@ -106,7 +107,8 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
         }
         const std::uint64_t n = static_cast<std::uint64_t>(x1 - x0) * (y1 - y0) * (s1 - s0);
         const std::uint64_t done = samplesDone.fetch_add(n, std::memory_order_relaxed) + n;
-        const std::uint64_t raysNow = rays.fetch_add(tileRays, std::memory_order_relaxed) + tileRays;
+        const std::uint64_t raysNow =
+            rays.fetch_add(tileRays, std::memory_order_relaxed) + tileRays;
         if (progress) progress({done, total, raysNow, seconds()});
     };
 
@@ -126,7 +128,8 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
     const std::size_t items = passes.size() * static_cast<std::size_t>(tiles);
     std::atomic<std::size_t> next{0};
     std::vector<std::atomic<int>> passesDone(static_cast<std::size_t>(tiles));
-    for (auto& d : passesDone) d.store(0, std::memory_order_relaxed);
+    for (auto& d : passesDone)
+        d.store(0, std::memory_order_relaxed);
     auto worker = [&] {
         for (;;) {
             const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
@@ -134,14 +137,16 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
             const int pass = static_cast<int>(i / tiles), tile = static_cast<int>(i % tiles);
             // The previous pass of this tile was handed out earlier, so its owner is running
             // and finishes without waiting on us: no deadlock.
-            while (passesDone[tile].load(std::memory_order_acquire) < pass) std::this_thread::yield();
+            while (passesDone[tile].load(std::memory_order_acquire) < pass)
+                std::this_thread::yield();
             renderTile(tile, passes[pass].first, passes[pass].second);
             passesDone[tile].store(pass + 1, std::memory_order_release);
         }
     };
     auto run = [&] {
         const int workers = std::max(1, tbb::this_task_arena::max_concurrency());
-        tbb::parallel_for(0, workers, [&](int) { worker(); }, tbb::simple_partitioner());
+        tbb::parallel_for(
+            0, workers, [&](int) { worker(); }, tbb::simple_partitioner());
     };
     if (settings.threads > 0) {
         tbb::task_arena arena(settings.threads);

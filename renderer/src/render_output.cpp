@@ -45,13 +45,15 @@ std::filesystem::path previewPathFor(const std::filesystem::path& exr) {
 
 std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
                             const std::filesystem::path& ocioConfig) {
-    const std::filesystem::path configPath = ocioConfig.empty() ? defaultOcioConfigPath() : ocioConfig;
+    const std::filesystem::path configPath =
+        ocioConfig.empty() ? defaultOcioConfigPath() : ocioConfig;
     const int w = film.window().width(), h = film.window().height();
     std::vector<float> rgb(static_cast<std::size_t>(w) * h * 3);
     const std::vector<float> layers = film.resolve();
     const std::size_t nc = Film::channelNames().size();
     for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = layers[i * nc + c];
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * i + c] = layers[i * nc + c];
     }
     std::string description;
     try {

@@ -80,8 +80,8 @@ SurfacePoint SurfaceGeometry::at(const RayHit& hit, const glm::vec3& direction) 
 
     glm::vec3 ns = ng;
     if (!mesh.normals.empty()) {
-        const glm::vec3 n =
-            nmat * (b0 * mesh.normals[idx[0]] + b1 * mesh.normals[idx[1]] + b2 * mesh.normals[idx[2]]);
+        const glm::vec3 n = nmat * (b0 * mesh.normals[idx[0]] + b1 * mesh.normals[idx[1]] +
+                                    b2 * mesh.normals[idx[2]]);
         const float len = glm::length(n);
         if (len > 0.0f && std::isfinite(len)) ns = n / len;
     }
@@ -107,9 +107,10 @@ SurfacePoint SurfaceGeometry::at(const RayHit& hit, const glm::vec3& direction) 
         sp.color = b0 * mesh.colors[idx[0]] + b1 * mesh.colors[idx[1]] + b2 * mesh.colors[idx[2]];
     }
     if (!mesh.tangents.empty()) {
-        const glm::vec4 t = b0 * mesh.tangents[idx[0]] + b1 * mesh.tangents[idx[1]] +
-                            b2 * mesh.tangents[idx[2]];
-        sp.tangent = glm::vec4(linear * glm::vec3(t), (t.w < 0.0f ? -1.0f : 1.0f) * handedness_[hit.instance]);
+        const glm::vec4 t =
+            b0 * mesh.tangents[idx[0]] + b1 * mesh.tangents[idx[1]] + b2 * mesh.tangents[idx[2]];
+        sp.tangent = glm::vec4(linear * glm::vec3(t),
+                               (t.w < 0.0f ? -1.0f : 1.0f) * handedness_[hit.instance]);
     }
     const auto& tc = mesh.texcoords[0];
     if (needsDpdu_[inst.mesh]) {

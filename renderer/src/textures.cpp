@@ -45,9 +45,11 @@ public:
                                                              : OIIO::TypeDesc::FLOAT;
         if (srgb_) type = OIIO::TypeDesc::FLOAT;
         m_spec = OIIO::ImageSpec(image_->width, image_->height, image_->channels, type);
-        if (image_->channels == 2 || image_->channels == 4) m_spec.alpha_channel = image_->channels - 1;
+        if (image_->channels == 2 || image_->channels == 4)
+            m_spec.alpha_channel = image_->channels - 1;
         if (srgb_ && image_->bitsPerChannel == 8) {
-            for (int i = 0; i < 256; ++i) lut_[i] = srgbToLinear(static_cast<float>(i) / 255.0f);
+            for (int i = 0; i < 256; ++i)
+                lut_[i] = srgbToLinear(static_cast<float>(i) / 255.0f);
         }
         newspec = m_spec;
         return true;
@@ -96,13 +98,18 @@ private:
     std::array<float, 256> lut_{};
 };
 
-OIIO::ImageInput* createMemoryInput() { return new MemoryImageInput; }
+OIIO::ImageInput* createMemoryInput() {
+    return new MemoryImageInput;
+}
 
 OIIO::TextureOpt::Wrap toOiio(WrapMode m) {
     switch (m) {
-        case WrapMode::Repeat: return OIIO::TextureOpt::WrapPeriodic;
-        case WrapMode::ClampToEdge: return OIIO::TextureOpt::WrapClamp;
-        case WrapMode::MirroredRepeat: return OIIO::TextureOpt::WrapMirror;
+        case WrapMode::Repeat:
+            return OIIO::TextureOpt::WrapPeriodic;
+        case WrapMode::ClampToEdge:
+            return OIIO::TextureOpt::WrapClamp;
+        case WrapMode::MirroredRepeat:
+            return OIIO::TextureOpt::WrapMirror;
     }
     return OIIO::TextureOpt::WrapPeriodic;
 }
@@ -127,7 +134,8 @@ TextureStore::TextureStore(const Scene& scene) : impl_(std::make_unique<Impl>())
     cache->attribute("autotile", 64);
     cache->attribute("max_memory_MB", 1024.0f);
 
-    const std::string prefix = "gabortrace-memory:" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+    const std::string prefix =
+        "gabortrace-memory:" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
     impl_->entries.resize(scene.textures.size());
     for (std::size_t t = 0; t < scene.textures.size(); ++t) {
         const Texture& tex = scene.textures[t];
@@ -175,10 +183,22 @@ glm::vec4 TextureStore::lookup(int texture, glm::vec2 uv, ColorEncoding encoding
         return glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);  // magenta marks a failed lookup
     }
     switch (nc) {
-        case 1: rgba[0] = rgba[1] = rgba[2] = res[0]; break;
-        case 2: rgba[0] = rgba[1] = rgba[2] = res[0]; rgba[3] = res[1]; break;
-        case 3: rgba[0] = res[0]; rgba[1] = res[1]; rgba[2] = res[2]; break;
-        default: for (int c = 0; c < 4; ++c) rgba[c] = res[c]; break;
+        case 1:
+            rgba[0] = rgba[1] = rgba[2] = res[0];
+            break;
+        case 2:
+            rgba[0] = rgba[1] = rgba[2] = res[0];
+            rgba[3] = res[1];
+            break;
+        case 3:
+            rgba[0] = res[0];
+            rgba[1] = res[1];
+            rgba[2] = res[2];
+            break;
+        default:
+            for (int c = 0; c < 4; ++c)
+                rgba[c] = res[c];
+            break;
     }
     return {rgba[0], rgba[1], rgba[2], rgba[3]};
 }

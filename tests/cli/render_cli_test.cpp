@@ -34,7 +34,8 @@ Args renderArgs(Args extra) {
 
 std::string joined(const Args& args) {
     std::string s;
-    for (const auto& a : args) s += a + " ";
+    for (const auto& a : args)
+        s += a + " ";
     return s;
 }
 
@@ -96,8 +97,8 @@ TEST(RenderCli, BadInputIsRefusedWithOneLineAndNoOutput) {
 
 TEST(RenderCli, DefaultSceneWritesOutRenderExrAndPng) {
     ScratchFolder dir("render_default");
-    const RunResult r = runGabortrace(renderArgs({"--res", "48", "27", "--spp", "2", "--quiet"}),
-                                      dir.path());
+    const RunResult r =
+        runGabortrace(renderArgs({"--res", "48", "27", "--spp", "2", "--quiet"}), dir.path());
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
     ASSERT_TRUE(fs::exists(dir / "out/render.exr"));
@@ -119,9 +120,11 @@ TEST(RenderCli, DefaultSceneWritesOutRenderExrAndPng) {
     EXPECT_EQ(s.get_string_attribute("gabortrace:resolution"), "48x27");
     EXPECT_EQ(s.get_string_attribute("gabortrace:version"), GABORTRACE_VERSION);
     EXPECT_GT(s.get_float_attribute("gabortrace:renderTime"), 0.0f);
-    EXPECT_NE(std::string(s.get_string_attribute("gabortrace:commandLine")).find("render --res 48 27 --spp 2"),
+    EXPECT_NE(std::string(s.get_string_attribute("gabortrace:commandLine"))
+                  .find("render --res 48 27 --spp 2"),
               std::string::npos);
-    EXPECT_TRUE(std::string(s.get_string_attribute("gabortrace:scene")).ends_with("scenes/default.gltf"));
+    EXPECT_TRUE(
+        std::string(s.get_string_attribute("gabortrace:scene")).ends_with("scenes/default.gltf"));
     EXPECT_TRUE(std::string(s.get_string_attribute("gabortrace:environment")).ends_with("sky.hdr"));
     EXPECT_EQ(s.get_string_attribute("gabortrace:camera"), "grazing");
 
@@ -134,7 +137,8 @@ TEST(RenderCli, DefaultSceneWritesOutRenderExrAndPng) {
     EXPECT_NEAR(exr.at(10, 26, ny), 1.0f, 1e-4f);
     EXPECT_GT(exr.at(10, 26, z), 0.5f);
     for (int y = 0; y < 27; ++y) {
-        for (int x = 0; x < 48; ++x) ASSERT_EQ(exr.at(x, y, n), 2.0f);
+        for (int x = 0; x < 48; ++x)
+            ASSERT_EQ(exr.at(x, y, n), 2.0f);
     }
 
     const ReadImage png = readImage(dir / "out/render.png");
@@ -186,8 +190,8 @@ TEST(RenderCli, CropRendersTheSamePixelsAsTheFullFrame) {
 
 TEST(RenderCli, HalfKeepsSampleCountFloat) {
     ScratchFolder dir("render_half");
-    ASSERT_EQ(runGabortrace(renderArgs({"--res", "16", "9", "--spp", "1", "--quiet", "--half",
-                                        "-o", "h.exr"}),
+    ASSERT_EQ(runGabortrace(renderArgs({"--res", "16", "9", "--spp", "1", "--quiet", "--half", "-o",
+                                        "h.exr"}),
                             dir.path())
                   .exitCode,
               0);
@@ -212,8 +216,9 @@ TEST(RenderCli, IntegratorViewsAndAnUnlitSceneGetsTheDefaultSky) {
                   .exitCode,
               0);
     const ReadImage img = readImage(dir / "albedo.exr");
-    EXPECT_NE(std::string(img.spec.get_string_attribute("gabortrace:environment")).find("default sky"),
-              std::string::npos);
+    EXPECT_NE(
+        std::string(img.spec.get_string_attribute("gabortrace:environment")).find("default sky"),
+        std::string::npos);
     EXPECT_EQ(img.spec.get_string_attribute("gabortrace:integrator"), "albedo");
     // Box.gltf's material is baseColorFactor (0.8, 0, 0): the albedo view at the centre.
     EXPECT_NEAR(img.at(16, 16, 0), 0.8f, 1e-3f);
@@ -222,8 +227,8 @@ TEST(RenderCli, IntegratorViewsAndAnUnlitSceneGetsTheDefaultSky) {
 
 TEST(RenderCli, PreviewFollowsTheOcioConfig) {
     ScratchFolder dir("render_ocio");
-    const Args args = renderArgs({"--res", "24", "16", "--spp", "1", "--quiet",
-                                  "--integrator", "albedo", "-o", "a.exr"});
+    const Args args = renderArgs(
+        {"--res", "24", "16", "--spp", "1", "--quiet", "--integrator", "albedo", "-o", "a.exr"});
     ASSERT_EQ(runGabortrace(args, dir.path()).exitCode, 0);
     // A config whose only view is the raw one: the PNG then holds linear values.
     const std::string shipped = readWhole(kSource / "scenes/ocio/config.ocio");
@@ -263,8 +268,8 @@ TEST(RenderCli, InterruptWritesAPartialRender) {
         if (errFd < 0 || nullFd < 0 || ::chdir(dir.path().c_str()) != 0) ::_exit(127);
         ::dup2(nullFd, STDOUT_FILENO);
         ::dup2(errFd, STDERR_FILENO);
-        const char* argv[] = {GABORTRACE_EXE, "render", "--res", "64", "36", "--spp", "1000000",
-                              "-o", "p.exr", nullptr};
+        const char* argv[] = {GABORTRACE_EXE, "render",  "--res", "64",    "36",
+                              "--spp",        "1000000", "-o",    "p.exr", nullptr};
         ::execv(GABORTRACE_EXE, const_cast<char* const*>(argv));
         ::_exit(127);
     }

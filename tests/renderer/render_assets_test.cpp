@@ -20,11 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path assetsDir() { return fs::path(GABORTRACE_SHARED_DIR) / "assets" / "gltf"; }
+fs::path assetsDir() {
+    return fs::path(GABORTRACE_SHARED_DIR) / "assets" / "gltf";
+}
 
-#define SKIP_WITHOUT_ASSETS()                                                        \
-    if (!fs::is_directory(assetsDir())) {                                            \
-        GTEST_SKIP() << "shared assets not found at " << assetsDir().string();       \
+#define SKIP_WITHOUT_ASSETS()                                                  \
+    if (!fs::is_directory(assetsDir())) {                                      \
+        GTEST_SKIP() << "shared assets not found at " << assetsDir().string(); \
     }
 
 RenderSettings tiny(int w = 64, int h = 64, int spp = 4) {
@@ -157,7 +159,8 @@ TEST(RenderAssets, TextureCoordinateTestShowsEachQuadsLabel) {
         {"BottomRight", {0.2f, -0.2f}, {0.6f, 0.6f}, {390, 415, 480, 475}},
     };
     auto texel = [&](int x, int y) {
-        const std::uint8_t* p = &img.data[(static_cast<std::size_t>(y) * img.width + x) * img.channels];
+        const std::uint8_t* p =
+            &img.data[(static_cast<std::size_t>(y) * img.width + x) * img.channels];
         return 0.2126 * srgbDecode(p[0] / 255.0f) + 0.7152 * srgbDecode(p[1] / 255.0f) +
                0.0722 * srgbDecode(p[2] / 255.0f);
     };
@@ -187,14 +190,15 @@ TEST(RenderAssets, TextureCoordinateTestShowsEachQuadsLabel) {
     }
     // The quads keep their colours: the albedo at each quad's centre is its base colour
     // factor (the texture is plain white there, between label and cross).
-    const glm::vec3 tints[4] = {{0.8f, 0.8f, 0.0f}, {0.8f, 0.08f, 0.0f}, {0.0f, 0.16f, 0.8f},
-                                {0.0f, 0.8f, 0.0f}};
+    const glm::vec3 tints[4] = {
+        {0.8f, 0.8f, 0.0f}, {0.8f, 0.08f, 0.0f}, {0.0f, 0.16f, 0.8f}, {0.0f, 0.8f, 0.0f}};
     for (int k = 0; k < 4; ++k) {
         const glm::vec2 c = quads[k].topLeft + glm::vec2(0.5f, -0.5f);  // plain white texels
         const glm::vec2 film = *rc.project({c.x, c.y, 0.0f});
         for (int ch = 0; ch < 3; ++ch) {
-            EXPECT_NEAR(r.at(static_cast<int>(film.x), static_cast<int>(film.y), 4 + ch), tints[k][ch],
-                        0.02f) << quads[k].name;
+            EXPECT_NEAR(r.at(static_cast<int>(film.x), static_cast<int>(film.y), 4 + ch),
+                        tints[k][ch], 0.02f)
+                << quads[k].name;
         }
     }
 }

@@ -44,14 +44,15 @@ TEST(RenderDirectLight, DirectionalLightOnLambertPlane) {
     const float theta = 0.7f;
     sun.direction = -glm::vec3(std::sin(theta), std::cos(theta), 0.0f);  // points down and -x
     const Scene scene = litPlane(sun);
-    const auto r = testing::render(scene, std::nullopt, kTopCamera, smallSettings(),
-                                   MaterialOptions{true});
+    const auto r =
+        testing::render(scene, std::nullopt, kTopCamera, smallSettings(), MaterialOptions{true});
     const glm::vec3 expected = sun.color * sun.intensity * std::cos(theta) * kAlbedo / 3.14159265f;
     int checked = 0;
     for (int y = 0; y < r.height; ++y) {
         for (int x = 0; x < r.width; ++x) {
             if (r.at(x, y, 3) < 1.0f) continue;
-            for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.at(x, y, c), expected[c], 0.01f * expected[c]);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(r.at(x, y, c), expected[c], 0.01f * expected[c]);
             ++checked;
         }
     }
@@ -65,11 +66,13 @@ TEST(RenderDirectLight, PointLightFollowsInverseSquareAndCosine) {
     bulb.position = glm::vec3(1.0f, 2.0f, -0.5f);
     const Scene scene = litPlane(bulb);
     RenderSettings settings = smallSettings();
-    const auto r = testing::render(scene, std::nullopt, kTopCamera, settings, MaterialOptions{true});
+    const auto r =
+        testing::render(scene, std::nullopt, kTopCamera, settings, MaterialOptions{true});
     const RenderCamera cam(kTopCamera, settings.width, settings.height);
     // Pixels whose centre sees a known plane point; the Gaussian filter averages over about a
     // pixel, so compare where the irradiance varies slowly (away from the light's foot).
-    for (const glm::vec2 xz : {glm::vec2(-3.0f, 1.0f), glm::vec2(2.5f, 0.5f), glm::vec2(-1.0f, -3.0f)}) {
+    for (const glm::vec2 xz :
+         {glm::vec2(-3.0f, 1.0f), glm::vec2(2.5f, 0.5f), glm::vec2(-1.0f, -3.0f)}) {
         const glm::vec3 p(xz.x, 0.0f, xz.y);
         const auto film = cam.project(p);
         ASSERT_TRUE(film.has_value());
@@ -99,7 +102,8 @@ TEST(RenderDirectLight, SpotLightConeAndShadow) {
                          glm::translate(glm::mat4(1.0f), glm::vec3(0.4f, 1.5f, 0.0f)));
     testing::computeBounds(scene);
     RenderSettings settings = smallSettings();
-    const auto r = testing::render(scene, std::nullopt, kTopCamera, settings, MaterialOptions{true});
+    const auto r =
+        testing::render(scene, std::nullopt, kTopCamera, settings, MaterialOptions{true});
     const RenderCamera cam(kTopCamera, settings.width, settings.height);
     auto pixelAt = [&](glm::vec3 p) {
         const glm::vec2 f = *cam.project(p);

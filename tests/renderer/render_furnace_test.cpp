@@ -67,16 +67,24 @@ void expectFurnace(const FurnaceResult& f, const char* what) {
     EXPECT_LT(f.maxValue, 1.2f) << what;
 }
 
-TEST(Furnace, LambertSphereOfAlbedoOne) { expectFurnace(furnace(0.0f, 1.0f, true), "lambert"); }
+TEST(Furnace, LambertSphereOfAlbedoOne) {
+    expectFurnace(furnace(0.0f, 1.0f, true), "lambert");
+}
 
 TEST(Furnace, WhiteDielectricSphere) {
     // glTF's dielectric (specular layer over diffuse) with a white base is energy-conserving.
     expectFurnace(furnace(0.0f, 0.5f, false), "dielectric r=0.5");
 }
 
-TEST(Furnace, GgxMetalRoughness01) { expectFurnace(furnace(1.0f, 0.1f, false), "ggx r=0.1"); }
-TEST(Furnace, GgxMetalRoughness05) { expectFurnace(furnace(1.0f, 0.5f, false), "ggx r=0.5"); }
-TEST(Furnace, GgxMetalRoughness10) { expectFurnace(furnace(1.0f, 1.0f, false), "ggx r=1.0"); }
+TEST(Furnace, GgxMetalRoughness01) {
+    expectFurnace(furnace(1.0f, 0.1f, false), "ggx r=0.1");
+}
+TEST(Furnace, GgxMetalRoughness05) {
+    expectFurnace(furnace(1.0f, 0.5f, false), "ggx r=0.5");
+}
+TEST(Furnace, GgxMetalRoughness10) {
+    expectFurnace(furnace(1.0f, 1.0f, false), "ggx r=1.0");
+}
 
 }  // namespace
 }  // namespace gabortrace

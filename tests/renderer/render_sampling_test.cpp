@@ -19,7 +19,8 @@ namespace {
 
 TEST(RenderSampler, SameKeySameNumbersDifferentKeysDifferentNumbers) {
     PixelSampler a(3, 4, 5, 6), b(3, 4, 5, 6);
-    for (int i = 0; i < 16; ++i) EXPECT_EQ(a.next1D(), b.next1D());
+    for (int i = 0; i < 16; ++i)
+        EXPECT_EQ(a.next1D(), b.next1D());
     // Any change of pixel, sample index or seed changes the stream.
     std::set<float> firsts;
     for (auto [x, y, s, seed] : {std::tuple{3u, 4u, 5u, 6ull}, std::tuple{4u, 4u, 5u, 6ull},
@@ -61,7 +62,8 @@ TEST(RenderSampler, UniformAndUncorrelatedAcrossPixels) {
     }
     const double expected = n * n / 64.0;
     double chi2 = 0.0;
-    for (int b : bins) chi2 += (b - expected) * (b - expected) / expected;
+    for (int b : bins)
+        chi2 += (b - expected) * (b - expected) / expected;
     EXPECT_LT(chi2, 110.0);  // 63 degrees of freedom: p < 1e-4 above 110
     EXPECT_NEAR(sx / (n * n), 0.5, 0.005);
     EXPECT_LT(std::abs(sxy / sxx), 0.02);
@@ -81,10 +83,12 @@ TEST(RenderDistribution, DiscreteAndContinuousFollowTheWeights) {
         EXPECT_FLOAT_EQ(p, w[k] / 8.0f);
         ++counts[k];
     }
-    for (std::size_t k = 0; k < w.size(); ++k) EXPECT_NEAR(counts[k], n * w[k] / 8.0, 2.0);
+    for (std::size_t k = 0; k < w.size(); ++k)
+        EXPECT_NEAR(counts[k], n * w[k] / 8.0, 2.0);
     // Continuous: the density integrates to one and matches the bins.
     double integral = 0.0;
-    for (int i = 0; i < 1000; ++i) integral += d.continuousPdf((i + 0.5f) / 1000) / 1000.0;
+    for (int i = 0; i < 1000; ++i)
+        integral += d.continuousPdf((i + 0.5f) / 1000) / 1000.0;
     EXPECT_NEAR(integral, 1.0, 1e-5);
     // Continuous samples report their density, never land in empty bins, and are spread
     // uniformly inside each bin (mean offset 1/2).
@@ -117,7 +121,8 @@ TEST(RenderEnvironment, LatLongMappingConvention) {
     EXPECT_NEAR(Environment::directionToUv({0, -1, 0}).y, 1.0f, 1e-6f);
     for (glm::vec3 d : {glm::vec3(0.3f, 0.4f, -0.2f), glm::vec3(-0.7f, -0.1f, 0.5f)}) {
         d = glm::normalize(d);
-        EXPECT_LT(glm::length(Environment::uvToDirection(Environment::directionToUv(d)) - d), 1e-5f);
+        EXPECT_LT(glm::length(Environment::uvToDirection(Environment::directionToUv(d)) - d),
+                  1e-5f);
     }
 }
 
@@ -127,7 +132,8 @@ Environment spotEnvironment() {
     std::vector<float> rgb(static_cast<std::size_t>(w) * h * 3, 0.05f);
     for (int y = 8; y < 11; ++y) {
         for (int x = 43; x < 47; ++x) {
-            for (int c = 0; c < 3; ++c) rgb[(static_cast<std::size_t>(y) * w + x) * 3 + c] = 200.0f;
+            for (int c = 0; c < 3; ++c)
+                rgb[(static_cast<std::size_t>(y) * w + x) * 3 + c] = 200.0f;
         }
     }
     return Environment(std::move(rgb), w, h);
@@ -161,10 +167,12 @@ TEST(RenderEnvironment, PdfIntegratesToOneAndMatchesSamples) {
         estimate += luminance(env.eval(d)) / pdf;
         const glm::vec2 uv = Environment::directionToUv(d);
         // The patch and the ring of pixels around it, which bilinear lookup lights too.
-        if (uv.x > 42.0f / 64 && uv.x < 48.0f / 64 && uv.y > 7.0f / 32 && uv.y < 12.0f / 32) ++onPatch;
+        if (uv.x > 42.0f / 64 && uv.x < 48.0f / 64 && uv.y > 7.0f / 32 && uv.y < 12.0f / 32)
+            ++onPatch;
     }
     EXPECT_GT(onPatch, n * 9 / 10);
-    EXPECT_NEAR(estimate / n, 4.0 * M_PI * env.averageLuminance(), 0.03 * 4.0 * M_PI * env.averageLuminance());
+    EXPECT_NEAR(estimate / n, 4.0 * M_PI * env.averageLuminance(),
+                0.03 * 4.0 * M_PI * env.averageLuminance());
 }
 
 TEST(RenderEnvironment, UniformIsConstantAndSampledUniformly) {
@@ -188,7 +196,7 @@ TEST(RenderWarps, CosineHemisphereAndTriangle) {
         meanCos += d.z;  // E[cos] under cos/pi is 2/3
         const glm::vec2 b = squareToTriangle(rng.next2D());
         ASSERT_LE(b.x + b.y, 1.0f);
-        meanB1 += b.x;  // uniform on the triangle: E[b1] = 1/3
+        meanB1 += b.x;                  // uniform on the triangle: E[b1] = 1/3
         if (b.y > 0.5f) ++inUpperHalf;  // area fraction with b2 > 1/2 is 1/4
     }
     EXPECT_NEAR(meanCos / n, 2.0 / 3.0, 0.005);

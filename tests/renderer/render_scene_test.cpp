@@ -31,7 +31,8 @@ Scene sphereGrid(int n) {
         for (int j = 0; j < n; ++j) {
             Instance inst;
             inst.mesh = 0;
-            inst.objectToWorld = glm::translate(glm::mat4(1.0f), glm::vec3(i - n / 2.0f, 0.5f, -j - 2.0f));
+            inst.objectToWorld =
+                glm::translate(glm::mat4(1.0f), glm::vec3(i - n / 2.0f, 0.5f, -j - 2.0f));
             scene.instances.push_back(inst);
         }
     }
@@ -100,8 +101,9 @@ Scene alphaScene(AlphaMode mode, float alpha) {
     m.alphaCutoff = 0.5f;
     scene.materials.push_back(m);
     Mesh quad = testing::makePlane(1.0f, 0);
-    testing::addInstance(scene, quad, glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -2)) *
-                                          glm::rotate(glm::mat4(1.0f), 1.5707963f, glm::vec3(1, 0, 0)));
+    testing::addInstance(scene, quad,
+                         glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -2)) *
+                             glm::rotate(glm::mat4(1.0f), 1.5707963f, glm::vec3(1, 0, 0)));
     testing::addInstance(scene, testing::makePlane(20.0f),
                          glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -10)) *
                              glm::rotate(glm::mat4(1.0f), 1.5707963f, glm::vec3(1, 0, 0)));
@@ -166,8 +168,8 @@ TEST(RenderAreaLight, EmissiveDiskMatchesItsFormFactor) {
         const float a = 2.0f * 3.14159265f * k / seg;
         disk.positions.push_back({R * std::cos(a), h, R * std::sin(a)});
         disk.normals.push_back({0, -1, 0});
-        disk.indices.insert(disk.indices.end(),
-                            {0u, 1u + static_cast<std::uint32_t>(k), 1u + static_cast<std::uint32_t>((k + 1) % seg)});
+        disk.indices.insert(disk.indices.end(), {0u, 1u + static_cast<std::uint32_t>(k),
+                                                 1u + static_cast<std::uint32_t>((k + 1) % seg)});
     }
     testing::addInstance(scene, disk);
     testing::computeBounds(scene);
@@ -186,14 +188,16 @@ TEST(RenderAreaLight, EmissiveDiskMatchesItsFormFactor) {
     const float expected = albedo * L * r2 / (r2 + h * h);
     double mean = 0.0;
     for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) mean += r.at(static_cast<int>(f.x) + dx, static_cast<int>(f.y) + dy, 0);
+        for (int dx = -1; dx <= 1; ++dx)
+            mean += r.at(static_cast<int>(f.x) + dx, static_cast<int>(f.y) + dy, 0);
     }
     EXPECT_NEAR(mean / 9.0, expected, 0.015 * expected);
     // Looking up at the disk's underside gives its radiance (emission only: depth 0).
     settings.maxDepth = 0;
     settings.spp = 1;
-    const auto up = testing::render(scene, std::nullopt, testing::lookAt({0, 0.2f, 0.3f}, {0, h, -0.1f}, 0.3f),
-                                    settings, MaterialOptions{true});
+    const auto up =
+        testing::render(scene, std::nullopt, testing::lookAt({0, 0.2f, 0.3f}, {0, h, -0.1f}, 0.3f),
+                        settings, MaterialOptions{true});
     EXPECT_FLOAT_EQ(up.at(16, 16, 0), L);
 }
 
@@ -229,7 +233,9 @@ Scene textureScene(int bits, int channels, WrapMode wrap) {
     return scene;
 }
 
-float srgb(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+float srgb(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
 
 TEST(RenderTextures, TexelsDecodedAndWrapped) {
     for (int bits : {8, 16, 32}) {
@@ -378,10 +384,12 @@ TEST(RenderDeterminism, ThreadsAndTilesChangeNoBit) {
     s.tileSize = 7;
     const auto two = testing::render(scene, std::nullopt, cam, s);
     ASSERT_EQ(one.pixels.size(), two.pixels.size());
-    EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)),
+              0);
     s.seed = 43;
     const auto other = testing::render(scene, std::nullopt, cam, s);
-    EXPECT_NE(std::memcmp(one.pixels.data(), other.pixels.data(), one.pixels.size() * sizeof(float)), 0);
+    EXPECT_NE(
+        std::memcmp(one.pixels.data(), other.pixels.data(), one.pixels.size() * sizeof(float)), 0);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ inline Mesh makeSphere(float radius, int segments = 96, int rings = 48, int mate
                               -std::sin(theta) * std::sin(phi));
             m.positions.push_back(radius * n);
             m.normals.push_back(n);
-            m.texcoords[0].push_back({static_cast<float>(s) / segments, static_cast<float>(r) / rings});
+            m.texcoords[0].push_back(
+                {static_cast<float>(s) / segments, static_cast<float>(r) / rings});
         }
     }
     const int row = segments + 1;
@@ -92,8 +93,8 @@ inline Camera lookAt(glm::vec3 eye, glm::vec3 target, float yfov) {
     const glm::vec3 back = glm::normalize(eye - target);
     const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
     const glm::vec3 up = glm::cross(back, right);
-    c.cameraToWorld = glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(back, 0),
-                                glm::vec4(eye, 1));
+    c.cameraToWorld =
+        glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(back, 0), glm::vec4(eye, 1));
     return c;
 }
 
@@ -102,7 +103,8 @@ struct TestRender {
     RenderStats stats;
     int width = 0, height = 0;
     float at(int x, int y, int channel) const {
-        return pixels[(static_cast<std::size_t>(y) * width + x) * Film::channelNames().size() + channel];
+        return pixels[(static_cast<std::size_t>(y) * width + x) * Film::channelNames().size() +
+                      channel];
     }
 };
 

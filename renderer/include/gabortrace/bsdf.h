@@ -22,10 +22,10 @@ inline constexpr float kMinAlpha = 1e-3f;
 // GGX pieces on their own, for tests and for the tables.
 namespace ggx {
 float alphaFromRoughness(float roughness);
-float ndf(float cosThetaH, float alpha);                      // D(h)
-float lambda(float cosTheta, float alpha);                    // Smith Lambda
+float ndf(float cosThetaH, float alpha);                                       // D(h)
+float lambda(float cosTheta, float alpha);                                     // Smith Lambda
 glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u);  // Heitz 2018
-float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha);   // of wi
+float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha);    // of wi
 // Directional albedo of the single-scattering lobe with F = f0 + (1 - f0)(1 - v.h)^5
 // (tabulated once, bilinear in cos(theta_o) and roughness), and its cosine-weighted mean.
 float directionalAlbedo(float cosThetaO, float roughness, float f0);

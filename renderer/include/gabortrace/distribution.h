@@ -24,7 +24,8 @@ public:
     // Picks bin i with probability weight_i / sum; `remapped` returns a fresh uniform number
     // in [0, 1) made from the bits of u the choice did not use, so one random number serves
     // both the choice and a continuous offset (with about 24 - log2(n) bits left for it).
-    std::size_t sampleDiscrete(float u, float* probability = nullptr, float* remapped = nullptr) const;
+    std::size_t sampleDiscrete(float u, float* probability = nullptr,
+                               float* remapped = nullptr) const;
     float discreteProbability(std::size_t i) const { return probability_[i]; }
 
     // A continuous sample in [0, 1) and its density.

@@ -31,7 +31,7 @@ struct EmbreeOptions {
 
 struct RayHit {
     float t = 0.0f;
-    std::uint32_t instance = 0;  // index into Scene::instances
+    std::uint32_t instance = 0;   // index into Scene::instances
     std::uint32_t primitive = 0;  // triangle of the instance's mesh
     float u = 0.0f, v = 0.0f;     // barycentrics of the triangle's second and third vertices
 };
@@ -85,8 +85,8 @@ public:
 private:
     const Scene& source_;
     OpacityFunction opacity_;
-    std::vector<std::uint8_t> alphaMode_;   // per instance, AlphaMode
-    std::vector<float> alphaCutoff_;        // per instance
+    std::vector<std::uint8_t> alphaMode_;  // per instance, AlphaMode
+    std::vector<float> alphaCutoff_;       // per instance
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     std::vector<RTCScene> meshScenes_;  // per mesh, for instanced meshes (else null)

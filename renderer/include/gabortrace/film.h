@@ -56,10 +56,12 @@ private:
         std::uint32_t invalid = 0;
     };
     Pixel& at(int x, int y) {
-        return pixels_[static_cast<std::size_t>(y - window_.y0) * window_.width() + (x - window_.x0)];
+        return pixels_[static_cast<std::size_t>(y - window_.y0) * window_.width() +
+                       (x - window_.x0)];
     }
     const Pixel& at(int x, int y) const {
-        return pixels_[static_cast<std::size_t>(y - window_.y0) * window_.width() + (x - window_.x0)];
+        return pixels_[static_cast<std::size_t>(y - window_.y0) * window_.width() +
+                       (x - window_.x0)];
     }
 
     int fullWidth_, fullHeight_;

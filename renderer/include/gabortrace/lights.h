@@ -22,9 +22,9 @@ namespace gabortrace {
 struct LightSample {
     glm::vec3 direction{0.0f};  // unit, from the shading point toward the light
     float distance = std::numeric_limits<float>::infinity();
-    glm::vec3 radiance{0.0f};   // arriving at the shading point (irradiance scale for deltas)
-    float pdf = 0.0f;           // solid angle density times selection probability; for
-                                // delta lights the selection probability alone
+    glm::vec3 radiance{0.0f};  // arriving at the shading point (irradiance scale for deltas)
+    float pdf = 0.0f;          // solid angle density times selection probability; for
+                               // delta lights the selection probability alone
     bool delta = false;
     bool valid = false;
 };

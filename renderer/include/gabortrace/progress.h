@@ -15,8 +15,8 @@ class ProgressBar {
 public:
     explicit ProgressBar(bool enabled, std::FILE* out = stderr);
 
-    void update(const RenderProgress& p);       // thread-safe
-    void finish(const RenderStats& stats);      // the final line
+    void update(const RenderProgress& p);   // thread-safe
+    void finish(const RenderStats& stats);  // the final line
 
     static std::string format(const RenderProgress& p, int barWidth);
 

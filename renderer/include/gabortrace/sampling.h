@@ -24,7 +24,8 @@ struct Frame {
         const float sign = std::copysign(1.0f, n.z);
         const float a = -1.0f / (sign + n.z);
         const float c = n.x * n.y * a;
-        return {{1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x}, {c, sign + n.y * n.y * a, -n.y},
+        return {{1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x},
+                {c, sign + n.y * n.y * a, -n.y},
                 n};
     }
     glm::vec3 toLocal(const glm::vec3& v) const {
@@ -55,7 +56,9 @@ inline glm::vec3 squareToCosineHemisphere(glm::vec2 u) {
     const float z = std::sqrt(std::max(0.0f, 1.0f - d.x * d.x - d.y * d.y));
     return {d.x, d.y, z};
 }
-inline float cosineHemispherePdf(float cosTheta) { return cosTheta > 0.0f ? cosTheta * kInvPi : 0.0f; }
+inline float cosineHemispherePdf(float cosTheta) {
+    return cosTheta > 0.0f ? cosTheta * kInvPi : 0.0f;
+}
 
 // Uniform directions on the sphere; density 1 / (4 pi).
 inline glm::vec3 squareToUniformSphere(glm::vec2 u) {
@@ -91,6 +94,8 @@ inline float powerHeuristic(float pdfA, float pdfB) {
 inline float luminance(const glm::vec3& c) {
     return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
 }
-inline float maxComponent(const glm::vec3& c) { return std::max(c.r, std::max(c.g, c.b)); }
+inline float maxComponent(const glm::vec3& c) {
+    return std::max(c.r, std::max(c.g, c.b));
+}
 
 }  // namespace gabortrace

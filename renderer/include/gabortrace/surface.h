@@ -30,7 +30,7 @@ struct SurfacePoint {
     glm::vec4 tangent{0.0f};  // world xyz + handedness; zero when the mesh has none
     // From TEXCOORD_0, filled only where a normal map has no tangents to go with it.
     glm::vec3 dpdu{0.0f}, dpdv{0.0f};
-    bool frontFacing = true;           // the ray hit the side the file's normals point to
+    bool frontFacing = true;  // the ray hit the side the file's normals point to
     int material = -1;
     std::uint32_t instance = 0, primitive = 0;
 };
@@ -46,7 +46,8 @@ public:
     // and the triangle's world area: what area-light sampling needs.
     void triangle(std::uint32_t instance, std::uint32_t primitive, glm::vec3 p[3]) const;
     // Texture coordinates and vertex colour at barycentrics (the alpha test needs only these).
-    glm::vec2 uvAt(std::uint32_t instance, std::uint32_t primitive, int set, float u, float v) const;
+    glm::vec2 uvAt(std::uint32_t instance, std::uint32_t primitive, int set, float u,
+                   float v) const;
     glm::vec4 colorAt(std::uint32_t instance, std::uint32_t primitive, float u, float v) const;
 
     int materialOf(std::uint32_t instance) const;
