@@ -64,7 +64,8 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
         ctx.fail(field + ".index", fmt::format("index {} out of range ({} textures)", index,
                                                scene.textures.size()));
     if (scene.textures[static_cast<std::size_t>(index)].image < 0) {
-        ctx.warn(fmt::format("{}: textures[{}] has no image source; ignored", field, index));
+        ctx.warnOnce(fmt::format("nosource:{}", index),
+                     fmt::format("{}: textures[{}] has no image source; ignored", field, index));
         return ref;
     }
     int set = texCoord;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <initializer_list>
 #include <limits>
 #include <string>
@@ -77,13 +79,14 @@ TEST(GltfLoaderBadInput, BadGlbContainer) {
     v[4] = 1;  // version 1
     expectError(write("version.glb", v), {".glb version 1"});
     v = good;
-    v.resize(v.size() - 8);  // cut into the BIN chunk
+    ASSERT_GT(v.size(), 28u);
+    v.erase(v.end() - 8, v.end());  // cut into the BIN chunk
     expectError(write("truncated.glb", v), {".glb truncated", "header length"});
     v = good;
     v.push_back(0);
     expectError(write("long.glb", v), {"differs from the file size"});
     v = good;
-    v.resize(7);
+    v.erase(v.begin() + 7, v.end());
     expectError(write("tiny.glb", v), {".glb header truncated"});
     // BIN chunk claims more bytes than the file holds.
     v = good;
@@ -289,6 +292,20 @@ TEST(GltfLoaderBadInput, NonFinitePositions) {
                            }),
                     {"accessors[0]", "element 1", "POSITION", "not finite"});
     }
+}
+
+TEST(GltfLoaderBadInput, NonFiniteJsonNumbers) {
+    // JSON has no inf; 1e999 would overflow a double to one, and is refused as it is parsed.
+    const auto dir = test::freshTestDir();
+    GltfBuilder b = GltfBuilder::triangle();
+    b.doc["nodes"][0]["translation"] = {12345, 0, 0};
+    const auto file = b.writeGltf(dir, "inf");
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text.replace(text.find("12345"), 5, "-1e999");
+    test::writeText(dir / "translation.gltf", text);
+    expectError(dir / "translation.gltf", {"invalid JSON", "number overflow", "1e999"});
 }
 
 TEST(GltfLoaderBadInput, SparseIndices) {
