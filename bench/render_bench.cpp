@@ -5,7 +5,7 @@
 //    of 4x4 pixel blocks;
 //  - path tracing (camera, extension and shadow rays) at 1 and 2 threads;
 //  - flattened against instanced BVHs on a scene of many copies of one mesh.
-// Figures and command lines: docs/performance-renderer.md.
+// Figures and command lines: docs/performance.md, section "Renderer performance".
 #include <embree3/rtcore.h>
 
 #include <tbb/task_arena.h>
