@@ -194,6 +194,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     halfExtent_ = glm::dvec2(std::sqrt(support_ * pxx), std::sqrt(support_ * pyy));
     if (std::max(halfExtent_.x, halfExtent_.y) > kMaxSupportInRadii * noise.radius()) {
         mode_ = Mode::Mean;  // reachable only with minAmplitude far below its default
+        halfExtent_ = glm::dvec2(0.0);
         return;
     }
     const double mid = 0.5 * (pxx + pyy), half = 0.5 * (pxx - pyy);

@@ -1,6 +1,6 @@
 // Gabor noise filtered by a Gaussian pixel footprint (Heckbert's filter applied per kernel,
 // DESIGN.md §4): each kernel convolved with the footprint is again a Gabor kernel, with a full
-// 2x2 envelope, so the anti-aliased noise is evaluated exactly, in one pass, at 1 sample per pixel.
+// 2x2 envelope, so anti-aliased noise is evaluated exactly, in one pass, at 1 sample per pixel.
 #pragma once
 
 #include <string>
