@@ -59,6 +59,7 @@ if(GABORTRACE_NODE)
     add_test(NAME GltfValidatorProjectScenes
         COMMAND ${GABORTRACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js
                 ${PROJECT_SOURCE_DIR}/scenes/default.gltf
+                ${PROJECT_SOURCE_DIR}/scenes/noise-example.gltf
                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/furnace_spheres.gltf)
     set_tests_properties(GltfValidatorProjectScenes PROPERTIES SKIP_RETURN_CODE 77
                          LABELS "renderer")
