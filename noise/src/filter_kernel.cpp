@@ -151,7 +151,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
         return;
     }
 
-    const double a = p.a, a2 = a * a;
+    const double a = p.a;
     const FilterMatrices fm = filterMatrices(a, S, detS);
     detN_ = fm.detN;
     glm::dvec2 F(0.0);  // anisotropic noise: the one frequency vector
