@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "gabortrace/ray_differentials.h"
+
 namespace gabortrace {
 namespace {
 
@@ -40,9 +42,9 @@ bool MaterialSystem::emissive(int index) const {
     return glm::length(emissiveFactor(index)) > 0.0f;
 }
 
-glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp,
-                                 ColorEncoding enc) const {
-    if (ref.noise >= 0) return sampleNoise(ref, sp, uvJacobianAt(sp, ref.texCoord & 1));
+glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc,
+                                 ShadingInputs* footprint) const {
+    if (ref.noise >= 0) return sampleNoise(ref, sp, uvJacobianAt(sp, ref.texCoord & 1), footprint);
     if (!ref.present()) return glm::vec4(1.0f);
     // KHR_texture_transform maps the footprint by its linear part.
     return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc,
@@ -50,8 +52,16 @@ glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp,
 }
 
 glm::vec4 MaterialSystem::sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
-                                      const glm::mat2& uvJacobian) const {
+                                      const glm::mat2& uvJacobian, ShadingInputs* footprint) const {
     const NoiseTexture& noise = scene_.noises[static_cast<std::size_t>(ref.noise)];
+    if (footprint) {
+        const float axis =
+            footprintMajorAxis(noise.noiseJacobian(uvJacobian), options_.filterSigmaPixels);
+        if (std::isfinite(axis) && axis > footprint->noiseFootprint) {
+            footprint->noiseFootprint = axis;
+            footprint->noiseFootprintRadii = axis / noise.noise().radius();
+        }
+    }
     return glm::vec4(noise.evaluate(sp.uv[ref.texCoord & 1], uvJacobian, options_.textureFilter,
                                     options_.filterSigmaPixels),
                      1.0f);
@@ -85,13 +95,13 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp) const {
     ShadingInputs s;
     glm::vec4 base = m.baseColorFactor * sp.color;
     if (m.baseColorTexture.present() || m.baseColorTexture.noise >= 0)
-        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb);
+        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb, &s);
     s.baseColor = glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
     s.opacity = std::clamp(base.a, 0.0f, 1.0f);
     s.metallic = m.metallicFactor;
     s.roughness = m.roughnessFactor;
     if (m.metallicRoughnessTexture.present() || m.metallicRoughnessTexture.noise >= 0) {
-        const glm::vec4 mr = sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear);
+        const glm::vec4 mr = sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear, &s);
         s.roughness *= mr.g;
         s.metallic *= mr.b;
     }

@@ -23,6 +23,11 @@ struct ShadingInputs {
     float specularWeight = 1.0f;  // 0 in diffuse-only (clay) shading
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+    // The pixel footprint seen by the noise textures read here (the "footprint" AOVs): the
+    // largest major axis of sigma_p * J over them, in noise units and in kernel radii r of
+    // that noise. 0 where no noise texture is read.
+    float noiseFootprint = 0.0f;
+    float noiseFootprintRadii = 0.0f;
 };
 
 struct MaterialOptions {
@@ -53,10 +58,12 @@ public:
     glm::vec3 emissiveFactor(int index) const;
 
 private:
-    glm::vec4 sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc) const;
+    // `footprint` (optional) records what a noise texture read sees (ShadingInputs).
+    glm::vec4 sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc,
+                     ShadingInputs* footprint = nullptr) const;
     // A noise texel (linear RGB, alpha 1); uvJacobian is d(uv)/d(pixel) of the ref's uv set.
     glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
-                          const glm::mat2& uvJacobian) const;
+                          const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
 
     const Scene& scene_;
     const TextureStore& textures_;
