@@ -16,16 +16,19 @@ option(GABORTRACE_BUILD_TESTS "Build the test suite" ON)
 option(GABORTRACE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GABORTRACE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
-if(GABORTRACE_SANITIZE)
-    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-    add_link_options(-fsanitize=address,undefined)
-endif()
-
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(Warnings)
 
+# The noise library is pure arithmetic on fixed-size stack arrays with its own tests; its
+# Highway multi-target files take minutes each to compile under ASan, so the sanitizer build
+# instruments everything after it (the renderer, whose loader reads untrusted files) and
+# links the noise library uninstrumented.
 add_subdirectory(noise)
+if(GABORTRACE_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 add_subdirectory(renderer)
 
 if(GABORTRACE_BUILD_TESTS)
