@@ -8,6 +8,9 @@ import os
 import sys
 
 PROGRAM = "gabortrace report"
+# The exit status when a package is missing: `gabortrace compare` tells it from a failed
+# report and carries on with its C++ metrics.
+EXIT_PACKAGES_MISSING = 3
 REQUIRED = (("numpy", "numpy"), ("matplotlib", "matplotlib"), ("OpenImageIO", "OpenImageIO"),
             ("flip_evaluator", "flip-evaluator"))
 
@@ -26,7 +29,7 @@ def main(argv=None):
             setup = os.path.join(os.path.dirname(here), "scripts", "setup-python")
             print(f"{PROGRAM}: error: Python package '{package}' is missing for {sys.executable};"
                   f" run {setup} and use .venv/bin/python", file=sys.stderr)
-            return 1
+            return EXIT_PACKAGES_MISSING
 
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from gabortrace_experiments import report

@@ -20,6 +20,10 @@ from . import io as image_io
 from .errors import ReportError
 
 RESULTS_SCHEMA = "gabortrace-compare-results/1"
+# The C++ commands write their own figures to DIR/results.json first (plane --compare: RMSE per
+# distance band, issue #3; compare: RMSE, relative MSE, PSNR per mask). The report's
+# results.json keeps that object whole under "cxx", so both sets of figures live in one file.
+CXX_SCHEMA = "gabortrace-compare-cxx/1"
 CXX_CHECKED = ("rmse", "rel_mse", "psnr")
 MANIFEST_FIELDS = ("kind", "scene", "camera", "resolution", "seed", "pixel_filter_sigma",
                    "command_line", "software")
@@ -166,6 +170,22 @@ def _crops(man, valid, masks, far):
     return [] if box is None else [{"name": f"{far} mask", **box}]
 
 
+def _cxx_results(directory):
+    """The C++ side's results.json: the file itself when the C++ command wrote it last, or the
+    "cxx" object of an earlier report's results.json; None when neither is there."""
+    path = os.path.join(directory, "results.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            previous = json.load(f)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(previous, dict):
+        return None
+    if previous.get("schema") == RESULTS_SCHEMA:
+        return previous.get("cxx")
+    return previous
+
+
 def run(directory):
     """Writes the report for DIR; raises ReportError on bad input (nothing written then)."""
     started = time.monotonic()
@@ -225,6 +245,9 @@ def run(directory):
         "definitions": DEFINITIONS,
         "versions": _versions(),
     }
+    cxx = _cxx_results(directory)
+    if cxx is not None:
+        results["cxx"] = cxx
 
     staging = tempfile.mkdtemp(prefix=".report-staging-", dir=directory)
     try:

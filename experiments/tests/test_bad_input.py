@@ -142,7 +142,7 @@ def test_empty_valid_mask_is_named(run_dir, capsys):
 def test_missing_python_package_says_to_run_setup_python(run_dir):
     # -S: no site-packages, so numpy and the rest are missing as in a bare interpreter.
     result = run_report(run_dir, python_args=("-S",))
-    assert result.returncode == 1
+    assert result.returncode == 3  # EXIT_PACKAGES_MISSING: gabortrace compare only warns then
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "numpy" in lines[0] and "scripts/setup-python" in lines[0]
 

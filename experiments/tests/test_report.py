@@ -226,3 +226,24 @@ def test_plane_run_with_signed_grey_images_and_no_masks(tmp_path):
     assert results["findings"][0]["match"] is None  # 8 spp (0.2) never reaches 0.05
     assert "never reaches the RMSE of filtered 1 spp" in results["findings"][0]["sentence"]
     assert results["crops"] == []
+
+
+def test_results_json_keeps_the_cxx_figures_under_cxx(tmp_path):
+    # The C++ command writes its own results.json before the report runs; the report's file
+    # keeps it whole under "cxx", and a second report run keeps it again.
+    synthetic.write_run(str(tmp_path))
+    cxx = {"schema": "gabortrace-compare-cxx/1", "images": [{"name": "unfiltered_1spp",
+                                                             "rmse": {"all": 0.5}}]}
+    (tmp_path / "results.json").write_text(json.dumps(cxx), encoding="utf-8")
+    for _ in range(2):
+        result = run_report(tmp_path)
+        assert result.returncode == 0, result.stderr
+        with open(tmp_path / "results.json", encoding="utf-8") as f:
+            results = json.load(f)
+        assert results["schema"] == "gabortrace-compare-results/1"
+        assert results["cxx"] == cxx
+
+
+def test_results_json_has_no_cxx_without_a_cxx_file(run):
+    _, _, results, _ = run
+    assert "cxx" not in results
