@@ -357,7 +357,11 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:layers",
            "R,G,B: beauty (linear Rec.709); A: fraction of samples whose camera ray hit a surface; "
            "albedo: first-hit base colour; N: first-hit shading normal (world); Z: depth of first "
-           "hits along the view axis (0 where none); sampleCount: samples in the pixel");
+           "hits along the view axis (0 where none); sampleCount: samples in the pixel; uv: "
+           "first-hit TEXCOORD_0 (mean over hits, 0 where none); footprint.noise, "
+           "footprint.radii: first-hit pixel footprint of the noise textures read (major axis "
+           "of sigma_p*J) in noise units and in kernel radii (mean over hits, 0 where no "
+           "noise)");
     md.set("gabortrace:textureFilter", o.textureFilter);
     if (!o.overlay.empty())
         md.set("gabortrace:overlay", fs::absolute(o.overlay).lexically_normal().string());

@@ -33,14 +33,22 @@ void Film::add(int x, int y, const SampleResult& s) {
             p.normal[c] += s.normal[c];
         }
         p.depth += s.depth;
+        p.uv[0] += s.uv.x;
+        p.uv[1] += s.uv.y;
+        p.footprint += s.footprint;
+        p.footprintRadii += s.footprintRadii;
         ++p.hits;
     }
 }
 
 const std::vector<std::string>& Film::channelNames() {
+    // Beauty, then the first-hit layers; uv and footprint came last so earlier layers keep
+    // their positions.
+    // clang-format off
     static const std::vector<std::string> names = {
-        "R",        "G",   "B",   "A",   "albedo.R", "albedo.G",
-        "albedo.B", "N.X", "N.Y", "N.Z", "Z",        "sampleCount"};
+        "R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z",
+        "sampleCount", "uv.U", "uv.V", "footprint.noise", "footprint.radii"};
+    // clang-format on
     return names;
 }
 
@@ -56,13 +64,21 @@ std::vector<float> Film::resolve() const {
                 o[c] = static_cast<float>(p.rgb[c] / valid);
             o[3] = static_cast<float>(p.alpha / valid);
             // Albedo and normal average over all samples (edges blend with the background's
-            // zero); depth averages over the samples that hit, 0 where none did.
+            // zero).
             for (int c = 0; c < 3; ++c) {
                 o[4 + c] = static_cast<float>(p.albedo[c] / valid);
                 o[7 + c] = static_cast<float>(p.normal[c] / valid);
             }
         }
-        if (p.hits > 0) o[10] = static_cast<float>(p.depth / p.hits);
+        // Depth, uv and footprint average over the samples that hit, 0 where none did: a
+        // blend with the background would be a value no surface in the pixel has.
+        if (p.hits > 0) {
+            o[10] = static_cast<float>(p.depth / p.hits);
+            o[12] = static_cast<float>(p.uv[0] / p.hits);
+            o[13] = static_cast<float>(p.uv[1] / p.hits);
+            o[14] = static_cast<float>(p.footprint / p.hits);
+            o[15] = static_cast<float>(p.footprintRadii / p.hits);
+        }
         o[11] = static_cast<float>(p.count);
     }
     return out;

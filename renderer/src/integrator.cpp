@@ -72,6 +72,18 @@ TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferenti
     return tc;
 }
 
+// The first-hit layers every integrator fills (albedo, normal, depth, uv, footprint).
+void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, const ShadingInputs& sh,
+                    SampleResult& r) {
+    r.hit = true;
+    r.albedo = sh.baseColor;
+    r.normal = sh.normal;
+    r.depth = ctx.camera.viewDepth(sp.position);
+    r.uv = sp.uv[0];
+    r.footprint = sh.noiseFootprint;
+    r.footprintRadii = sh.noiseFootprintRadii;
+}
+
 SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const CameraRay& ray,
                           PixelSampler& sampler, const PrimaryHit* primary) {
     SampleResult r;
@@ -82,10 +94,7 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
     attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
     const ShadingInputs sh = ctx.materials.evaluate(sp);
-    r.hit = true;
-    r.albedo = sh.baseColor;
-    r.normal = sh.normal;
-    r.depth = ctx.camera.viewDepth(sp.position);
+    recordFirstHit(ctx, sp, sh, r);
     switch (kind) {
         case IntegratorKind::Albedo:
             r.radiance = r.albedo;
@@ -149,12 +158,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         TextureContext tc;
         if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
         const ShadingInputs sh = ctx.materials.evaluate(sp);
-        if (depth == 0) {
-            r.hit = true;
-            r.albedo = sh.baseColor;
-            r.normal = sh.normal;
-            r.depth = ctx.camera.viewDepth(sp.position);
-        }
+        if (depth == 0) recordFirstHit(ctx, sp, sh, r);
         if (sh.emission != glm::vec3(0.0f)) {
             const float w = depth == 0
                                 ? 1.0f

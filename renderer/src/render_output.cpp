@@ -24,8 +24,11 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
     spec.channels = Film::channelNames();
     spec.type = half ? PixelType::Half : PixelType::Float;
     if (half) {
+        // Half counts only to 2048 exactly.
         spec.channelTypes.assign(spec.channels.size(), PixelType::Half);
-        spec.channelTypes.back() = PixelType::Float;  // sampleCount
+        for (std::size_t c = 0; c < spec.channels.size(); ++c) {
+            if (spec.channels[c] == "sampleCount") spec.channelTypes[c] = PixelType::Float;
+        }
     }
     spec.metadata = metadata;
     spec.metadata.set("oiio:ColorSpace", "lin_rec709");

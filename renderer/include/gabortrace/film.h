@@ -1,7 +1,7 @@
 // The film: per-pixel accumulation of camera samples into the layers the EXR carries
-// (beauty RGBA, albedo, normal, depth, sample count). Samples are drawn from the Gaussian
-// pixel filter (sigma 0.5 px) around each pixel's centre and land in that pixel with
-// weight one, so pixels are independent and need no locking.
+// (beauty RGBA, albedo, normal, depth, sample count, uv, noise footprint). Samples are
+// drawn from the Gaussian pixel filter (sigma 0.5 px) around each pixel's centre and land in
+// that pixel with weight one, so pixels are independent and need no locking.
 #pragma once
 
 #include <cstdint>
@@ -36,7 +36,8 @@ public:
     void add(int x, int y, const SampleResult& s);
 
     // Channel names and interleaved values (the window only, row 0 at the top) of every
-    // layer: R G B A, albedo.R/G/B, N.X/Y/Z, Z, sampleCount.
+    // layer: R G B A, albedo.R/G/B, N.X/Y/Z, Z, sampleCount, uv.U/V (first-hit TEXCOORD_0),
+    // footprint.noise/radii (first-hit noise footprint in noise units and kernel radii).
     static const std::vector<std::string>& channelNames();
     std::vector<float> resolve() const;
 
@@ -51,6 +52,8 @@ private:
         double albedo[3] = {0, 0, 0};
         double normal[3] = {0, 0, 0};
         double depth = 0;
+        double uv[2] = {0, 0};
+        double footprint = 0, footprintRadii = 0;
         std::uint32_t hits = 0;
         std::uint32_t count = 0;
         std::uint32_t invalid = 0;

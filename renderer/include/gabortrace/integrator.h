@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "gabortrace/camera.h"
@@ -41,7 +42,12 @@ struct SampleResult {
     glm::vec3 albedo{0.0f};    // first-hit base colour
     glm::vec3 normal{0.0f};    // first-hit shading normal (world)
     float depth = 0.0f;        // first-hit depth along the view axis
-    std::uint64_t rays = 0;    // rays traced, shadow rays included
+    glm::vec2 uv{0.0f};        // first-hit TEXCOORD_0
+    // First-hit pixel footprint of the noise textures read (ShadingInputs::noiseFootprint):
+    // in noise units and in kernel radii; 0 where no noise is read.
+    float footprint = 0.0f;
+    float footprintRadii = 0.0f;
+    std::uint64_t rays = 0;  // rays traced, shadow rays included
 };
 
 // The camera ray's closest hit, when the caller has traced it already (in a packet).

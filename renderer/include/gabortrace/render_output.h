@@ -1,6 +1,6 @@
-// Writing a finished (or interrupted) render: a multi-layer EXR (beauty RGBA, albedo,
-// normal, depth, sample count; float or half; header metadata) and a PNG preview of the
-// beauty through an OpenColorIO display transform, beside it with the same stem.
+// Writing a finished (or interrupted) render: a multi-layer EXR (beauty RGBA, albedo, normal,
+// depth, sample count, uv, noise footprint; float or half; header metadata) and a PNG preview
+// of the beauty through an OpenColorIO display transform, beside it with the same stem.
 #pragma once
 
 #include <filesystem>
@@ -12,8 +12,8 @@
 namespace gabortrace {
 
 // The EXR: layers as Film::channelNames(), the crop as the data window of the full
-// display window. With `half`, colour layers are half floats and sampleCount stays float
-// (half counts only to 2048 exactly).
+// display window. With `half`, every layer but sampleCount is half float (half counts only to
+// 2048 exactly).
 void writeRenderExr(const std::filesystem::path& path, const Film& film, bool half,
                     const Metadata& metadata);
 
