@@ -202,6 +202,10 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     supportRadius2_ = support_ * (mid + spread);
     supportAxisRatio2_ = std::max(mid - spread, 0.0) / (mid + spread);
 
+    const double fMax = p.type == NoiseType::BandLimited ? std::max(p.F0Min, p.F0Max) : p.F0;
+    exponentScale_ = kPi * fMax * fMax *
+                     (std::abs(fm.M[0][0]) + 2.0 * std::abs(fm.M[1][0]) + std::abs(fm.M[1][1]));
+
     const auto f = [](double v) { return static_cast<float>(v); };
     c_.qxx = f(kPi * fm.Q[0][0]);
     c_.qxy = f(kPi * fm.Q[1][0]);
@@ -224,9 +228,13 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     }
 }
 
-double FootprintFilter::supportRadius() const { return std::sqrt(supportRadius2_); }
+double FootprintFilter::supportRadius() const {
+    return std::sqrt(supportRadius2_);
+}
 
-double FootprintFilter::supportAxisRatio() const { return std::sqrt(supportAxisRatio2_); }
+double FootprintFilter::supportAxisRatio() const {
+    return std::sqrt(supportAxisRatio2_);
+}
 
 double FootprintFilter::maxAmplitudeRatio() const {
     if (mode_ == Mode::Unfiltered) return 1.0;

@@ -1,6 +1,8 @@
-// SIMD path of filtered evaluation (Highway, dynamic dispatch): the impulses around the point
-// come from the noise's own vectorised neighbourhood gathering, and the filtered kernels are
-// summed in vector lanes. Wider supports than the gatherer reaches use the scalar walk.
+// SIMD path of filtered evaluation (Highway, dynamic dispatch), one pass per point: the cells
+// the support ellipse meets are culled by the ellipse itself (the exact minimum of x^T Q x over
+// each cell), their impulses drawn in vector lanes with the noise's own generator, cut at once,
+// and only the survivors kept for exp and cos. The scalar walk (filtered_noise.cpp) is the
+// reference: both keep the same kernels, up to the float rounding of each kernel's F.
 
 // As in noise_fast.cpp: no implicit FMA contraction, so the cuts decide exactly as the scalar
 // walk does for the same offsets.
@@ -11,69 +13,95 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <limits>
+#include <cstdint>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "filtered_noise_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
-#include <hwy/contrib/math/math-inl.h>
 
 #include "filtered_noise_internal.h"
 #include "gabor/filter.h"
 #include "neighbourhood.h"
+#include "noise_simd-inl.h"
+
+// Lambdas in the hot loops must inline like the HWY_INLINE functions around them.
+#ifndef GABOR_ALWAYS_INLINE
+#define GABOR_ALWAYS_INLINE __attribute__((always_inline))
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace gabor::filtered::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+namespace dn = gabor::detail::HWY_NAMESPACE;
 
-using DF = hn::CappedTag<float, 16>;
-using VF = hn::Vec<DF>;
-using MF = hn::Mask<DF>;
+using DF = dn::DF;
+using DI = dn::DI;
+using VF = dn::VF;
+using MF = dn::MF;
+using Coefficients = FootprintFilter::Coefficients;
 
-// Per impulse, with d its offset and F its frequency vector: u = pi d^T Q d, t = u + pi F^T M F
-// and phase = (2 pi Q A F) . d, in the same operation order as filteredCellSumScalar.
-struct Terms {
-    VF u, t, phase;
-};
+// The smallest pi d^T Q d over each cell's impulses, for cells whose corner is (ox, oy) cells
+// from the point (d = x - impulse spans [(o - 1) r, o r] on each axis), lowered by a bound on
+// the float rounding of u as the cut computes it, so that no kept impulse is in a culled cell.
+// The minimum of a positive definite form over a box not holding 0 lies on an edge, where it
+// is a 1D parabola: clamp its vertex to the edge.
+HWY_INLINE VF CellMinimum(const Coefficients& c, VF ox, VF oy, VF r, VF invQxx, VF invQyy) {
+    const DF df;
+    const VF one = hn::Set(df, 1.0f), two = hn::Set(df, 2.0f);
+    const VF qxx = hn::Set(df, c.qxx), qxy = hn::Set(df, c.qxy), qyy = hn::Set(df, c.qyy);
+    const VF x0 = hn::Mul(hn::Sub(ox, one), r), x1 = hn::Mul(ox, r);
+    const VF y0 = hn::Mul(hn::Sub(oy, one), r), y1 = hn::Mul(oy, r);
+    auto form = [&](VF x, VF y) {
+        return hn::Add(
+            hn::Add(hn::Mul(hn::Mul(qxx, x), x), hn::Mul(hn::Mul(hn::Mul(two, qxy), x), y)),
+            hn::Mul(hn::Mul(qyy, y), y));
+    };
+    const VF negQxy = hn::Neg(qxy);
+    auto alongY = [&](VF x) {  // the edge at this x
+        return form(x, hn::Clamp(hn::Mul(hn::Mul(negQxy, x), invQyy), y0, y1));
+    };
+    auto alongX = [&](VF y) {
+        return form(hn::Clamp(hn::Mul(hn::Mul(negQxy, y), invQxx), x0, x1), y);
+    };
+    VF m = hn::Min(hn::Min(alongY(x0), alongY(x1)), hn::Min(alongX(y0), alongX(y1)));
+    const VF zero = hn::Zero(df);
+    const MF inside = hn::And(hn::And(hn::Le(x0, zero), hn::Ge(x1, zero)),
+                              hn::And(hn::Le(y0, zero), hn::Ge(y1, zero)));
+    m = hn::IfThenElse(inside, zero, m);
+    // u as the cut computes it differs from the exact form by a few float roundings of its
+    // terms; bound them by the terms' absolute sum at the cell's farthest corner.
+    const VF X = hn::Max(hn::Abs(x0), hn::Abs(x1)), Y = hn::Max(hn::Abs(y0), hn::Abs(y1));
+    const VF terms = hn::Add(
+        hn::Add(hn::Mul(hn::Mul(qxx, X), X), hn::Mul(hn::Mul(hn::Mul(two, hn::Abs(qxy)), X), Y)),
+        hn::Mul(hn::Mul(qyy, Y), Y));
+    return hn::NegMulAdd(hn::Set(df, 4e-6f), terms, m);
+}
 
-template <bool kConstantF>
-HWY_INLINE Terms KernelTerms(const FootprintFilter::Coefficients& c, VF dx, VF dy,
-                             const float* HWY_RESTRICT fxs, const float* HWY_RESTRICT fys) {
+// u = pi d^T Q d in the scalar walk's operation order.
+HWY_INLINE VF Envelope(const Coefficients& c, VF dx, VF dy) {
     const DF df;
     const VF two = hn::Set(df, 2.0f);
-    Terms k;
-    k.u = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.qxx), dx), dx),
-                          hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.qxy)), dx), dy)),
-                  hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
-    if constexpr (kConstantF) {
-        k.t = hn::Add(k.u, hn::Set(df, c.exponent));
-        k.phase = hn::MulAdd(hn::Set(df, c.phaseX), dx, hn::Mul(hn::Set(df, c.phaseY), dy));
-    } else {
-        const VF fx = hn::Load(df, fxs), fy = hn::Load(df, fys);
-        const VF e = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.mxx), fx), fx),
-                                     hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.mxy)), fx), fy)),
-                             hn::Mul(hn::Mul(hn::Set(df, c.myy), fy), fy));
-        k.t = hn::Add(k.u, e);
-        const VF px = hn::Add(hn::Mul(hn::Set(df, c.gxx), fx), hn::Mul(hn::Set(df, c.gxy), fy));
-        const VF py = hn::Add(hn::Mul(hn::Set(df, c.gxy), fx), hn::Mul(hn::Set(df, c.gyy), fy));
-        k.phase = hn::MulAdd(px, dx, hn::Mul(py, dy));
-    }
-    return k;
+    return hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.qxx), dx), dx),
+                           hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.qxy)), dx), dy)),
+                   hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
 }
 
-// Lanes inside both cuts. Padding lanes (beyond imp.count) have weight 0, so they add nothing
-// even when kept; they are masked off only where kept lanes are counted.
-HWY_INLINE MF InsideCuts(const FootprintFilter::Coefficients& c, const Terms& k) {
+// pi F^T M F, the kernel's amplitude exponent.
+HWY_INLINE VF AmplitudeExponent(const Coefficients& c, VF fx, VF fy) {
     const DF df;
-    return hn::And(hn::Lt(k.u, hn::Set(df, c.cutRelative)),
-                   hn::Lt(k.t, hn::Set(df, c.cutAbsolute)));
+    const VF two = hn::Set(df, 2.0f);
+    return hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.mxx), fx), fx),
+                           hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.mxy)), fx), fy)),
+                   hn::Mul(hn::Mul(hn::Set(df, c.myy), fy), fy));
 }
 
-HWY_INLINE MF Kept(const FootprintFilter::Coefficients& c, const Terms& k, std::size_t i,
-                   std::size_t count) {
+// (2 pi Q A F) . d
+HWY_INLINE VF Phase(const Coefficients& c, VF fx, VF fy, VF dx, VF dy) {
     const DF df;
-    return hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, k));
+    const VF px = hn::Add(hn::Mul(hn::Set(df, c.gxx), fx), hn::Mul(hn::Set(df, c.gxy), fy));
+    const VF py = hn::Add(hn::Mul(hn::Set(df, c.gxy), fx), hn::Mul(hn::Set(df, c.gyy), fy));
+    return hn::MulAdd(px, dx, hn::Mul(py, dy));
 }
 
 // w exp(-t) cos(phase); t is clamped so that dropped lanes cannot overflow anything.
@@ -83,102 +111,315 @@ HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
                    hn::Cos(df, phase));
 }
 
-// Sum over the gathered impulses of w exp(-t) cos(phase), each lane masked by the cuts. Best
-// when nearly every gathered impulse is kept (round, small footprints).
-template <bool kConstantF, bool kCount>
-HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
-                            detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+// Sum of w exp(-t) cos(phase) over [0, n) of compacted arrays (read up to the next vector).
+HWY_INLINE float SumKept(const float* HWY_RESTRICT w, const float* HWY_RESTRICT t,
+                         const float* HWY_RESTRICT phase, std::size_t n) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
-    const std::size_t count = imp.count;
-    std::size_t keptCount = 0;
-    auto term = [&](std::size_t i) {
-        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
-        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
-        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
-        MF keep;
-        if constexpr (kCount) {
-            keep = Kept(c, k, i, count);
-            keptCount += hn::CountTrue(df, keep);
-        } else {
-            keep = InsideCuts(c, k);
-        }
-        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), k.t, k.phase);
-    };
-    // Two independent sums: a point has only a few vectors of impulses, so latency dominates.
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t i = 0;
-    for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(i));
-        sum1 = hn::Add(sum1, term(i + lanes));
-    }
-    for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, term(i));
-    if constexpr (kCount) *kept = static_cast<int>(keptCount);
-    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
-}
-
-// The same sum in two passes: the cuts first, compacting (w, t, phase) of the kept impulses in
-// place (into the weight, dx and dy arrays; a store at n <= i only overwrites lanes already
-// read), then exp and cos over the kept ones only. Best when the cuts drop many (long, thin
-// footprints, whose ellipse fills little of the gathered disc, or kernels cut by K').
-template <bool kConstantF>
-HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
-                               detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
-    const DF df;
-    const std::size_t lanes = hn::Lanes(df);
-    const std::size_t count = imp.count;
-    float* HWY_RESTRICT w = imp.weight();
-    float* HWY_RESTRICT t = imp.dx();
-    float* HWY_RESTRICT phase = imp.dy();
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < imp.paddedCount; i += lanes) {
-        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
-        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
-        const VF weight = hn::Load(df, w + i);
-        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
-        const MF keep = Kept(c, k, i, count);
-        hn::StoreU(hn::Compress(weight, keep), df, w + n);
-        hn::StoreU(hn::Compress(k.t, keep), df, t + n);
-        hn::StoreU(hn::Compress(k.phase, keep), df, phase + n);
-        n += hn::CountTrue(df, keep);
-    }
-    if (kept) *kept = static_cast<int>(n);
-    auto term = [&](std::size_t j) {
+    auto term = [&](std::size_t j) GABOR_ALWAYS_INLINE {
         const MF valid = hn::FirstN(df, n - j);
-        const VF wj = hn::IfThenElseZero(valid, hn::LoadU(df, w + j));
-        const VF tj = hn::IfThenElseZero(valid, hn::LoadU(df, t + j));
-        return KernelValue(wj, tj, hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
+        return KernelValue(hn::IfThenElseZero(valid, hn::LoadU(df, w + j)),
+                           hn::IfThenElseZero(valid, hn::LoadU(df, t + j)),
+                           hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
     };
+    // Two independent sums: a point has only a few vectors of kernels, so latency dominates.
     VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
     std::size_t j = 0;
     for (; j + 2 * lanes <= n; j += 2 * lanes) {
         sum0 = hn::Add(sum0, term(j));
         sum1 = hn::Add(sum1, term(j + lanes));
     }
-    for (; j < n; j += lanes) sum0 = hn::Add(sum0, term(j));
+    for (; j < n; j += lanes)
+        sum0 = hn::Add(sum0, term(j));
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
-template <bool kConstantF>
-HWY_INLINE float MaskedSumCounted(const FootprintFilter::Coefficients& c,
-                                  detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
-    return kept ? MaskedSumT<kConstantF, true>(c, imp, sx, sy, kept)
-                : MaskedSumT<kConstantF, false>(c, imp, sx, sy, kept);
+// Isotropic and band-limited kernels: the impulses gathered by the envelope's pre-cut, with their
+// raw frequency draws, get their F, the exact cuts, then exp and cos, over [0, n). `compact`
+// chooses between masking the dropped lanes (few dropped) and compacting the kept ones first.
+template <NoiseType kType>
+HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients& c,
+                             detail::NeighbourhoodImpulses& imp, std::size_t n, bool compact,
+                             int& kept) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::size_t padded = (n + lanes - 1) / lanes * lanes;
+    float* HWY_RESTRICT dx = imp.dx();
+    float* HWY_RESTRICT dy = imp.dy();
+    float* HWY_RESTRICT w = imp.weight();
+    float* HWY_RESTRICT angle = imp.fx();
+    float* HWY_RESTRICT freq = imp.fy();
+    const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
+    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
+    std::size_t m = 0;  // compacted so far (the store at m <= i only overwrites lanes read)
+    for (std::size_t i = 0; i < padded; i += lanes) {
+        VF fx, fy;
+        dn::FrequencyOf<kType>(k, hn::Load(df, angle + i), hn::Load(df, freq + i), fx, fy);
+        const VF x = hn::Load(df, dx + i), y = hn::Load(df, dy + i);
+        const VF u = Envelope(c, x, y);
+        const VF t = hn::Add(u, AmplitudeExponent(c, fx, fy));
+        const MF keep =
+            hn::And(hn::FirstN(df, n - i), hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
+        const VF phase = Phase(c, fx, fy, x, y);
+        const VF weight = hn::Load(df, w + i);
+        if (compact) {
+            hn::StoreU(hn::Compress(weight, keep), df, w + m);
+            hn::StoreU(hn::Compress(t, keep), df, dx + m);
+            hn::StoreU(hn::Compress(phase, keep), df, dy + m);
+            m += hn::CountTrue(df, keep);
+        } else {
+            kept += static_cast<int>(hn::CountTrue(df, keep));
+            const VF v = KernelValue(hn::IfThenElseZero(keep, weight), t, phase);
+            if ((i / lanes) & 1) {
+                sum1 = hn::Add(sum1, v);
+            } else {
+                sum0 = hn::Add(sum0, v);
+            }
+        }
+    }
+    if (compact) {
+        kept += static_cast<int>(m);
+        return SumKept(w, dx, dy, m);
+    }
+    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
-// The sum over gathered impulses whose offsets are from a point (sx, sy) away from the one
-// filtered: d = (dx + sx, dy + sy). Both sums are exact; `compact` only chooses the faster.
-// Stores the number of kernels kept in *kept unless it is null.
-float FilteredSum(const FootprintFilter::Coefficients& c, detail::NeighbourhoodImpulses& imp,
-                  float sx, float sy, bool compact, int* kept) {
-    const DF df;
-    const VF vx = hn::Set(df, sx), vy = hn::Set(df, sy);
-    if (c.constantFrequency) {
-        return compact ? CompactedSumT<true>(c, imp, vx, vy, kept)
-                       : MaskedSumCounted<true>(c, imp, vx, vy, kept);
+// Cells that the support ellipse meets, waiting to be drawn: absolute coordinates and the
+// point's offset from each cell's corner, in cell units (as the scalar walk forms it).
+struct LiveCells {
+    static constexpr std::size_t kCells = 256;
+    static constexpr std::size_t kSlack = 2 * detail::kMaxLanes;
+    HWY_ALIGN std::int32_t ix[kCells + kSlack];
+    HWY_ALIGN std::int32_t iy[kCells + kSlack];
+    HWY_ALIGN float ox[kCells + kSlack];
+    HWY_ALIGN float oy[kCells + kSlack];
+    HWY_ALIGN std::uint32_t seeds[kCells + kSlack];
+    std::size_t n = 0;
+};
+
+// Impulses held between cuts before their kernels are summed (bounded scratch for any support;
+// the buffer is flushed before a cell that might not fit, so it must exceed the largest cell).
+constexpr std::size_t kFlushImpulses = 4096;
+
+struct PointState {
+    const detail::NoiseConstants& k;
+    const Coefficients& c;
+    detail::NeighbourhoodImpulses& imp;
+    float uLimit;  // the pre-cut on u: no kernel with a larger u survives both cuts
+    bool compact;
+    float sum = 0.0f;
+    std::size_t n = 0;  // impulses waiting in imp
+    int cells = 0, impulses = 0, kept = 0;
+};
+
+// Kept out of line: inlined into the drawing loop, its exp and cos constants would take the
+// registers that loop needs.
+template <NoiseType kType>
+HWY_NOINLINE void Flush(PointState& s) {
+    if (s.n == 0) return;
+    if constexpr (kType == NoiseType::Anisotropic) {
+        s.kept += static_cast<int>(s.n);
+        s.sum += SumKept(s.imp.weight(), s.imp.dx(), s.imp.dy(), s.n);
+    } else {
+        const std::size_t padded =
+            (s.n + detail::kMaxLanes - 1) / detail::kMaxLanes * detail::kMaxLanes;
+        for (float* a : {s.imp.dx(), s.imp.dy(), s.imp.weight(), s.imp.fx(), s.imp.fy()}) {
+            dn::ZeroTail(a, s.n, padded);
+        }
+        s.sum += SumVaryingF<kType>(s.k, s.c, s.imp, s.n, s.compact, s.kept);
     }
-    return compact ? CompactedSumT<false>(c, imp, vx, vy, kept)
-                   : MaskedSumCounted<false>(c, imp, vx, vy, kept);
+    s.n = 0;
+}
+
+// Keeps the candidate cells (lanes `valid`) that the support ellipse meets: those where the
+// smallest u over the cell is below the pre-cut.
+HWY_INLINE void CullCells(const PointState& s, LiveCells& live, hn::Vec<DI> ix, hn::Vec<DI> iy,
+                          VF ox, VF oy, MF valid) {
+    const DF df;
+    const DI di;
+    const Coefficients& c = s.c;
+    const VF r = hn::Set(df, s.k.r);
+    const VF invQxx = hn::Set(df, 1.0f / c.qxx), invQyy = hn::Set(df, 1.0f / c.qyy);
+    const MF keep =
+        hn::And(valid, hn::Lt(CellMinimum(c, ox, oy, r, invQxx, invQyy), hn::Set(df, s.uLimit)));
+    const auto keepI = hn::RebindMask(di, keep);
+    // The seeds now, in parallel with the culling, rather than after it on the critical path.
+    const dn::DU du;
+    const auto seeds = dn::CellSeedsV(s.k, hn::BitCast(du, ix), hn::BitCast(du, iy));
+    hn::StoreU(hn::Compress(seeds, hn::RebindMask(du, keep)), du, live.seeds + live.n);
+    hn::StoreU(hn::Compress(ix, keepI), di, live.ix + live.n);
+    hn::StoreU(hn::Compress(iy, keepI), di, live.iy + live.n);
+    hn::StoreU(hn::Compress(ox, keep), df, live.ox + live.n);
+    hn::StoreU(hn::Compress(oy, keep), df, live.oy + live.n);
+    live.n += hn::CountTrue(df, keep);
+}
+
+// Draws the impulses of the live cells and cuts them: anisotropic kernels (one F) by both exact
+// cuts, storing (w, t, phase) of the kept ones; the others by the envelope's pre-cut, storing
+// (dx, dy, w, raw angle, raw frequency) for SumVaryingF.
+template <NoiseType kType>
+HWY_INLINE void DrawCells(PointState& s, LiveCells& live) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const detail::NoiseConstants& k = s.k;
+    const Coefficients& c = s.c;
+    const std::size_t n = live.n;
+    live.n = 0;
+    if (n == 0) return;
+    HWY_ALIGN std::int32_t counts[LiveCells::kCells + LiveCells::kSlack];
+    HWY_ALIGN std::uint32_t states[LiveCells::kCells + LiveCells::kSlack];
+    // PoissonCounts reads seeds up to the next multiple of kMaxLanes: 0 is the empty stream.
+    for (std::size_t i = n; i < n + detail::kMaxLanes; i += lanes) {
+        hn::StoreU(hn::Zero(dn::DU()), dn::DU(), live.seeds + i);
+    }
+    dn::PoissonCounts(k, live.seeds, n, counts, states);
+    s.cells += static_cast<int>(n);
+
+    float* HWY_RESTRICT dx = s.imp.dx();
+    float* HWY_RESTRICT dy = s.imp.dy();
+    float* HWY_RESTRICT weight = s.imp.weight();
+    float* HWY_RESTRICT angle = s.imp.fx();
+    float* HWY_RESTRICT freq = s.imp.fy();
+    const VF r = hn::Set(df, k.r);
+    const VF limit = hn::Set(df, s.uLimit);
+    const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
+    for (std::size_t l = 0; l < n; ++l) {
+        if (counts[l] == 0) continue;
+        s.impulses += counts[l];
+        if (s.n + static_cast<std::size_t>(counts[l]) + lanes > kFlushImpulses) Flush<kType>(s);
+        const VF ox = hn::Set(df, live.ox[l]), oy = hn::Set(df, live.oy[l]);
+        dn::DrawCellImpulses<kType>(
+            k, states[l], counts[l], [&](const dn::ImpulseBlock& b) GABOR_ALWAYS_INLINE {
+                // As the scalar walk: d = (o - u) r.
+                const VF ddx = dn::OffsetTimesR(ox, b.u32, r);
+                const VF ddy = dn::OffsetTimesR(oy, b.v32, r);
+                const VF u = Envelope(c, ddx, ddy);
+                if constexpr (kType == NoiseType::Anisotropic) {
+                    const VF t = hn::Add(u, hn::Set(df, c.exponent));
+                    const MF keep =
+                        hn::And(b.valid, hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
+                    const VF phase =
+                        hn::MulAdd(hn::Set(df, c.phaseX), ddx, hn::Mul(hn::Set(df, c.phaseY), ddy));
+                    dn::AppendSelected(b.weight, keep, weight + s.n);
+                    dn::AppendSelected(t, keep, dx + s.n);
+                    dn::AppendSelected(phase, keep, dy + s.n);
+                    s.n += hn::CountTrue(df, keep);
+                } else {
+                    const MF keep = hn::And(b.valid, hn::Lt(u, limit));
+                    dn::AppendSelected(ddx, keep, dx + s.n);
+                    dn::AppendSelected(ddy, keep, dy + s.n);
+                    dn::AppendSelected(b.weight, keep, weight + s.n);
+                    dn::AppendSelected(b.angle, keep, angle + s.n);
+                    if constexpr (kType == NoiseType::BandLimited) {
+                        dn::AppendSelected(b.freq, keep, freq + s.n);
+                    }
+                    s.n += hn::CountTrue(df, keep);
+                }
+            });
+    }
+}
+
+// Cell offsets (di, dj) of a box `width` cells wide, row by row: the candidates of a support
+// whose bounding box spans at most 9 x 9 cells are generated from it in lanes.
+inline constexpr int kMaxBoxSide = 9;
+struct BoxOffsets {
+    HWY_ALIGN std::int32_t di[kMaxBoxSide * kMaxBoxSide + detail::kMaxLanes];
+    HWY_ALIGN std::int32_t dj[kMaxBoxSide * kMaxBoxSide + detail::kMaxLanes];
+};
+constexpr BoxOffsets makeBoxOffsets(int width) {
+    BoxOffsets b{};
+    for (int l = 0; l < kMaxBoxSide * kMaxBoxSide; ++l) {
+        b.di[l] = l % width;
+        b.dj[l] = l / width;
+    }
+    return b;
+}
+inline constexpr BoxOffsets kBoxOffsets[kMaxBoxSide] = {
+    makeBoxOffsets(1), makeBoxOffsets(2), makeBoxOffsets(3), makeBoxOffsets(4), makeBoxOffsets(5),
+    makeBoxOffsets(6), makeBoxOffsets(7), makeBoxOffsets(8), makeBoxOffsets(9)};
+
+template <NoiseType kType>
+HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const FootprintFilter& fp,
+                                glm::vec2 x, FilterStats* stats) {
+    const DF df;
+    const DI di;
+    const std::size_t lanes = hn::Lanes(df);
+    const Coefficients& c = fp.coefficients();
+    detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
+    imp.reserve(kFlushImpulses);
+    // No kernel survives both cuts with u above min(cutRelative, cutAbsolute - the smallest
+    // exponent any kernel can have), that exponent lowered by its float rounding.
+    const double eMin = fp.minimumExponent();
+    const double eSlack = 1e-5 * (eMin + fp.exponentScale());
+    const double uLimit =
+        std::min<double>(c.cutRelative, (c.cutAbsolute - (eMin - eSlack)) * (1.0 + 1e-6) + 1e-6);
+    PointState s{k, c, imp, static_cast<float>(uLimit),
+                 fp.supportAxisRatio2() < 0.49 || fp.logMaxAmplitudeRatio() < -1.6};
+
+    // As the scalar walk (forEachSupportCell): x's cell and fraction, and the rows of cells
+    // holding impulses within the support's bounding box.
+    const float r = k.r;
+    const glm::vec2 xc = x / r;
+    const glm::vec2 base = glm::floor(xc);
+    const glm::vec2 frac = xc - base;
+    const glm::ivec2 cell(base);
+    const double invR = 1.0 / r;
+    const glm::dvec2 h = fp.supportHalfExtent() * invR;
+    const int jLo = static_cast<int>(std::floor(frac.y - h.y));
+    const int jHi = static_cast<int>(std::floor(frac.y + h.y));
+    const int iLo = static_cast<int>(std::floor(frac.x - h.x));
+    const int iHi = static_cast<int>(std::floor(frac.x + h.x));
+    const VF fx = hn::Set(df, frac.x), fy = hn::Set(df, frac.y);
+    LiveCells live;
+    if (iHi - iLo < kMaxBoxSide && jHi - jLo < kMaxBoxSide) {
+        // The whole box, culled by the ellipse in lanes.
+        const int width = iHi - iLo + 1;
+        const std::size_t n = static_cast<std::size_t>(width * (jHi - jLo + 1));
+        const BoxOffsets& box = kBoxOffsets[width - 1];
+        const auto i0 = hn::Set(di, iLo), j0 = hn::Set(di, jLo);
+        const auto cx = hn::Set(di, cell.x), cy = hn::Set(di, cell.y);
+        for (std::size_t i = 0; i < n; i += lanes) {
+            const auto dI = hn::Add(i0, hn::Load(di, box.di + i));
+            const auto dJ = hn::Add(j0, hn::Load(di, box.dj + i));
+            CullCells(s, live, hn::Add(cx, dI), hn::Add(cy, dJ), hn::Sub(fx, hn::ConvertTo(df, dI)),
+                      hn::Sub(fy, hn::ConvertTo(df, dJ)), hn::FirstN(df, n - i));
+        }
+    } else {
+        // A wide support: row by row, each row's cells from the ellipse's extent over it.
+        for (int dj = jLo; dj <= jHi; ++dj) {
+            double dxLo, dxHi;
+            fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
+            if (dxLo > dxHi) continue;
+            const int rowLo = static_cast<int>(std::floor(frac.x - dxHi * invR));
+            const int rowHi = static_cast<int>(std::floor(frac.x - dxLo * invR));
+            const auto dJ = hn::Set(di, dj);
+            const VF oy = hn::Sub(fy, hn::ConvertTo(df, dJ));
+            for (int d = rowLo; d <= rowHi; d += static_cast<int>(lanes)) {
+                const auto dI = hn::Iota(di, d);
+                CullCells(s, live, hn::Add(hn::Set(di, cell.x), dI),
+                          hn::Add(hn::Set(di, cell.y), dJ), hn::Sub(fx, hn::ConvertTo(df, dI)), oy,
+                          hn::FirstN(df, static_cast<std::size_t>(rowHi - d + 1)));
+                if (live.n + lanes > LiveCells::kCells) DrawCells<kType>(s, live);
+            }
+        }
+    }
+    DrawCells<kType>(s, live);
+    Flush<kType>(s);
+    if (stats) *stats = FilterStats{s.cells, s.impulses, s.kept, fp.mode()};
+    return c.amplitude * s.sum;
+}
+
+float FilteredPoint(const detail::NoiseConstants& k, const FootprintFilter& fp, glm::vec2 x,
+                    FilterStats* stats) {
+    switch (k.type) {
+        case NoiseType::Anisotropic:
+            return FilteredPointT<NoiseType::Anisotropic>(k, fp, x, stats);
+        case NoiseType::Isotropic:
+            return FilteredPointT<NoiseType::Isotropic>(k, fp, x, stats);
+        case NoiseType::BandLimited:
+            return FilteredPointT<NoiseType::BandLimited>(k, fp, x, stats);
+    }
+    return 0.0f;
 }
 
 }  // namespace gabor::filtered::HWY_NAMESPACE
@@ -189,12 +430,7 @@ HWY_AFTER_NAMESPACE();
 namespace gabor {
 namespace filtered {
 
-HWY_EXPORT(FilteredSum);
-
-// The gatherer's widest neighbourhood: 9 x 9 cells. Measured: up to there one square gather
-// (culling cells beyond the support's disc) beats walking the ellipse cell by cell, even for
-// 10:1 footprints, because each cell gathered alone costs a call and a vector of seeds.
-constexpr int kMaxGatherExtent = 4;
+HWY_EXPORT(FilteredPoint);
 
 }  // namespace filtered
 
@@ -203,62 +439,8 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     if (fp.mode() != FootprintFilter::Mode::Filtered || !usablePoint(x, noise.radius())) {
         return evaluateFilteredScalar(noise, x, fp, stats);
     }
-    const float r = noise.radius();
-    const glm::dvec2 h = fp.supportHalfExtent();
-    detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
-    // Cells -e..e around x's cell cover x +- h whenever e >= h / r.
-    int extent = static_cast<int>(std::ceil(std::max(h.x, h.y) / r));
-    if (extent > filtered::kMaxGatherExtent) {
-        // A support wider than the gatherer's square: walk the cells the ellipse meets, row by
-        // row, gathering each cell alone (around its own centre) and shifting its offsets.
-        int cells = 0, impulses = 0, kept = 0;
-        const float inf = std::numeric_limits<float>::infinity();
-        auto cellSum = [&](glm::ivec2 cell, float ox, float oy) {
-            const glm::vec2 centre = (glm::vec2(cell) + 0.5f) * r;
-            detail::gatherNeighbourhood(noise, centre, inf, imp, 0);
-            // The gatherer's offsets are from `centre`, at fraction frac' of its cell; x is
-            // (ox, oy) from the cell's corner, so d = gathered + (ox - frac', oy - frac') r.
-            const glm::vec2 cc = centre / r;
-            const glm::vec2 fracC = cc - glm::floor(cc);
-            int k = 0;
-            const float s = HWY_DYNAMIC_DISPATCH(filtered::FilteredSum)(
-                fp.coefficients(), imp, (ox - fracC.x) * r, (oy - fracC.y) * r, true, &k);
-            ++cells;
-            impulses += static_cast<int>(imp.count);
-            kept += k;
-            return s;
-        };
-        const float sum = forEachSupportCell(noise, x, fp, cellSum);
-        if (stats) *stats = FilterStats{cells, impulses, kept, fp.mode()};
-        return fp.coefficients().amplitude * sum;
-    }
-    // A small footprint's support reaches just past r, but the 3 x 3 cells reach from x to at
-    // least r + the distance to its cell's nearest side: usually enough, and then far cheaper.
-    if (extent == 2) {
-        const glm::vec2 xc = x / r;
-        const glm::vec2 frac = xc - glm::floor(xc);
-        const float reach = r * (1.0f + std::min(std::min(frac.x, 1.0f - frac.x),
-                                                 std::min(frac.y, 1.0f - frac.y)));
-        if (h.x <= reach && h.y <= reach) extent = 1;
-    }
-
-    // A disc around x holding the support ellipse; the gatherer keeps impulses within it, the
-    // cuts then keep those within the ellipse. The margin covers float rounding of the cuts.
-    const auto cull2 = static_cast<float>(fp.supportRadius2() * (1.0 + 1e-4));
-    detail::gatherNeighbourhood(noise, x, cull2, imp, extent);
-    int kept = 0;
-    int* keptOut = stats ? &kept : nullptr;
-    // The ellipse fills (minor / major axis) of the disc: when that is well below 1, or the
-    // amplitude cut is likely to drop kernels (K'max below 0.2 K, log -1.6), compacting first
-    // saves exp and cos on dropped lanes; otherwise one masked pass is cheaper.
-    const bool compact = fp.supportAxisRatio2() < 0.49 || fp.logMaxAmplitudeRatio() < -1.6;
-    const float sum = HWY_DYNAMIC_DISPATCH(filtered::FilteredSum)(fp.coefficients(), imp, 0.0f,
-                                                                  0.0f, compact, keptOut);
-    if (stats) {
-        const int side = 2 * extent + 1;
-        *stats = FilterStats{side * side, static_cast<int>(imp.count), kept, fp.mode()};
-    }
-    return fp.coefficients().amplitude * sum;
+    return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
+                                                         stats);
 }
 
 }  // namespace gabor

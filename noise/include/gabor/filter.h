@@ -81,6 +81,11 @@ public:
     // its square.
     double supportAxisRatio() const;
     double supportAxisRatio2() const { return supportAxisRatio2_; }
+    // Smallest exponent pi F^T M F of K'/K over every kernel the noise can draw, and
+    // |F|max^2 (|pi Mxx| + 2 |pi Mxy| + |pi Myy|), the scale of that form's float rounding (the
+    // SIMD path's pre-cuts are made conservative by it).
+    double minimumExponent() const { return minExponent_; }
+    double exponentScale() const { return exponentScale_; }
     // Upper bound, relative to the unfiltered noise's standard deviation, of the standard
     // deviation of the filtered noise at this footprint: what returning the mean would miss.
     double maxRelativeDeviation() const;
@@ -113,6 +118,7 @@ private:
     Coefficients c_{};
     double detN_ = 0.0;         // det(I + a^2 B) = det(a^2 P)
     double minExponent_ = 0.0;  // smallest pi F^T M F over the noise's kernels
+    double exponentScale_ = 0.0;
     double logMaxAmplitudeRatio_ = 0.0;
     glm::dvec2 halfExtent_{0.0};
     double supportRadius2_ = 0.0;
@@ -144,8 +150,8 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
 // The fast path is SIMD (Highway, dynamic dispatch) over the neighbourhood's impulses; very wide
 // supports (beyond 9 x 9 cells) fall back to the scalar walk below. This is the plain
 // one-impulse-at-a-time version of the same sum, the reference for the SIMD path.
-float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x,
-                             const FootprintFilter& footprint, FilterStats* stats = nullptr);
+float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
+                             FilterStats* stats = nullptr);
 
 // Variance of the filtered noise (the untruncated model): lambda E[w^2] E_F[integral of g'^2],
 // integral of g'^2 = K'^2 (1 + exp(-2 pi F'^T P F')) / (4 sqrt(det Q)), averaged over the
