@@ -1,12 +1,27 @@
 #!/usr/bin/env python3
 """Writes gabortrace's default scene: scenes/default.gltf and its sky, scenes/sky.hdr.
 
-A gold sphere, a red box and a blue torus on a grey ground plane that reaches 400 m
-toward the horizon, seen by a low camera at a grazing angle (0.5 m high, 4 degrees of
-pitch), lit by a sun (KHR_lights_punctual directional) and a sky (named in the file's
+A gold sphere, a red box and a blue torus on a ground plane that reaches 400 m toward the
+horizon, seen by a low camera at a grazing angle (0.5 m high, 4 degrees of pitch), lit by a
+sun (KHR_lights_punctual directional) and a sky (named in the file's
 extras.gabortrace.environment, which gabortrace's renderer reads). The ground's TEXCOORD_0
 is in metres, so a texture of fixed frequency shrinks toward the horizon: exactly where
 texture filtering matters.
+
+Two Gabor noises (the GABORTRACE_gabor_noise extension, docs/gltf-extension.md) show it:
+  - the ground's base colour is anisotropic noise, stripes 0.125 m apart. Past about 6 m a
+    pixel's footprint along the view spans more than half a stripe, so without filtering
+    (--texture-filter none) the far ground aliases into broken bands and grain at one
+    sample per pixel; filtered it fades smoothly to the noise's mean grey;
+  - the torus is a blue metal whose roughness is isotropic noise on metallicRoughnessTexture,
+    so its reflections break into glossy and rough patches. The noise's "colors" output
+    keeps B (metallic) at 1 and sweeps G (roughness) from 0.05 to 0.6; a "range" output
+    would scale metallic along with roughness (docs/gltf-extension.md), which on a
+    dielectric shows almost nothing and on a metal mixes in diffuse patches. The torus's uv
+    wraps with seams where u and v restart; the node turns them away from the camera (u's
+    to the far side, v's to the bottom).
+Both are named on the material's own extension object, not on a textureInfo with a fallback
+image: other viewers see the factors alone (a plain grey ground, a rough blue metal torus).
 
 Standard library only; the output is deterministic (same bytes on every run).
 Usage: python3 scenes/make_default_scene.py [output folder, default: this script's folder]
@@ -81,13 +96,14 @@ def box(half):
 
 
 def torus(major, minor, segments, sides):
-    """A torus around the Y axis."""
+    """A torus around the Y axis; u runs around the ring from +X, v around the tube from its
+    bottom (so the v seam touches the ground)."""
     pos, nrm, uv, idx = [], [], [], []
     for i in range(segments + 1):
         u = 2.0 * math.pi * i / segments
         cu, su = math.cos(u), math.sin(u)
         for j in range(sides + 1):
-            v = 2.0 * math.pi * j / sides
+            v = 2.0 * math.pi * j / sides - 0.5 * math.pi
             cv, sv = math.cos(v), math.sin(v)
             n = (cv * cu, sv, -cv * su)
             pos.append(((major + minor * cv) * cu, minor * sv, -(major + minor * cv) * su))
@@ -171,27 +187,52 @@ def rounded(values, digits=6):
 
 SUN_TOWARD = (-0.62, 0.55, 0.56)  # direction from the scene toward the sun (normalised below)
 
+EXTENSION = "GABORTRACE_gabor_noise"
+TORUS_MAJOR, TORUS_MINOR = 0.42, 0.16
+TORUS_AT = (1.35, 0.16, -3.7)
+
+# The ground: uv in metres, 128 noise units per metre, F0 = 0.0625 cycles per noise unit:
+# 8 stripes per metre, their frequency 0.9 rad from the x axis toward +z (stripes slanting
+# across the view), kernels 0.38 m in radius (a = 0.02) so each stripe runs on for several
+# periods. At the default 960 x 540 a pixel spans more than half a period along the view
+# beyond about 6 m. The base colour is the texel times baseColorFactor: 0.5 * [0.08, 1.0]
+# spans 0.04 to 0.5, mean 0.27.
+GROUND_NOISE = {
+    "name": "ground stripes", "type": "anisotropic", "a": 0.02, "F0": 0.0625, "w0": 0.9,
+    "impulses": 24, "seed": 5, "uvScale": 128.0,
+    "output": {"colors": [[0.08, 0.08, 0.08], [1.0, 1.0, 1.0]]}}
+# The torus: noise units about isotropic in metres on the tube (u spans the ring's
+# circumference, v the tube's), 100 per metre; patches about 0.15 m across. The texel's G
+# (roughness) runs 0.05 to 0.6, its B (metallic) stays 1.
+TORUS_NOISE = {
+    "name": "torus roughness", "type": "isotropic", "a": 0.08, "F0": 0.06, "impulses": 16,
+    "seed": 9, "uvScale": [round(100.0 * 2.0 * math.pi * TORUS_MAJOR, 4),
+                           round(100.0 * 2.0 * math.pi * TORUS_MINOR, 4)],
+    "output": {"colors": [[0.0, 0.05, 1.0], [0.0, 0.6, 1.0]]}}
+
 
 def build_gltf():
     b = Builder()
     materials = [
         {"name": "ground", "pbrMetallicRoughness": {
-            "baseColorFactor": [0.4, 0.4, 0.4, 1.0], "metallicFactor": 0.0,
-            "roughnessFactor": 0.85}},
+            "baseColorFactor": [0.5, 0.5, 0.5, 1.0], "metallicFactor": 0.0,
+            "roughnessFactor": 0.85},
+         "extensions": {EXTENSION: {"baseColorTexture": {"noise": 0}}}},
         {"name": "gold", "pbrMetallicRoughness": {
             "baseColorFactor": [1.0, 0.766, 0.336, 1.0], "metallicFactor": 1.0,
             "roughnessFactor": 0.35}},
         {"name": "red plastic", "pbrMetallicRoughness": {
             "baseColorFactor": [0.7, 0.08, 0.06, 1.0], "metallicFactor": 0.0,
             "roughnessFactor": 0.45}},
-        {"name": "blue glaze", "pbrMetallicRoughness": {
-            "baseColorFactor": [0.1, 0.25, 0.8, 1.0], "metallicFactor": 0.0,
-            "roughnessFactor": 0.15}},
+        {"name": "blue metal", "pbrMetallicRoughness": {
+            "baseColorFactor": [0.3, 0.45, 0.9, 1.0], "metallicFactor": 1.0,
+            "roughnessFactor": 1.0},
+         "extensions": {EXTENSION: {"metallicRoughnessTexture": {"noise": 1}}}},
     ]
     ground = b.mesh("ground", ground_plane(-200.0, 200.0, -400.0, 20.0, 16), 0)
     sphere = b.mesh("sphere", uv_sphere(0.5, 64, 32), 1)
     cube = b.mesh("box", box(0.4), 2)
-    ring = b.mesh("torus", torus(0.42, 0.16, 64, 24), 3)
+    ring = b.mesh("torus", torus(TORUS_MAJOR, TORUS_MINOR, 64, 24), 3)
 
     sun = [c / math.sqrt(sum(x * x for x in SUN_TOWARD)) for c in SUN_TOWARD]
     pitch = math.radians(-4.0)
@@ -200,7 +241,10 @@ def build_gltf():
         {"name": "sphere", "mesh": sphere, "translation": [-1.15, 0.5, -4.2]},
         {"name": "box", "mesh": cube, "translation": [0.3, 0.4, -5.3],
          "rotation": rounded(quaternion_about((0.0, 1.0, 0.0), math.radians(30.0)))},
-        {"name": "torus", "mesh": ring, "translation": [1.35, 0.16, -3.7]},
+        # Turned about Y so that its u seam (local +X) points away from the camera.
+        {"name": "torus", "mesh": ring, "translation": list(TORUS_AT),
+         "rotation": rounded(quaternion_about(
+             (0.0, 1.0, 0.0), math.atan2(-TORUS_AT[2], TORUS_AT[0])))},
         {"name": "camera", "camera": 0, "translation": [0.0, 0.5, 0.0],
          "rotation": rounded(quaternion_about((1.0, 0.0, 0.0), pitch))},
         {"name": "sun", "rotation": rounded(quaternion_from_minus_z_to([-c for c in sun])),
@@ -209,10 +253,11 @@ def build_gltf():
     gltf = {
         "asset": {"version": "2.0", "generator": "gabortrace scenes/make_default_scene.py",
                   "copyright": "gabortrace project; CC0"},
-        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensionsUsed": ["KHR_lights_punctual", EXTENSION],
         "extensions": {"KHR_lights_punctual": {"lights": [
             {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.88],
-             "intensity": 5.0}]}},
+             "intensity": 5.0}]},
+            EXTENSION: {"noises": [GROUND_NOISE, TORUS_NOISE]}},
         # gabortrace's renderer lights the scene with this lat-long sky unless --env says
         # otherwise (glTF has no environment of its own); other viewers ignore extras.
         "extras": {"gabortrace": {"environment": "sky.hdr"}},

@@ -42,6 +42,12 @@ endfunction()
 set(_assets "${GABORTRACE_SHARED_DIR}/assets/gltf")
 gabortrace_add_image_test(ImageDefaultScene
     ARGS --res 96 54 --spp 16 --threads 2)
+# The default scene's noise-textured ground in the albedo view (no lighting noise), one sample
+# per pixel, with and without the analytic texture filter.
+gabortrace_add_image_test(ImageDefaultNoiseFiltered
+    ARGS --res 96 54 --spp 1 --integrator albedo --texture-filter analytic --threads 2)
+gabortrace_add_image_test(ImageDefaultNoiseUnfiltered
+    ARGS --res 96 54 --spp 1 --integrator albedo --texture-filter none --threads 2)
 gabortrace_add_image_test(ImageFurnaceSpheres
     ARGS ${CMAKE_CURRENT_SOURCE_DIR}/scenes/furnace_spheres.gltf
          --env ${CMAKE_CURRENT_SOURCE_DIR}/scenes/white.hdr --res 64 48 --spp 16)
