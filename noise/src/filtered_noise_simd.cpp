@@ -134,53 +134,35 @@ HWY_INLINE float SumKept(const float* HWY_RESTRICT w, const float* HWY_RESTRICT 
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
-// Isotropic and band-limited kernels: the impulses gathered by the envelope's pre-cut, with their
-// raw frequency draws, get their F, the exact cuts, then exp and cos, over [0, n). `compact`
-// chooses between masking the dropped lanes (few dropped) and compacting the kept ones first.
+// Isotropic and band-limited kernels gathered by the envelope's pre-cut alone, with their raw
+// frequency draws: their F, the exact cuts, then exp and cos over [0, n), the dropped lanes
+// masked (this order is for footprints whose cuts drop few of the gathered kernels).
 template <NoiseType kType>
 HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients& c,
-                             detail::NeighbourhoodImpulses& imp, std::size_t n, bool compact,
-                             int& kept) {
+                             detail::NeighbourhoodImpulses& imp, std::size_t n, int& kept) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
-    const std::size_t padded = (n + lanes - 1) / lanes * lanes;
-    float* HWY_RESTRICT dx = imp.dx();
-    float* HWY_RESTRICT dy = imp.dy();
-    float* HWY_RESTRICT w = imp.weight();
-    float* HWY_RESTRICT angle = imp.fx();
-    float* HWY_RESTRICT freq = imp.fy();
     const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
     VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t m = 0;  // compacted so far (the store at m <= i only overwrites lanes read)
-    for (std::size_t i = 0; i < padded; i += lanes) {
+    auto term = [&](std::size_t i) GABOR_ALWAYS_INLINE {
         VF fx, fy;
-        dn::FrequencyOf<kType>(k, hn::Load(df, angle + i), hn::Load(df, freq + i), fx, fy);
-        const VF x = hn::Load(df, dx + i), y = hn::Load(df, dy + i);
+        dn::FrequencyOf<kType>(k, hn::Load(df, imp.fx() + i), hn::Load(df, imp.fy() + i), fx, fy);
+        const VF x = hn::Load(df, imp.dx() + i), y = hn::Load(df, imp.dy() + i);
         const VF u = Envelope(c, x, y);
         const VF t = hn::Add(u, AmplitudeExponent(c, fx, fy));
         const MF keep =
             hn::And(hn::FirstN(df, n - i), hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
-        const VF phase = Phase(c, fx, fy, x, y);
-        const VF weight = hn::Load(df, w + i);
-        if (compact) {
-            hn::StoreU(hn::Compress(weight, keep), df, w + m);
-            hn::StoreU(hn::Compress(t, keep), df, dx + m);
-            hn::StoreU(hn::Compress(phase, keep), df, dy + m);
-            m += hn::CountTrue(df, keep);
-        } else {
-            kept += static_cast<int>(hn::CountTrue(df, keep));
-            const VF v = KernelValue(hn::IfThenElseZero(keep, weight), t, phase);
-            if ((i / lanes) & 1) {
-                sum1 = hn::Add(sum1, v);
-            } else {
-                sum0 = hn::Add(sum0, v);
-            }
-        }
+        kept += static_cast<int>(hn::CountTrue(df, keep));
+        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t,
+                           Phase(c, fx, fy, x, y));
+    };
+    std::size_t i = 0;
+    for (; i + 2 * lanes <= n; i += 2 * lanes) {
+        sum0 = hn::Add(sum0, term(i));
+        sum1 = hn::Add(sum1, term(i + lanes));
     }
-    if (compact) {
-        kept += static_cast<int>(m);
-        return SumKept(w, dx, dy, m);
-    }
+    for (; i < n; i += lanes)
+        sum0 = hn::Add(sum0, term(i));
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
@@ -206,7 +188,11 @@ struct PointState {
     const Coefficients& c;
     detail::NeighbourhoodImpulses& imp;
     float uLimit;  // the pre-cut on u: no kernel with a larger u survives both cuts
-    bool compact;
+    // Isotropic and band-limited noise: pi F^T M F = |F|^2 (mean + amp cos(2 w - phi)) for F
+    // at angle w; the pre-cut bounds it from below with a cheap cosine.
+    float eMean = 0.0f, eAmp = 0.0f, ePhi = 0.0f, eSlack = 0.0f;
+    float cutLoose = 0.0f;       // cutAbsolute, loosened by the rounding of u + that bound
+    bool boundExponent = false;  // whether the exponents spread enough for the bound to pay
     float sum = 0.0f;
     std::size_t n = 0;  // impulses waiting in imp
     int cells = 0, impulses = 0, kept = 0;
@@ -226,9 +212,32 @@ HWY_NOINLINE void Flush(PointState& s) {
         for (float* a : {s.imp.dx(), s.imp.dy(), s.imp.weight(), s.imp.fx(), s.imp.fy()}) {
             dn::ZeroTail(a, s.n, padded);
         }
-        s.sum += SumVaryingF<kType>(s.k, s.c, s.imp, s.n, s.compact, s.kept);
+        s.sum += SumVaryingF<kType>(s.k, s.c, s.imp, s.n, s.kept);
     }
     s.n = 0;
+}
+
+// A lower bound of pi F^T M F from the raw draws of an impulse's angle (and frequency), without
+// its sine and cosine: cos(x) for x reduced to [-pi, pi] by its Taylor polynomial to x^10, whose
+// error there is below pi^12 / 12! = 0.0019 (bounded by 0.003 here), and the float rounding of
+// the exact exponent (eSlack) taken off.
+template <NoiseType kType>
+HWY_INLINE VF ExponentLowerBound(const PointState& s, VF angle, VF freq) {
+    const DF df;
+    const VF f2 =
+        kType == NoiseType::BandLimited ? hn::Mul(freq, freq) : hn::Set(df, s.k.F0 * s.k.F0);
+    VF x = hn::Sub(hn::Add(angle, angle), hn::Set(df, s.ePhi));
+    x = hn::NegMulAdd(hn::Round(hn::Mul(x, hn::Set(df, 0.15915494309189535f))),
+                      hn::Set(df, 6.283185307179586f), x);
+    const VF z = hn::Mul(x, x);
+    VF p = hn::MulAdd(z, hn::Set(df, -1.0f / 3628800.0f), hn::Set(df, 1.0f / 40320.0f));
+    p = hn::MulAdd(z, p, hn::Set(df, -1.0f / 720.0f));
+    p = hn::MulAdd(z, p, hn::Set(df, 1.0f / 24.0f));
+    p = hn::MulAdd(z, p, hn::Set(df, -0.5f));
+    p = hn::MulAdd(z, p, hn::Set(df, 1.0f));
+    const VF cosLow = hn::Sub(p, hn::Set(df, 0.003f));
+    const VF e = hn::Mul(f2, hn::MulAdd(hn::Set(df, s.eAmp), cosLow, hn::Set(df, s.eMean)));
+    return hn::Sub(e, hn::Set(df, s.eSlack));
 }
 
 // Keeps the candidate cells (lanes `valid`) that the support ellipse meets: those where the
@@ -305,7 +314,13 @@ HWY_INLINE void DrawCells(PointState& s, LiveCells& live) {
                     dn::AppendSelected(phase, keep, dy + s.n);
                     s.n += hn::CountTrue(df, keep);
                 } else {
-                    const MF keep = hn::And(b.valid, hn::Lt(u, limit));
+                    // Only impulses whose exponent, bounded from below without their F, leaves
+                    // them inside the amplitude cut: F is computed for those alone.
+                    MF keep = hn::And(b.valid, hn::Lt(u, limit));
+                    if (s.boundExponent) {
+                        const VF low = ExponentLowerBound<kType>(s, b.angle, b.freq);
+                        keep = hn::And(keep, hn::Lt(hn::Add(u, low), hn::Set(df, s.cutLoose)));
+                    }
                     dn::AppendSelected(ddx, keep, dx + s.n);
                     dn::AppendSelected(ddy, keep, dy + s.n);
                     dn::AppendSelected(b.weight, keep, weight + s.n);
@@ -353,8 +368,22 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
     const double eSlack = 1e-5 * (eMin + fp.exponentScale());
     const double uLimit =
         std::min<double>(c.cutRelative, (c.cutAbsolute - (eMin - eSlack)) * (1.0 + 1e-6) + 1e-6);
-    PointState s{k, c, imp, static_cast<float>(uLimit),
-                 fp.supportAxisRatio2() < 0.49 || fp.logMaxAmplitudeRatio() < -1.6};
+    PointState s{k, c, imp, static_cast<float>(uLimit)};
+    if constexpr (kType != NoiseType::Anisotropic) {
+        // F^T (pi M) F for F = f (cos w, sin w) is f^2 (mean + amp cos(2 w - phi)).
+        const double half = 0.5 * (c.mxx - c.myy);
+        s.eMean = 0.5f * (c.mxx + c.myy);
+        s.eAmp = static_cast<float>(std::hypot(half, static_cast<double>(c.mxy)));
+        s.ePhi = static_cast<float>(std::atan2(static_cast<double>(c.mxy), half));
+        // The exact exponent is formed from float F (|F| and its angle rounded) and float M:
+        // within 1e-5 of the scale of its terms; the bound itself rounds far below that.
+        s.eSlack = static_cast<float>(eSlack + 1e-5 * fp.exponentScale());
+        s.cutLoose = c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute));
+        // Worth its cost per impulse drawn only when the kernels' K' spread over more than a
+        // factor e^0.5 (long footprints, band-limited frequencies): then it drops many of them.
+        const float fMax = kType == NoiseType::BandLimited ? k.freqLo + k.freqSpan : k.F0;
+        s.boundExponent = fMax * fMax * (s.eMean + s.eAmp) - static_cast<float>(eMin) > 0.5f;
+    }
 
     // As the scalar walk (forEachSupportCell): x's cell and fraction, and the rows of cells
     // holding impulses within the support's bounding box.
