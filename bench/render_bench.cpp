@@ -4,7 +4,10 @@
 //    rtcIntersect1 loop over the same precomputed rays, and against rtcIntersect16 packets
 //    of 4x4 pixel blocks;
 //  - path tracing (camera, extension and shadow rays) at 1 and 2 threads;
-//  - flattened against instanced BVHs on a scene of many copies of one mesh.
+//  - flattened against instanced BVHs on a scene of many copies of one mesh;
+//  - the Gabor noise textures: one lookup (MaterialSystem::evaluate, and NoiseTexture alone)
+//    at the default scene's real first hits with their ray-differential Jacobians, filtered
+//    against unfiltered, and the render of the default scene in each --texture-filter mode.
 // Figures and command lines: docs/performance.md, section "Renderer performance".
 #include <embree3/rtcore.h>
 
@@ -23,6 +26,7 @@
 #include "gabortrace/camera.h"
 #include "gabortrace/gltf_loader.h"
 #include "gabortrace/prepared_scene.h"
+#include "gabortrace/ray_differentials.h"
 #include "gabortrace/render.h"
 #include "gabortrace/resources.h"
 #include "gabortrace/sampler.h"
@@ -295,6 +299,109 @@ void BM_PathTrace(benchmark::State& state) {
     state.counters["rays/sample"] = static_cast<double>(rays) / static_cast<double>(samples);
 }
 
+// The default scene prepared once per --texture-filter mode (materials built with it), and
+// the first hits of its sample-0 camera rays that read a noise texture, each with the uv
+// Jacobians the renderer gives it at 1 spp (ray differentials at scale 1).
+struct NoiseHits {
+    std::unique_ptr<PreparedScene> prepared[2];  // TextureFilter::None, Analytic
+    std::vector<SurfacePoint> points;
+    std::vector<int> noise;  // the noise each point's base colour or roughness reads
+    NoiseHits() {
+        DefaultScene& d = defaultScene();
+        for (int f = 0; f < 2; ++f) {
+            MaterialOptions m;
+            m.textureFilter = f ? TextureFilter::Analytic : TextureFilter::None;
+            prepared[f] = std::make_unique<PreparedScene>(
+                d.scene, Environment::fromFile(scenesDirectory() / "sky.hdr"), d.camera, kWidth,
+                kHeight, EmbreeOptions{}, m);
+        }
+        const RenderContext ctx = prepared[0]->context();
+        for (int y = 0; y < kHeight; ++y) {
+            for (int x = 0; x < kWidth; ++x) {
+                const CameraRay& r = d.rays[static_cast<std::size_t>(y) * kWidth + x];
+                RayHit hit;
+                if (!ctx.embree.intersect(r.origin, r.direction, r.tMin, kInf, 0, hit)) continue;
+                SurfacePoint sp = ctx.geometry.at(hit, r.direction);
+                const Material& m = ctx.materials.material(sp.material);
+                const int n = m.baseColorTexture.noise >= 0 ? m.baseColorTexture.noise
+                                                            : m.metallicRoughnessTexture.noise;
+                if (n < 0) continue;
+                const RayDifferential rd{r.origin, r.direction, r.dOdx, r.dOdy, r.dDdx, r.dDdy};
+                const TextureContext tc = textureContext(d.scene, sp, rd);
+                sp.uvJacobian[0] = tc.J[0];
+                sp.uvJacobian[1] = tc.J[1];
+                points.push_back(sp);
+                noise.push_back(n);
+            }
+        }
+    }
+};
+
+NoiseHits& noiseHits() {
+    static NoiseHits h;
+    return h;
+}
+
+// One material evaluation (what the integrator calls at every hit) at the noise-textured
+// first hits; the argument is the texture filter (0 none, 1 analytic).
+void BM_MaterialEvaluateAtNoiseHits(benchmark::State& state) {
+    NoiseHits& h = noiseHits();
+    const RenderContext ctx = h.prepared[state.range(0)]->context();
+    for (auto _ : state) {
+        for (const SurfacePoint& sp : h.points) {
+            const ShadingInputs s = ctx.materials.evaluate(sp);
+            benchmark::DoNotOptimize(s);
+        }
+    }
+    state.counters["lookups/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * h.points.size(), benchmark::Counter::kIsRate);
+    state.counters["points"] = static_cast<double>(h.points.size());
+}
+
+// The noise texture alone (NoiseTexture::evaluate: noise value, normalisation, mapping) at
+// the same points, without the material around it.
+void BM_NoiseTextureAtNoiseHits(benchmark::State& state) {
+    NoiseHits& h = noiseHits();
+    const Scene& scene = defaultScene().scene;
+    const TextureFilter filter = state.range(0) ? TextureFilter::Analytic : TextureFilter::None;
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < h.points.size(); ++i) {
+            const NoiseTexture& t = scene.noises[static_cast<std::size_t>(h.noise[i])];
+            const int set = t.definition().texCoord;
+            const glm::vec3 v =
+                t.evaluate(h.points[i].uv[set], h.points[i].uvJacobian[set], filter, 0.5f);
+            benchmark::DoNotOptimize(v);
+        }
+    }
+    state.counters["lookups/s"] = benchmark::Counter(
+        static_cast<double>(state.iterations()) * h.points.size(), benchmark::Counter::kIsRate);
+}
+
+// The default scene rendered (path tracing, 240 x 135, 4 spp) in each texture filter mode
+// (0 none, 1 analytic), on one thread so that the CPU time is the whole render's and stays
+// readable when other jobs share the machine.
+void BM_RenderDefaultScene(benchmark::State& state) {
+    RenderSettings settings;
+    settings.width = kWidth / 2;
+    settings.height = kHeight / 2;
+    settings.spp = 4;
+    settings.threads = 1;
+    // The render's own camera at this resolution (the prepared one is for kWidth x kHeight).
+    const DefaultScene& d = defaultScene();
+    MaterialOptions m;
+    m.textureFilter = state.range(0) ? TextureFilter::Analytic : TextureFilter::None;
+    const PreparedScene prepared(d.scene, Environment::fromFile(scenesDirectory() / "sky.hdr"),
+                                 d.camera, settings.width, settings.height, EmbreeOptions{}, m);
+    std::uint64_t samples = 0;
+    for (auto _ : state) {
+        RenderStats stats;
+        renderImage(prepared.context(), settings, nullptr, nullptr, &stats);
+        samples += stats.samples;
+    }
+    state.counters["samples/s"] =
+        benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+}
+
 // A 16 x 16 grid of one 8k-triangle sphere (plus a ground plane), traced with random rays
 // into the grid, with the BVH flattened or instanced; the build is timed separately.
 struct GridScene {
@@ -403,6 +510,24 @@ BENCHMARK(BM_PathTrace)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime();
+BENCHMARK(BM_MaterialEvaluateAtNoiseHits)
+    ->ArgName("filtered")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_NoiseTextureAtNoiseHits)
+    ->ArgName("filtered")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RenderDefaultScene)
+    ->ArgName("filtered")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_InstancingTrace)
     ->ArgName("instanced")
     ->Arg(0)
