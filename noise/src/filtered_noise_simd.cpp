@@ -266,8 +266,8 @@ HWY_INLINE void CullCells(const PointState& s, LiveCells& live, hn::Vec<DI> ix, 
 // Draws the impulses of the live cells and cuts them: anisotropic kernels (one F) by both exact
 // cuts, storing (w, t, phase) of the kept ones; the others by the envelope's pre-cut, storing
 // (dx, dy, w, raw angle, raw frequency) for SumVaryingF.
-template <NoiseType kType>
-HWY_INLINE void DrawCells(PointState& s, LiveCells& live) {
+template <NoiseType kType, bool kBoundExponent>
+HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
     const detail::NoiseConstants& k = s.k;
@@ -317,7 +317,7 @@ HWY_INLINE void DrawCells(PointState& s, LiveCells& live) {
                     // Only impulses whose exponent, bounded from below without their F, leaves
                     // them inside the amplitude cut: F is computed for those alone.
                     MF keep = hn::And(b.valid, hn::Lt(u, limit));
-                    if (s.boundExponent) {
+                    if constexpr (kBoundExponent) {
                         const VF low = ExponentLowerBound<kType>(s, b.angle, b.freq);
                         keep = hn::And(keep, hn::Lt(hn::Add(u, low), hn::Set(df, s.cutLoose)));
                     }
@@ -353,6 +353,16 @@ inline constexpr BoxOffsets kBoxOffsets[kMaxBoxSide] = {
     makeBoxOffsets(1), makeBoxOffsets(2), makeBoxOffsets(3), makeBoxOffsets(4), makeBoxOffsets(5),
     makeBoxOffsets(6), makeBoxOffsets(7), makeBoxOffsets(8), makeBoxOffsets(9)};
 
+// Two versions, so that the bound's constants do not take registers where it is not used.
+template <NoiseType kType>
+HWY_NOINLINE void DrawCells(PointState& s, LiveCells& live) {
+    if (kType != NoiseType::Anisotropic && s.boundExponent) {
+        DrawCellsT<kType, true>(s, live);
+    } else {
+        DrawCellsT<kType, false>(s, live);
+    }
+}
+
 template <NoiseType kType>
 HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const FootprintFilter& fp,
                                 glm::vec2 x, FilterStats* stats) {
@@ -371,18 +381,33 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
     PointState s{k, c, imp, static_cast<float>(uLimit)};
     if constexpr (kType != NoiseType::Anisotropic) {
         // F^T (pi M) F for F = f (cos w, sin w) is f^2 (mean + amp cos(2 w - phi)).
-        const double half = 0.5 * (c.mxx - c.myy);
+        const float half = 0.5f * (c.mxx - c.myy);
         s.eMean = 0.5f * (c.mxx + c.myy);
-        s.eAmp = static_cast<float>(std::hypot(half, static_cast<double>(c.mxy)));
-        s.ePhi = static_cast<float>(std::atan2(static_cast<double>(c.mxy), half));
-        // The exact exponent is formed from float F (|F| and its angle rounded) and float M:
-        // within 1e-5 of the scale of its terms; the bound itself rounds far below that.
-        s.eSlack = static_cast<float>(eSlack + 1e-5 * fp.exponentScale());
-        s.cutLoose = c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute));
-        // Worth its cost per impulse drawn only when the kernels' K' spread over more than a
-        // factor e^0.5 (long footprints, band-limited frequencies): then it drops many of them.
+        s.eAmp = std::sqrt(half * half + c.mxy * c.mxy);
+        // The bound is worth its cost per impulse drawn only when it drops many of them (long
+        // footprints, band-limited frequencies, at the larger footprints). Estimate the share
+        // of the impulses within the pre-cut on u that the amplitude cut keeps, were the
+        // exponents spread evenly over [eMin, eMax]: a kernel of exponent e is kept while
+        // u < cutAbsolute - e, and u is about evenly spread over [0, uLimit] (area).
         const float fMax = kType == NoiseType::BandLimited ? k.freqLo + k.freqSpan : k.F0;
-        s.boundExponent = fMax * fMax * (s.eMean + s.eAmp) - static_cast<float>(eMin) > 0.5f;
+        const double eMax = fMax * fMax * (s.eMean + s.eAmp);
+        if (c.cutAbsolute - eMax < uLimit) {  // else the amplitude cut drops nothing at all
+            double keptShare = 0.0;
+            constexpr int kSamples = 4;
+            const double invLimit = 1.0 / uLimit;
+            for (int i = 0; i < kSamples; ++i) {
+                const double e = eMin + (eMax - eMin) * (i + 0.5) / kSamples;
+                keptShare += std::clamp((c.cutAbsolute - e) * invLimit, 0.0, 1.0) / kSamples;
+            }
+            s.boundExponent = keptShare < 0.65;
+        }
+        if (s.boundExponent) {
+            s.ePhi = std::atan2(c.mxy, half);
+            // The exact exponent is formed from float F (|F| and its angle rounded) and float
+            // M: within 1e-5 of the scale of its terms; the bound itself rounds far below that.
+            s.eSlack = static_cast<float>(eSlack + 1e-5 * fp.exponentScale());
+            s.cutLoose = c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute));
+        }
     }
 
     // As the scalar walk (forEachSupportCell): x's cell and fraction, and the rows of cells
