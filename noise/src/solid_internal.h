@@ -114,6 +114,24 @@ void forEachNearCell(const LatticePoint& lp, CellFn&& fn) {
     }
 }
 
+// The walk of the unfiltered scalar references: fn(imp, d, d2) for every impulse of the cells
+// around p within r of it, d = p - x_i in noise units and d2 = |d|^2.
+template <class ImpulseFn>
+void forEachNearImpulse(const Lattice3D& lattice, glm::vec3 p, ImpulseFn&& fn) {
+    const float r = lattice.r;
+    const float r2 = r * r;
+    forEachNearCell(locate(p, r), [&](glm::ivec3 cell, glm::vec3 o) {
+        int count = 0;
+        Lcg rng = cellStream(lattice, cell, count);
+        for (int i = 0; i < count; ++i) {
+            const RawImpulse imp = drawImpulse(lattice, rng);
+            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
+            const float d2 = d.x * d.x + d.y * d.y + d.z * d.z;
+            if (d2 < r2) fn(imp, d, d2);
+        }
+    });
+}
+
 // The orthonormal frame (t, b, n) a surface evaluation works in, and the tangent-plane
 // Jacobian in it. `valid` is false for input that gets the mean (zero or non-finite normal,
 // non-finite position, a field direction that is missing or parallel to n where one is needed).

@@ -82,25 +82,16 @@ void SolidNoise::cellImpulses(glm::ivec3 cell, CellImpulses3D& out) const {
 }
 
 float SolidNoise::evaluateScalar(glm::vec3 p) const {
-    const float r = lattice_.r;
-    if (!detail::usablePoint3(p, r)) return 0.0f;
-    const float r2 = r * r;
+    if (!detail::usablePoint3(p, lattice_.r)) return 0.0f;
     const auto piA2 = static_cast<float>(std::numbers::pi * params_.noise.a * params_.noise.a);
     const bool fixed = lattice_.orientation == ImpulseOrientation::Fixed;
     float sum = 0.0f;
-    detail::forEachNearCell(detail::locate(p, r), [&](glm::ivec3 cell, glm::vec3 o) {
-        int count = 0;
-        Lcg rng = detail::cellStream(lattice_, cell, count);
-        for (int i = 0; i < count; ++i) {
-            const detail::RawImpulse imp = detail::drawImpulse(lattice_, rng);
-            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
-            const float d2 = d.x * d.x + d.y * d.y + d.z * d.z;
-            if (d2 >= r2) continue;
+    detail::forEachNearImpulse(
+        lattice_, p, [&](const detail::RawImpulse& imp, glm::vec3 d, float d2) {
             const glm::vec3 dir = fixed ? direction_ : detail::sphereDirection(imp.o0, imp.o1);
             const float phase = detail::kTwoPiF * imp.magnitude * glm::dot(dir, d);
             sum += imp.weight * std::exp(-piA2 * d2) * std::cos(phase);
-        }
-    });
+        });
     return static_cast<float>(params_.noise.K) * sum;
 }
 

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "solid_internal.h"
+#include "surface_filtered.h"
 #include "surface_simd.h"
 
 namespace gabor {
@@ -45,23 +46,15 @@ void SurfaceNoise::cellImpulses(glm::ivec3 cell, CellImpulses3D& out) const {
 }
 
 float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
-    const float r = lattice_.r;
     const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
-    if (!f.valid || !detail::usablePoint3(s.p, r)) return 0.0f;
-    const float r2 = r * r;
+    if (!f.valid || !detail::usablePoint3(s.p, lattice_.r)) return 0.0f;
     const auto piA2 = static_cast<float>(std::numbers::pi * params_.a * params_.a);
     const float fx0 = lattice_.magnitude * std::cos(lattice_.fixedAngle);
     const float fy0 = lattice_.magnitude * std::sin(lattice_.fixedAngle);
     const glm::vec3 n = f.n;
     float sum = 0.0f;
-    detail::forEachNearCell(detail::locate(s.p, r), [&](glm::ivec3 cell, glm::vec3 o) {
-        int count = 0;
-        Lcg rng = detail::cellStream(lattice_, cell, count);
-        for (int i = 0; i < count; ++i) {
-            const detail::RawImpulse imp = detail::drawImpulse(lattice_, rng);
-            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
-            const float d2 = d.x * d.x + d.y * d.y + d.z * d.z;
-            if (d2 >= r2) continue;
+    detail::forEachNearImpulse(
+        lattice_, s.p, [&](const detail::RawImpulse& imp, glm::vec3 d, float d2) {
             float amplitude = imp.weight, phase = 0.0f;
             switch (lattice_.orientation) {
                 case ImpulseOrientation::Sphere: {
@@ -69,7 +62,7 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
                     const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
                     const float vn = glm::dot(v, n);
                     const float s2 = glm::dot(v, v) - vn * vn;
-                    if (!(s2 > 0.0f)) continue;
+                    if (!(s2 > 0.0f)) return;
                     const float sv = std::sqrt(s2);
                     amplitude *= sv;
                     phase = detail::kTwoPiF * imp.magnitude *
@@ -80,14 +73,13 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
                     phase = detail::kTwoPiF * (fx0 * glm::dot(d, f.t) + fy0 * glm::dot(d, f.b));
                     break;
                 case ImpulseOrientation::PlaneAngle:
-                    phase = detail::kTwoPiF * imp.magnitude *
-                            (std::cos(imp.o0) * glm::dot(d, f.t) +
-                             std::sin(imp.o0) * glm::dot(d, f.b));
+                    phase =
+                        detail::kTwoPiF * imp.magnitude *
+                        (std::cos(imp.o0) * glm::dot(d, f.t) + std::sin(imp.o0) * glm::dot(d, f.b));
                     break;
             }
             sum += amplitude * std::exp(-piA2 * d2) * std::cos(phase);
-        }
-    });
+        });
     return static_cast<float>(params_.K) * sum;
 }
 
@@ -145,65 +137,36 @@ float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, const TangentFrame& 
 float SurfaceNoise::filteredInFrame(const SurfacePoint& s, const detail::PlaneFrame& f,
                                     const glm::dmat2& M, const FilterOptions& options,
                                     FilterStats* stats, bool scalar) const {
-    if (stats) *stats = FilterStats{0, 0, 0, FootprintFilter::Mode::Mean};
-    const float r = lattice_.r;
-    if (!f.valid || !detail::usablePoint3(s.p, r)) return 0.0f;
-    const detail::PlaneFootprint fp = detail::planeFootprint(plane_, f, M, options);
-    if (stats) stats->mode = fp.mode;
-    if (fp.mode == FootprintFilter::Mode::Mean) return 0.0f;
-    if (fp.mode == FootprintFilter::Mode::Unfiltered) {
-        return scalar ? evaluateScalar(s) : evaluate(s);
-    }
-    if (!scalar) {
-        detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
-        job.kind = detail::Job3DKind::SurfaceFiltered;
-        job.footprint = &fp;
-        return detail::evaluate3D(lattice_, job, stats);
-    }
-
-    const FootprintFilter::Coefficients& c = fp.c;
     const float fx0 = lattice_.magnitude * std::cos(lattice_.fixedAngle);
     const float fy0 = lattice_.magnitude * std::sin(lattice_.fixedAngle);
-    int cells = 0, impulses = 0, kernels = 0;
-    float sum = 0.0f;
-    detail::forEachSupportCell3D(s.p, r, fp, [&](glm::ivec3 cell, glm::vec3 o) {
-        int count = 0;
-        Lcg rng = detail::cellStream(lattice_, cell, count);
-        ++cells;
-        impulses += count;
-        for (int i = 0; i < count; ++i) {
-            const detail::RawImpulse imp = detail::drawImpulse(lattice_, rng);
-            const glm::vec3 d = (o - glm::vec3(imp.u, imp.v, imp.w)) * r;
-            const float x = glm::dot(d, f.t), y = glm::dot(d, f.b), h = glm::dot(d, f.n);
-            const float u = c.qxx * x * x + 2.0f * c.qxy * x * y + c.qyy * y * y + fp.piA2 * h * h;
-            if (u >= c.cutRelative) continue;
-            float amplitude = imp.weight, fx = fx0, fy = fy0;
+    return detail::filteredInPlane(
+        lattice_, plane_, s.p, f, M, options, stats, scalar,
+        [&] { return scalar ? evaluateScalar(s) : evaluate(s); },
+        [&](const detail::PlaneFootprint& fp) {
+            detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
+            job.kind = detail::Job3DKind::SurfaceFiltered;
+            job.footprint = &fp;
+            return detail::evaluate3D(lattice_, job, stats);
+        },
+        [&](const detail::RawImpulse& imp, float, detail::PlaneKernel& k) {
+            k.amplitude = imp.weight;
+            k.fx = fx0;
+            k.fy = fy0;
             if (lattice_.orientation == ImpulseOrientation::Sphere) {
                 const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
                 const float vx = glm::dot(v, f.t), vy = glm::dot(v, f.b);
                 const float s2 = vx * vx + vy * vy;
-                if (!(s2 > 0.0f)) continue;
+                if (!(s2 > 0.0f)) return false;
                 const float sv = std::sqrt(s2);
-                amplitude *= sv;
-                fx = imp.magnitude * vx / sv;
-                fy = imp.magnitude * vy / sv;
+                k.amplitude *= sv;
+                k.fx = imp.magnitude * vx / sv;
+                k.fy = imp.magnitude * vy / sv;
             } else if (lattice_.orientation == ImpulseOrientation::PlaneAngle) {
-                fx = imp.magnitude * std::cos(imp.o0);
-                fy = imp.magnitude * std::sin(imp.o0);
+                k.fx = imp.magnitude * std::cos(imp.o0);
+                k.fy = imp.magnitude * std::sin(imp.o0);
             }
-            const float t = u + c.mxx * fx * fx + 2.0f * c.mxy * fx * fy + c.myy * fy * fy;
-            if (t >= c.cutAbsolute) continue;
-            const float px = c.gxx * fx + c.gxy * fy, py = c.gxy * fx + c.gyy * fy;
-            sum += amplitude * std::exp(-t) * std::cos(px * x + py * y);
-            ++kernels;
-        }
-    });
-    if (stats) {
-        stats->cells = cells;
-        stats->impulses = impulses;
-        stats->kernels = kernels;
-    }
-    return c.amplitude * sum;
+            return true;
+        });
 }
 
 }  // namespace gabor

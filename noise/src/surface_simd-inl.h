@@ -282,6 +282,18 @@ HWY_INLINE void SurfaceFrequency(const Job3D& job, VF w, VF mag, VF o0, VF o1, V
     }
 }
 
+// The unit direction of solid kernels: drawn on the sphere, or the job's fixed direction.
+template <ImpulseOrientation kO>
+HWY_INLINE Dir3 SolidDir(const Job3D& job, VF o0, VF o1) {
+    if constexpr (kO == ImpulseOrientation::Sphere) {
+        return SphereDir(o0, o1);
+    } else {
+        const DF df;
+        return {hn::Set(df, job.direction.x), hn::Set(df, job.direction.y),
+                hn::Set(df, job.direction.z)};
+    }
+}
+
 // K-free sum over the gathered impulses of one job kind; `kept` counts the kernels inside every
 // cut (filtered kinds).
 template <Job3DKind kKind, ImpulseOrientation kO, bool kMag>
@@ -336,13 +348,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
         } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
             const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
             const VF m = mag;
-            Dir3 v;
-            if constexpr (kO == ImpulseOrientation::Sphere) {
-                v = SphereDir(o0, o1);
-            } else {
-                v = {hn::Set(df, job.direction.x), hn::Set(df, job.direction.y),
-                     hn::Set(df, job.direction.z)};
-            }
+            const Dir3 v = SolidDir<kO>(job, o0, o1);
             const VF phase = hn::Mul(hn::Mul(twoPi, m), Dot(v, a0, a1, a2));
             sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), hn::Cos(df, phase)));
         } else {
@@ -354,13 +360,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
                                      amp, ok);
             } else {
                 const VF m = mag;
-                Dir3 v;
-                if constexpr (kO == ImpulseOrientation::Sphere) {
-                    v = SphereDir(o0, o1);
-                } else {
-                    v = {hn::Set(df, job.direction.x), hn::Set(df, job.direction.y),
-                         hn::Set(df, job.direction.z)};
-                }
+                const Dir3 v = SolidDir<kO>(job, o0, o1);
                 const Dir3 F{hn::Mul(m, v.x), hn::Mul(m, v.y), hn::Mul(m, v.z)};
                 fx = Dot(F, tx, ty, tz);
                 fy = Dot(F, bx, by, bz);

@@ -63,6 +63,16 @@ double pearson(const std::vector<double>& x, const std::vector<double>& y) {
     return sxy / std::sqrt(sxx * syy);
 }
 
+// Correlations of a 32 x 32 periodogram at 0.4 samples per unit with the analytic spectrum of
+// the noise's parameters (right) and with that of `wrong`, a nearby mistake it must tell apart.
+struct ShapeMatch {
+    double right = 0.0, wrong = 0.0;
+};
+ShapeMatch matchShape(const SpectrumImage& s, const GaborParams& p, const GaborParams& wrong) {
+    return {pearson(s.density, analyticSpectrumImage(p, 32, 32, 0.4).density),
+            pearson(s.density, analyticSpectrumImage(wrong, 32, 32, 0.4).density)};
+}
+
 // Bin (i, j) of the largest 3 x 3 box sum among bins whose frequency points along `dir`.
 glm::ivec2 peakBin(const SpectrumImage& s, glm::dvec2 dir) {
     glm::ivec2 best(-1);
@@ -109,14 +119,13 @@ TEST(NoiseSpectrum, AnisotropicPeriodogramPeaksAtPlusMinusF) {
     // periodogram's own noise (18% per bin over 32 tiles) and the tile's leakage (a Fejer kernel
     // one bin wide) keep the correlation below 1 (measured 0.98); the analytic spectrum of the
     // mirrored orientation -w0, whose peaks lie 5 bins away, must not match.
-    const SpectrumImage analytic = analyticSpectrumImage(p, 32, 32, 0.4);
-    const double c = pearson(s.density, analytic.density);
     GaborParams mirrored = p;
     mirrored.w0 = -p.w0;
-    const double cm = pearson(s.density, analyticSpectrumImage(mirrored, 32, 32, 0.4).density);
-    std::printf("  anisotropic 2D correlation %.4f (with the mirrored orientation: %.4f)\n", c, cm);
-    EXPECT_GT(c, 0.9);
-    EXPECT_LT(cm, 0.3);
+    const ShapeMatch m = matchShape(s, p, mirrored);
+    std::printf("  anisotropic 2D correlation %.4f (with the mirrored orientation: %.4f)\n",
+                m.right, m.wrong);
+    EXPECT_GT(m.right, 0.9);
+    EXPECT_LT(m.wrong, 0.3);
 }
 
 // Band-limited noise with a partial orientation range [0.3, 2.0] rad and F0 in [0.04, 0.1]: the
@@ -126,15 +135,14 @@ TEST(NoiseSpectrum, AnisotropicPeriodogramPeaksAtPlusMinusF) {
 TEST(NoiseSpectrum, BandLimitedPeriodogramMatchesAnalyticIn2D) {
     const GaborParams p = bandLimitedParams();
     const SpectrumImage s = averagedPeriodogram(p, 32, 32, 0.4);
-    const SpectrumImage analytic = analyticSpectrumImage(p, 32, 32, 0.4);
-    const double c = pearson(s.density, analytic.density);
     GaborParams mirrored = p;  // the same sectors mirrored in the x axis: a wrong sign of w0
     mirrored.w0Min = -p.w0Max;
     mirrored.w0Max = -p.w0Min;
-    const double cm = pearson(s.density, analyticSpectrumImage(mirrored, 32, 32, 0.4).density);
-    std::printf("  band-limited 2D correlation %.4f (with the mirrored shape: %.4f)\n", c, cm);
-    EXPECT_GT(c, 0.9);
-    EXPECT_LT(cm, 0.7);
+    const ShapeMatch m = matchShape(s, p, mirrored);
+    std::printf("  band-limited 2D correlation %.4f (with the mirrored shape: %.4f)\n", m.right,
+                m.wrong);
+    EXPECT_GT(m.right, 0.9);
+    EXPECT_LT(m.wrong, 0.7);
 }
 
 // Isotropic noise: the radially averaged periodogram has the shape of the radially averaged

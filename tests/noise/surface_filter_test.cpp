@@ -27,14 +27,6 @@ glm::dvec3 randomUnit(std::mt19937& rng) {
     return glm::normalize(glm::dvec3(normal(rng), normal(rng), normal(rng)));
 }
 
-// A footprint in the plane of f: singular values s1, s2 along directions at angle theta.
-void footprint(const PlaneBasis& f, double s1, double s2, double theta, glm::dvec3& dpdx,
-               glm::dvec3& dpdy) {
-    const double c = std::cos(theta), s = std::sin(theta);
-    dpdx = s1 * (c * f.t + s * f.b);
-    dpdy = s2 * (-s * f.t + c * f.b);
-}
-
 SurfacePoint point(glm::dvec3 p, glm::dvec3 n, glm::dvec3 field = kField) {
     return {glm::vec3(p), glm::vec3(n), glm::vec3(field)};
 }
@@ -70,40 +62,46 @@ TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
 // the filtered sum, which splits each offset into (d_t, h) and takes the sliced kernels' phase
 // 2 pi F_n h apart, must reproduce the unfiltered 3D formulas to float rounding (the cuts agree
 // too: the filtered one is pi a^2 (|d_t|^2 + h^2) < -ln 0.05).
+// The worst |filtered(s, dpdx, dpdy, stats) - unfiltered(s)| over 200 random points, with the
+// footprint of 1e-4 noise units described above (which must be filtered, not skipped).
+template <class Filtered, class Unfiltered>
+double worstTinyFootprintError(std::mt19937& rng, Filtered&& filtered, Unfiltered&& unfiltered) {
+    std::uniform_real_distribution<double> pos(-400.0, 400.0);
+    double worst = 0.0;
+    for (int i = 0; i < 200; ++i) {
+        const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+        FilterStats stats;
+        const float v =
+            filtered(s, glm::vec3(1e-4f, 0.0f, 3e-5f), glm::vec3(0.0f, 5e-5f, 0.0f), &stats);
+        EXPECT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
+        worst = std::max(worst, std::abs(double(v) - unfiltered(s)));
+    }
+    return worst;
+}
+
 TEST(SurfaceFilter, TinyFootprintTendsToTheUnfilteredNoise) {
     std::mt19937 rng(4);
-    std::uniform_real_distribution<double> pos(-400.0, 400.0);
     for (SurfaceMode mode : kSurfaceModes) {
         const GaborParams p = surfaceParams(mode);
         const SurfaceNoise noise(p);
-        const double sigma = std::sqrt(analyticSurfaceVariance(p));
-        double worst = 0.0;
-        for (int i = 0; i < 200; ++i) {
-            const SurfacePoint s =
-                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
-            FilterStats stats;
-            const float v = noise.evaluateFiltered(s, glm::vec3(1e-4f, 0.0f, 3e-5f),
-                                                   glm::vec3(0.0f, 5e-5f, 0.0f), {}, &stats);
-            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
-            worst = std::max(worst, std::abs(double(v) - noise.evaluateScalar(s)));
-        }
-        EXPECT_LT(worst, 1e-4 * sigma) << modeName(mode);
+        const double worst = worstTinyFootprintError(
+            rng,
+            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy, FilterStats* stats) {
+                return noise.evaluateFiltered(s, dx, dy, {}, stats);
+            },
+            [&](const SurfacePoint& s) { return noise.evaluateScalar(s); });
+        EXPECT_LT(worst, 1e-4 * std::sqrt(analyticSurfaceVariance(p))) << modeName(mode);
     }
     for (NoiseType type : kSolidTypes) {
         const SolidParams sp = solidParams(type);
         const SolidNoise noise(sp);
-        const double sigma = std::sqrt(analyticSolidVariance(sp));
-        double worst = 0.0;
-        for (int i = 0; i < 200; ++i) {
-            const SurfacePoint s =
-                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
-            FilterStats stats;
-            const float v = noise.evaluateSliced(s, glm::vec3(1e-4f, 0.0f, 3e-5f),
-                                                 glm::vec3(0.0f, 5e-5f, 0.0f), {}, &stats);
-            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
-            worst = std::max(worst, std::abs(double(v) - noise.evaluateScalar(s.p)));
-        }
-        EXPECT_LT(worst, 1e-4 * sigma) << toString(type);
+        const double worst = worstTinyFootprintError(
+            rng,
+            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy, FilterStats* stats) {
+                return noise.evaluateSliced(s, dx, dy, {}, stats);
+            },
+            [&](const SurfacePoint& s) { return noise.evaluateScalar(s.p); });
+        EXPECT_LT(worst, 1e-4 * std::sqrt(analyticSolidVariance(sp))) << toString(type);
     }
 }
 
@@ -216,6 +214,35 @@ TEST(SurfaceFilter, HugeFootprintReturnsTheMeanWithoutVisitingCells) {
     }
 }
 
+// The worst |value in the caller's frame - value from (dpdx, dpdy)| / sigma over 60 random points
+// and footprints, with `frames` random rotations of the frame per point (the fourth mirrored).
+// filtered(s, dpdx, dpdy) and inFrame(s, frame, M) are the two entry points of one evaluator.
+template <class Filtered, class InFrame>
+double worstFrameDependence(std::mt19937& rng, double r, double sigma, int frames,
+                            Filtered&& filtered, InFrame&& inFrame) {
+    std::uniform_real_distribution<double> pos(-300.0, 300.0), angle(0.0, kTwoPi), unit(0.0, 1.0);
+    double worst = 0.0;
+    for (int i = 0; i < 60; ++i) {
+        const glm::dvec3 n = randomUnit(rng);
+        const PlaneBasis f = planeBasis(n, randomUnit(rng));
+        glm::dvec3 dx, dy;
+        footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
+        const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
+        const float reference = filtered(s, glm::vec3(dx), glm::vec3(dy));
+        for (int k = 0; k < frames; ++k) {
+            const double phi = angle(rng);
+            const double mirror = k == 3 ? -1.0 : 1.0;  // a left-handed frame too
+            TangentFrame frame;
+            frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
+            frame.b = glm::vec3(mirror * (-std::sin(phi) * f.t + std::cos(phi) * f.b));
+            const glm::mat2 M = tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy));
+            const float v = inFrame(s, frame, M);
+            worst = std::max(worst, std::abs(double(v) - reference) / sigma);
+        }
+    }
+    return worst;
+}
+
 // Rotating (or mirroring) the caller's tangent frame about n changes M to R M and every in-plane
 // coordinate by R; the filtered value must not change beyond float rounding. Rounding: each of
 // the ~100 kernels' offsets and phases moves by ~1e-6 relative, so the sum by ~1e-5 K; the
@@ -223,55 +250,31 @@ TEST(SurfaceFilter, HugeFootprintReturnsTheMeanWithoutVisitingCells) {
 // value by O(sigma).
 TEST(SurfaceFilter, ResultDoesNotDependOnTheTangentFrame) {
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> pos(-300.0, 300.0), angle(0.0, kTwoPi), unit(0.0, 1.0);
     for (SurfaceMode mode : kSurfaceModes) {
         const GaborParams p = surfaceParams(mode);
         const SurfaceNoise noise(p);
-        const double r = noise.radius();
-        const double sigma = std::sqrt(analyticSurfaceVariance(p));
-        double worst = 0.0;
-        for (int i = 0; i < 60; ++i) {
-            const glm::dvec3 n = randomUnit(rng);
-            const PlaneBasis f = planeBasis(n, randomUnit(rng));
-            glm::dvec3 dx, dy;
-            footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
-            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
-            const float reference = noise.evaluateFiltered(s, glm::vec3(dx), glm::vec3(dy));
-            for (int k = 0; k < 4; ++k) {
-                const double phi = angle(rng);
-                const double mirror = k == 3 ? -1.0 : 1.0;  // a left-handed frame too
-                TangentFrame frame;
-                frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
-                frame.b = glm::vec3(mirror * (-std::sin(phi) * f.t + std::cos(phi) * f.b));
-                const glm::mat2 M = tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy));
-                const float v = noise.evaluateFiltered(s, frame, M);
-                worst = std::max(worst, std::abs(double(v) - reference) / sigma);
-            }
-        }
+        const double worst = worstFrameDependence(
+            rng, noise.radius(), std::sqrt(analyticSurfaceVariance(p)), 4,
+            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy) {
+                return noise.evaluateFiltered(s, dx, dy);
+            },
+            [&](const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M) {
+                return noise.evaluateFiltered(s, frame, M);
+            });
         std::printf("  %s: worst frame dependence %.2g sigma\n", modeName(mode).c_str(), worst);
         EXPECT_LT(worst, 1e-4) << modeName(mode);
     }
     for (NoiseType type : kSolidTypes) {
         const SolidParams sp = solidParams(type);
         const SolidNoise noise(sp);
-        const double r = noise.radius();
-        const double sigma = std::sqrt(analyticSolidVariance(sp));
-        double worst = 0.0;
-        for (int i = 0; i < 60; ++i) {
-            const glm::dvec3 n = randomUnit(rng);
-            const PlaneBasis f = planeBasis(n, randomUnit(rng));
-            glm::dvec3 dx, dy;
-            footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
-            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
-            const float reference = noise.evaluateSliced(s, glm::vec3(dx), glm::vec3(dy));
-            const double phi = angle(rng);
-            TangentFrame frame;
-            frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
-            frame.b = glm::vec3(-std::sin(phi) * f.t + std::cos(phi) * f.b);
-            const float v = noise.evaluateSliced(
-                s, frame, tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy)));
-            worst = std::max(worst, std::abs(double(v) - reference) / sigma);
-        }
+        const double worst = worstFrameDependence(
+            rng, noise.radius(), std::sqrt(analyticSolidVariance(sp)), 1,
+            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy) {
+                return noise.evaluateSliced(s, dx, dy);
+            },
+            [&](const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M) {
+                return noise.evaluateSliced(s, frame, M);
+            });
         std::printf("  sliced %s: worst frame dependence %.2g sigma\n",
                     std::string(toString(type)).c_str(), worst);
         EXPECT_LT(worst, 1e-4) << toString(type);

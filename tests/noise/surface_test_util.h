@@ -1,6 +1,6 @@
 // Shared by the surface, sliced and solid noise tests: the modes they run, orthonormal bases of
-// test planes, and the impulses around a point as a flat list (positions in noise units) from
-// which tests build independent references and per-impulse bounds.
+// test planes and footprints in them, and the impulses around a point as a flat list (positions in
+// noise units) from which tests build independent references and per-impulse bounds.
 #pragma once
 
 #include <cmath>
@@ -85,6 +85,14 @@ inline PlaneBasis planeBasis(glm::dvec3 n, glm::dvec3 hint) {
     n = glm::normalize(n);
     const glm::dvec3 t = glm::normalize(hint - glm::dot(hint, n) * n);
     return {t, glm::cross(n, t), n};
+}
+
+// A footprint in the plane of f: singular values s1, s2 along directions at angle theta.
+inline void footprint(const PlaneBasis& f, double s1, double s2, double theta, glm::dvec3& dpdx,
+                      glm::dvec3& dpdy) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    dpdx = s1 * (c * f.t + s * f.b);
+    dpdy = s2 * (-s * f.t + c * f.b);
 }
 
 // One impulse of the lattice, in noise units.

@@ -35,23 +35,30 @@ const glm::dvec3 kNormal = glm::normalize(glm::dvec3(0.3, -0.5, 0.8));
 const glm::dvec3 kField(1.0, 0.2, 0.0);
 const glm::dvec3 kOrigin(13.7, -41.2, 7.9);
 
+// Variance of value(x) over an n x n grid of points x of the plane of f, `spacing` apart.
+template <class Value>
+double planeGridVariance(const PlaneBasis& f, double spacing, int n, Value&& value) {
+    Accumulator acc;
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            acc.add(value(kOrigin + spacing * (double(i) * f.t + double(j) * f.b)));
+        }
+    }
+    return acc.variance();
+}
+
 TEST(SurfaceVariance, UnfilteredOnAPlaneMatchesTheClosedForm) {
     for (SurfaceMode mode : kSurfaceModes) {
         const GaborParams p = surfaceParams(mode);
         const SurfaceNoise noise(p);
         const PlaneBasis f = planeBasis(kNormal, glm::dvec3(0.6, 0.8, 0.0));
-        const double spacing = 2.0 * noise.radius();
-        Accumulator acc;
-        for (int j = 0; j < 160; ++j) {
-            for (int i = 0; i < 160; ++i) {
-                const glm::dvec3 x = kOrigin + spacing * (double(i) * f.t + double(j) * f.b);
-                acc.add(noise.evaluate({glm::vec3(x), glm::vec3(f.n), glm::vec3(kField)}));
-            }
-        }
+        const double variance = planeGridVariance(f, 2.0 * noise.radius(), 160, [&](glm::dvec3 x) {
+            return noise.evaluate({glm::vec3(x), glm::vec3(f.n), glm::vec3(kField)});
+        });
         const double analytic = analyticSurfaceVariance(p);
         std::printf("  surface %s: measured / analytic = %.4f\n", modeName(mode).c_str(),
-                    acc.variance() / analytic);
-        EXPECT_NEAR(acc.variance() / analytic, 1.0, 0.05) << modeName(mode);
+                    variance / analytic);
+        EXPECT_NEAR(variance / analytic, 1.0, 0.05) << modeName(mode);
     }
 }
 
@@ -63,23 +70,19 @@ TEST(SurfaceVariance, FilteredOnAPlaneMatchesTheClosedForm) {
         const PlaneBasis f = planeBasis(kNormal, glm::dvec3(0.6, 0.8, 0.0));
         // A footprint stretched 3:1 at 40 degrees in the plane, with normal components that the
         // projection must drop.
-        const double c = std::cos(0.7), s = std::sin(0.7);
-        const glm::dvec3 dpdx = 0.5 * r * (c * f.t + s * f.b) + 0.2 * r * f.n;
-        const glm::dvec3 dpdy = 0.15 * r * (-s * f.t + c * f.b) - 0.1 * r * f.n;
+        glm::dvec3 dpdx, dpdy;
+        footprint(f, 0.5 * r, 0.15 * r, 0.7, dpdx, dpdy);
+        dpdx += 0.2 * r * f.n;
+        dpdy -= 0.1 * r * f.n;
         const double analytic = analyticSurfaceVariance(p, f.n, kField, dpdx, dpdy);
         ASSERT_LT(analytic, 0.8 * analyticSurfaceVariance(p)) << "the footprint must matter";
-        const double spacing = 3.0 * r;
-        Accumulator acc;
-        for (int j = 0; j < 120; ++j) {
-            for (int i = 0; i < 120; ++i) {
-                const glm::dvec3 x = kOrigin + spacing * (double(i) * f.t + double(j) * f.b);
-                acc.add(noise.evaluateFiltered({glm::vec3(x), glm::vec3(f.n), glm::vec3(kField)},
-                                               glm::vec3(dpdx), glm::vec3(dpdy)));
-            }
-        }
+        const double variance = planeGridVariance(f, 3.0 * r, 120, [&](glm::dvec3 x) {
+            return noise.evaluateFiltered({glm::vec3(x), glm::vec3(f.n), glm::vec3(kField)},
+                                          glm::vec3(dpdx), glm::vec3(dpdy));
+        });
         std::printf("  filtered surface %s: measured / analytic = %.4f\n", modeName(mode).c_str(),
-                    acc.variance() / analytic);
-        EXPECT_NEAR(acc.variance() / analytic, 1.0, 0.05) << modeName(mode);
+                    variance / analytic);
+        EXPECT_NEAR(variance / analytic, 1.0, 0.05) << modeName(mode);
     }
 }
 
@@ -91,27 +94,24 @@ TEST(SlicedVariance, OnAPlaneMatchesTheClosedForm) {
         const PlaneBasis f = planeBasis(kNormal, glm::dvec3(0.6, 0.8, 0.0));
         // Unfiltered (the solid noise restricted to the plane) and through the tangent-plane
         // filter, whose kernels carry the weight in h and the phase 2 pi F_n h.
-        const double c = std::cos(1.1), s = std::sin(1.1);
-        const glm::dvec3 dpdx = 0.6 * r * (c * f.t + s * f.b);
-        const glm::dvec3 dpdy = 0.2 * r * (-s * f.t + c * f.b);
+        glm::dvec3 dpdx, dpdy;
+        footprint(f, 0.6 * r, 0.2 * r, 1.1, dpdx, dpdy);
         const double unfiltered = analyticSlicedVariance(sp, f.n, glm::dvec3(0.0), glm::dvec3(0.0));
         ASSERT_NEAR(unfiltered / analyticSolidVariance(sp), 1.0, 1e-6);
         const double filtered = analyticSlicedVariance(sp, f.n, dpdx, dpdy);
         ASSERT_LT(filtered, 0.8 * unfiltered) << "the footprint must matter";
-        Accumulator plain, blurred;
-        for (int j = 0; j < 160; ++j) {
-            for (int i = 0; i < 160; ++i) {
-                const glm::dvec3 x = kOrigin + 3.0 * r * (double(i) * f.t + double(j) * f.b);
+        auto sliced = [&](glm::dvec3 dx, glm::dvec3 dy) {
+            return planeGridVariance(f, 3.0 * r, 160, [&](glm::dvec3 x) {
                 const SurfacePoint pt{glm::vec3(x), glm::vec3(f.n), glm::vec3(0.0f)};
-                plain.add(noise.evaluateSliced(pt, glm::vec3(0.0f), glm::vec3(0.0f)));
-                blurred.add(noise.evaluateSliced(pt, glm::vec3(dpdx), glm::vec3(dpdy)));
-            }
-        }
+                return noise.evaluateSliced(pt, glm::vec3(dx), glm::vec3(dy));
+            });
+        };
+        const double plain = sliced(glm::dvec3(0.0), glm::dvec3(0.0));
+        const double blurred = sliced(dpdx, dpdy);
         std::printf("  sliced %s: measured / analytic = %.4f unfiltered, %.4f filtered\n",
-                    std::string(toString(type)).c_str(), plain.variance() / unfiltered,
-                    blurred.variance() / filtered);
-        EXPECT_NEAR(plain.variance() / unfiltered, 1.0, 0.05) << toString(type);
-        EXPECT_NEAR(blurred.variance() / filtered, 1.0, 0.05) << toString(type);
+                    std::string(toString(type)).c_str(), plain / unfiltered, blurred / filtered);
+        EXPECT_NEAR(plain / unfiltered, 1.0, 0.05) << toString(type);
+        EXPECT_NEAR(blurred / filtered, 1.0, 0.05) << toString(type);
     }
 }
 
