@@ -1,7 +1,11 @@
 #include "command_line.h"
 
 #include <algorithm>
+#include <limits>
 #include <string_view>
+#include <utility>
+
+#include <fmt/core.h>
 
 namespace gabortrace::cli {
 namespace {
@@ -32,6 +36,34 @@ std::string shellQuote(std::string_view arg) {
     return q + "'";
 }
 
+// Rewrites a seed to its plain decimal form (no leading zeros), which CLI11's conversion then
+// reads as decimal; returns an error message for anything that is not a decimal number <= max.
+std::string canonicalSeed(std::string& value, std::uint64_t max) {
+    const auto isDigit = [](char c) { return c >= '0' && c <= '9'; };
+    if (value.empty() || !std::all_of(value.begin(), value.end(), isDigit)) {
+        return fmt::format("'{}' is not a decimal whole number in [0, {}]", value, max);
+    }
+    const std::size_t first = std::min(value.find_first_not_of('0'), value.size() - 1);
+    std::string digits = value.substr(first);
+    std::uint64_t v = 0;
+    for (char c : digits) {
+        const auto d = static_cast<std::uint64_t>(c - '0');
+        if (v > (max - d) / 10) return fmt::format("{} is out of range [0, {}]", value, max);
+        v = v * 10 + d;
+    }
+    value = std::move(digits);
+    return {};
+}
+
+template <class Seed>
+CLI::Option* addSeed(CLI::App& sub, Seed& seed, const std::string& description) {
+    constexpr std::uint64_t kMax = std::numeric_limits<Seed>::max();
+    // An empty description keeps --help's type name as CLI11 prints it (UINT).
+    const CLI::Validator decimal([](std::string& value) { return canonicalSeed(value, kMax); }, "",
+                                 "decimal seed");
+    return sub.add_option("--seed", seed, description)->transform(decimal)->capture_default_str();
+}
+
 }  // namespace
 
 void recordCommandLine(int argc, const char* const* argv) {
@@ -44,5 +76,13 @@ void recordCommandLine(int argc, const char* const* argv) {
 }
 
 const std::string& recordedCommandLine() { return storage(); }
+
+CLI::Option* addSeedOption(CLI::App& sub, std::uint32_t& seed, const std::string& description) {
+    return addSeed(sub, seed, description);
+}
+
+CLI::Option* addSeedOption(CLI::App& sub, std::uint64_t& seed, const std::string& description) {
+    return addSeed(sub, seed, description);
+}
 
 }  // namespace gabortrace::cli

@@ -5,13 +5,11 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <fmt/core.h>
@@ -26,6 +24,7 @@
 #include "gabortrace/color_ramp.h"
 #include "gabortrace/image_output.h"
 #include "gabortrace/noise_image.h"
+#include "noise_options.h"
 
 namespace gabortrace::cli {
 namespace {
@@ -39,13 +38,7 @@ constexpr int kMaxThreads = 1024;
 constexpr double kMaxSpanInRadii = 16777216.0;
 
 struct NoiseOptions {
-    gabor::GaborParams defaults;
-    std::string type{gabor::toString(defaults.type)};
-    double K = defaults.K, a = defaults.a, F0 = defaults.F0, w0 = defaults.w0;
-    std::vector<double> F0Range, w0Range;
-    int impulses = defaults.impulsesPerKernel;
-    std::uint32_t seed = defaults.seed;
-    std::string seeding{gabor::toString(defaults.seeding)};
+    NoiseFlags noise;
     std::vector<int> res{512};
     double scale = 1.0;
     int threads = 0;
@@ -55,10 +48,8 @@ struct NoiseOptions {
     std::string colormap, ramp;
     bool height = false, noPreview = false, quiet = false;
 
-    // Which options the user gave, for inference and for rejecting flags that would be ignored.
-    CLI::Option *typeOpt = nullptr, *KOpt = nullptr, *aOpt = nullptr, *F0Opt = nullptr,
-                *w0Opt = nullptr, *F0RangeOpt = nullptr, *w0RangeOpt = nullptr,
-                *scaleOpt = nullptr, *spectrumZoomOpt = nullptr, *colormapOpt = nullptr,
+    // Which options the user gave, for rejecting flags that would be ignored.
+    CLI::Option *scaleOpt = nullptr, *spectrumZoomOpt = nullptr, *colormapOpt = nullptr,
                 *rampOpt = nullptr;
 };
 
@@ -81,86 +72,9 @@ std::string lowerExtension(const fs::path& p) {
     return ext;
 }
 
-void requireFinite(const std::string& flag, std::initializer_list<double> values) {
-    for (double v : values) {
-        if (!std::isfinite(v)) fail(fmt::format("{} = {}: must be a finite number", flag, v));
-    }
-}
-
-// The parameters the user asked for, validated by gabor::validateParams (whose messages name
-// the parameter as the flag does, so prefixing "--" names the flag).
-gabor::GaborParams buildParams(const NoiseOptions& o) {
-    if (given(o.KOpt)) requireFinite("--K", {o.K});
-    if (given(o.aOpt)) requireFinite("--a", {o.a});
-    if (given(o.F0Opt)) requireFinite("--F0", {o.F0});
-    if (given(o.w0Opt)) requireFinite("--w0", {o.w0});
-    if (given(o.F0RangeOpt)) requireFinite("--F0-range", {o.F0Range[0], o.F0Range[1]});
-    if (given(o.w0RangeOpt)) requireFinite("--w0-range", {o.w0Range[0], o.w0Range[1]});
-
-    gabor::GaborParams p = o.defaults;
-    const bool rangeGiven = given(o.F0RangeOpt) || given(o.w0RangeOpt);
-    if (given(o.typeOpt)) {
-        const auto t = gabor::parseNoiseType(o.type);
-        if (!t) {
-            fail(fmt::format("--type: unknown noise type '{}' (anisotropic, isotropic, "
-                             "bandlimited)",
-                             o.type));
-        }
-        p.type = *t;
-    } else if (rangeGiven) {
-        p.type = gabor::NoiseType::BandLimited;  // a range only means something there
-    }
-    const auto seeding = gabor::parseSeeding(o.seeding);
-    if (!seeding) fail(fmt::format("--seeding: unknown seeding '{}' (mixed, paper)", o.seeding));
-    p.seeding = *seeding;
-
-    // A flag the chosen type ignores would silently give a different noise than asked for.
-    const std::string typeName(gabor::toString(p.type));
-    if (p.type != gabor::NoiseType::BandLimited) {
-        for (const auto& [opt, flag] : {std::pair{o.F0RangeOpt, "--F0-range"},
-                                        std::pair{o.w0RangeOpt, "--w0-range"}}) {
-            if (given(opt)) fail(fmt::format("{}: only used by --type bandlimited, not {}", flag,
-                                             typeName));
-        }
-    } else {
-        if (given(o.F0Opt)) fail("--F0: bandlimited noise takes its frequencies from --F0-range");
-        if (given(o.w0Opt)) fail("--w0: bandlimited noise takes its orientations from --w0-range");
-    }
-    if (p.type == gabor::NoiseType::Isotropic && given(o.w0Opt)) {
-        fail("--w0: isotropic noise draws every impulse's orientation uniformly; use --type "
-             "anisotropic, or bandlimited with --w0-range");
-    }
-
-    p.K = o.K;
-    p.a = o.a;
-    p.F0 = o.F0;
-    p.w0 = o.w0;
-    if (given(o.F0RangeOpt)) {
-        p.F0Min = o.F0Range[0];
-        p.F0Max = o.F0Range[1];
-    }
-    if (given(o.w0RangeOpt)) {
-        p.w0Min = o.w0Range[0];
-        p.w0Max = o.w0Range[1];
-    }
-    p.impulsesPerKernel = o.impulses;
-    p.seed = o.seed;
-    if (std::string error = gabor::validateParams(p); !error.empty()) fail("--" + error);
-    return p;
-}
-
-// Flags that reproduce exactly these parameters (shortest round-trip decimal forms).
+// Flags that reproduce exactly this image (shortest round-trip decimal forms).
 std::string parameterFlags(const gabor::GaborParams& p, double scale, int w, int h) {
-    std::string s = fmt::format("--type {} --K {} --a {}", gabor::toString(p.type), p.K, p.a);
-    if (p.type == gabor::NoiseType::BandLimited) {
-        s += fmt::format(" --F0-range {} {} --w0-range {} {}", p.F0Min, p.F0Max, p.w0Min, p.w0Max);
-    } else {
-        s += fmt::format(" --F0 {}", p.F0);
-        if (p.type == gabor::NoiseType::Anisotropic) s += fmt::format(" --w0 {}", p.w0);
-    }
-    s += fmt::format(" --impulses {} --seed {} --seeding {} --res {} {} --scale {}",
-                     p.impulsesPerKernel, p.seed, gabor::toString(p.seeding), w, h, scale);
-    return s;
+    return noiseFlagsString(p) + fmt::format(" --res {} {} --scale {}", w, h, scale);
 }
 
 Metadata noiseMetadata(const gabor::GaborParams& p, double scale, double variance, int w,
@@ -270,7 +184,7 @@ void writeDisplay(const fs::path& path, const DisplayImage& img) {
 
 int runNoise(const NoiseOptions& o) {
     // --- Everything is checked before any noise is evaluated. ---
-    const gabor::GaborParams params = buildParams(o);
+    const gabor::GaborParams params = noiseParamsFromFlags(o.noise);
 
     const int width = o.res[0];
     const int height = o.res.size() > 1 ? o.res[1] : o.res[0];
@@ -402,32 +316,7 @@ Runner registerNoiseCommand(CLI::App& app) {
         "top.\n.exr output holds the raw float noise (channel Y, parameters in the header) and "
         "gets a .png preview beside it; .png output maps 0.5 + 0.5 N / (3 sigma) to display "
         "grey.");
-    sub->add_option("--type", o->type, "anisotropic | isotropic | bandlimited (bandlimited when "
-                                       "only a range is given)")
-        ->capture_default_str();
-    o->typeOpt = sub->get_option("--type");
-    o->KOpt = sub->add_option("--K", o->K, "kernel magnitude")->capture_default_str();
-    o->aOpt = sub->add_option("--a", o->a, "envelope width, 1 / noise units (> 0)")
-                  ->capture_default_str();
-    o->F0Opt = sub->add_option("--F0", o->F0, "frequency, cycles per noise unit (>= 0)")
-                   ->capture_default_str();
-    o->w0Opt = sub->add_option("--w0", o->w0, "orientation, radians (anisotropic)")
-                   ->capture_default_str();
-    o->F0RangeOpt = sub->add_option("--F0-range", o->F0Range,
-                                    "bandlimited: frequency range MIN MAX (default F0 F0)")
-                        ->expected(2)
-                        ->type_name("MIN MAX");
-    o->w0RangeOpt = sub->add_option("--w0-range", o->w0Range,
-                                    "bandlimited: orientation range MIN MAX (default 0 2pi)")
-                        ->expected(2)
-                        ->type_name("MIN MAX");
-    sub->add_option("--impulses", o->impulses,
-                    fmt::format("impulses per kernel, 1..{}", gabor::kMaxImpulsesPerKernel))
-        ->capture_default_str();
-    sub->add_option("--seed", o->seed, "random seed (0..4294967295)")->capture_default_str();
-    sub->add_option("--seeding", o->seeding,
-                    "mixed (hashed per-cell seeds) | paper (Morton code + seed, as in 2009)")
-        ->capture_default_str();
+    addNoiseFlags(*sub, o->noise, gabor::GaborParams{});
     sub->add_option("--res", o->res, fmt::format("N or W H, 1..{} each", kMaxResolution))
         ->expected(1, 2)
         ->type_name("N [H]")

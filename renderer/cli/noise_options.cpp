@@ -7,6 +7,8 @@
 
 #include <fmt/core.h>
 
+#include "command_line.h"
+
 namespace gabortrace::cli {
 namespace {
 
@@ -54,7 +56,7 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& f, const gabor::GaborParams& d) {
     sub.add_option("--impulses", f.impulses,
                    fmt::format("impulses per kernel, 1..{}", gabor::kMaxImpulsesPerKernel))
         ->capture_default_str();
-    sub.add_option("--seed", f.seed, "random seed (0..4294967295)")->capture_default_str();
+    addSeedOption(sub, f.seed, "random seed (0..4294967295)");
     sub.add_option("--seeding", f.seeding,
                    "mixed (hashed per-cell seeds) | paper (Morton code + seed, as in 2009)")
         ->capture_default_str();
