@@ -142,8 +142,11 @@ TEST(RenderAov, PlaneUvAndFootprintMatchTheClosedForm) {
                 ++sky;
                 continue;
             }
-            // Far enough below the horizon that J barely changes across the pixel filter.
-            if (below < 15.0) continue;
+            // Far enough below the horizon that J barely changes across the pixel filter: J
+            // grows like 1 / below^2, so the mean over offsets of sigma 0.5 px differs from
+            // J at the centre by about 3 (0.5 / below)^2 (0.2%), and 64 samples leave a
+            // spread of about 1 / (8 below) (0.6%).
+            if (below < 20.0) continue;
             const glm::dvec2 px(i + 0.5, j + 0.5);
             ASSERT_EQ(img.at(i, j, ca), 1.0f);
             const glm::dvec2 noiseAtCentre = *closed.noisePoint(px);
