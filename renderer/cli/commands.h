@@ -13,5 +13,6 @@ using Runner = std::function<int()>;
 Runner registerNoiseCommand(CLI::App& app);
 Runner registerRenderCommand(CLI::App& app);
 Runner registerPlaneCommand(CLI::App& app);
+Runner registerCompareCommand(CLI::App& app);
 
 }  // namespace gabortrace::cli

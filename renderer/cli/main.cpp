@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     add(gabortrace::cli::registerNoiseCommand(app));
     add(gabortrace::cli::registerRenderCommand(app));
     add(gabortrace::cli::registerPlaneCommand(app));
+    add(gabortrace::cli::registerCompareCommand(app));
 
     try {
         app.parse(argc, argv);

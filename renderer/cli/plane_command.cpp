@@ -17,10 +17,10 @@
 #include <vector>
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "command_line.h"
 #include "commands.h"
@@ -32,6 +32,8 @@
 #include "gabortrace/plane_camera.h"
 #include "gabortrace/plane_render.h"
 #include "noise_options.h"
+#include "output_files.h"
+#include "report_runner.h"
 
 namespace gabortrace::cli {
 namespace {
@@ -66,14 +68,18 @@ struct PlaneOptions {
     int spp = 1;
     std::string compare;
     int gtSpp = 256;
-    bool noPreview = false, quiet = false;
-    CLI::Option *outputOpt = nullptr, *filterOpt = nullptr, *sppOpt = nullptr,
-                *gtSppOpt = nullptr, *noPreviewOpt = nullptr;
+    bool noPreview = false, quiet = false, noReport = false;
+    CLI::Option *noReportOpt = nullptr, *outputOpt = nullptr, *filterOpt = nullptr,
+                *sppOpt = nullptr, *gtSppOpt = nullptr, *noPreviewOpt = nullptr;
 };
 
-[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+[[noreturn]] void fail(const std::string& message) {
+    throw std::runtime_error(message);
+}
 
-bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
+bool given(const CLI::Option* opt) {
+    return opt != nullptr && opt->count() > 0;
+}
 
 std::string lowerExtension(const fs::path& p) {
     std::string ext = p.extension().string();
@@ -107,14 +113,16 @@ Metadata planeMetadata(const gabor::GaborParams& p, const PlaneView& v, const st
 std::vector<float> displayPixels(const PlaneImage& img, const std::vector<float>& grey) {
     std::vector<float> rgb(grey.size() * 3);
     for (std::size_t p = 0; p < grey.size(); ++p) {
-        for (int c = 0; c < 3; ++c) rgb[3 * p + c] = img.sky[p] ? kSky[c] : grey[p];
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * p + c] = img.sky[p] ? kSky[c] : grey[p];
     }
     return rgb;
 }
 
 std::vector<float> noiseDisplay(const PlaneImage& img, double sigma) {
     std::vector<float> grey(img.values.size());
-    for (std::size_t p = 0; p < grey.size(); ++p) grey[p] = displayValue(img.values[p], sigma);
+    for (std::size_t p = 0; p < grey.size(); ++p)
+        grey[p] = displayValue(img.values[p], sigma);
     return displayPixels(img, grey);
 }
 
@@ -127,33 +135,6 @@ std::vector<float> errorDisplay(const PlaneImage& img, const std::vector<float>&
     }
     return displayPixels(img, grey);
 }
-
-// Outputs go out one by one; if a later one fails, the earlier ones are removed too, so a
-// failed run leaves no output at all.
-class OutputSet {
-public:
-    template <class Writer>
-    void write(const fs::path& path, Writer&& writer) {
-        try {
-            writer();
-            written_.push_back(path);
-        } catch (...) {
-            removeAll();
-            throw;
-        }
-    }
-    void removeAll() {
-        for (const fs::path& w : written_) {
-            std::error_code ec;
-            fs::remove(w, ec);
-        }
-        written_.clear();
-    }
-    const std::vector<fs::path>& written() const { return written_; }
-
-private:
-    std::vector<fs::path> written_;
-};
 
 void writeFloatImage(const fs::path& path, const std::vector<float>& values, int w, int h,
                      Metadata metadata) {
@@ -176,28 +157,6 @@ void writeDisplayImage(const fs::path& path, const std::vector<float>& rgb, int 
     writeImageAtomic(path, spec, rgb);
 }
 
-// A text file written beside its target and renamed into place, like the images.
-void writeTextAtomic(const fs::path& path, const std::string& text) {
-    fs::path tmp = path;
-    tmp.replace_filename("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw std::runtime_error(path.string() + ": cannot write");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw std::runtime_error(path.string() + ": cannot move temporary file into place");
-    }
-}
-
 // Checks a destination before any work; removes output folders it created if it fails.
 void probe(const std::string& flag, const fs::path& p) {
     std::vector<fs::path> made;
@@ -217,24 +176,11 @@ void probe(const std::string& flag, const fs::path& p) {
     }
 }
 
-// The processor's name as /proc/cpuinfo gives it, for the manifest's machine record.
-std::string cpuName() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);) {
-        if (line.rfind("model name", 0) == 0) {
-            const auto colon = line.find(':');
-            if (colon == std::string::npos) continue;
-            const auto start = line.find_first_not_of(' ', colon + 1);
-            if (start != std::string::npos) return line.substr(start);
-        }
-    }
-    return "unknown";
-}
-
 // A 0/1 mask as a single-channel EXR (the report counts a pixel where it is > 0.5).
 void writeMask(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h) {
     std::vector<float> values(mask.size());
-    for (std::size_t p = 0; p < mask.size(); ++p) values[p] = mask[p] ? 1.0f : 0.0f;
+    for (std::size_t p = 0; p < mask.size(); ++p)
+        values[p] = mask[p] ? 1.0f : 0.0f;
     Metadata m;
     m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
     writeFloatImage(path, values, w, h, std::move(m));
@@ -262,9 +208,13 @@ Rendered render(tbb::task_arena& arena, const PlaneCamera& camera, const gabor::
     return r;
 }
 
-const char* filterName(PlaneFilter f) { return f == PlaneFilter::None ? "none" : "analytic"; }
+const char* filterName(PlaneFilter f) {
+    return f == PlaneFilter::None ? "none" : "analytic";
+}
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+nlohmann::json finiteOrNull(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nullptr;
+}
 
 int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const PlaneCamera& camera,
                tbb::task_arena& arena, int threads) {
@@ -314,6 +264,8 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
     const Banding bands = quantileBands(distance, static_cast<int>(kBandNames.size()));
 
     nlohmann::json results;
+    // report.py keeps this file under "cxx" of the results.json it writes (compare-manifest.md).
+    results["schema"] = "gabortrace-compare-cxx/1";
     results["command"] = recordedCommandLine();
     results["scene"] = {{"plane", viewFlags(v)},
                         {"noise", noiseFlagsString(params)},
@@ -351,9 +303,9 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
             writeDisplayImage(dir / (r.name + ".png"), noiseDisplay(r.image, sigma), v.width,
                               v.heightPixels);
         });
-        nlohmann::json entry = {{"name", r.name}, {"filter", filter}, {"spp", r.spp},
-                                {"seconds", r.seconds}, {"exr", r.name + ".exr"},
-                                {"png", r.name + ".png"}};
+        nlohmann::json entry = {{"name", r.name},         {"filter", filter},
+                                {"spp", r.spp},           {"seconds", r.seconds},
+                                {"exr", r.name + ".exr"}, {"png", r.name + ".png"}};
         if (&r != &gt) {
             const ImageView view{v.width, v.heightPixels, 1, r.image.values};
             const std::vector<float> err = absoluteDifference(view, gtView);
@@ -366,8 +318,8 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
                                   errorDisplay(r.image, err, sigma), v.width, v.heightPixels);
             });
             const double all = rmse(view, gtView, mask);
-            const BandErrors be = bandRmse(view, gtView, bands.labels,
-                                           static_cast<int>(kBandNames.size()));
+            const BandErrors be =
+                bandRmse(view, gtView, bands.labels, static_cast<int>(kBandNames.size()));
             nlohmann::json rm = {{"all", finiteOrNull(all)}};
             nlohmann::json rel = {{"all", finiteOrNull(all / sigma)}};
             for (std::size_t k = 0; k < kBandNames.size(); ++k) {
@@ -429,20 +381,27 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
         {"pixel_filter_sigma", kSigmaPixels},
         {"command_line", recordedCommandLine()},
         {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
-        {"machine", {{"cpu", cpuName()},
-                     {"cores", tbb::info::default_concurrency()},
-                     {"threads", threads}}},
-        {"ground_truth", {{"name", gt.name}, {"exr", gt.name + ".exr"},
-                          {"png", gt.name + ".png"}, {"spp", gt.spp}, {"time_s", gt.seconds}}},
+        {"machine",
+         {{"cpu", cpuName()}, {"cores", tbb::info::default_concurrency()}, {"threads", threads}}},
+        {"ground_truth",
+         {{"name", gt.name},
+          {"exr", gt.name + ".exr"},
+          {"png", gt.name + ".png"},
+          {"spp", gt.spp},
+          {"time_s", gt.seconds}}},
         {"images", manifestImages},
-        {"masks", {{{"name", "near"}, {"exr", "mask_near.exr"}},
-                   {{"name", "middle"}, {"exr", "mask_middle.exr"}},
-                   {{"name", "far"}, {"exr", "mask_far.exr"}}}},
+        {"masks",
+         {{{"name", "near"}, {"exr", "mask_near.exr"}},
+          {{"name", "middle"}, {"exr", "mask_middle.exr"}},
+          {{"name", "far"}, {"exr", "mask_far.exr"}}}},
         {"valid_mask", "valid.exr"},
         {"cxx_metrics", cxx}};
     if (firstRow < v.heightPixels) {
-        manifest["crops"] = {{{"name", "far field"}, {"x", v.width / 4}, {"y", firstRow},
-                              {"w", std::max(1, v.width / 2)}, {"h", cropH}}};
+        manifest["crops"] = {{{"name", "far field"},
+                              {"x", v.width / 4},
+                              {"y", firstRow},
+                              {"w", std::max(1, v.width / 2)},
+                              {"h", cropH}}};
     }
     outputs.write(dir / "manifest.json",
                   [&] { writeTextAtomic(dir / "manifest.json", manifest.dump(2) + "\n"); });
@@ -450,8 +409,9 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
                   [&] { writeTextAtomic(dir / "results.json", results.dump(2) + "\n"); });
 
     if (!o.quiet) {
-        fmt::print(stderr, "gabortrace plane --compare: {}x{}, ground truth {} spp; RMSE / sigma "
-                           "against it (all / near / middle / far):\n",
+        fmt::print(stderr,
+                   "gabortrace plane --compare: {}x{}, ground truth {} spp; RMSE / sigma "
+                   "against it (all / near / middle / far):\n",
                    v.width, v.heightPixels, o.gtSpp);
         for (const nlohmann::json& e : list) {
             if (!e.contains("rmseOverSigma")) {
@@ -466,6 +426,14 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
                        num(rel["near"]), num(rel["middle"]), num(rel["far"]));
         }
         fmt::print(stderr, "  -> {}\n", (dir / "results.json").string());
+    }
+    if (!o.noReport) {
+        const ReportOutcome r = runReport(dir, o.quiet);
+        if (r.status == ReportStatus::PythonMissing) {
+            fmt::print(stderr, "gabortrace: warning: {}\n", r.message);
+        } else if (r.status == ReportStatus::Failed) {
+            fail(r.message);
+        }
     }
     return 0;
 }
@@ -491,9 +459,10 @@ int runPlane(const PlaneOptions& o) {
              {std::pair{o.outputOpt, "-o"}, std::pair{o.filterOpt, "--filter"},
               std::pair{o.sppOpt, "--spp"}, std::pair{o.noPreviewOpt, "--no-preview"}}) {
             if (given(opt)) {
-                fail(fmt::format("{}: not used with --compare (it renders every variant into "
-                                 "its folder)",
-                                 flag));
+                fail(
+                    fmt::format("{}: not used with --compare (it renders every variant into "
+                                "its folder)",
+                                flag));
             }
         }
         if (o.gtSpp < 1 || o.gtSpp > kMaxSpp) {
@@ -502,6 +471,7 @@ int runPlane(const PlaneOptions& o) {
         return runCompare(o, params, camera, arena, threads);
     }
     if (given(o.gtSppOpt)) fail("--gt-spp: only used with --compare DIR");
+    if (given(o.noReportOpt)) fail("--no-report: only used with --compare DIR");
     PlaneFilter filter;
     if (o.filter == "none") {
         filter = PlaneFilter::None;
@@ -514,9 +484,10 @@ int runPlane(const PlaneOptions& o) {
         fail(fmt::format("--spp = {}: must lie in [1, {}]", o.spp, kMaxSpp));
     }
     if (filter == PlaneFilter::Analytic && o.spp != 1) {
-        fail(fmt::format("--spp = {}: analytic filtering evaluates once per pixel; use --spp 1 "
-                         "or --filter none",
-                         o.spp));
+        fail(
+            fmt::format("--spp = {}: analytic filtering evaluates once per pixel; use --spp 1 "
+                        "or --filter none",
+                        o.spp));
     }
     const fs::path out(o.output);
     const std::string ext = lowerExtension(out);
@@ -574,7 +545,9 @@ Runner registerPlaneCommand(CLI::App& app) {
         "--spp samples of the Gaussian pixel filter (sigma 0.5 px); analytic filtering evaluates "
         "the filtered noise once per pixel. Pixels above the horizon show the sky (0 in EXR).\n"
         "--compare DIR writes the ground truth, unfiltered 1/4/16 spp and filtered 1 spp (EXR "
-        "and PNG), error images and results.json (RMSE per near/middle/far distance band).");
+        "and PNG), error images, results.json (RMSE per near/middle/far distance band) and "
+        "manifest.json, then runs the experiments report on it (report.html; results.json then "
+        "keeps these figures under \"cxx\").");
     addNoiseFlags(*sub, o->noise, planeNoiseDefaults());
     sub->add_option("--height", o->view.height, "camera height above the plane, world units")
         ->capture_default_str();
@@ -591,9 +564,9 @@ Runner registerPlaneCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
         ->capture_default_str();
-    o->outputOpt = sub->add_option("-o,--output", o->output,
-                                   ".exr (raw float, plus a .png preview) or .png")
-                       ->capture_default_str();
+    o->outputOpt =
+        sub->add_option("-o,--output", o->output, ".exr (raw float, plus a .png preview) or .png")
+            ->capture_default_str();
     o->filterOpt = sub->add_option("--filter", o->filter, "none | analytic")->capture_default_str();
     o->sppOpt = sub->add_option("--spp", o->spp,
                                 "samples per pixel from the Gaussian pixel filter (--filter "
@@ -605,8 +578,11 @@ Runner registerPlaneCommand(CLI::App& app) {
     o->gtSppOpt = sub->add_option("--gt-spp", o->gtSpp,
                                   "ground-truth samples per pixel with --compare, 1..4096")
                       ->capture_default_str();
-    o->noPreviewOpt = sub->add_flag("--no-preview", o->noPreview,
-                                    "with .exr output, write no .png preview");
+    o->noPreviewOpt =
+        sub->add_flag("--no-preview", o->noPreview, "with .exr output, write no .png preview");
+    o->noReportOpt =
+        sub->add_flag("--no-report", o->noReport,
+                      "with --compare, skip the Python report (experiments/report.py)");
     sub->add_flag("-q,--quiet", o->quiet, "no summary on stderr");
     return [o] { return runPlane(*o); };
 }

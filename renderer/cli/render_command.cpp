@@ -32,17 +32,15 @@
 #include "gabortrace/render.h"
 #include "gabortrace/render_output.h"
 #include "gabortrace/resources.h"
+#include "output_files.h"
+#include "scene_setup.h"
 
 namespace gabortrace::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kMaxResolution = 16384;
 constexpr int kMaxSpp = 1 << 20;
-constexpr int kMaxThreads = 1024;
-constexpr int kMaxDepth = 1024;
-constexpr int kDefaultHeight = 540;
 
 struct RenderOptions {
     std::string scene;
@@ -60,10 +58,6 @@ struct RenderOptions {
     std::string textureFilter = "analytic";
     bool half = false, quiet = false;
 };
-
-[[noreturn]] void fail(const std::string& message) {
-    throw std::runtime_error(message);
-}
 
 // Set by SIGINT; lock-free, so the handler may touch it.
 std::atomic<bool> gInterrupted{false};
@@ -95,31 +89,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-// glTF has no environment light; a file may name a lat-long image for gabortrace in its
-// top-level extras ({"extras": {"gabortrace": {"environment": "sky.hdr"}}}), relative to
-// the file. Anything unreadable here is ignored: the loader has already vetted the file.
-std::optional<fs::path> environmentHint(const fs::path& scene) {
-    std::ifstream f(scene, std::ios::binary);
-    if (!f) return std::nullopt;
-    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {
-        // .glb: the JSON chunk follows the 12-byte header and its own 8-byte header.
-        std::uint32_t length = 0;
-        std::copy_n(text.data() + 12, 4, reinterpret_cast<char*>(&length));
-        if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return std::nullopt;
-        text = text.substr(20, length);
-    }
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object()) return std::nullopt;
-    const auto extras = j.find("extras");
-    if (extras == j.end() || !extras->is_object()) return std::nullopt;
-    const auto ours = extras->find("gabortrace");
-    if (ours == extras->end() || !ours->is_object()) return std::nullopt;
-    const auto env = ours->find("environment");
-    if (env == ours->end() || !env->is_string()) return std::nullopt;
-    return scene.parent_path() / env->get<std::string>();
-}
-
 void checkCrop(const std::vector<int>& c, int width, int height) {
     if (c[0] < 0 || c[1] < 0 || c[2] > width || c[3] > height || c[0] >= c[2] || c[1] >= c[3]) {
         fail(fmt::format(
@@ -145,34 +114,6 @@ void checkMemory(const PixelRect& window, int width, int height) {
     }
 }
 
-// Output folders created while probing, removed (when still empty) if the run fails.
-class FolderGuard {
-public:
-    void probe(const std::string& flag, const fs::path& p) {
-        for (fs::path d = fs::absolute(p).parent_path(); !d.empty() && !fs::exists(d);
-             d = d.parent_path()) {
-            made_.push_back(d);
-        }
-        try {
-            checkOutputWritable(p);
-        } catch (const std::exception& e) {
-            removeMade();
-            fail(flag + ": " + e.what());
-        }
-    }
-    void removeMade() {
-        std::sort(made_.begin(), made_.end());
-        for (auto it = made_.rbegin(); it != made_.rend(); ++it) {
-            std::error_code ec;
-            fs::remove(*it, ec);  // only removes empty folders
-        }
-        made_.clear();
-    }
-
-private:
-    std::vector<fs::path> made_;
-};
-
 int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::path& scenePath,
                    const fs::path& exrPath, const fs::path& pngPath,
                    std::optional<Environment> environment, std::string environmentName);
@@ -182,22 +123,9 @@ int runRender(const RenderOptions& o) {
     if (o.spp < 1 || o.spp > kMaxSpp) {
         fail(fmt::format("--spp = {}: must lie in [1, {}]", o.spp, kMaxSpp));
     }
-    if (!o.res.empty()) {
-        if (o.res.size() != 2) fail("--res: expects two values, W H");
-        for (int v : o.res) {
-            if (v < 1 || v > kMaxResolution) {
-                fail(fmt::format("--res {} {}: each must lie in [1, {}]", o.res[0], o.res[1],
-                                 kMaxResolution));
-            }
-        }
-    }
-    if (o.threads < 0 || o.threads > kMaxThreads) {
-        fail(fmt::format("--threads = {}: must lie in [0, {}] (0 = all cores)", o.threads,
-                         kMaxThreads));
-    }
-    if (o.maxDepth < 0 || o.maxDepth > kMaxDepth) {
-        fail(fmt::format("--max-depth = {}: must lie in [0, {}]", o.maxDepth, kMaxDepth));
-    }
+    checkResolutionFlag(o.res);
+    checkThreadsFlag(o.threads);
+    checkMaxDepthFlag(o.maxDepth);
     if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
     // With --res given the crop can be checked now; otherwise once the camera sets the size.
     if (!o.crop.empty() && !o.res.empty()) checkCrop(o.crop, o.res[0], o.res[1]);
@@ -218,14 +146,7 @@ int runRender(const RenderOptions& o) {
     }
     const fs::path pngPath = previewPathFor(exrPath);
 
-    const bool defaultScene = o.scene.empty();
-    const fs::path scenePath =
-        defaultScene ? scenesDirectory() / "default.gltf" : fs::path(o.scene);
-    if (!fs::exists(scenePath)) {
-        fail(scenePath.string() + ": no such scene file" +
-             (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)"
-                           : ""));
-    }
+    const fs::path scenePath = resolveScenePath(o.scene);
 
     std::optional<tbb::global_control> threadLimit;
     if (o.threads > 0) {
@@ -234,17 +155,8 @@ int runRender(const RenderOptions& o) {
     }
 
     // The environment: --env, else the file's hint, else (decided later) the default sky.
-    std::optional<Environment> environment;
     std::string environmentName = "none";
-    if (!o.env.empty()) {
-        if (!fs::is_regular_file(o.env)) fail("--env " + o.env + ": no such file");
-        try {
-            environment = Environment::fromFile(o.env);
-        } catch (const std::exception& e) {
-            fail(std::string("--env: ") + e.what());
-        }
-        environmentName = o.env;
-    }
+    std::optional<Environment> environment = loadEnvironmentFlag(o.env, environmentName);
     // Probing the outputs creates missing folders; any failure before the images are
     // written removes the ones made here, so a failed run leaves nothing behind.
     FolderGuard folders;
@@ -263,54 +175,23 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
                    const fs::path& exrPath, const fs::path& pngPath,
                    std::optional<Environment> environment, std::string environmentName) {
     // --- the scene ------------------------------------------------------------------------
-    std::optional<NoiseOverlay> overlay;
-    if (!o.overlay.empty()) overlay = NoiseOverlay::load(o.overlay);  // before the slow part
-    Scene scene = loadGltf(scenePath);
-    if (overlay) overlay->apply(scene);
-    if (!o.quiet) {
-        for (const std::string& w : scene.warnings)
-            fmt::print(stderr, "gabortrace: warning: {}\n", w);
-    }
-    if (!environment) {
-        if (const auto hint = environmentHint(scenePath)) {
-            try {
-                environment = Environment::fromFile(*hint);
-            } catch (const std::exception& e) {
-                fail(scenePath.string() + ": extras.gabortrace.environment: " + e.what());
-            }
-            environmentName = hint->string();
-        }
-    }
-
-    std::optional<Camera> fileCamera;
-    if (!o.camera.empty() || !scene.cameras.empty())
-        fileCamera = selectCamera(scene, o.camera, 1.0f);
-    int width, height;
-    if (!o.res.empty()) {
-        width = o.res[0];
-        height = o.res[1];
-    } else {
-        const float aspect =
-            fileCamera && fileCamera->aspectRatio > 0.0f ? fileCamera->aspectRatio : 16.0f / 9.0f;
-        height = kDefaultHeight;
-        width =
-            std::clamp(static_cast<int>(std::lround(kDefaultHeight * aspect)), 1, kMaxResolution);
-    }
+    SceneSetup setup = setUpScene({scenePath, o.overlay, o.camera, o.res, o.quiet},
+                                  std::move(environment), std::move(environmentName));
+    const Scene& scene = setup.scene;
+    const int width = setup.width, height = setup.height;
+    const Camera& camera = setup.camera;
+    environmentName = setup.environmentName;
     PixelRect window{0, 0, width, height};
     if (!o.crop.empty()) {
         checkCrop(o.crop, width, height);
         window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
     }
     checkMemory(window, width, height);
-    const Camera camera = fileCamera
-                              ? *fileCamera
-                              : defaultCamera(scene.worldBounds, static_cast<float>(width) /
-                                                                     static_cast<float>(height));
 
     MaterialOptions materialOptions;
     materialOptions.textureFilter = *parseTextureFilter(o.textureFilter);
-    PreparedScene prepared(scene, std::move(environment), camera, width, height, EmbreeOptions{},
-                           materialOptions);
+    PreparedScene prepared(scene, std::move(setup.environment), camera, width, height,
+                           EmbreeOptions{}, materialOptions);
     if (prepared.usesDefaultEnvironment())
         environmentName = "default sky (the scene has no lights)";
 
@@ -400,7 +281,7 @@ Runner registerRenderCommand(CLI::App& app) {
         ->type_name("W H");
     sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
         ->capture_default_str();
-    sub->add_option("--seed", o->seed, "random seed")->capture_default_str();
+    addSeedOption(*sub, o->seed, "random seed");
     sub->add_option("--camera", o->camera, "camera index or name (default: the file's first)");
     sub->add_option("--crop", o->crop, "render only pixels X0 <= x < X1, Y0 <= y < Y1")
         ->expected(4)

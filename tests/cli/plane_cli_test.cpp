@@ -14,7 +14,13 @@
 namespace gabortrace::test {
 namespace {
 
-const nlohmann::json& imageEntry(const nlohmann::json& results, const std::string& name) {
+// The C++ figures: the file itself, or its copy under "cxx" once the report has run.
+const nlohmann::json& cxxResults(const nlohmann::json& results) {
+    return results.contains("cxx") ? results["cxx"] : results;
+}
+
+const nlohmann::json& imageEntry(const nlohmann::json& all, const std::string& name) {
+    const nlohmann::json& results = cxxResults(all);
     for (const nlohmann::json& e : results["images"]) {
         if (e["name"] == name) return e;
     }
@@ -38,8 +44,8 @@ double rowSpread(const ReadImage& img, int j0, int j1) {
 
 TEST(PlaneCli, DefaultCompareShowsFilteringBeatsSupersampling) {
     ScratchFolder dir("plane_compare");
-    const RunResult r =
-        runGabortrace({"plane", "--compare", "out", "--res", "128", "72", "--quiet"}, dir.path());
+    const RunResult r = runGabortrace(
+        {"plane", "--compare", "out", "--res", "128", "72", "--quiet", "--no-report"}, dir.path());
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     const fs::path out = dir / "out";
@@ -50,9 +56,12 @@ TEST(PlaneCli, DefaultCompareShowsFilteringBeatsSupersampling) {
     }
     EXPECT_TRUE(fs::exists(out / "error_filtered_1spp.png"));
     const nlohmann::json results = nlohmann::json::parse(readWhole(out / "results.json"));
+    EXPECT_EQ(results["schema"], "gabortrace-compare-cxx/1");
+    EXPECT_FALSE(fs::exists(out / "report.html"));  // --no-report
     EXPECT_EQ(imageEntry(results, "ground_truth")["spp"], 256);
     ASSERT_EQ(results["bands"].size(), 3u);
-    for (const nlohmann::json& b : results["bands"]) EXPECT_GT(b["pixels"].get<int>(), 500);
+    for (const nlohmann::json& b : results["bands"])
+        EXPECT_GT(b["pixels"].get<int>(), 500);
 
     const auto& filtered = imageEntry(results, "filtered_1spp")["rmse"];
     const auto& u1 = imageEntry(results, "unfiltered_1spp")["rmse"];
@@ -86,8 +95,8 @@ TEST(PlaneCli, DefaultCompareShowsFilteringBeatsSupersampling) {
 TEST(PlaneCli, OutputDoesNotDependOnThreads) {
     ScratchFolder dir("plane_threads");
     for (const std::string filter : {"analytic", "none"}) {
-        std::vector<std::string> base = {"plane", "--res", "64", "40", "--filter", filter,
-                                         "--quiet", "--no-preview"};
+        std::vector<std::string> base = {"plane",    "--res", "64",      "40",
+                                         "--filter", filter,  "--quiet", "--no-preview"};
         if (filter == "none") base.insert(base.end(), {"--spp", "4"});
         auto one = base, two = base;
         one.insert(one.end(), {"--threads", "1", "-o", "one.exr"});
@@ -131,6 +140,7 @@ TEST(PlaneCli, BadInputNamesTheFlagAndWritesNothing) {
         {{"--spp", "4"}, "--spp"},
         {{"--filter", "box"}, "--filter"},
         {{"--gt-spp", "64"}, "--gt-spp"},
+        {{"--no-report"}, "--no-report"},
         {{"--compare", "c", "--gt-spp", "0"}, "--gt-spp"},
         {{"--compare", "c", "--gt-spp", "5000"}, "--gt-spp"},
         {{"--compare", "c", "-o", "x.png"}, "-o"},
@@ -150,7 +160,8 @@ TEST(PlaneCli, BadInputNamesTheFlagAndWritesNothing) {
         args.insert(args.end(), flags.begin(), flags.end());
         const RunResult r = runGabortrace(args, dir.path());
         std::string shown;
-        for (const auto& f : flags) shown += f + " ";
+        for (const auto& f : flags)
+            shown += f + " ";
         EXPECT_NE(r.exitCode, 0) << shown;
         EXPECT_NE(r.err.find(name), std::string::npos) << shown << "-> " << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "-> " << r.err;

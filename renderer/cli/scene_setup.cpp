@@ -1,0 +1,139 @@
+#include "scene_setup.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "gabortrace/gltf_loader.h"
+#include "gabortrace/overlay.h"
+#include "gabortrace/resources.h"
+
+namespace gabortrace::cli {
+
+namespace fs = std::filesystem;
+
+void fail(const std::string& message) {
+    throw std::runtime_error(message);
+}
+
+void checkResolutionFlag(const std::vector<int>& res) {
+    if (res.empty()) return;
+    if (res.size() != 2) fail("--res: expects two values, W H");
+    for (int v : res) {
+        if (v < 1 || v > kMaxResolution) {
+            fail(fmt::format("--res {} {}: each must lie in [1, {}]", res[0], res[1],
+                             kMaxResolution));
+        }
+    }
+}
+
+void checkThreadsFlag(int threads) {
+    if (threads < 0 || threads > kMaxThreads) {
+        fail(fmt::format("--threads = {}: must lie in [0, {}] (0 = all cores)", threads,
+                         kMaxThreads));
+    }
+}
+
+void checkMaxDepthFlag(int maxDepth) {
+    if (maxDepth < 0 || maxDepth > kMaxDepth) {
+        fail(fmt::format("--max-depth = {}: must lie in [0, {}]", maxDepth, kMaxDepth));
+    }
+}
+
+fs::path resolveScenePath(const std::string& scene) {
+    const bool defaultScene = scene.empty();
+    const fs::path path = defaultScene ? scenesDirectory() / "default.gltf" : fs::path(scene);
+    if (!fs::exists(path)) {
+        fail(path.string() + ": no such scene file" +
+             (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)"
+                           : ""));
+    }
+    if (!fs::is_regular_file(path)) fail(path.string() + ": not a file");
+    return path;
+}
+
+std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name) {
+    if (env.empty()) return std::nullopt;
+    if (!fs::is_regular_file(env)) fail("--env " + env + ": no such file");
+    try {
+        std::optional<Environment> e = Environment::fromFile(env);
+        name = env;
+        return e;
+    } catch (const std::exception& e) {
+        fail(std::string("--env: ") + e.what());
+    }
+}
+
+// Anything unreadable here is ignored: the loader has already vetted the file.
+std::optional<fs::path> environmentHint(const fs::path& scene) {
+    std::ifstream f(scene, std::ios::binary);
+    if (!f) return std::nullopt;
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (text.size() >= 20 && text.compare(0, 4, "glTF") == 0) {
+        // .glb: the JSON chunk follows the 12-byte header and its own 8-byte header.
+        std::uint32_t length = 0;
+        std::copy_n(text.data() + 12, 4, reinterpret_cast<char*>(&length));
+        if (text.compare(16, 4, "JSON") != 0 || length > text.size() - 20) return std::nullopt;
+        text = text.substr(20, length);
+    }
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    const auto extras = j.find("extras");
+    if (extras == j.end() || !extras->is_object()) return std::nullopt;
+    const auto ours = extras->find("gabortrace");
+    if (ours == extras->end() || !ours->is_object()) return std::nullopt;
+    const auto env = ours->find("environment");
+    if (env == ours->end() || !env->is_string()) return std::nullopt;
+    return scene.parent_path() / env->get<std::string>();
+}
+
+SceneSetup setUpScene(const SceneSetupOptions& o, std::optional<Environment> environment,
+                      std::string environmentName) {
+    std::optional<NoiseOverlay> overlay;
+    if (!o.overlay.empty()) overlay = NoiseOverlay::load(o.overlay);
+    SceneSetup s;
+    s.scene = loadGltf(o.scenePath);
+    if (overlay) overlay->apply(s.scene);
+    if (!o.quiet) {
+        for (const std::string& w : s.scene.warnings)
+            fmt::print(stderr, "gabortrace: warning: {}\n", w);
+    }
+    if (!environment) {
+        if (const auto hint = environmentHint(o.scenePath)) {
+            try {
+                environment = Environment::fromFile(*hint);
+            } catch (const std::exception& e) {
+                fail(o.scenePath.string() + ": extras.gabortrace.environment: " + e.what());
+            }
+            environmentName = hint->string();
+        }
+    }
+    s.environment = std::move(environment);
+    s.environmentName = std::move(environmentName);
+
+    std::optional<Camera> fileCamera;
+    if (!o.camera.empty() || !s.scene.cameras.empty())
+        fileCamera = selectCamera(s.scene, o.camera, 1.0f);
+    if (!o.res.empty()) {
+        s.width = o.res[0];
+        s.height = o.res[1];
+    } else {
+        const float aspect =
+            fileCamera && fileCamera->aspectRatio > 0.0f ? fileCamera->aspectRatio : 16.0f / 9.0f;
+        s.height = o.defaultHeight;
+        s.width =
+            std::clamp(static_cast<int>(std::lround(o.defaultHeight * aspect)), 1, kMaxResolution);
+    }
+    s.camera = fileCamera ? *fileCamera
+                          : defaultCamera(s.scene.worldBounds, static_cast<float>(s.width) /
+                                                                   static_cast<float>(s.height));
+    return s;
+}
+
+}  // namespace gabortrace::cli

@@ -1,0 +1,62 @@
+// The scene set-up shared by `gabortrace render` and `gabortrace compare`: flag checks for the
+// resolution and threads, the scene path (default scene included), the overlay, the
+// environment (--env or the file's hint), the camera and the image size.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gabortrace/camera.h"
+#include "gabortrace/environment.h"
+#include "gabortrace/scene.h"
+
+namespace gabortrace::cli {
+
+inline constexpr int kMaxResolution = 16384;
+inline constexpr int kMaxThreads = 1024;
+inline constexpr int kMaxDepth = 1024;
+inline constexpr int kDefaultHeight = 540;
+
+[[noreturn]] void fail(const std::string& message);
+
+// Flag checks that need no file: throw one line naming the flag.
+void checkResolutionFlag(const std::vector<int>& res);  // empty = the camera's default
+void checkThreadsFlag(int threads);
+void checkMaxDepthFlag(int maxDepth);
+
+// The scene file: `scene`, or scenes/default.gltf when empty. Throws when it does not exist.
+std::filesystem::path resolveScenePath(const std::string& scene);
+
+// --env, read now (before the slow part); `name` receives what the EXR header records.
+std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name);
+
+// The lat-long image a file names in its top-level extras
+// ({"extras": {"gabortrace": {"environment": "sky.hdr"}}}), relative to the file.
+std::optional<std::filesystem::path> environmentHint(const std::filesystem::path& scene);
+
+struct SceneSetupOptions {
+    std::filesystem::path scenePath;
+    std::string overlay;   // empty = none
+    std::string camera;    // index or name; empty = the file's first, else the default camera
+    std::vector<int> res;  // W H, or empty for defaultHeight at the camera's aspect
+    bool quiet = false;    // when false, the loader's warnings go to stderr
+    int defaultHeight = kDefaultHeight;
+};
+
+// A loaded scene with everything a PreparedScene needs besides the material options.
+struct SceneSetup {
+    Scene scene;
+    std::optional<Environment> environment;  // none = PreparedScene decides (default sky)
+    std::string environmentName = "none";
+    Camera camera;
+    int width = 0, height = 0;
+};
+
+// Loads the overlay (first: it is quick to reject), the scene, applies the overlay, reads the
+// environment hint unless `environment` is given, chooses the camera and the resolution.
+SceneSetup setUpScene(const SceneSetupOptions& o, std::optional<Environment> environment,
+                      std::string environmentName);
+
+}  // namespace gabortrace::cli
