@@ -1,6 +1,6 @@
-// The SIMD filtered evaluator (one gather of up to 9 x 9 cells, or a walk of single-cell
-// gathers beyond) against the scalar walk: same kernels kept, same sum to float rounding, over
-// round, long and rank-1 footprints, in every mode, with both cut sets.
+// The SIMD filtered evaluator (the cells of a support box of up to 9 x 9 cells culled in lanes,
+// or row by row beyond) against the scalar walk: same kernels kept, same sum to float rounding,
+// over round, long and rank-1 footprints, in every mode, with both cut sets.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,7 +41,8 @@ TEST(FilterSimd, MatchesTheScalarWalk) {
                 const double b = evaluateFilteredScalar(noise, x, fp, &slow);
                 ASSERT_TRUE(std::isfinite(a));
                 keptDiffers += fast.kernels != slow.kernels;
-                walked += fast.cells > 81;  // wider than the 9 x 9 gather: the cell-by-cell walk
+                walked +=
+                    fast.cells > 81;  // more cells than a 9 x 9 box holds: the row-by-row path
                 sum2 += (a - b) * (a - b);
                 maxDiff = std::max(maxDiff, std::abs(a - b));
                 ++n;

@@ -129,7 +129,7 @@ private:
 
 // What one filtered evaluation did: observable so tests can check the support and early exit.
 struct FilterStats {
-    int cells = 0;     // cells examined (the SIMD path culls the out-of-reach ones unseen)
+    int cells = 0;     // cells whose impulses were drawn (SIMD: those the support ellipse meets)
     int impulses = 0;  // impulses generated and looked at
     int kernels = 0;   // kernels inside their cut, evaluated
     FootprintFilter::Mode mode = FootprintFilter::Mode::Mean;
@@ -147,9 +147,9 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const glm::mat2& J,
 // The same with the footprint's set-up done by the caller (it must come from the same noise).
 float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
                        FilterStats* stats = nullptr);
-// The fast path is SIMD (Highway, dynamic dispatch) over the neighbourhood's impulses; very wide
-// supports (beyond 9 x 9 cells) fall back to the scalar walk below. This is the plain
-// one-impulse-at-a-time version of the same sum, the reference for the SIMD path.
+// The fast path is SIMD (Highway, dynamic dispatch): the cells the support ellipse meets,
+// their impulses drawn and cut in lanes. This is the plain one-impulse-at-a-time version of the
+// same sum, the reference for the SIMD path.
 float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const FootprintFilter& footprint,
                              FilterStats* stats = nullptr);
 
