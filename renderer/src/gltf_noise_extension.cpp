@@ -62,10 +62,9 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
         const std::string mp = element("materials", i);
         const auto bind = [&](Slot slot, const Json& ref, const std::string& path) {
             const int noise = r.reference(ref, path, out.noises.size(), kNoisesPath);
-            const bool taken = std::any_of(out.bindings.begin(), out.bindings.end(),
-                                           [&](const NoiseBinding& b) {
-                                               return b.material == i && b.slot == slot;
-                                           });
+            const bool taken = std::any_of(
+                out.bindings.begin(), out.bindings.end(),
+                [&](const NoiseBinding& b) { return b.material == i && b.slot == slot; });
             if (taken)
                 r.fail(path, fmt::format("{} already takes its noise from its textureInfo's "
                                          "extension; give one of the two",
@@ -109,14 +108,19 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
 }
 
 void applyNoiseExtension(Context& ctx, NoiseExtension extension, Scene& scene) {
-    const int offset = static_cast<int>(scene.noises.size());
-    for (NoiseTexture& n : extension.noises) scene.noises.push_back(std::move(n));
+    const noisejson::Reader r(ctx.file());
     for (const NoiseBinding& b : extension.bindings) {
         if (b.material >= scene.materials.size())
             ctx.fail(element("materials", b.material), "was not loaded");  // cannot happen
-        noisejson::bindNoise(scene, b.material, b.slot, offset + b.noise);
+        noisejson::requireMeshInputs(scene, r, b.material, b.slot,
+                                     extension.noises[static_cast<std::size_t>(b.noise)],
+                                     element(kNoisesPath, static_cast<std::size_t>(b.noise)));
     }
-    if (!extension.bindings.empty()) noisejson::warnMissingUvSets(scene, ctx.file());
+    const int offset = static_cast<int>(scene.noises.size());
+    for (NoiseTexture& n : extension.noises)
+        scene.noises.push_back(std::move(n));
+    for (const NoiseBinding& b : extension.bindings)
+        noisejson::bindNoise(scene, b.material, b.slot, offset + b.noise);
 }
 
 }  // namespace gabortrace::gltf

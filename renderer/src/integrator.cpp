@@ -67,8 +67,7 @@ RayDifferential cameraDifferential(const RenderContext& ctx, const CameraRay& ra
 TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferential& ray,
                                    SurfacePoint& sp) {
     const TextureContext tc = textureContext(ctx.scene, sp, ray);
-    sp.uvJacobian[0] = tc.J[0];
-    sp.uvJacobian[1] = tc.J[1];
+    applyDifferentials(tc, sp);
     return tc;
 }
 

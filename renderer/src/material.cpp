@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include "gabortrace/ray_differentials.h"
 
@@ -20,6 +21,38 @@ glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
 // the integrator has none, which evaluates textures unfiltered).
 glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) {
     return sp.uvJacobian[set & 1];
+}
+
+NoiseGeometry noiseGeometry(const SurfacePoint& sp, NoiseCoordinates coordinates) {
+    // The file's front side: the pattern must not change with the side a ray sees.
+    const glm::vec3 n = sp.frontFacing ? sp.shadingNormal : -sp.shadingNormal;
+    NoiseGeometry g;
+    if (coordinates == NoiseCoordinates::World) {
+        g.p = sp.position;
+        g.normal = n;
+        g.tangent = glm::vec3(sp.tangent);
+        g.dpdx = sp.dpdx;
+        g.dpdy = sp.dpdy;
+        return g;
+    }
+    const glm::mat3& w = sp.worldToObject;
+    g.p = sp.objectPosition;
+    g.tangent = w * glm::vec3(sp.tangent);
+    g.dpdx = w * sp.dpdx;
+    g.dpdy = w * sp.dpdy;
+    // Normals map by the inverse transpose: the cross product of two mapped tangents gives it
+    // without inverting w (times det w, whose sign mirroring flips).
+    const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 t = glm::cross(n, helper), b = glm::cross(n, t);
+    g.normal = glm::cross(w * t, w * b) * (glm::determinant(w) < 0.0f ? -1.0f : 1.0f);
+    return g;
+}
+
+void recordFootprint(float axis, const NoiseTexture& noise, ShadingInputs* footprint) {
+    if (footprint && std::isfinite(axis) && axis > footprint->noiseFootprint) {
+        footprint->noiseFootprint = axis;
+        footprint->noiseFootprintRadii = axis / noise.noise().radius();
+    }
 }
 
 }  // namespace
@@ -54,17 +87,19 @@ glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp, 
 glm::vec4 MaterialSystem::sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
                                       const glm::mat2& uvJacobian, ShadingInputs* footprint) const {
     const NoiseTexture& noise = scene_.noises[static_cast<std::size_t>(ref.noise)];
-    if (footprint) {
-        const float axis =
-            footprintMajorAxis(noise.noiseJacobian(uvJacobian), options_.filterSigmaPixels);
-        if (std::isfinite(axis) && axis > footprint->noiseFootprint) {
-            footprint->noiseFootprint = axis;
-            footprint->noiseFootprintRadii = axis / noise.noise().radius();
-        }
+    const float sigma = options_.filterSigmaPixels;
+    if (isVolumetric(noise.space())) {
+        const NoiseGeometry g = noiseGeometry(sp, noise.definition().coordinates);
+        // In noise units, the tangent-plane Jacobian's major axis (what the filter sees).
+        if (footprint)
+            recordFootprint(footprintMajorAxis(noise.tangentJacobian(g), sigma), noise, footprint);
+        return glm::vec4(noise.evaluate(g, options_.textureFilter, sigma), 1.0f);
     }
-    return glm::vec4(noise.evaluate(sp.uv[ref.texCoord & 1], uvJacobian, options_.textureFilter,
-                                    options_.filterSigmaPixels),
-                     1.0f);
+    if (footprint)
+        recordFootprint(footprintMajorAxis(noise.noiseJacobian(uvJacobian), sigma), noise,
+                        footprint);
+    return glm::vec4(
+        noise.evaluate(sp.uv[ref.texCoord & 1], uvJacobian, options_.textureFilter, sigma), 1.0f);
 }
 
 glm::vec3 MaterialSystem::emission(const SurfacePoint& sp) const {

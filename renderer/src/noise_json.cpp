@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <optional>
-#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -23,7 +22,8 @@ const Json* find(const Json& object, std::string_view key) {
 
 std::string joinKeys(std::initializer_list<std::string_view> keys) {
     std::string out;
-    for (std::string_view k : keys) out += (out.empty() ? "" : ", ") + std::string(k);
+    for (std::string_view k : keys)
+        out += (out.empty() ? "" : ", ") + std::string(k);
     return out;
 }
 
@@ -36,8 +36,9 @@ public:
     NoiseDefinition parse() {
         r_.requireObject(o_, path_);
         r_.onlyKeys(o_, path_,
-                    {"name", "type", "K", "a", "F0", "w0", "F0Range", "w0Range", "impulses",
-                     "seed", "seeding", "space", "texCoord", "uvScale", "uvTransform", "output"});
+                    {"name", "type", "K", "a", "F0", "w0", "F0Range", "w0Range", "impulses", "seed",
+                     "seeding", "space", "texCoord", "uvScale", "uvTransform", "coordinates",
+                     "scale", "direction", "output"});
         NoiseDefinition d;
         gabor::GaborParams& p = d.params;
         if (const Json* v = find(o_, "name")) {
@@ -65,17 +66,32 @@ public:
                 r_.fail(field("seeding"), fmt::format("'{}' is not mixed or paper", s));
             p.seeding = *seeding;
         }
-        if (const Json* v = find(o_, "space")) {
-            const std::string s = string(*v, "space");
-            if (s != "uv")
-                r_.fail(field("space"),
-                        fmt::format("'{}' is not supported (only \"uv\" for now; surface, sliced "
-                                    "and solid are planned)",
-                                    s));
+        d.space = space();
+        if (isVolumetric(d.space)) {
+            usedOnlyInUv("texCoord");
+            usedOnlyInUv("uvScale");
+            usedOnlyInUv("uvTransform");
+            if (d.space != NoiseSpace::Surface && find(o_, "w0"))
+                r_.fail(field("w0"),
+                        fmt::format("not read in {} space (its anisotropic kernels all point "
+                                    "along \"direction\")",
+                                    toString(d.space)));
+            d.coordinates = coordinates();
+            if (const auto scale = number("scale")) {
+                if (!std::isfinite(*scale) || !(*scale > 0.0))
+                    r_.fail(field("scale"),
+                            fmt::format("must be finite and > 0 (got {})", describe(o_["scale"])));
+                d.scale = static_cast<float>(*scale);
+            }
+            direction(d);
+        } else {
+            for (const char* key : {"coordinates", "scale", "direction"})
+                if (find(o_, key))
+                    r_.fail(field(key),
+                            "applies only to the surface, sliced and solid spaces (space is uv)");
+            d.texCoord = static_cast<int>(integer("texCoord", 0, 1).value_or(0));
+            d.uvToNoise = uvToNoise();
         }
-        d.space = NoiseSpace::Uv;
-        d.texCoord = static_cast<int>(integer("texCoord", 0, 1).value_or(0));
-        d.uvToNoise = uvToNoise();
         const Json* out = find(o_, "output");
         if (!out) r_.fail(field("output"), "missing (required)");
         d.output = output(*out, field("output"));
@@ -105,8 +121,53 @@ private:
         for (gabor::NoiseType t : {gabor::NoiseType::Anisotropic, gabor::NoiseType::Isotropic,
                                    gabor::NoiseType::BandLimited})
             if (gabor::toString(t) == s) return t;
-        r_.fail(field("type"),
-                fmt::format("'{}' is not anisotropic, isotropic or bandlimited", s));
+        r_.fail(field("type"), fmt::format("'{}' is not anisotropic, isotropic or bandlimited", s));
+    }
+
+    NoiseSpace space() const {
+        const Json* v = find(o_, "space");
+        if (!v) return NoiseSpace::Uv;
+        const std::string s = string(*v, "space");
+        for (NoiseSpace sp :
+             {NoiseSpace::Uv, NoiseSpace::Surface, NoiseSpace::Sliced, NoiseSpace::Solid})
+            if (toString(sp) == s) return sp;
+        r_.fail(field("space"), fmt::format("'{}' is not uv, surface, sliced or solid", s));
+    }
+
+    NoiseCoordinates coordinates() const {
+        const Json* v = find(o_, "coordinates");
+        if (!v) return NoiseCoordinates::Object;
+        const std::string s = string(*v, "coordinates");
+        for (NoiseCoordinates c : {NoiseCoordinates::Object, NoiseCoordinates::World})
+            if (toString(c) == s) return c;
+        r_.fail(field("coordinates"), fmt::format("'{}' is not object or world", s));
+    }
+
+    // Shapes only; whether this noise reads a direction at all is validateNoiseDefinition's.
+    void direction(NoiseDefinition& d) const {
+        const Json* v = find(o_, "direction");
+        if (!v) return;
+        const std::string path = field("direction");
+        if (v->is_string()) {
+            if (v->get<std::string>() != "tangent")
+                r_.fail(path, fmt::format("'{}' is not \"tangent\" (or give a vector [x, y, z])",
+                                          v->get<std::string>()));
+            d.directionSource = NoiseDirection::Tangent;
+            return;
+        }
+        const auto n = numbers(*v, path, 3, 3, "a vector [x, y, z] or \"tangent\"");
+        for (std::size_t i = 0; i < 3; ++i)
+            if (!std::isfinite(n[i]))
+                r_.fail(element(path, i), fmt::format("must be finite (got {})", n[i]));
+        if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) r_.fail(path, "must not be zero");
+        d.directionSource = NoiseDirection::Constant;
+        d.direction = glm::vec3(n[0], n[1], n[2]);
+    }
+
+    void usedOnlyInUv(std::string_view key) const {
+        if (find(o_, key))
+            r_.fail(field(key), fmt::format("applies only to uv space (space is {})",
+                                            o_["space"].get<std::string>()));
     }
 
     // A field the noise type does not read is refused rather than ignored: it says the writer
@@ -165,8 +226,8 @@ private:
         glm::mat3 transform(1.0f);
         if (const Json* v = find(o_, "uvTransform")) {
             const std::string path = field("uvTransform");
-            const auto n = numbers(*v, path, 4, 6,
-                                   "4 numbers (a 2x2 matrix) or 6 (2x3 affine), column-major");
+            const auto n =
+                numbers(*v, path, 4, 6, "4 numbers (a 2x2 matrix) or 6 (2x3 affine), column-major");
             if (n.size() == 5) r_.fail(path, "expected 4 or 6 numbers, got 5");
             for (std::size_t i = 0; i < n.size(); ++i)
                 if (!std::isfinite(n[i]))
@@ -226,9 +287,10 @@ private:
         if (kind == "colors") {
             out.kind = NoiseOutput::Kind::Colors;
             if (!value.is_array() || value.size() != 2)
-                r_.fail(vp, "expected two RGB colours [[r, g, b], [r, g, b]], got " +
-                                describe(value));
-            for (std::size_t k = 0; k < 2; ++k) out.colors[k] = color(value[k], element(vp, k));
+                r_.fail(vp,
+                        "expected two RGB colours [[r, g, b], [r, g, b]], got " + describe(value));
+            for (std::size_t k = 0; k < 2; ++k)
+                out.colors[k] = color(value[k], element(vp, k));
         } else if (kind == "ramp") {
             out.kind = NoiseOutput::Kind::Ramp;
             if (!value.is_array() || value.size() < 2)
@@ -241,8 +303,8 @@ private:
                     r_.fail(sp, "expected a stop [t, [r, g, b]], got " + describe(stop));
                 if (!stop[0].is_number())
                     r_.fail(element(sp, 0), "expected a number, got " + describe(stop[0]));
-                out.ramp.push_back({static_cast<float>(stop[0].get<double>()),
-                                    color(stop[1], element(sp, 1))});
+                out.ramp.push_back(
+                    {static_cast<float>(stop[0].get<double>()), color(stop[1], element(sp, 1))});
             }
         } else {
             out.kind = NoiseOutput::Kind::Range;
@@ -316,8 +378,8 @@ NoiseTexture Reader::definition(const nlohmann::json& value, const std::string& 
 
 std::vector<NoiseTexture> Reader::definitions(const nlohmann::json& value,
                                               const std::string& path) const {
-    if (!value.is_array()) fail(path, "expected an array of noise definitions, got " +
-                                          describe(value));
+    if (!value.is_array())
+        fail(path, "expected an array of noise definitions, got " + describe(value));
     std::vector<NoiseTexture> out;
     out.reserve(value.size());
     for (std::size_t i = 0; i < value.size(); ++i)
@@ -325,8 +387,8 @@ std::vector<NoiseTexture> Reader::definitions(const nlohmann::json& value,
     return out;
 }
 
-int Reader::reference(const nlohmann::json& value, const std::string& path,
-                      std::size_t noiseCount, std::string_view arrayPath) const {
+int Reader::reference(const nlohmann::json& value, const std::string& path, std::size_t noiseCount,
+                      std::string_view arrayPath) const {
     requireObject(value, path);
     onlyKeys(value, path, {"noise"});
     const Json* v = find(value, "noise");
@@ -348,25 +410,34 @@ void bindNoise(Scene& scene, std::size_t material, Slot slot, int index) {
     ref.texCoord = scene.noises.at(static_cast<std::size_t>(index)).definition().texCoord;
 }
 
-void warnMissingUvSets(Scene& scene, std::string_view file,
-                       const std::set<std::size_t>* materials) {
-    std::set<std::pair<int, Slot>> warned;
+void requireMeshInputs(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,
+                       const NoiseTexture& noise, const std::string& noiseField) {
+    const NoiseDefinition& d = noise.definition();
+    const bool readsUv = d.space == NoiseSpace::Uv;
+    const bool readsTangent = d.directionSource == NoiseDirection::Tangent;
+    if (!readsUv && !readsTangent) return;
     for (std::size_t k = 0; k < scene.meshes.size(); ++k) {
         const Mesh& mesh = scene.meshes[k];
-        if (mesh.material < 0 || static_cast<std::size_t>(mesh.material) >= scene.materials.size())
-            continue;
-        if (materials && !materials->count(static_cast<std::size_t>(mesh.material))) continue;
-        Material& m = scene.materials[static_cast<std::size_t>(mesh.material)];
-        for (Slot slot : kSlots) {
-            const TextureRef& ref = slotRef(m, slot);
-            if (ref.noise < 0 || !mesh.texcoords[ref.texCoord & 1].empty()) continue;
-            if (!warned.insert({mesh.material, slot}).second) continue;
-            scene.warnings.push_back(fmt::format(
-                "{}: material '{}' ({}): its Gabor noise reads TEXCOORD_{}, which mesh '{}' "
-                "(and maybe others) does not have; the noise is constant there",
-                file, m.name, slotKey(slot), ref.texCoord,
-                mesh.name.empty() ? fmt::format("meshes[{}]", k) : mesh.name));
-        }
+        if (mesh.material < 0 || static_cast<std::size_t>(mesh.material) != material) continue;
+        const bool lacksUv = readsUv && mesh.texcoords[d.texCoord & 1].empty();
+        const bool lacksTangent = readsTangent && mesh.tangents.empty();
+        if (!lacksUv && !lacksTangent) continue;
+        const Material& m = scene.materials[material];
+        const std::string noiseName = d.name.empty() ? "" : fmt::format(" '{}'", d.name);
+        const std::string meshName =
+            mesh.name.empty() ? fmt::format("meshes[{}]", k) : fmt::format("'{}'", mesh.name);
+        const std::string where = fmt::format("noise{} on material '{}' (materials[{}].{})",
+                                              noiseName, m.name, material, slotKey(slot));
+        if (lacksUv)
+            reader.fail(noiseField,
+                        fmt::format("{} reads TEXCOORD_{}, which mesh {} does not have (give "
+                                    "the mesh TEXCOORD_{}, or use \"space\": \"surface\" or "
+                                    "\"sliced\", which need no uv)",
+                                    where, d.texCoord, meshName, d.texCoord));
+        reader.fail(noiseField, fmt::format("{} is oriented by \"tangent\", which mesh {} does "
+                                            "not have (give the mesh TANGENT, or a constant "
+                                            "direction [x, y, z])",
+                                            where, meshName));
     }
 }
 

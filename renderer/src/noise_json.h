@@ -5,7 +5,6 @@
 #pragma once
 
 #include <cstddef>
-#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,10 +55,12 @@ private:
 // there (TextureRef::texture becomes -1) and reads its definition's uv set.
 void bindNoise(Scene& scene, std::size_t material, Slot slot, int index);
 
-// Warns (once per material slot) where a mesh using a noise-textured material lacks the uv
-// set the noise reads: the noise is constant there. Only `materials` are looked at when given.
-void warnMissingUvSets(Scene& scene, std::string_view file,
-                       const std::set<std::size_t>* materials = nullptr);
+// Fails (one line naming the noise, the material and the mesh) where a mesh drawn with
+// `material` lacks what `noise` reads there: the uv set of a uv-space noise, or TANGENT for
+// surface noise oriented by "tangent". Such noise would be constant, or undefined, on the mesh.
+// `noiseField` is the JSON path of the definition (e.g. "noises[2]").
+void requireMeshInputs(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,
+                       const NoiseTexture& noise, const std::string& noiseField);
 
 std::string describe(const nlohmann::json& value);
 std::string member(const std::string& path, std::string_view key);

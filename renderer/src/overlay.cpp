@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <set>
 #include <iterator>
 #include <system_error>
 
@@ -38,8 +37,8 @@ Json readJson(const noisejson::Reader& r, const std::filesystem::path& file) {
     } catch (const Json::parse_error& e) {
         // nlohmann's message starts with "[json.exception.parse_error.101] ": drop that tag.
         std::string what = e.what();
-        if (const auto close = what.find("] "); what.rfind("[json.", 0) == 0 &&
-                                                close != std::string::npos)
+        if (const auto close = what.find("] ");
+            what.rfind("[json.", 0) == 0 && close != std::string::npos)
             what = what.substr(close + 2);
         r.fail("", "invalid JSON: " + what);
     }
@@ -62,8 +61,8 @@ std::vector<std::size_t> select(const Scene& scene, const NoiseOverlay::Assignme
         if (*index < scene.materials.size())
             out.push_back(*index);
         else
-            *problem = fmt::format("index {} out of range ({} has {} materials)", *index,
-                                   sceneName, scene.materials.size());
+            *problem = fmt::format("index {} out of range ({} has {} materials)", *index, sceneName,
+                                   scene.materials.size());
         return out;
     }
     const std::string& name = std::get<std::string>(a.material);
@@ -73,12 +72,11 @@ std::vector<std::size_t> select(const Scene& scene, const NoiseOverlay::Assignme
         std::string names;
         for (std::size_t i = 0; i < scene.materials.size() && names.size() < 120; ++i)
             names += (i ? ", '" : "'") + scene.materials[i].name + "'";
-        *problem = scene.materials.empty()
-                       ? fmt::format("no material named '{}' ({} has no materials)", name,
-                                     sceneName)
-                       : fmt::format("no material named '{}' in {} (it has {}{})", name,
-                                     sceneName, names,
-                                     names.size() >= 120 ? ", ..." : "");
+        *problem =
+            scene.materials.empty()
+                ? fmt::format("no material named '{}' ({} has no materials)", name, sceneName)
+                : fmt::format("no material named '{}' in {} (it has {}{})", name, sceneName, names,
+                              names.size() >= 120 ? ", ..." : "");
     }
     return out;
 }
@@ -120,8 +118,8 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
             if (const Json* ref = find(m, noisejson::slotKey(slot))) {
                 const int noise = r.reference(*ref, member(p, noisejson::slotKey(slot)),
                                               overlay.noises_.size(), "noises");
-                (slot == noisejson::Slot::BaseColor ? a.baseColorNoise
-                                                    : a.metallicRoughnessNoise) = noise;
+                (slot == noisejson::Slot::BaseColor ? a.baseColorNoise : a.metallicRoughnessNoise) =
+                    noise;
             }
         }
         if (const Json* f = find(m, "baseColorFactor")) {
@@ -129,7 +127,8 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
             if (!f->is_array() || f->size() != 4)
                 r.fail(fp, "expected 4 numbers [r, g, b, a], got " + describe(*f));
             glm::vec4 c;
-            for (std::size_t k = 0; k < 4; ++k) c[k] = unitNumber(r, (*f)[k], element(fp, k));
+            for (std::size_t k = 0; k < 4; ++k)
+                c[k] = unitNumber(r, (*f)[k], element(fp, k));
             a.baseColorFactor = c;
         }
         if (const Json* f = find(m, "metallicFactor"))
@@ -138,8 +137,9 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
             a.roughnessFactor = unitNumber(r, *f, member(p, "roughnessFactor"));
         if (a.baseColorNoise < 0 && a.metallicRoughnessNoise < 0 && !a.baseColorFactor &&
             !a.metallicFactor && !a.roughnessFactor)
-            r.fail(p, "assigns nothing (give baseColorTexture, metallicRoughnessTexture or a "
-                      "factor)");
+            r.fail(p,
+                   "assigns nothing (give baseColorTexture, metallicRoughnessTexture or a "
+                   "factor)");
         overlay.assignments_.push_back(std::move(a));
     }
     return overlay;
@@ -153,9 +153,18 @@ void NoiseOverlay::apply(Scene& scene) const {
         std::string problem;
         targets.push_back(select(scene, a, &problem));
         if (targets.back().empty()) r.fail(member(a.field, "material"), problem);
+        for (std::size_t m : targets.back())
+            for (const auto& [slot, noise] :
+                 {std::pair(noisejson::Slot::BaseColor, a.baseColorNoise),
+                  std::pair(noisejson::Slot::MetallicRoughness, a.metallicRoughnessNoise)})
+                if (noise >= 0)
+                    noisejson::requireMeshInputs(
+                        scene, r, m, slot, noises_[static_cast<std::size_t>(noise)],
+                        element("noises", static_cast<std::size_t>(noise)));
     }
     const int offset = static_cast<int>(scene.noises.size());
-    for (const NoiseTexture& n : noises_) scene.noises.push_back(n);
+    for (const NoiseTexture& n : noises_)
+        scene.noises.push_back(n);
     for (std::size_t k = 0; k < assignments_.size(); ++k) {
         const Assignment& a = assignments_[k];
         for (std::size_t m : targets[k]) {
@@ -171,9 +180,6 @@ void NoiseOverlay::apply(Scene& scene) const {
             if (a.roughnessFactor) mat.roughnessFactor = *a.roughnessFactor;
         }
     }
-    std::set<std::size_t> touched;
-    for (const auto& t : targets) touched.insert(t.begin(), t.end());
-    noisejson::warnMissingUvSets(scene, file_.string(), &touched);
 }
 
 void applyNoiseOverlay(Scene& scene, const std::filesystem::path& file) {

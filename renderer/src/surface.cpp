@@ -6,6 +6,8 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "gabortrace/ray_differentials.h"
+
 namespace gabortrace {
 
 SurfaceGeometry::SurfaceGeometry(const Scene& scene) : scene_(scene) {
@@ -15,6 +17,7 @@ SurfaceGeometry::SurfaceGeometry(const Scene& scene) : scene_(scene) {
         const glm::mat3 m(inst.objectToWorld);
         const float det = glm::determinant(m);
         normalToWorld_.push_back(det != 0.0f ? glm::transpose(glm::inverse(m)) : m);
+        worldToObject_.push_back(det != 0.0f ? glm::inverse(m) : glm::mat3(0.0f));
         handedness_.push_back(det < 0.0f ? -1.0f : 1.0f);
     }
     needsDpdu_.reserve(scene.meshes.size());
@@ -72,7 +75,9 @@ SurfacePoint SurfaceGeometry::at(const RayHit& hit, const glm::vec3& direction) 
     const glm::vec3& p0 = mesh.positions[idx[0]];
     const glm::vec3& p1 = mesh.positions[idx[1]];
     const glm::vec3& p2 = mesh.positions[idx[2]];
-    sp.position = glm::vec3(inst.objectToWorld * glm::vec4(b0 * p0 + b1 * p1 + b2 * p2, 1.0f));
+    sp.objectPosition = b0 * p0 + b1 * p1 + b2 * p2;
+    sp.position = glm::vec3(inst.objectToWorld * glm::vec4(sp.objectPosition, 1.0f));
+    sp.worldToObject = worldToObject_[hit.instance];
     const glm::vec3 e1 = linear * (p1 - p0), e2 = linear * (p2 - p0);
     glm::vec3 ng = glm::cross(e1, e2);
     const float ngLen = glm::length(ng);
@@ -122,6 +127,13 @@ SurfacePoint SurfaceGeometry::at(const RayHit& hit, const glm::vec3& direction) 
         }
     }
     return sp;
+}
+
+void applyDifferentials(const TextureContext& context, SurfacePoint& sp) {
+    sp.uvJacobian[0] = context.J[0];
+    sp.uvJacobian[1] = context.J[1];
+    sp.dpdx = context.dpdx;
+    sp.dpdy = context.dpdy;
 }
 
 glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& geometricNormal,

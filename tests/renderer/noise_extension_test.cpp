@@ -19,24 +19,27 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "expect_scene_error.h"
 #include "gabor/filter.h"
+#include "gabor/solid_noise.h"
 #include "gabor/statistics.h"
+#include "gabor/surface_noise.h"
 #include "gabortrace/gltf_loader.h"
 #include "gabortrace/material.h"
 #include "gabortrace/noise_texture.h"
 #include "gabortrace/textures.h"
 #include "gltf_test_builder.h"
+#include "noise_test_scenes.h"
 
 namespace gabortrace {
 namespace {
 
 using nlohmann::json;
+using test::expectLoadError;
 using test::GltfBuilder;
 
-constexpr const char* kGreyPng =
-    "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADElEQVR42mPYs2cPAARsAjVd"
-    "Ee8gAAAAAElFTkSuQmCC";
-constexpr const char* kExt = "GABORTRACE_gabor_noise";
+using test::kGreyPng;
+constexpr const char* kExt = test::kNoiseExtension;
 
 NoiseDefinition colorsDefinition() {
     NoiseDefinition d;
@@ -100,9 +103,8 @@ TEST(NoiseTexture, ScalarRangeGivesAGreyTexel) {
 TEST(NoiseTexture, RampInterpolatesItsStopsLinearly) {
     NoiseDefinition d = colorsDefinition();
     d.output.kind = NoiseOutput::Kind::Ramp;
-    d.output.ramp = {{0.0f, {0.0f, 0.0f, 0.0f}},
-                     {0.25f, {1.0f, 0.0f, 0.0f}},
-                     {1.0f, {1.0f, 1.0f, 0.5f}}};
+    d.output.ramp = {
+        {0.0f, {0.0f, 0.0f, 0.0f}}, {0.25f, {1.0f, 0.0f, 0.0f}}, {1.0f, {1.0f, 1.0f, 0.5f}}};
     const NoiseTexture tex(d);
     EXPECT_NEAR(tex.map(0.25f).r, 1.0f, 1e-6f);
     EXPECT_NEAR(tex.map(0.125f).r, 0.5f, 1e-6f);
@@ -161,7 +163,8 @@ TEST(NoiseTexture, ZeroJacobianIsUnfilteredAndHugeFootprintGivesTheMeanColour) {
         EXPECT_EQ(filtered0, unfiltered) << i;
         spread += std::abs(unfiltered.r - mean.r);
         const glm::vec3 blurred = tex.evaluate(uv, huge, TextureFilter::Analytic, 0.5f);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(blurred[c], mean[c], 1e-4f) << i;
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(blurred[c], mean[c], 1e-4f) << i;
         // None ignores the footprint entirely.
         EXPECT_EQ(tex.evaluate(uv, huge, TextureFilter::None, 0.5f), unfiltered);
     }
@@ -247,17 +250,7 @@ TEST(NoiseTexture, TextureFilterNames) {
 // fallback base colour texture), and two noise definitions referenced from them.
 GltfBuilder noiseQuad() {
     GltfBuilder b;
-    const int pos = b.addFloats({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, "VEC3", 3);
-    const int nrm = b.addFloats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);
-    const int uv = b.addFloats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
-    const int idx = b.addIndices({0, 1, 2, 0, 2, 3});
-    const json attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}};
-    b.addMesh({{"attributes", attributes}, {"indices", idx}, {"material", 0}});
-    b.addMesh({{"attributes", attributes}, {"indices", idx}, {"material", 1}});
-    b.addNode({{"mesh", 0}});
-    b.addNode({{"mesh", 1}, {"translation", {2, 0, 0}}});
-    b.doc["scenes"] = {{{"nodes", {0, 1}}}};
-    b.doc["scene"] = 0;
+    test::addTwoQuads(b);
     b.doc["images"] = {{{"uri", kGreyPng}}};
     b.doc["textures"] = {{{"source", 0}}};
     b.doc["extensionsUsed"] = {kExt};
@@ -280,8 +273,8 @@ GltfBuilder noiseQuad() {
          {"F0Range", {0.05, 0.1}},
          {"w0Range", {0.0, 1.0}},
          {"uvScale", 32.0},
-         {"output", {{"ramp", {{0.0, {0.0, 0.0, 0.0}}, {0.5, {1.0, 0.5, 0.0}},
-                               {1.0, {1.0, 1.0, 1.0}}}}}}},
+         {"output",
+          {{"ramp", {{0.0, {0.0, 0.0, 0.0}}, {0.5, {1.0, 0.5, 0.0}}, {1.0, {1.0, 1.0, 1.0}}}}}}},
         {{"type", "isotropic"}, {"F0", 0.08}, {"output", {{"range", {0.2, 0.6}}}}},
     };
     const json ref0 = {{"extensions", {{kExt, {{"noise", 0}}}}}};
@@ -351,6 +344,64 @@ TEST(NoiseExtension, DefinitionsAndReferencesLandInTheScene) {
     EXPECT_EQ(s.textures.size(), 1u);
 }
 
+// The three 3D spaces: their fields land in the definitions, with the defaults (object
+// coordinates, scale 1) where a field is absent; TANGENT is required where "tangent" orients.
+TEST(NoiseExtension, SurfaceSlicedAndSolidDefinitionsLandInTheScene) {
+    GltfBuilder b = noiseQuad();
+    json& noises = b.doc["extensions"][kExt]["noises"];
+    for (json& n : noises)
+        for (const char* key : {"texCoord", "uvScale", "uvTransform"})
+            n.erase(key);
+    noises[0]["space"] = "surface";
+    noises[0]["coordinates"] = "world";
+    noises[0]["scale"] = 8.0;
+    noises[0]["direction"] = "tangent";
+    noises[1]["space"] = "sliced";
+    noises[1]["w0Range"] = {0.0, 6.283185307179586};  // sliced kernels cover the sphere
+    noises[2]["space"] = "solid";
+    noises[2]["scale"] = 0.5;
+    noises.push_back({{"type", "anisotropic"},
+                      {"space", "sliced"},
+                      {"direction", {0.0, 2.0, 0.0}},
+                      {"output", {{"range", {0, 1}}}}});
+    const int tangent = b.addFloats({1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1}, "VEC4", 4);
+    b.doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = tangent;
+    const Scene s = loadGltf(b.writeGltf(test::freshTestDir(), "spaces"));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    ASSERT_EQ(s.noises.size(), 4u);
+    const NoiseDefinition& d0 = s.noises[0].definition();
+    EXPECT_EQ(d0.space, NoiseSpace::Surface);
+    EXPECT_EQ(d0.coordinates, NoiseCoordinates::World);
+    EXPECT_FLOAT_EQ(d0.scale, 8.0f);
+    EXPECT_EQ(d0.directionSource, NoiseDirection::Tangent);
+    EXPECT_DOUBLE_EQ(d0.params.w0, 0.3);  // the angle from the field
+    EXPECT_DOUBLE_EQ(s.noises[0].sigma(), std::sqrt(gabor::analyticSurfaceVariance(d0.params)));
+    const NoiseDefinition& d1 = s.noises[1].definition();
+    EXPECT_EQ(d1.space, NoiseSpace::Sliced);
+    EXPECT_EQ(d1.coordinates, NoiseCoordinates::Object);
+    EXPECT_FLOAT_EQ(d1.scale, 1.0f);
+    EXPECT_EQ(d1.directionSource, NoiseDirection::None);
+    const NoiseDefinition& d2 = s.noises[2].definition();
+    EXPECT_EQ(d2.space, NoiseSpace::Solid);
+    EXPECT_FLOAT_EQ(d2.scale, 0.5f);
+    gabor::SolidParams solid;
+    solid.noise = d2.params;
+    EXPECT_DOUBLE_EQ(s.noises[2].sigma(), std::sqrt(gabor::analyticSolidVariance(solid)));
+    const NoiseDefinition& d3 = s.noises[3].definition();
+    EXPECT_EQ(d3.directionSource, NoiseDirection::Constant);
+    EXPECT_EQ(d3.direction, glm::vec3(0.0f, 2.0f, 0.0f));
+    EXPECT_TRUE(needsDirection(d3));
+    EXPECT_FALSE(needsDirection(d1));
+
+    // Without TANGENT on the mesh, "tangent" has nothing to read.
+    b.doc["meshes"][0]["primitives"][0]["attributes"].erase("TANGENT");
+    b.doc["meshes"][0]["name"] = "floor";
+    expectLoadError(b.writeGltf(test::freshTestDir(), "notangent"),
+                    {"noises[0]: noise 'stripes' on material 'Ground' "
+                     "(materials[0].baseColorTexture) is oriented by \"tangent\", which mesh "
+                     "'floor' does not have"});
+}
+
 TEST(NoiseExtension, ASecondUvSetIsReadWhereTheDefinitionSaysSo) {
     GltfBuilder b = noiseQuad();
     const int uv1 = b.addFloats({0, 0, 2, 0, 2, 2, 0, 2}, "VEC2", 2);
@@ -362,13 +413,38 @@ TEST(NoiseExtension, ASecondUvSetIsReadWhereTheDefinitionSaysSo) {
     EXPECT_EQ(s.materials[0].metallicRoughnessTexture.texCoord, 0);
 }
 
-TEST(NoiseExtension, MissingUvSetWarnsOnce) {
+// UV noise on a mesh without that uv set would be constant there: the load fails, naming the
+// noise, the material and the mesh (docs/gltf-extension.md, "Meshes without uv").
+TEST(NoiseExtension, MissingUvSetIsAnErrorNamingNoiseMaterialAndMesh) {
     GltfBuilder b = noiseQuad();
     b.doc["extensions"][kExt]["noises"][1]["texCoord"] = 1;  // material 1's mesh has no set 1
-    const Scene s = loadGltf(b.writeGltf(test::freshTestDir(), "nouv"));
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_NE(s.warnings[0].find("TEXCOORD_1"), std::string::npos) << s.warnings[0];
-    EXPECT_NE(s.warnings[0].find("Plain"), std::string::npos) << s.warnings[0];
+    b.doc["extensions"][kExt]["noises"][1]["name"] = "speckle";
+    b.doc["meshes"][1]["name"] = "right quad";
+    expectLoadError(b.writeGltf(test::freshTestDir(), "nouv"),
+                    {"extensions.GABORTRACE_gabor_noise.noises[1]: noise 'speckle' on material "
+                     "'Plain' (materials[1].baseColorTexture) reads TEXCOORD_1, which mesh "
+                     "'right quad' does not have",
+                     "\"space\": \"surface\""});
+}
+
+TEST(NoiseExtension, AMeshWithoutAnyUvTakesSurfaceNoise) {
+    GltfBuilder b;
+    test::addTwoQuads(b, /*withUv=*/false);
+    b.doc["extensionsUsed"] = {kExt};
+    b.doc["extensions"][kExt]["noises"] = {
+        {{"type", "isotropic"}, {"space", "surface"}, {"output", {{"range", {0, 1}}}}}};
+    b.doc["materials"] = {
+        {{"name", "A"}, {"extensions", {{kExt, {{"baseColorTexture", {{"noise", 0}}}}}}}},
+        {{"name", "B"}}};
+    const Scene s = loadGltf(b.writeGltf(test::freshTestDir(), "uvless"));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    ASSERT_EQ(s.noises.size(), 1u);
+    EXPECT_EQ(s.noises[0].space(), NoiseSpace::Surface);
+    EXPECT_EQ(s.materials[0].baseColorTexture.noise, 0);
+    // The same file with uv-space noise is refused.
+    b.doc["extensions"][kExt]["noises"][0].erase("space");
+    expectLoadError(b.writeGltf(test::freshTestDir(), "uvless-uv"),
+                    {"reads TEXCOORD_0, which mesh 'meshes[0]' does not have"});
 }
 
 TEST(NoiseExtension, NotListedInExtensionsUsedWarns) {
@@ -378,22 +454,6 @@ TEST(NoiseExtension, NotListedInExtensionsUsedWarns) {
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_NE(s.warnings[0].find("extensionsUsed"), std::string::npos) << s.warnings[0];
     EXPECT_EQ(s.noises.size(), 3u);
-}
-
-// Loads `file` expecting SceneError: one line, starting with the file, with every fragment.
-void expectError(const std::filesystem::path& file, const std::vector<std::string>& fragments) {
-    try {
-        loadGltf(file);
-        ADD_FAILURE() << "loaded without error";
-    } catch (const SceneError& e) {
-        const std::string what = e.what();
-        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-        EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
-        for (const std::string& f : fragments)
-            EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "threw something other than SceneError: " << e.what();
-    }
 }
 
 struct BadCase {
@@ -406,105 +466,269 @@ TEST(NoiseExtension, MalformedDefinitionsNameTheField) {
     const std::string n0 = "extensions.GABORTRACE_gabor_noise.noises[0]";
     const std::string n1 = "extensions.GABORTRACE_gabor_noise.noises[1]";
     const auto def = [](json& doc, int i) -> json& { return doc["extensions"][kExt]["noises"][i]; };
+    // The definition moved to a 3D space, without its uv fields.
+    const auto to3d = [](json& n, const char* space) -> json& {
+        for (const char* key : {"texCoord", "uvScale", "uvTransform"})
+            n.erase(key);
+        n["space"] = space;
+        return n;
+    };
     const std::vector<BadCase> cases = {
-        {"type wrong type", [&](json& d) { def(d, 0)["type"] = 3; },
+        {"type wrong type",
+         [&](json& d) { def(d, 0)["type"] = 3; },
          {n0 + ".type: expected a string"}},
-        {"type unknown", [&](json& d) { def(d, 0)["type"] = "perlin"; },
+        {"type unknown",
+         [&](json& d) { def(d, 0)["type"] = "perlin"; },
          {n0 + ".type: 'perlin' is not anisotropic, isotropic or bandlimited"}},
         {"type missing", [&](json& d) { def(d, 0).erase("type"); }, {n0 + ".type: missing"}},
-        {"output missing", [&](json& d) { def(d, 2).erase("output"); },
+        {"output missing",
+         [&](json& d) { def(d, 2).erase("output"); },
          {"noises[2].output: missing"}},
         {"a zero", [&](json& d) { def(d, 0)["a"] = 0.0; }, {n0 + ".a: must be finite and > 0"}},
-        {"a negative", [&](json& d) { def(d, 1)["a"] = -0.5; },
+        {"a negative",
+         [&](json& d) { def(d, 1)["a"] = -0.5; },
          {n1 + ".a: must be finite and > 0"}},
         {"a string", [&](json& d) { def(d, 0)["a"] = "0.05"; }, {n0 + ".a: expected a number"}},
         {"a too small", [&](json& d) { def(d, 0)["a"] = 1e-9; }, {n0 + ".a: must lie in"}},
         {"K zero", [&](json& d) { def(d, 0)["K"] = 0; }, {n0 + ".K: must be finite and > 0"}},
-        {"F0 negative", [&](json& d) { def(d, 0)["F0"] = -0.1; },
+        {"F0 negative",
+         [&](json& d) { def(d, 0)["F0"] = -0.1; },
          {n0 + ".F0: must be finite and >= 0"}},
-        {"impulses zero", [&](json& d) { def(d, 0)["impulses"] = 0; },
+        {"impulses zero",
+         [&](json& d) { def(d, 0)["impulses"] = 0; },
          {n0 + ".impulses: must be an integer in [1, 1024]"}},
-        {"impulses too many", [&](json& d) { def(d, 0)["impulses"] = 1025; },
+        {"impulses too many",
+         [&](json& d) { def(d, 0)["impulses"] = 1025; },
          {n0 + ".impulses: must be an integer in [1, 1024]"}},
-        {"impulses fractional", [&](json& d) { def(d, 0)["impulses"] = 3.5; },
+        {"impulses fractional",
+         [&](json& d) { def(d, 0)["impulses"] = 3.5; },
          {n0 + ".impulses: must be an integer"}},
-        {"impulses huge", [&](json& d) { def(d, 0)["impulses"] = 1ull << 40; },
+        {"impulses huge",
+         [&](json& d) { def(d, 0)["impulses"] = 1ull << 40; },
          {n0 + ".impulses: must be an integer in [1, 1024]"}},
-        {"seed negative", [&](json& d) { def(d, 0)["seed"] = -1; },
+        {"seed negative",
+         [&](json& d) { def(d, 0)["seed"] = -1; },
          {n0 + ".seed: must be an integer in [0, 4294967295]"}},
-        {"seed too big", [&](json& d) { def(d, 0)["seed"] = 1ull << 32; },
+        {"seed too big",
+         [&](json& d) { def(d, 0)["seed"] = 1ull << 32; },
          {n0 + ".seed: must be an integer in [0, 4294967295]"}},
-        {"seeding unknown", [&](json& d) { def(d, 0)["seeding"] = "random"; },
+        {"seeding unknown",
+         [&](json& d) { def(d, 0)["seeding"] = "random"; },
          {n0 + ".seeding: 'random' is not mixed or paper"}},
-        {"F0Range reversed", [&](json& d) { def(d, 1)["F0Range"] = {0.2, 0.1}; },
+        {"F0Range reversed",
+         [&](json& d) {
+             def(d, 1)["F0Range"] = {0.2, 0.1};
+         },
          {n1 + ".F0Range: min 0.2 exceeds max 0.1"}},
-        {"F0Range negative", [&](json& d) { def(d, 1)["F0Range"] = {-0.2, 0.1}; },
+        {"F0Range negative",
+         [&](json& d) {
+             def(d, 1)["F0Range"] = {-0.2, 0.1};
+         },
          {n1 + ".F0Range[0]: must be finite and >= 0"}},
-        {"F0Range length", [&](json& d) { def(d, 1)["F0Range"] = {0.1}; },
+        {"F0Range length",
+         [&](json& d) { def(d, 1)["F0Range"] = {0.1}; },
          {n1 + ".F0Range: expected an array [min, max]"}},
-        {"w0Range element", [&](json& d) { def(d, 1)["w0Range"] = {0.0, "pi"}; },
+        {"w0Range element",
+         [&](json& d) {
+             def(d, 1)["w0Range"] = {0.0, "pi"};
+         },
          {n1 + ".w0Range[1]: expected a number"}},
-        {"w0Range reversed", [&](json& d) { def(d, 1)["w0Range"] = {1.0, 0.0}; },
+        {"w0Range reversed",
+         [&](json& d) {
+             def(d, 1)["w0Range"] = {1.0, 0.0};
+         },
          {n1 + ".w0Range: min 1 exceeds max 0"}},
-        {"w0 on isotropic", [&](json& d) { def(d, 2)["w0"] = 1.0; },
+        {"w0 on isotropic",
+         [&](json& d) { def(d, 2)["w0"] = 1.0; },
          {"noises[2].w0: applies only to anisotropic noise (type is isotropic)"}},
-        {"F0Range on anisotropic", [&](json& d) { def(d, 0)["F0Range"] = {0.1, 0.2}; },
+        {"F0Range on anisotropic",
+         [&](json& d) {
+             def(d, 0)["F0Range"] = {0.1, 0.2};
+         },
          {n0 + ".F0Range: applies only to bandlimited noise"}},
-        {"unknown field", [&](json& d) { def(d, 0)["frequency"] = 0.1; },
+        {"unknown field",
+         [&](json& d) { def(d, 0)["frequency"] = 0.1; },
          {n0 + ".frequency: unknown field"}},
-        {"space solid", [&](json& d) { def(d, 0)["space"] = "solid"; },
-         {n0 + ".space: 'solid' is not supported"}},
-        {"texCoord 2", [&](json& d) { def(d, 0)["texCoord"] = 2; },
+        {"space unknown",
+         [&](json& d) { def(d, 2)["space"] = "volume"; },
+         {"noises[2].space: 'volume' is not uv, surface, sliced or solid"}},
+        {"space not string",
+         [&](json& d) { def(d, 2)["space"] = 3; },
+         {"noises[2].space: expected a string"}},
+        {"uv field in surface space",
+         [&](json& d) { def(d, 0)["space"] = "surface"; },
+         {n0 + ".texCoord: applies only to uv space (space is surface)"}},
+        {"uvScale in solid space",
+         [&](json& d) { to3d(def(d, 1), "solid")["uvScale"] = 2; },
+         {n1 + ".uvScale: applies only to uv space (space is solid)"}},
+        {"coordinates in uv space",
+         [&](json& d) { def(d, 2)["coordinates"] = "world"; },
+         {"noises[2].coordinates: applies only to the surface, sliced and solid spaces"}},
+        {"scale in uv space",
+         [&](json& d) { def(d, 2)["scale"] = 2; },
+         {"noises[2].scale: applies only to the surface, sliced and solid spaces"}},
+        {"direction in uv space",
+         [&](json& d) {
+             def(d, 0)["direction"] = {1, 0, 0};
+         },
+         {n0 + ".direction: applies only to the surface, sliced and solid spaces"}},
+        {"coordinates unknown",
+         [&](json& d) { to3d(def(d, 2), "surface")["coordinates"] = "camera"; },
+         {"noises[2].coordinates: 'camera' is not object or world"}},
+        {"coordinates not string",
+         [&](json& d) { to3d(def(d, 2), "sliced")["coordinates"] = 0; },
+         {"noises[2].coordinates: expected a string"}},
+        {"scale zero",
+         [&](json& d) { to3d(def(d, 2), "surface")["scale"] = 0; },
+         {"noises[2].scale: must be finite and > 0"}},
+        {"scale negative",
+         [&](json& d) { to3d(def(d, 2), "solid")["scale"] = -4; },
+         {"noises[2].scale: must be finite and > 0"}},
+        {"scale string",
+         [&](json& d) { to3d(def(d, 2), "surface")["scale"] = "8"; },
+         {"noises[2].scale: expected a number"}},
+        {"direction missing",
+         [&](json& d) { to3d(def(d, 0), "surface"); },
+         {n0 + ".direction: missing (required by anisotropic noise in surface space: a vector "
+               "[x, y, z] or \"tangent\")"}},
+        {"direction missing sliced",
+         [&](json& d) { to3d(def(d, 0), "sliced").erase("w0"); },
+         {n0 + ".direction: missing (required by anisotropic noise in sliced space"}},
+        {"direction missing partial w0Range",
+         [&](json& d) { to3d(def(d, 1), "surface"); },
+         {n1 + ".direction: missing (required by bandlimited noise in surface space"}},
+        {"direction on isotropic",
+         [&](json& d) {
+             to3d(def(d, 2), "surface")["direction"] = {1, 0, 0};
+         },
+         {"noises[2].direction: not read by isotropic noise in surface space"}},
+        {"direction zero",
+         [&](json& d) {
+             to3d(def(d, 0), "surface")["direction"] = {0, 0, 0};
+         },
+         {n0 + ".direction: must not be zero"}},
+        {"direction two numbers",
+         [&](json& d) {
+             to3d(def(d, 0), "surface")["direction"] = {1, 0};
+         },
+         {n0 + ".direction: expected a vector [x, y, z] or \"tangent\""}},
+        {"direction element",
+         [&](json& d) {
+             to3d(def(d, 0), "surface")["direction"] = {1, "y", 0};
+         },
+         {n0 + ".direction[1]: expected a number"}},
+        {"direction unknown name",
+         [&](json& d) { to3d(def(d, 0), "surface")["direction"] = "normal"; },
+         {n0 + ".direction: 'normal' is not \"tangent\""}},
+        {"tangent on sliced",
+         [&](json& d) {
+             json& n = to3d(def(d, 0), "sliced");
+             n.erase("w0");
+             n["direction"] = "tangent";
+         },
+         {n0 + ".direction: \"tangent\" applies only to surface space"}},
+        {"w0 on sliced",
+         [&](json& d) {
+             to3d(def(d, 0), "sliced")["direction"] = {0, 1, 0};
+         },
+         {n0 + ".w0: not read in sliced space"}},
+        {"partial w0Range on solid",
+         [&](json& d) { to3d(def(d, 1), "solid"); },
+         {n1 + ".w0Range: solid noise draws its kernel directions over the whole sphere"}},
+        {"texCoord 2",
+         [&](json& d) { def(d, 0)["texCoord"] = 2; },
          {n0 + ".texCoord: must be an integer in [0, 1]"}},
-        {"uvScale zero", [&](json& d) { def(d, 1)["uvScale"] = 0.0; },
+        {"uvScale zero",
+         [&](json& d) { def(d, 1)["uvScale"] = 0.0; },
          {n1 + ".uvScale: must be finite and > 0"}},
-        {"uvScale element", [&](json& d) { def(d, 0)["uvScale"] = {1.0, -2.0}; },
+        {"uvScale element",
+         [&](json& d) {
+             def(d, 0)["uvScale"] = {1.0, -2.0};
+         },
          {n0 + ".uvScale[1]: must be finite and > 0"}},
-        {"uvScale shape", [&](json& d) { def(d, 0)["uvScale"] = {{"u", 1}}; },
+        {"uvScale shape",
+         [&](json& d) {
+             def(d, 0)["uvScale"] = {{"u", 1}};
+         },
          {n0 + ".uvScale: expected a number or an array [su, sv]"}},
-        {"uvTransform singular", [&](json& d) { def(d, 0)["uvTransform"] = {1, 2, 2, 4}; },
+        {"uvTransform singular",
+         [&](json& d) {
+             def(d, 0)["uvTransform"] = {1, 2, 2, 4};
+         },
          {n0 + ".uvTransform: is singular"}},
-        {"uvTransform length", [&](json& d) { def(d, 0)["uvTransform"] = {1, 0, 0, 1, 0}; },
+        {"uvTransform length",
+         [&](json& d) {
+             def(d, 0)["uvTransform"] = {1, 0, 0, 1, 0};
+         },
          {n0 + ".uvTransform: expected 4 or 6 numbers"}},
-        {"output not object", [&](json& d) { def(d, 0)["output"] = "colors"; },
+        {"output not object",
+         [&](json& d) { def(d, 0)["output"] = "colors"; },
          {n0 + ".output: expected an object"}},
-        {"output unknown kind", [&](json& d) { def(d, 0)["output"] = {{"gradient", {0, 1}}}; },
+        {"output unknown kind",
+         [&](json& d) {
+             def(d, 0)["output"] = {{"gradient", {0, 1}}};
+         },
          {n0 + ".output.gradient: unknown output kind"}},
-        {"output empty", [&](json& d) { def(d, 0)["output"] = json::object(); },
+        {"output empty",
+         [&](json& d) { def(d, 0)["output"] = json::object(); },
          {n0 + ".output: needs one of colors, ramp or range"}},
         {"output two kinds",
-         [&](json& d) { def(d, 2)["output"]["colors"] = {{0, 0, 0}, {1, 1, 1}}; },
+         [&](json& d) {
+             def(d, 2)["output"]["colors"] = {{0, 0, 0}, {1, 1, 1}};
+         },
          {"noises[2].output: has both"}},
-        {"colors channel", [&](json& d) { def(d, 0)["output"]["colors"][1][0] = 1.5; },
+        {"colors channel",
+         [&](json& d) { def(d, 0)["output"]["colors"][1][0] = 1.5; },
          {n0 + ".output.colors[1][0]: must be finite and in [0, 1]"}},
-        {"colors count", [&](json& d) { def(d, 0)["output"]["colors"] = {{0, 0, 0}}; },
+        {"colors count",
+         [&](json& d) {
+             def(d, 0)["output"]["colors"] = {{0, 0, 0}};
+         },
          {n0 + ".output.colors: expected two RGB colours"}},
-        {"colors rgba", [&](json& d) { def(d, 0)["output"]["colors"][0] = {0, 0, 0, 1}; },
+        {"colors rgba",
+         [&](json& d) {
+             def(d, 0)["output"]["colors"][0] = {0, 0, 0, 1};
+         },
          {n0 + ".output.colors[0]: expected an RGB colour"}},
-        {"ramp one stop", [&](json& d) { def(d, 1)["output"]["ramp"] = {{0.0, {0, 0, 0}}}; },
+        {"ramp one stop",
+         [&](json& d) {
+             def(d, 1)["output"]["ramp"] = {{0.0, {0, 0, 0}}};
+         },
          {n1 + ".output.ramp: expected at least two stops"}},
-        {"ramp decreasing", [&](json& d) { def(d, 1)["output"]["ramp"][2][0] = 0.25; },
+        {"ramp decreasing",
+         [&](json& d) { def(d, 1)["output"]["ramp"][2][0] = 0.25; },
          {n1 + ".output.ramp[2][0]: position 0.25 is below the previous stop's 0.5"}},
-        {"ramp stop shape", [&](json& d) { def(d, 1)["output"]["ramp"][1] = {0.5, 1, 0, 0}; },
+        {"ramp stop shape",
+         [&](json& d) {
+             def(d, 1)["output"]["ramp"][1] = {0.5, 1, 0, 0};
+         },
          {n1 + ".output.ramp[1]: expected a stop [t, [r, g, b]]"}},
-        {"ramp colour", [&](json& d) { def(d, 1)["output"]["ramp"][1][1][2] = -0.1; },
+        {"ramp colour",
+         [&](json& d) { def(d, 1)["output"]["ramp"][1][1][2] = -0.1; },
          {n1 + ".output.ramp[1][1][2]: must be finite and in [0, 1]"}},
-        {"range out of unit", [&](json& d) { def(d, 2)["output"]["range"] = {0.0, 2.0}; },
+        {"range out of unit",
+         [&](json& d) {
+             def(d, 2)["output"]["range"] = {0.0, 2.0};
+         },
          {"noises[2].output.range[1]: must be finite and in [0, 1]"}},
-        {"range length", [&](json& d) { def(d, 2)["output"]["range"] = {0.5}; },
+        {"range length",
+         [&](json& d) { def(d, 2)["output"]["range"] = {0.5}; },
          {"noises[2].output.range: expected an array [lo, hi]"}},
-        {"noises not array", [&](json& d) { d["extensions"][kExt]["noises"] = {{"a", 1}}; },
+        {"noises not array",
+         [&](json& d) {
+             d["extensions"][kExt]["noises"] = {{"a", 1}};
+         },
          {"extensions.GABORTRACE_gabor_noise.noises: expected an array"}},
-        {"definition not object", [&](json& d) { def(d, 1) = 5; },
-         {n1 + ": expected an object"}},
-        {"extension unknown key", [&](json& d) { d["extensions"][kExt]["procedurals"] = {}; },
+        {"definition not object", [&](json& d) { def(d, 1) = 5; }, {n1 + ": expected an object"}},
+        {"extension unknown key",
+         [&](json& d) { d["extensions"][kExt]["procedurals"] = {}; },
          {"extensions.GABORTRACE_gabor_noise.procedurals: unknown field"}},
     };
     for (const BadCase& c : cases) {
         SCOPED_TRACE(c.name);
         GltfBuilder b = noiseQuad();
         c.edit(b.doc);
-        expectError(b.writeGltf(test::freshTestDir(), "bad"), c.fragments);
+        expectLoadError(b.writeGltf(test::freshTestDir(), "bad"), c.fragments);
     }
 }
 
@@ -523,12 +747,13 @@ TEST(NoiseExtension, NonFiniteNumbersInTheFileAreRefused) {
     ASSERT_NE(at, std::string::npos);
     text.replace(at, 9, "1e999");
     test::writeText(file, text);
-    expectError(file, {"1e999"});
+    expectLoadError(file, {"1e999"});
 }
 
 TEST(NoiseExtension, BadReferencesNameTheField) {
-    const std::string bc = "materials[0].pbrMetallicRoughness.baseColorTexture.extensions."
-                           "GABORTRACE_gabor_noise";
+    const std::string bc =
+        "materials[0].pbrMetallicRoughness.baseColorTexture.extensions."
+        "GABORTRACE_gabor_noise";
     const std::vector<BadCase> cases = {
         {"index out of range",
          [&](json& d) {
@@ -571,9 +796,7 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
          },
          {"materials[1].extensions.GABORTRACE_gabor_noise.emissiveTexture: unknown field"}},
         {"material-level out of range",
-         [&](json& d) {
-             d["materials"][1]["extensions"][kExt]["baseColorTexture"]["noise"] = 7;
-         },
+         [&](json& d) { d["materials"][1]["extensions"][kExt]["baseColorTexture"]["noise"] = 7; },
          {"materials[1].extensions.GABORTRACE_gabor_noise.baseColorTexture.noise: index 7 out of "
           "range"}},
         {"both places",
@@ -587,7 +810,7 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
         SCOPED_TRACE(c.name);
         GltfBuilder b = noiseQuad();
         c.edit(b.doc);
-        expectError(b.writeGltf(test::freshTestDir(), "bad"), c.fragments);
+        expectLoadError(b.writeGltf(test::freshTestDir(), "bad"), c.fragments);
     }
 }
 
@@ -606,7 +829,8 @@ TEST(NoiseExtension, MaterialsReadTheNoiseTexel) {
         sp.uv[0] = {u, 1.0f - 0.7f * u};
         const ShadingInputs a = analytic.evaluate(sp);
         const glm::vec3 texel = s.noises[0].evaluate(sp.uv[0], zero, TextureFilter::None, 0.5f);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.baseColor[c], texel[c], 1e-6f);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(a.baseColor[c], texel[c], 1e-6f);
         // metallicRoughnessTexture: the range noise's grey texel scales both factors (1, 1).
         const float grey = s.noises[2].evaluate(sp.uv[0], zero, TextureFilter::None, 0.5f).g;
         EXPECT_NEAR(a.roughness, grey, 1e-6f);
@@ -622,7 +846,8 @@ TEST(NoiseExtension, MaterialsReadTheNoiseTexel) {
         sp.material = 1;
         const ShadingInputs p = analytic.evaluate(sp);
         const glm::vec3 ramp = s.noises[1].evaluate(sp.uv[0], zero, TextureFilter::None, 0.5f);
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.baseColor[c], ramp[c], 1e-6f);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(p.baseColor[c], ramp[c], 1e-6f);
         EXPECT_EQ(p.metallic, 0.0f);
     }
 }
@@ -647,13 +872,15 @@ TEST(NoiseExtension, ExampleSceneLoads) {
 // and the gltf-validator package (on NODE_PATH) are there, skips otherwise.
 TEST(NoiseExtension, ExampleScenePassesTheKhronosValidator) {
     if (std::system("command -v node > /dev/null 2>&1") != 0) GTEST_SKIP() << "no node";
-    const std::string command = "node " GABORTRACE_SOURCE_DIR "/tests/renderer/validate_gltf.js "
-                                GABORTRACE_SOURCE_DIR "/scenes/noise-example.gltf 2>&1";
+    const std::string command =
+        "node " GABORTRACE_SOURCE_DIR "/tests/renderer/validate_gltf.js " GABORTRACE_SOURCE_DIR
+        "/scenes/noise-example.gltf 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     ASSERT_NE(pipe, nullptr);
     std::string output;
     char buffer[512];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    while (std::fgets(buffer, sizeof buffer, pipe))
+        output += buffer;
     const int status = ::pclose(pipe);
     ASSERT_TRUE(WIFEXITED(status)) << output;
     if (WEXITSTATUS(status) == 77) GTEST_SKIP() << output;

@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "expect_scene_error.h"
 #include "gabortrace/gltf_loader.h"
 #include "gabortrace/overlay.h"
 #include "gltf_test_builder.h"
+#include "noise_test_scenes.h"
 
 namespace gabortrace {
 namespace {
@@ -17,24 +19,12 @@ namespace {
 using nlohmann::json;
 using test::GltfBuilder;
 
-constexpr const char* kGreyPng =
-    "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAIAAACQd1PeAAAADElEQVR42mPYs2cPAARsAjVd"
-    "Ee8gAAAAAElFTkSuQmCC";
+using test::kGreyPng;
 
 // Two quads with TEXCOORD_0: "Ground" (with an image base colour texture) and "Metal".
 std::filesystem::path twoMaterialScene(const std::filesystem::path& dir) {
     GltfBuilder b;
-    const int pos = b.addFloats({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, "VEC3", 3);
-    const int nrm = b.addFloats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3", 3);
-    const int uv = b.addFloats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2", 2);
-    const int idx = b.addIndices({0, 1, 2, 0, 2, 3});
-    const json attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}};
-    b.addMesh({{"attributes", attributes}, {"indices", idx}, {"material", 0}});
-    b.addMesh({{"attributes", attributes}, {"indices", idx}, {"material", 1}});
-    b.addNode({{"mesh", 0}});
-    b.addNode({{"mesh", 1}, {"translation", {2, 0, 0}}});
-    b.doc["scenes"] = {{{"nodes", {0, 1}}}};
-    b.doc["scene"] = 0;
+    test::addTwoQuads(b);
     b.doc["images"] = {{{"uri", kGreyPng}}};
     b.doc["textures"] = {{{"source", 0}}};
     b.doc["materials"] = {
@@ -103,10 +93,10 @@ TEST(NoiseOverlay, NoisesFollowTheFilesOwnAndANameSelectsEveryMaterialOfThatName
     ASSERT_GT(own, 0u);
     scene.materials[2].name = scene.materials[0].name;
     const int boxBefore = scene.materials[1].baseColorTexture.noise;
-    const json overlay = {{"noises", {isotropic(0.1)}},
-                          {"materials",
-                           {{{"material", scene.materials[0].name},
-                             {"metallicRoughnessTexture", {{"noise", 0}}}}}}};
+    const json overlay = {
+        {"noises", {isotropic(0.1)}},
+        {"materials",
+         {{{"material", scene.materials[0].name}, {"metallicRoughnessTexture", {{"noise", 0}}}}}}};
     const NoiseOverlay o = NoiseOverlay::load(writeOverlay(dir, overlay));
     EXPECT_EQ(o.noiseCount(), 1u);
     o.apply(scene);
@@ -117,7 +107,7 @@ TEST(NoiseOverlay, NoisesFollowTheFilesOwnAndANameSelectsEveryMaterialOfThatName
     EXPECT_EQ(scene.materials[1].baseColorTexture.noise, boxBefore);  // not selected
 }
 
-TEST(NoiseOverlay, WarnsWhereTheMeshHasNoUvSet) {
+TEST(NoiseOverlay, UvNoiseOnAMeshWithoutUvIsAnErrorAndLeavesTheSceneAlone) {
     const auto dir = test::freshTestDir();
     GltfBuilder b = GltfBuilder::triangle();  // no TEXCOORD_0
     b.doc["materials"] = {{{"name", "Plain"}}};
@@ -127,10 +117,25 @@ TEST(NoiseOverlay, WarnsWhereTheMeshHasNoUvSet) {
     const auto file = writeOverlay(
         dir, {{"noises", {anisotropic()}},
               {"materials", {{{"material", "Plain"}, {"baseColorTexture", {{"noise", 0}}}}}}});
-    applyNoiseOverlay(scene, file);
-    ASSERT_EQ(scene.warnings.size(), 1u);
-    EXPECT_EQ(scene.warnings[0].rfind(file.string() + ": ", 0), 0u) << scene.warnings[0];
-    EXPECT_NE(scene.warnings[0].find("TEXCOORD_0"), std::string::npos) << scene.warnings[0];
+    test::expectSceneError([&] { applyNoiseOverlay(scene, file); }, file,
+                           {"noises[0]: noise on material 'Plain' (materials[0].baseColorTexture) "
+                            "reads TEXCOORD_0, which mesh"});
+    EXPECT_TRUE(scene.noises.empty());
+    EXPECT_EQ(scene.materials[0].baseColorTexture.noise, -1);
+    // Surface noise needs no uv: the same overlay in surface space applies.
+    json surface = anisotropic();
+    surface.erase("uvScale");
+    surface["space"] = "surface";
+    surface["direction"] = {1, 0, 0};
+    applyNoiseOverlay(
+        scene, writeOverlay(
+                   dir,
+                   {{"noises", {surface}},
+                    {"materials", {{{"material", "Plain"}, {"baseColorTexture", {{"noise", 0}}}}}}},
+                   "surface.json"));
+    ASSERT_EQ(scene.noises.size(), 1u);
+    EXPECT_EQ(scene.noises[0].space(), NoiseSpace::Surface);
+    EXPECT_EQ(scene.materials[0].baseColorTexture.noise, 0);
 }
 
 // `text` written as the overlay and applied to the two-material scene must fail with one line
@@ -141,18 +146,7 @@ void expectOverlayError(const std::string& text, const std::vector<std::string>&
     const Scene before = scene;
     const auto file = dir / "bad.json";
     test::writeText(file, text);
-    try {
-        applyNoiseOverlay(scene, file);
-        ADD_FAILURE() << "applied without error";
-    } catch (const SceneError& e) {
-        const std::string what = e.what();
-        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-        EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
-        for (const std::string& f : fragments)
-            EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "threw something other than SceneError: " << e.what();
-    }
+    test::expectSceneError([&] { applyNoiseOverlay(scene, file); }, file, fragments);
     EXPECT_EQ(scene.noises.size(), before.noises.size());
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         EXPECT_EQ(scene.materials[i].baseColorTexture.noise,

@@ -1,6 +1,6 @@
 // Gabor noise as a material texture (the GABORTRACE_gabor_noise glTF extension, docs/gltf-
-// extension.md): a validated noise definition, the map from a mesh's uv to noise space, and
-// the mapping of the noise value to the linear RGB texel that stands in for an image's.
+// extension.md): a validated noise definition, where it lives (uv, or the 3D point on the
+// surface: docs/surface-noise.md), and the mapping of the noise value to a linear RGB texel.
 #pragma once
 
 #include <optional>
@@ -15,6 +15,8 @@
 
 #include "gabor/noise.h"
 #include "gabor/params.h"
+#include "gabor/solid_noise.h"
+#include "gabor/surface_noise.h"
 #include "gabortrace/color_ramp.h"
 
 namespace gabortrace {
@@ -26,9 +28,27 @@ enum class TextureFilter { None, Analytic };
 std::string_view toString(TextureFilter filter);
 std::optional<TextureFilter> parseTextureFilter(std::string_view name);
 
-// Where the noise is evaluated. Only the mesh's texture coordinates today; surface, sliced and
-// solid noise (gabor/surface_noise.h, solid_noise.h) will join as further values.
-enum class NoiseSpace { Uv };
+// Where the noise is evaluated: the mesh's texture coordinates (2D noise), or the 3D shading
+// point, which needs no uv: surface noise (gabor::SurfaceNoise, Lagae et al. 2009), sliced
+// solid noise (gabor::SolidNoise::evaluateSliced, Lagae & Drettakis 2011) or plain solid noise
+// at the point (gabor::SolidNoise::evaluate, never filtered: a volume has no footprint plane).
+enum class NoiseSpace { Uv, Surface, Sliced, Solid };
+// The 3D spaces' coordinate system: the mesh's own (the pattern moves with the object) or the
+// world's (objects move through a fixed pattern).
+enum class NoiseCoordinates { Object, World };
+// Where oriented kernels take their direction from in the 3D spaces.
+enum class NoiseDirection {
+    None,      // not read: isotropic noise, band-limited noise over the whole w0 circle
+    Constant,  // NoiseDefinition::direction, in the noise's coordinates
+    Tangent,   // the mesh's TANGENT attribute (surface space only)
+};
+
+std::string_view toString(NoiseSpace space);
+std::string_view toString(NoiseCoordinates coordinates);
+// True for the spaces evaluated from the 3D point.
+inline bool isVolumetric(NoiseSpace space) {
+    return space != NoiseSpace::Uv;
+}
 
 // From the noise value to the texel. Each kind reads the normalised value
 // t = clamp(0.5 + 0.5 N / (3 sigma), 0, 1), sigma the unfiltered noise's standard deviation,
@@ -60,12 +80,35 @@ struct NoiseDefinition {
     // uv -> noise units, affine, for column vectors (u, v, 1): the definition's uvScale after
     // its uvTransform.
     glm::mat3 uvToNoise{1.0f};
+    // The 3D spaces: noise point = scale * (point in `coordinates`).
+    NoiseCoordinates coordinates = NoiseCoordinates::Object;
+    float scale = 1.0f;  // noise units per object or world unit
+    NoiseDirection directionSource = NoiseDirection::None;
+    glm::vec3 direction{0.0f};  // NoiseDirection::Constant, in `coordinates`
     NoiseOutput output;
 };
 
+// True when kernels of this definition are oriented by a direction (anisotropic noise, and
+// band-limited noise with a partial w0 range, in surface space; anisotropic noise in the sliced
+// and solid spaces, whose kernels all point along one 3D direction).
+bool needsDirection(const NoiseDefinition& definition);
+
+// The shading point a 3D-space noise reads, already in the definition's coordinates (object or
+// world) but not yet scaled to noise units. dpdx, dpdy are the point's screen derivatives
+// (ray differentials; zero = unfiltered). normal: the front-side shading normal (any length);
+// tangent: the mesh's TANGENT there (zero when it has none).
+struct NoiseGeometry {
+    glm::vec3 p{0.0f};
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};
+    glm::vec3 tangent{0.0f};
+    glm::vec3 dpdx{0.0f}, dpdy{0.0f};
+};
+
 // Empty when valid; otherwise one line naming the field (as the extension spells it) and
-// what is wrong: the noise parameters through gabor::validateParams, texCoord, a finite and
-// invertible uvToNoise, output colours and range values finite and in [0, 1], a ramp of at
+// what is wrong: the noise parameters through gabor::validateParams (and
+// gabor::validateSolidParams for the sliced and solid spaces), texCoord, a finite and
+// invertible uvToNoise, a finite scale > 0, a finite non-zero direction where one is read (and
+// none where none is), output colours and range values finite and in [0, 1], a ramp of at
 // least two stops with non-decreasing positions in [0, 1].
 std::string validateNoiseDefinition(const NoiseDefinition& definition);
 
@@ -75,9 +118,12 @@ public:
     explicit NoiseTexture(NoiseDefinition definition);
 
     const NoiseDefinition& definition() const { return definition_; }
+    NoiseSpace space() const { return definition_.space; }
+    // The 2D noise of the parameters (what uv space evaluates; its radius() is every space's r).
     const gabor::GaborNoise& noise() const { return noise_; }
-    // Standard deviation of the unfiltered noise (gabor::analyticVariance): the 3-sigma
-    // normalisation keeps using it under filtering, so a large footprint fades to the mean.
+    // Standard deviation of the unfiltered noise in its space (gabor::analyticVariance,
+    // analyticSurfaceVariance or analyticSolidVariance): the 3-sigma normalisation keeps using
+    // it under filtering, so a large footprint fades to the mean.
     double sigma() const { return sigma_; }
 
     glm::vec2 noisePoint(glm::vec2 uv) const;
@@ -90,6 +136,18 @@ public:
     // Non-finite uv gives the mean, 0.
     float value(glm::vec2 uv, const glm::mat2& uvJacobian, TextureFilter filter,
                 float sigmaPixels) const;
+    // The 3D spaces. The noise value N at g (NoiseGeometry: object or world coordinates, as the
+    // definition says), scaled to noise units; Analytic filtering convolves it with the pixel
+    // filter mapped by the tangent-plane Jacobian of (dpdx, dpdy) (surface and sliced spaces;
+    // solid space is never filtered). A bad point (non-finite, zero normal, missing or
+    // normal-parallel direction) gives the mean 0.
+    float value(const NoiseGeometry& g, TextureFilter filter, float sigmaPixels) const;
+    // The gabor::SurfacePoint that value(g, ...) evaluates (noise units).
+    gabor::SurfacePoint surfacePoint(const NoiseGeometry& g) const;
+    // M = [dpdx.t dpdy.t; dpdx.b dpdy.b] in noise units, (t, b) = gabor::tangentFrame(n): the
+    // footprint in the tangent plane (what the footprint AOV measures for the 3D spaces).
+    glm::mat2 tangentJacobian(const NoiseGeometry& g) const;
+
     // t = clamp(0.5 + 0.5 N / (3 sigma), 0, 1).
     float normalize(float noiseValue) const;
     // The linear RGB texel at normalised value t (NoiseOutput).
@@ -98,10 +156,13 @@ public:
     // map(normalize(value(...))): what a material reads in place of an image texel.
     glm::vec3 evaluate(glm::vec2 uv, const glm::mat2& uvJacobian, TextureFilter filter,
                        float sigmaPixels) const;
+    glm::vec3 evaluate(const NoiseGeometry& g, TextureFilter filter, float sigmaPixels) const;
 
 private:
     NoiseDefinition definition_;
     gabor::GaborNoise noise_;
+    std::optional<gabor::SurfaceNoise> surface_;  // surface space
+    std::optional<gabor::SolidNoise> solid_;      // sliced and solid spaces
     std::optional<ColorRamp> ramp_;
     double sigma_ = 1.0;
     float inverseThreeSigma_ = 1.0f;

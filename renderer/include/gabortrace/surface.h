@@ -19,6 +19,8 @@
 
 namespace gabortrace {
 
+struct TextureContext;  // ray_differentials.h
+
 struct SurfacePoint {
     glm::vec3 position{0.0f};
     glm::vec3 geometricNormal{0.0f, 0.0f, 1.0f};  // unit, facing the incoming ray
@@ -30,6 +32,13 @@ struct SurfacePoint {
     glm::vec4 tangent{0.0f};  // world xyz + handedness; zero when the mesh has none
     // From TEXCOORD_0, filled only where a normal map has no tangents to go with it.
     glm::vec3 dpdu{0.0f}, dpdv{0.0f};
+    // Screen derivatives of position (world units per pixel) from ray differentials; zero =
+    // unfiltered lookups. What noise in the 3D spaces (NoiseSpace) filters with.
+    glm::vec3 dpdx{0.0f}, dpdy{0.0f};
+    // The hit in its mesh's own coordinates, and the linear map taking world vectors there
+    // (the inverse of the instance's 3x3): noise in object coordinates sticks to the object.
+    glm::vec3 objectPosition{0.0f};
+    glm::mat3 worldToObject{1.0f};
     bool frontFacing = true;  // the ray hit the side the file's normals point to
     int material = -1;
     std::uint32_t instance = 0, primitive = 0;
@@ -55,9 +64,14 @@ public:
 private:
     const Scene& scene_;
     std::vector<glm::mat3> normalToWorld_;  // inverse transpose of each instance's 3x3
+    std::vector<glm::mat3> worldToObject_;  // inverse of each instance's 3x3
     std::vector<float> handedness_;         // sign of each instance's determinant
     std::vector<std::uint8_t> needsDpdu_;   // per mesh: normal-mapped without tangents
 };
+
+// Copies what texture lookups need from the ray differentials at sp (uv Jacobians, dp/dx,
+// dp/dy) into sp.
+void applyDifferentials(const TextureContext& context, SurfacePoint& sp);
 
 // The origin of a ray leaving `p` toward `direction`, pushed off the surface along the
 // geometric normal by an amount that grows with the coordinates (float spacing).

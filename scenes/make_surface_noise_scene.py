@@ -1,0 +1,209 @@
+#!/usr/bin/env python3
+"""Writes scenes/surface-noise.gltf: UV-mapped against surface Gabor noise, after Figure 4 of
+Lagae et al. 2009 (mapped left, surface right).
+
+Two columns of the same three meshes, a sphere, a torus and a cube:
+  - left: the meshes WITH TEXCOORD_0 and isotropic noise in uv space. The uv parameterisation
+    shows: the sphere's pattern pinches at its pole and breaks along its u = 0 seam (turned
+    toward the camera), the torus' pattern stretches around the ring, and every cube face
+    carries the same uv square, so the pattern repeats and jumps at every edge;
+  - right: the same meshes WITHOUT any TEXCOORD, with noise evaluated from the 3D point
+    (docs/surface-noise.md): surface noise on the sphere and the torus (no pole, no seam),
+    sliced solid noise on the cube, which is the one of the two that is continuous across
+    creases (surface noise shows each face's own tangent-plane pattern there).
+The two columns use the same noise density: noise units per metre on the surface, so the
+patterns have the same scale where the uv map does not stretch. A UV-less ground with faint
+world-space surface noise runs to the horizon, so filtering toward grazing angles shows (also
+at the spheres' and the torus' silhouettes). Lit by a sun (KHR_lights_punctual) and the
+default sky (scenes/sky.hdr).
+
+Standard library only; the output is deterministic (same bytes on every run).
+Usage: python3 scenes/make_surface_noise_scene.py [output folder, default: this script's folder]
+"""
+
+import base64
+import json
+import math
+import os
+import struct
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ left in scenes/ by the import below
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_default_scene import (box, quaternion_about, quaternion_from_minus_z_to,  # noqa: E402
+                                rounded, torus, uv_sphere)
+
+EXTENSION = "GABORTRACE_gabor_noise"
+
+# Noise units per metre on every object, and the look shared by both columns.
+DENSITY = 64.0
+SPHERE_RADIUS = 0.42
+TORUS_MAJOR, TORUS_MINOR = 0.34, 0.15
+CUBE_HALF = 0.32
+COLORS = [[0.04, 0.05, 0.12], [0.95, 0.72, 0.38]]
+COMMON = {"type": "isotropic", "a": 0.035, "F0": 0.1, "impulses": 32, "seed": 3,
+          "output": {"colors": COLORS}}
+
+
+def noise(name, **fields):
+    n = {"name": name}
+    n.update(COMMON)
+    n.update(fields)
+    return n
+
+
+NOISES = [
+    # uv space: noise units per uv unit = DENSITY times the metres one uv unit spans.
+    noise("sphere, uv", uvScale=[round(DENSITY * 2.0 * math.pi * SPHERE_RADIUS, 4),
+                                 round(DENSITY * math.pi * SPHERE_RADIUS, 4)]),
+    noise("torus, uv", uvScale=[round(DENSITY * 2.0 * math.pi * TORUS_MAJOR, 4),
+                                round(DENSITY * 2.0 * math.pi * TORUS_MINOR, 4)]),
+    noise("cube, uv", uvScale=round(DENSITY * 2.0 * CUBE_HALF, 4)),
+    # The 3D spaces, in object coordinates (the pattern moves with the mesh).
+    noise("sphere, surface", space="surface", coordinates="object", scale=DENSITY),
+    noise("torus, surface", space="surface", coordinates="object", scale=DENSITY),
+    noise("cube, sliced", space="sliced", coordinates="object", scale=DENSITY),
+    # The ground: world coordinates, faint, coarser.
+    {"name": "ground", "type": "isotropic", "a": 0.05, "F0": 0.0625, "impulses": 16, "seed": 8,
+     "space": "surface", "coordinates": "world", "scale": 12.0,
+     "output": {"colors": [[0.18, 0.18, 0.17], [0.36, 0.35, 0.33]]}},
+]
+
+
+class Builder:
+    """Meshes in one buffer, with or without TEXCOORD_0."""
+
+    def __init__(self):
+        self.blob = bytearray()
+        self.views, self.accessors, self.meshes = [], [], []
+
+    def _view(self, data, target):
+        while len(self.blob) % 4:
+            self.blob.append(0)
+        self.views.append({"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data),
+                           "target": target})
+        self.blob += data
+        return len(self.views) - 1
+
+    def _floats(self, rows, kind, bounds=False):
+        width = len(rows[0])
+        data = b"".join(struct.pack("<%df" % width, *r) for r in rows)
+        acc = {"bufferView": self._view(data, 34962), "componentType": 5126,
+               "count": len(rows), "type": kind}
+        if bounds:  # min/max of the stored float32 values, as the validator checks them
+            stored = [struct.unpack("<%df" % width, struct.pack("<%df" % width, *r)) for r in rows]
+            acc["min"] = [min(r[k] for r in stored) for k in range(width)]
+            acc["max"] = [max(r[k] for r in stored) for k in range(width)]
+        self.accessors.append(acc)
+        return len(self.accessors) - 1
+
+    def _indices(self, idx):
+        big = max(idx) > 65535
+        data = struct.pack("<%d%s" % (len(idx), "I" if big else "H"), *idx)
+        self.accessors.append({"bufferView": self._view(data, 34963),
+                               "componentType": 5125 if big else 5123,
+                               "count": len(idx), "type": "SCALAR"})
+        return len(self.accessors) - 1
+
+    def mesh(self, name, geometry, material, with_uv):
+        pos, nrm, uv, idx = geometry
+        nrm = [tuple(c / math.sqrt(sum(x * x for x in n)) for c in n) for n in nrm]
+        attributes = {"POSITION": self._floats(pos, "VEC3", bounds=True),
+                      "NORMAL": self._floats(nrm, "VEC3")}
+        if with_uv:
+            attributes["TEXCOORD_0"] = self._floats(uv, "VEC2")
+        self.meshes.append({"name": name, "primitives": [
+            {"attributes": attributes, "indices": self._indices(idx), "material": material,
+             "mode": 4}]})
+        return len(self.meshes) - 1
+
+
+def ground(half):
+    """A square in y = 0 facing +Y, no uv (the geometry helpers' 4-tuple with uv unused)."""
+    pos = [(-half, 0.0, -half), (half, 0.0, -half), (half, 0.0, half), (-half, 0.0, half)]
+    return pos, [(0.0, 1.0, 0.0)] * 4, [(0.0, 0.0)] * 4, [0, 2, 1, 0, 3, 2]
+
+
+def noise_material(name, index, roughness=0.55):
+    return {"name": name,
+            "pbrMetallicRoughness": {"metallicFactor": 0.0, "roughnessFactor": roughness},
+            "extensions": {EXTENSION: {"baseColorTexture": {"noise": index}}}}
+
+
+def build_gltf():
+    b = Builder()
+    materials = [noise_material(n["name"], i, 0.9 if n["name"] == "ground" else 0.55)
+                 for i, n in enumerate(NOISES)]
+    shapes = [("sphere", uv_sphere(SPHERE_RADIUS, 64, 32)),
+              ("torus", torus(TORUS_MAJOR, TORUS_MINOR, 64, 24)),
+              ("cube", box(CUBE_HALF))]
+    mapped = [b.mesh(name + " (uv)", g, k, True) for k, (name, g) in enumerate(shapes)]
+    bare = [b.mesh(name + " (no uv)", g, 3 + k, False) for k, (name, g) in enumerate(shapes)]
+    floor = b.mesh("ground (no uv)", ground(40.0), 6, False)
+
+    # Rows from the back: sphere, torus, cube. Each row: mapped at x < 0, surface at x > 0.
+    rows = [(-1.3, SPHERE_RADIUS), (0.0, TORUS_MINOR), (1.3, CUBE_HALF)]
+    # The uv sphere's u = 0 seam lies along +X; turn it toward the camera's side of the
+    # sphere, and tilt the poles toward the camera so the top pole shows.
+    sphere_turn = quaternion_about((0.0, 1.0, 0.0), math.radians(-60.0))
+    # The torus stands tilted, so its inner side and its silhouettes are in view.
+    torus_turn = quaternion_about((1.0, 0.0, 0.0), math.radians(35.0))
+    cube_turn = quaternion_about((0.0, 1.0, 0.0), math.radians(35.0))
+    turns = [sphere_turn, torus_turn, cube_turn]
+    lifts = [SPHERE_RADIUS, TORUS_MAJOR * math.sin(math.radians(35.0)) + TORUS_MINOR, CUBE_HALF]
+    nodes = []
+    for k, (name, _) in enumerate(shapes):
+        z = rows[k][0]
+        for side, mesh in ((-1.0, mapped[k]), (1.0, bare[k])):
+            nodes.append({"name": "%s %s" % (name, "mapped" if side < 0 else "surface"),
+                          "mesh": mesh, "translation": rounded([0.66 * side, lifts[k], z]),
+                          "rotation": rounded(turns[k])})
+    nodes.append({"name": "ground", "mesh": floor})
+    eye = (0.0, 3.3, 3.4)
+    target = (0.0, 0.15, -0.15)
+    view = [t - e for t, e in zip(target, eye)]
+    length = math.sqrt(sum(c * c for c in view))
+    nodes.append({"name": "camera", "camera": 0, "translation": list(eye),
+                  "rotation": rounded(quaternion_from_minus_z_to([c / length for c in view]))})
+    sun_toward = (-0.45, 0.75, 0.6)
+    sun = [c / math.sqrt(sum(x * x for x in sun_toward)) for c in sun_toward]
+    nodes.append({"name": "sun",
+                  "rotation": rounded(quaternion_from_minus_z_to([-c for c in sun])),
+                  "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    gltf = {
+        "asset": {"version": "2.0", "generator": "gabortrace scenes/make_surface_noise_scene.py",
+                  "copyright": "gabortrace project; CC0"},
+        "extensionsUsed": ["KHR_lights_punctual", EXTENSION],
+        "extensions": {
+            "KHR_lights_punctual": {"lights": [
+                {"name": "sun", "type": "directional", "color": [1.0, 0.96, 0.9],
+                 "intensity": 3.5}]},
+            EXTENSION: {"noises": NOISES},
+        },
+        "extras": {"gabortrace": {"environment": "sky.hdr"}},
+        "scene": 0,
+        "scenes": [{"name": "uv-mapped (left) against surface noise (right)",
+                    "nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "cameras": [{"name": "main", "type": "perspective", "perspective": {
+            "yfov": round(math.radians(40.0), 6), "aspectRatio": round(4.0 / 3.0, 6),
+            "znear": 0.05}}],
+        "meshes": b.meshes,
+        "materials": materials,
+        "accessors": b.accessors,
+        "bufferViews": b.views,
+        "buffers": [{"byteLength": len(b.blob), "uri": "data:application/octet-stream;base64," +
+                     base64.b64encode(bytes(b.blob)).decode("ascii")}],
+    }
+    return json.dumps(gltf, indent=1) + "\n"
+
+
+def main():
+    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+    with open(os.path.join(folder, "surface-noise.gltf"), "w", encoding="ascii",
+              newline="\n") as f:
+        f.write(build_gltf())
+
+
+if __name__ == "__main__":
+    main()
