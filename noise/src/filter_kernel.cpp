@@ -147,7 +147,6 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     if (S[0][0] == 0.0 && S[1][1] == 0.0) {  // S is positive semi-definite: S = 0
         mode_ = Mode::Unfiltered;
         halfExtent_ = glm::dvec2(noise.radius());
-        supportRadius2_ = halfExtent_.x * halfExtent_.x;
         return;
     }
 
@@ -197,10 +196,9 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
         halfExtent_ = glm::dvec2(0.0);
         return;
     }
-    const double mid = 0.5 * (pxx + pyy), half = 0.5 * (pxx - pyy);
-    const double spread = std::sqrt(half * half + pxy * pxy);
-    supportRadius2_ = support_ * (mid + spread);
-    supportAxisRatio2_ = std::max(mid - spread, 0.0) / (mid + spread);
+    pxx_ = pxx;
+    pyy_ = pyy;
+    pxy_ = pxy;
 
     const double fMax = p.type == NoiseType::BandLimited ? std::max(p.F0Min, p.F0Max) : p.F0;
     exponentScale_ = kPi * fMax * fMax *
@@ -228,12 +226,26 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     }
 }
 
+double FootprintFilter::supportRadius2() const {
+    if (mode_ == Mode::Unfiltered) return halfExtent_.x * halfExtent_.x;
+    if (mode_ != Mode::Filtered) return 0.0;
+    const double mid = 0.5 * (pxx_ + pyy_), half = 0.5 * (pxx_ - pyy_);
+    return support_ * (mid + std::sqrt(half * half + pxy_ * pxy_));
+}
+
+double FootprintFilter::supportAxisRatio2() const {
+    if (mode_ != Mode::Filtered) return 1.0;
+    const double mid = 0.5 * (pxx_ + pyy_), half = 0.5 * (pxx_ - pyy_);
+    const double spread = std::sqrt(half * half + pxy_ * pxy_);
+    return std::max(mid - spread, 0.0) / (mid + spread);
+}
+
 double FootprintFilter::supportRadius() const {
-    return std::sqrt(supportRadius2_);
+    return std::sqrt(supportRadius2());
 }
 
 double FootprintFilter::supportAxisRatio() const {
-    return std::sqrt(supportAxisRatio2_);
+    return std::sqrt(supportAxisRatio2());
 }
 
 double FootprintFilter::maxAmplitudeRatio() const {

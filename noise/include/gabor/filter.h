@@ -76,11 +76,11 @@ public:
     // Largest semi-axis of the support ellipse: a circle of this radius around the point holds
     // every impulse that counts.
     double supportRadius() const;
-    double supportRadius2() const { return supportRadius2_; }
+    double supportRadius2() const;
     // Smallest over largest semi-axis of the support ellipse (1 for a round footprint), and
     // its square.
     double supportAxisRatio() const;
-    double supportAxisRatio2() const { return supportAxisRatio2_; }
+    double supportAxisRatio2() const;
     // Smallest exponent pi F^T M F of K'/K over every kernel the noise can draw, and
     // |F|max^2 (|pi Mxx| + 2 |pi Mxy| + |pi Myy|), the scale of that form's float rounding (the
     // SIMD path's pre-cuts are made conservative by it).
@@ -121,8 +121,8 @@ private:
     double exponentScale_ = 0.0;
     double logMaxAmplitudeRatio_ = 0.0;
     glm::dvec2 halfExtent_{0.0};
-    double supportRadius2_ = 0.0;
-    double supportAxisRatio2_ = 1.0;
+    // P = Q^-1 (its semi-axes and the radius follow on demand, off the per-point set-up).
+    double pxx_ = 0.0, pyy_ = 0.0, pxy_ = 0.0;
     // Support ellipse d^T Q d <= support_, for the row extents.
     double sQxx_ = 0.0, sQxy_ = 0.0, sDetQ_ = 0.0, support_ = 0.0;
 };
