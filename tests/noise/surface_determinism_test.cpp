@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -42,53 +43,26 @@ std::vector<Query> queries(int n, double r, unsigned seed) {
     return out;
 }
 
-// The worst |evaluator - reference| / sigma of the scalar and the fast evaluator over 40 queries:
-// the reference sums kernel(imp, q) in double over the impulses cellImpulses() lists within r of
-// the point; at(q) is what the evaluators take (the SurfacePoint, or its position).
-template <class Noise, class Kernel, class At>
-double worstAgainstCellSum(const Noise& noise, double sigma, unsigned seed, Kernel&& kernel,
-                           At&& at) {
-    const double r = noise.radius();
-    double worst = 0.0;
-    for (const Query& q : queries(40, r, seed)) {
-        const glm::dvec3 x(q.s.p);
-        double reference = 0.0;
-        for (const Impulse3D& imp : impulsesAround(noise, x, 1)) {
-            if (glm::length(x - imp.position) < r) reference += kernel(imp, q);
-        }
-        worst = std::max(worst, std::abs(noise.evaluateScalar(at(q)) - reference) / sigma);
-        worst = std::max(worst, std::abs(noise.evaluate(at(q)) - reference) / sigma);
-    }
-    return worst;
-}
-
 // The scalar and fast evaluators against sum over the impulses cellImpulses() lists within r of
 // the point, in double: the same to float rounding (1e-4 sigma), except where an impulse lies
 // within rounding of the cut (none does at these points: the test would show a 5% jump).
 TEST(SurfaceDeterminism, EvaluatorsMatchASumOverCellImpulses) {
-    for (SurfaceMode mode : kSurfaceModes) {
-        const GaborParams p = surfaceParams(mode);
-        const SurfaceNoise noise(p);
-        const double worst = worstAgainstCellSum(
-            noise, std::sqrt(analyticSurfaceVariance(p)), 5,
-            [&](const Impulse3D& imp, const Query& q) {
-                const PlaneBasis f = planeBasis(glm::dvec3(q.s.n), kField);
-                return surfaceKernel(p, imp, glm::dvec3(q.s.p), f, !noise.usesDirection());
-            },
-            [](const Query& q) { return q.s; });
-        EXPECT_LT(worst, 1e-4) << modeName(mode);
-    }
-    for (NoiseType type : kSolidTypes) {
-        const SolidParams sp = solidParams(type);
-        const SolidNoise noise(sp);
-        const double worst = worstAgainstCellSum(
-            noise, std::sqrt(analyticSolidVariance(sp)), 6,
-            [&](const Impulse3D& imp, const Query& q) {
-                return solidKernel(sp.noise, imp, glm::dvec3(q.s.p));
-            },
-            [](const Query& q) { return q.s.p; });
-        EXPECT_LT(worst, 1e-4) << toString(type);
-    }
+    forEachSurfaceAndSolidNoise([&](const auto& noise, double sigma, const std::string& name) {
+        const double r = noise.radius();
+        double worst = 0.0;
+        // One set of queries for the surface modes, another for the solid types.
+        for (const Query& q : queries(40, r, kIsSurface<decltype(noise)> ? 5 : 6)) {
+            const glm::dvec3 x(q.s.p);
+            const PlaneBasis f = planeBasis(glm::dvec3(q.s.n), kField);
+            double reference = 0.0;
+            for (const Impulse3D& imp : impulsesAround(noise, x, 1)) {
+                if (glm::length(x - imp.position) < r) reference += kernelAt(noise, imp, x, f);
+            }
+            worst = std::max(worst, std::abs(unfilteredScalarAt(noise, q.s) - reference) / sigma);
+            worst = std::max(worst, std::abs(unfilteredAt(noise, q.s) - reference) / sigma);
+        }
+        EXPECT_LT(worst, 1e-4) << name;
+    });
 }
 
 // Every evaluator of one instance, run by 4 threads at once over the same points, gives the

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -62,47 +63,21 @@ TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
 // the filtered sum, which splits each offset into (d_t, h) and takes the sliced kernels' phase
 // 2 pi F_n h apart, must reproduce the unfiltered 3D formulas to float rounding (the cuts agree
 // too: the filtered one is pi a^2 (|d_t|^2 + h^2) < -ln 0.05).
-// The worst |filtered(s, dpdx, dpdy, stats) - unfiltered(s)| over 200 random points, with the
-// footprint of 1e-4 noise units described above (which must be filtered, not skipped).
-template <class Filtered, class Unfiltered>
-double worstTinyFootprintError(std::mt19937& rng, Filtered&& filtered, Unfiltered&& unfiltered) {
-    std::uniform_real_distribution<double> pos(-400.0, 400.0);
-    double worst = 0.0;
-    for (int i = 0; i < 200; ++i) {
-        const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
-        FilterStats stats;
-        const float v =
-            filtered(s, glm::vec3(1e-4f, 0.0f, 3e-5f), glm::vec3(0.0f, 5e-5f, 0.0f), &stats);
-        EXPECT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
-        worst = std::max(worst, std::abs(double(v) - unfiltered(s)));
-    }
-    return worst;
-}
-
 TEST(SurfaceFilter, TinyFootprintTendsToTheUnfilteredNoise) {
     std::mt19937 rng(4);
-    for (SurfaceMode mode : kSurfaceModes) {
-        const GaborParams p = surfaceParams(mode);
-        const SurfaceNoise noise(p);
-        const double worst = worstTinyFootprintError(
-            rng,
-            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy, FilterStats* stats) {
-                return noise.evaluateFiltered(s, dx, dy, {}, stats);
-            },
-            [&](const SurfacePoint& s) { return noise.evaluateScalar(s); });
-        EXPECT_LT(worst, 1e-4 * std::sqrt(analyticSurfaceVariance(p))) << modeName(mode);
-    }
-    for (NoiseType type : kSolidTypes) {
-        const SolidParams sp = solidParams(type);
-        const SolidNoise noise(sp);
-        const double worst = worstTinyFootprintError(
-            rng,
-            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy, FilterStats* stats) {
-                return noise.evaluateSliced(s, dx, dy, {}, stats);
-            },
-            [&](const SurfacePoint& s) { return noise.evaluateScalar(s.p); });
-        EXPECT_LT(worst, 1e-4 * std::sqrt(analyticSolidVariance(sp))) << toString(type);
-    }
+    std::uniform_real_distribution<double> pos(-400.0, 400.0);
+    forEachSurfaceAndSolidNoise([&](const auto& noise, double sigma, const std::string& name) {
+        double worst = 0.0;
+        for (int i = 0; i < 200; ++i) {
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            FilterStats stats;
+            const float v = filteredAt(noise, s, glm::vec3(1e-4f, 0.0f, 3e-5f),
+                                       glm::vec3(0.0f, 5e-5f, 0.0f), FilterOptions{}, &stats);
+            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered) << name;
+            worst = std::max(worst, std::abs(double(v) - unfilteredScalarAt(noise, s)));
+        }
+        EXPECT_LT(worst, 1e-4 * sigma) << name;
+    });
 }
 
 TEST(SurfaceFilter, BadInputGivesTheMean) {
@@ -214,71 +189,39 @@ TEST(SurfaceFilter, HugeFootprintReturnsTheMeanWithoutVisitingCells) {
     }
 }
 
-// The worst |value in the caller's frame - value from (dpdx, dpdy)| / sigma over 60 random points
-// and footprints, with `frames` random rotations of the frame per point (the fourth mirrored).
-// filtered(s, dpdx, dpdy) and inFrame(s, frame, M) are the two entry points of one evaluator.
-template <class Filtered, class InFrame>
-double worstFrameDependence(std::mt19937& rng, double r, double sigma, int frames,
-                            Filtered&& filtered, InFrame&& inFrame) {
-    std::uniform_real_distribution<double> pos(-300.0, 300.0), angle(0.0, kTwoPi), unit(0.0, 1.0);
-    double worst = 0.0;
-    for (int i = 0; i < 60; ++i) {
-        const glm::dvec3 n = randomUnit(rng);
-        const PlaneBasis f = planeBasis(n, randomUnit(rng));
-        glm::dvec3 dx, dy;
-        footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
-        const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
-        const float reference = filtered(s, glm::vec3(dx), glm::vec3(dy));
-        for (int k = 0; k < frames; ++k) {
-            const double phi = angle(rng);
-            const double mirror = k == 3 ? -1.0 : 1.0;  // a left-handed frame too
-            TangentFrame frame;
-            frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
-            frame.b = glm::vec3(mirror * (-std::sin(phi) * f.t + std::cos(phi) * f.b));
-            const glm::mat2 M = tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy));
-            const float v = inFrame(s, frame, M);
-            worst = std::max(worst, std::abs(double(v) - reference) / sigma);
-        }
-    }
-    return worst;
-}
-
 // Rotating (or mirroring) the caller's tangent frame about n changes M to R M and every in-plane
 // coordinate by R; the filtered value must not change beyond float rounding. Rounding: each of
 // the ~100 kernels' offsets and phases moves by ~1e-6 relative, so the sum by ~1e-5 K; the
 // tolerance is 1e-4 sigma (sigma ~ 1), while a frame-dependent orientation would change the
-// value by O(sigma).
+// value by O(sigma). 60 points each; surface noise is tried in 4 frames per point (the fourth
+// mirrored), sliced solid noise in one.
 TEST(SurfaceFilter, ResultDoesNotDependOnTheTangentFrame) {
     std::mt19937 rng(11);
-    for (SurfaceMode mode : kSurfaceModes) {
-        const GaborParams p = surfaceParams(mode);
-        const SurfaceNoise noise(p);
-        const double worst = worstFrameDependence(
-            rng, noise.radius(), std::sqrt(analyticSurfaceVariance(p)), 4,
-            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy) {
-                return noise.evaluateFiltered(s, dx, dy);
-            },
-            [&](const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M) {
-                return noise.evaluateFiltered(s, frame, M);
-            });
-        std::printf("  %s: worst frame dependence %.2g sigma\n", modeName(mode).c_str(), worst);
-        EXPECT_LT(worst, 1e-4) << modeName(mode);
-    }
-    for (NoiseType type : kSolidTypes) {
-        const SolidParams sp = solidParams(type);
-        const SolidNoise noise(sp);
-        const double worst = worstFrameDependence(
-            rng, noise.radius(), std::sqrt(analyticSolidVariance(sp)), 1,
-            [&](const SurfacePoint& s, glm::vec3 dx, glm::vec3 dy) {
-                return noise.evaluateSliced(s, dx, dy);
-            },
-            [&](const SurfacePoint& s, const TangentFrame& frame, const glm::mat2& M) {
-                return noise.evaluateSliced(s, frame, M);
-            });
-        std::printf("  sliced %s: worst frame dependence %.2g sigma\n",
-                    std::string(toString(type)).c_str(), worst);
-        EXPECT_LT(worst, 1e-4) << toString(type);
-    }
+    std::uniform_real_distribution<double> pos(-300.0, 300.0), angle(0.0, kTwoPi), unit(0.0, 1.0);
+    forEachSurfaceAndSolidNoise([&](const auto& noise, double sigma, const std::string& name) {
+        const double r = noise.radius();
+        double worst = 0.0;
+        for (int i = 0; i < 60; ++i) {
+            const glm::dvec3 n = randomUnit(rng);
+            const PlaneBasis f = planeBasis(n, randomUnit(rng));
+            glm::dvec3 dx, dy;
+            footprint(f, r * (0.05 + unit(rng)), r * 0.3 * unit(rng), angle(rng), dx, dy);
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), n);
+            const float reference = filteredAt(noise, s, glm::vec3(dx), glm::vec3(dy));
+            for (int k = 0; k < (kIsSurface<decltype(noise)> ? 4 : 1); ++k) {
+                const double phi = angle(rng);
+                const double mirror = k == 3 ? -1.0 : 1.0;  // a left-handed frame too
+                TangentFrame frame;
+                frame.t = glm::vec3(std::cos(phi) * f.t + std::sin(phi) * f.b);
+                frame.b = glm::vec3(mirror * (-std::sin(phi) * f.t + std::cos(phi) * f.b));
+                const glm::mat2 M = tangentJacobian(frame, glm::vec3(dx), glm::vec3(dy));
+                const float v = filteredAt(noise, s, frame, M);
+                worst = std::max(worst, std::abs(double(v) - reference) / sigma);
+            }
+        }
+        std::printf("  %s: worst frame dependence %.2g sigma\n", name.c_str(), worst);
+        EXPECT_LT(worst, 1e-4) << name;
+    });
 }
 
 // The whole filtered sum against an independent one in double: every impulse of a wide box of
@@ -335,56 +278,35 @@ TEST(SurfaceFilter, MatchesAnIndependentSumOfFilteredKernels) {
     const Shape shapes[] = {{0.2, 0.2}, {0.7, 0.3}, {1.5, 0.1}, {3.0, 0.05}};
     double worst = 0.0;
     int cases = 0;
-    for (SurfaceMode mode : kSurfaceModes) {
-        const GaborParams gp = surfaceParams(mode);
-        const SurfaceNoise noise(gp);
+    forEachSurfaceAndSolidNoise([&](const auto& noise, double sigma, const std::string& name) {
+        constexpr bool kSurface = kIsSurface<decltype(noise)>;
+        const GaborParams& gp = gaborParams(noise);
         const double r = noise.radius();
-        const double sigma = std::sqrt(analyticSurfaceVariance(gp));
         for (const Shape& shape : shapes) {
             const glm::dvec3 n = randomUnit(rng);
-            const PlaneBasis f = planeBasis(n, kField);
+            // Surface noise in its own frame (t along the field), sliced noise in any.
+            const PlaneBasis f = planeBasis(n, kSurface ? kField : randomUnit(rng));
             glm::dvec3 dx, dy;
             footprint(f, shape.s1 * r, shape.s2 * r, angle(rng), dx, dy);
             const glm::dvec3 p(pos(rng), pos(rng), pos(rng));
             FilterStats stats;
-            const float v =
-                noise.evaluateFiltered(point(p, n), glm::vec3(dx), glm::vec3(dy), {}, &stats);
-            if (stats.mode != FootprintFilter::Mode::Filtered) continue;
+            const float v = filteredAt(noise, point(p, n), glm::vec3(dx), glm::vec3(dy),
+                                       FilterOptions{}, &stats);
+            if constexpr (kSurface) {
+                if (stats.mode != FootprintFilter::Mode::Filtered) continue;
+            } else {
+                ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered) << name;
+            }
             const int reach = static_cast<int>(std::ceil(2.0 * shape.s1 + 1.0)) + 1;
-            const double ref = independentFiltered(gp, false, !noise.usesDirection(), gp.K,
+            const double ref = independentFiltered(gp, !kSurface, frameFree(noise), gp.K,
                                                    impulsesAround(noise, p, reach), p, f, dx, dy);
             EXPECT_LT(std::abs(v - ref), 1e-4 * sigma)
-                << modeName(mode) << " footprint " << shape.s1 << " x " << shape.s2 << ": " << v
-                << " vs " << ref << " (" << stats.kernels << " kernels)";
+                << name << " footprint " << shape.s1 << " x " << shape.s2 << ": " << v << " vs "
+                << ref << " (" << stats.kernels << " kernels)";
             worst = std::max(worst, std::abs(v - ref) / sigma);
             ++cases;
         }
-    }
-    for (NoiseType type : kSolidTypes) {
-        const SolidParams sp = solidParams(type);
-        const SolidNoise noise(sp);
-        const double r = noise.radius();
-        const double sigma = std::sqrt(analyticSolidVariance(sp));
-        for (const Shape& shape : shapes) {
-            const glm::dvec3 n = randomUnit(rng);
-            const PlaneBasis f = planeBasis(n, randomUnit(rng));
-            glm::dvec3 dx, dy;
-            footprint(f, shape.s1 * r, shape.s2 * r, angle(rng), dx, dy);
-            const glm::dvec3 p(pos(rng), pos(rng), pos(rng));
-            FilterStats stats;
-            const float v =
-                noise.evaluateSliced(point(p, n), glm::vec3(dx), glm::vec3(dy), {}, &stats);
-            ASSERT_EQ(stats.mode, FootprintFilter::Mode::Filtered);
-            const int reach = static_cast<int>(std::ceil(2.0 * shape.s1 + 1.0)) + 1;
-            const double ref = independentFiltered(sp.noise, true, false, sp.noise.K,
-                                                   impulsesAround(noise, p, reach), p, f, dx, dy);
-            EXPECT_LT(std::abs(v - ref), 1e-4 * sigma)
-                << "sliced " << toString(type) << " footprint " << shape.s1 << " x " << shape.s2
-                << ": " << v << " vs " << ref << " (" << stats.kernels << " kernels)";
-            worst = std::max(worst, std::abs(v - ref) / sigma);
-            ++cases;
-        }
-    }
+    });
     std::printf("  %d cases, worst difference %.2g sigma\n", cases, worst);
     EXPECT_GE(cases, 20);
 }
@@ -445,55 +367,25 @@ TEST(SurfaceFilter, MatchesMonteCarloAverageOverTheFootprint) {
     const glm::dvec3 n = glm::normalize(glm::dvec3(-0.4, 0.35, 0.85));
     const glm::dvec3 p(-133.0, 251.0, 77.0);
     int cases = 0;
-    for (SurfaceMode mode : kSurfaceModes) {
-        const GaborParams gp = surfaceParams(mode);
-        const SurfaceNoise noise(gp);
+    forEachSurfaceAndSolidNoise([&](const auto& noise, double, const std::string& name) {
         const double r = noise.radius();
         const PlaneBasis f = planeBasis(n, kField);  // t along the field, as SurfaceNoise's frame
-        const bool frameFree = !noise.usesDirection();
         const std::vector<Impulse3D> impulses = impulsesAround(noise, p, 5);
-        {
-            const MonteCarloCase& c = kCases[cases % 2];
-            glm::dvec3 dx, dy;
-            footprint(f, c.s1 * r, c.s2 * r, c.theta, dx, dy);
-            double mean = 0.0, se = 0.0;
-            monteCarlo(r, gp.a, impulses, p, dx, dy, options.sigmaPixels,
-                       [&](const Impulse3D& imp, glm::dvec3 y) {
-                           return surfaceKernel(gp, imp, y, f, frameFree);
-                       },
-                       mean, se);
-            const float filtered =
-                noise.evaluateFiltered(point(p, n), glm::vec3(dx), glm::vec3(dy), options);
-            EXPECT_LE(std::abs(filtered - mean), 4.0 * se)
-                << modeName(mode) << " footprint " << c.s1 << ": filtered " << filtered
-                << ", Monte Carlo " << mean << " +- " << se;
-            ++cases;
-        }
-    }
-    for (NoiseType type : kSolidTypes) {
-        const SolidParams sp = solidParams(type);
-        const SolidNoise noise(sp);
-        const double r = noise.radius();
-        const PlaneBasis f = planeBasis(n, kField);
-        const std::vector<Impulse3D> impulses = impulsesAround(noise, p, 5);
-        {
-            const MonteCarloCase& c = kCases[cases % 2];
-            glm::dvec3 dx, dy;
-            footprint(f, c.s1 * r, c.s2 * r, c.theta, dx, dy);
-            double mean = 0.0, se = 0.0;
-            monteCarlo(r, sp.noise.a, impulses, p, dx, dy, options.sigmaPixels,
-                       [&](const Impulse3D& imp, glm::dvec3 y) {
-                           return solidKernel(sp.noise, imp, y);
-                       },
-                       mean, se);
-            const float filtered =
-                noise.evaluateSliced(point(p, n), glm::vec3(dx), glm::vec3(dy), options);
-            EXPECT_LE(std::abs(filtered - mean), 4.0 * se)
-                << "sliced " << toString(type) << " footprint " << c.s1 << ": filtered "
-                << filtered << ", Monte Carlo " << mean << " +- " << se;
-            ++cases;
-        }
-    }
+        const MonteCarloCase& c = kCases[cases % 2];
+        glm::dvec3 dx, dy;
+        footprint(f, c.s1 * r, c.s2 * r, c.theta, dx, dy);
+        double mean = 0.0, se = 0.0;
+        monteCarlo(
+            r, gaborParams(noise).a, impulses, p, dx, dy, options.sigmaPixels,
+            [&](const Impulse3D& imp, glm::dvec3 y) { return kernelAt(noise, imp, y, f); }, mean,
+            se);
+        const float filtered =
+            filteredAt(noise, point(p, n), glm::vec3(dx), glm::vec3(dy), options);
+        EXPECT_LE(std::abs(filtered - mean), 4.0 * se)
+            << name << " footprint " << c.s1 << ": filtered " << filtered << ", Monte Carlo "
+            << mean << " +- " << se;
+        ++cases;
+    });
     EXPECT_EQ(cases, 7);
 }
 

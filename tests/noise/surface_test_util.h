@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -75,6 +76,46 @@ inline SolidParams solidParams(NoiseType type) {
         sp.noise.F0Max = 0.09;
     }
     return sp;
+}
+
+// The tests that hold surface and solid noise to one bound run check(noise, sigma, name) for
+// every surface mode, then for solid noise of every type; sigma is the noise's standard
+// deviation (on a plane for surface noise), name says which noise it is.
+template <class Check>
+void forEachSurfaceAndSolidNoise(Check&& check) {
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams p = surfaceParams(mode);
+        check(SurfaceNoise(p), std::sqrt(analyticSurfaceVariance(p)), modeName(mode));
+    }
+    for (NoiseType type : kSolidTypes) {
+        const SolidParams sp = solidParams(type);
+        check(SolidNoise(sp), std::sqrt(analyticSolidVariance(sp)),
+              "solid " + std::string(toString(type)));
+    }
+}
+
+// The evaluators such a check calls, by the noise: unfiltered at a surface point (fast, and the
+// scalar reference) and filtered in the tangent plane (either entry point: dpdx and dpdy, or a
+// caller's frame and M; the sliced evaluation for solid noise).
+inline float unfilteredAt(const SurfaceNoise& n, const SurfacePoint& s) {
+    return n.evaluate(s);
+}
+inline float unfilteredAt(const SolidNoise& n, const SurfacePoint& s) {
+    return n.evaluate(s.p);
+}
+inline float unfilteredScalarAt(const SurfaceNoise& n, const SurfacePoint& s) {
+    return n.evaluateScalar(s);
+}
+inline float unfilteredScalarAt(const SolidNoise& n, const SurfacePoint& s) {
+    return n.evaluateScalar(s.p);
+}
+template <class... Args>
+float filteredAt(const SurfaceNoise& n, const SurfacePoint& s, const Args&... args) {
+    return n.evaluateFiltered(s, args...);
+}
+template <class... Args>
+float filteredAt(const SolidNoise& n, const SurfacePoint& s, const Args&... args) {
+    return n.evaluateSliced(s, args...);
 }
 
 // An exactly orthonormal right-handed basis (t, b, n) in double, t along `hint`'s tangential part.
@@ -156,5 +197,32 @@ inline double solidKernel(const GaborParams& p, const Impulse3D& imp, glm::dvec3
     return p.K * imp.weight * std::exp(-std::numbers::pi * p.a * p.a * glm::dot(d, d)) *
            std::cos(kTwoPi * imp.magnitude * glm::dot(imp.direction, d));
 }
+
+// The same by noise, for checks run by forEachSurfaceAndSolidNoise: the kernel of one impulse
+// at y (f: the plane frame at y, t along the field), the noise's 2D parameters, and whether its
+// kernels are oriented without the field (frame-free).
+inline double kernelAt(const SurfaceNoise& n, const Impulse3D& imp, glm::dvec3 y,
+                       const PlaneBasis& f) {
+    return surfaceKernel(n.params(), imp, y, f, !n.usesDirection());
+}
+inline double kernelAt(const SolidNoise& n, const Impulse3D& imp, glm::dvec3 y, const PlaneBasis&) {
+    return solidKernel(n.params().noise, imp, y);
+}
+inline const GaborParams& gaborParams(const SurfaceNoise& n) {
+    return n.params();
+}
+inline const GaborParams& gaborParams(const SolidNoise& n) {
+    return n.params().noise;
+}
+inline bool frameFree(const SurfaceNoise& n) {
+    return !n.usesDirection();
+}
+inline bool frameFree(const SolidNoise&) {
+    return false;
+}
+
+// True for surface noise, false for solid noise (the checks that differ between them).
+template <class Noise>
+inline constexpr bool kIsSurface = std::is_same_v<std::decay_t<Noise>, SurfaceNoise>;
 
 }  // namespace gabor::test
