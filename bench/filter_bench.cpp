@@ -3,7 +3,8 @@
 // standard deviation sigma = sigma_p |J| from 0.01 r to 100 r (r = kernel radius), plus a
 // 10:1 footprint of the same major axis. Every filtered evaluation includes its per-point
 // set-up (FootprintFilter), as a renderer pays it per pixel. Unfiltered evaluate() and the
-// scalar filtered walk run in the same binary, so the ratios come from one run.
+// scalar filtered walk run in the same binary, so the ratios come from one run. Filtered runs
+// also report, per point, the cells and impulses the SIMD path drew and the kernels it kept.
 // Figures and the command line: docs/performance.md ("Filtered noise").
 #include <cmath>
 #include <cstdio>
@@ -44,7 +45,8 @@ std::vector<glm::vec2> points() {
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> u(-5000.0f, 5000.0f);
     std::vector<glm::vec2> p(kPoints);
-    for (auto& x : p) x = glm::vec2(u(rng), u(rng));
+    for (auto& x : p)
+        x = glm::vec2(u(rng), u(rng));
     return p;
 }
 
@@ -64,8 +66,12 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
     for (auto _ : state) {
         for (const glm::vec2& x : xs) {
             switch (method) {
-                case Method::Unfiltered: sum += noise.evaluate(x); break;
-                case Method::Filtered: sum += gabor::evaluateFiltered(noise, x, J, options); break;
+                case Method::Unfiltered:
+                    sum += noise.evaluate(x);
+                    break;
+                case Method::Filtered:
+                    sum += gabor::evaluateFiltered(noise, x, J, options);
+                    break;
                 case Method::FilteredScalar:
                     sum += gabor::evaluateFilteredScalar(
                         noise, x, gabor::FootprintFilter(noise, glm::dmat2(J), options));
@@ -75,6 +81,21 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
         benchmark::DoNotOptimize(sum);
     }
     state.SetItemsProcessed(state.iterations() * kPoints);
+    if (method == Method::Filtered) {
+        // What the SIMD path did per point, untimed: cells drawn, impulses drawn, kernels kept.
+        const gabor::FootprintFilter fp(noise, glm::dmat2(J), options);
+        double cells = 0.0, impulses = 0.0, kernels = 0.0;
+        for (const glm::vec2& x : xs) {
+            gabor::FilterStats stats;
+            gabor::evaluateFiltered(noise, x, fp, &stats);
+            cells += stats.cells;
+            impulses += stats.impulses;
+            kernels += stats.kernels;
+        }
+        state.counters["cells"] = cells / kPoints;
+        state.counters["impulses"] = impulses / kPoints;
+        state.counters["kernels"] = kernels / kPoints;
+    }
 }
 
 }  // namespace
@@ -82,8 +103,8 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
 int main(int argc, char** argv) {
     for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
         const std::string mode(gabor::toString(type));
-        benchmark::RegisterBenchmark(("unfiltered/" + mode).c_str(), run, type,
-                                     Method::Unfiltered, 0.0, 1.0);
+        benchmark::RegisterBenchmark(("unfiltered/" + mode).c_str(), run, type, Method::Unfiltered,
+                                     0.0, 1.0);
         for (double size : kSizes) {
             for (double aspect : {1.0, 0.1}) {
                 char name[96];
