@@ -63,10 +63,11 @@ NOISES = [
     noise("sphere, surface", space="surface", coordinates="object", scale=DENSITY),
     noise("torus, surface", space="surface", coordinates="object", scale=DENSITY),
     noise("cube, sliced", space="sliced", coordinates="object", scale=DENSITY),
-    # The ground: world coordinates, faint, coarser.
+    # The ground: world coordinates, muted; fine enough (a cycle per 0.25 m) that toward the
+# horizon many cycles fall in a pixel, where the unfiltered noise aliases.
     {"name": "ground", "type": "isotropic", "a": 0.05, "F0": 0.0625, "impulses": 16, "seed": 8,
-     "space": "surface", "coordinates": "world", "scale": 12.0,
-     "output": {"colors": [[0.18, 0.18, 0.17], [0.36, 0.35, 0.33]]}},
+     "space": "surface", "coordinates": "world", "scale": 40.0,
+     "output": {"colors": [[0.12, 0.12, 0.11], [0.44, 0.43, 0.40]]}},
 ]
 
 
@@ -124,6 +125,18 @@ def ground(half):
     return pos, [(0.0, 1.0, 0.0)] * 4, [(0.0, 0.0)] * 4, [0, 2, 1, 0, 3, 2]
 
 
+def look_rotation(eye, target):
+    """The rotation of a camera at eye looking at target with +Y up (no roll)."""
+    f = [t - e for t, e in zip(target, eye)]
+    length = math.sqrt(sum(c * c for c in f))
+    f = [c / length for c in f]
+    yaw = quaternion_about((0.0, 1.0, 0.0), math.atan2(-f[0], -f[2]))
+    pitch = quaternion_about((1.0, 0.0, 0.0), math.asin(f[1]))
+    (x1, y1, z1, w1), (x2, y2, z2, w2) = yaw, pitch
+    return rounded([w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2, w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                    w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2, w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2])
+
+
 def noise_material(name, index, roughness=0.55):
     return {"name": name,
             "pbrMetallicRoughness": {"metallicFactor": 0.0, "roughnessFactor": roughness},
@@ -159,12 +172,12 @@ def build_gltf():
                           "mesh": mesh, "translation": rounded([0.66 * side, lifts[k], z]),
                           "rotation": rounded(turns[k])})
     nodes.append({"name": "ground", "mesh": floor})
-    eye = (0.0, 3.3, 3.4)
-    target = (0.0, 0.15, -0.15)
-    view = [t - e for t, e in zip(target, eye)]
-    length = math.sqrt(sum(c * c for c in view))
-    nodes.append({"name": "camera", "camera": 0, "translation": list(eye),
-                  "rotation": rounded(quaternion_from_minus_z_to([c / length for c in view]))})
+    # Camera 0 frames all six from above; camera 1 ("grazing") looks low across the ground
+    # and the right column, toward the horizon.
+    for index, (eye, target) in enumerate((((0.0, 3.3, 3.4), (0.0, 0.15, -0.15)),
+                                           ((3.7, 0.5, 2.9), (-0.2, 0.25, -1.2)))):
+        nodes.append({"name": "camera" if index == 0 else "grazing camera", "camera": index,
+                      "translation": list(eye), "rotation": look_rotation(eye, target)})
     sun_toward = (-0.45, 0.75, 0.6)
     sun = [c / math.sqrt(sum(x * x for x in sun_toward)) for c in sun_toward]
     nodes.append({"name": "sun",
@@ -185,9 +198,9 @@ def build_gltf():
         "scenes": [{"name": "uv-mapped (left) against surface noise (right)",
                     "nodes": list(range(len(nodes)))}],
         "nodes": nodes,
-        "cameras": [{"name": "main", "type": "perspective", "perspective": {
+        "cameras": [{"name": name, "type": "perspective", "perspective": {
             "yfov": round(math.radians(40.0), 6), "aspectRatio": round(4.0 / 3.0, 6),
-            "znear": 0.05}}],
+            "znear": 0.05}} for name in ("main", "grazing")],
         "meshes": b.meshes,
         "materials": materials,
         "accessors": b.accessors,

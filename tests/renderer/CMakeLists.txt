@@ -57,6 +57,9 @@ gabortrace_add_image_test(ImageBoxTextured REQUIRES ${_assets}/BoxTextured.gltf
     ARGS ${_assets}/BoxTextured.gltf --res 64 48 --spp 16)
 gabortrace_add_image_test(ImageTextureCoordinateTest REQUIRES ${_assets}/TextureCoordinateTest.gltf
     ARGS ${_assets}/TextureCoordinateTest.gltf --res 64 64 --spp 16 --integrator albedo)
+# Uv noise (left) against surface and sliced noise on meshes without uv (right), filtered.
+gabortrace_add_image_test(ImageSurfaceNoiseScene
+    ARGS ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf --res 64 48 --spp 16 --threads 2)
 
 # The project's own glTF files must pass the Khronos glTF-Validator (DESIGN.md section 7).
 # It needs node and the npm package gltf-validator on NODE_PATH; without them it skips.
@@ -66,6 +69,7 @@ if(GABORTRACE_NODE)
         COMMAND ${GABORTRACE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js
                 ${PROJECT_SOURCE_DIR}/scenes/default.gltf
                 ${PROJECT_SOURCE_DIR}/scenes/noise-example.gltf
+                ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf
                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/furnace_spheres.gltf)
     set_tests_properties(GltfValidatorProjectScenes PROPERTIES SKIP_RETURN_CODE 77
                          LABELS "renderer")
