@@ -6,11 +6,13 @@
 // every output is staged and moved into place at the end, and the ground truth is reused when
 // DIR holds one rendered with the same inputs.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -55,8 +57,8 @@ constexpr const char* kGroundTruthKey = "gabortrace:compareGroundTruth";
 // 0.8 r, so a pixel (2 sigma_p) passes the Nyquist limit near 0.2 r: below 0.1 r the noise is
 // well sampled and the filter changes a kernel by under a quarter; from 0.3 r on, unfiltered
 // sampling aliases and the filtered kernel has faded to almost nothing.
-constexpr double kSmallBelow = 0.1;
-constexpr double kLargeFrom = 0.3;
+constexpr double kSmallBelow = 0.05;
+constexpr double kLargeFrom = 0.2;
 
 struct CompareOptions {
     std::string scene, overlay, out, camera, env;
@@ -118,44 +120,48 @@ std::vector<int> checkSppList(const std::string& flag, const std::vector<int>& l
     return {seen.begin(), seen.end()};
 }
 
-// One render of the run, held as linear RGB (and the footprint/alpha layers when needed).
+// One render of the run, held as linear RGB; the ground truth also keeps the layers the
+// valid mask is made of (alpha, normal, noise footprint), the others the footprint alone.
 struct Image {
     std::string name, mode;  // mode: ground_truth, unfiltered, filtered
     int spp = 0;
     double seconds = 0.0;
     std::vector<float> rgb;
-    std::vector<float> alpha, radii;  // empty unless kept
+    std::vector<float> alpha, normal, radii;  // normal: 3 per pixel; empty unless kept
     bool reused = false;
 };
 
-int channelIndex(const std::string& name) {
-    const auto& names = Film::channelNames();
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
-std::vector<float> channel(const std::vector<float>& all, int index) {
-    const int n = static_cast<int>(Film::channelNames().size());
-    std::vector<float> out(all.size() / n);
-    for (std::size_t p = 0; p < out.size(); ++p)
-        out[p] = all[p * n + index];
-    return out;
-}
-
-std::vector<float> rgbOf(const std::vector<float>& all) {
-    const int n = static_cast<int>(Film::channelNames().size());
-    const int r = channelIndex("R"), g = channelIndex("G"), b = channelIndex("B");
-    std::vector<float> out(all.size() / n * 3);
-    for (std::size_t p = 0; p < out.size() / 3; ++p) {
-        out[3 * p] = all[p * n + r];
-        out[3 * p + 1] = all[p * n + g];
-        out[3 * p + 2] = all[p * n + b];
+// Interleaved channels `names` of a W x H image whose channel list is `all`; empty when one
+// of them is missing.
+std::vector<float> pickChannels(const std::vector<float>& data, const std::vector<std::string>& all,
+                                std::initializer_list<const char*> names) {
+    std::vector<int> index;
+    for (const char* n : names) {
+        const auto it = std::find(all.begin(), all.end(), n);
+        if (it == all.end()) return {};
+        index.push_back(static_cast<int>(it - all.begin()));
+    }
+    const std::size_t stride = all.size(), pixels = data.size() / stride;
+    std::vector<float> out(pixels * index.size());
+    for (std::size_t p = 0; p < pixels; ++p) {
+        for (std::size_t c = 0; c < index.size(); ++c) {
+            out[p * index.size() + c] = data[p * stride + index[c]];
+        }
     }
     return out;
 }
 
-// A stored ground truth whose recorded key matches, read back (beauty and alpha); nullopt
-// when there is none, it does not match, or it cannot be read.
+void keepLayers(Image& im, const std::vector<float>& data, const std::vector<std::string>& names) {
+    im.rgb = pickChannels(data, names, {"R", "G", "B"});
+    im.radii = pickChannels(data, names, {"footprint.radii"});
+    if (im.mode == "ground_truth") {
+        im.alpha = pickChannels(data, names, {"A"});
+        im.normal = pickChannels(data, names, {"N.X", "N.Y", "N.Z"});
+    }
+}
+
+// A stored ground truth whose recorded key matches, read back; nullopt (and `why`) when there
+// is none, it does not match, or it cannot be read.
 std::optional<Image> storedGroundTruth(const fs::path& dir, const std::string& key, int w, int h,
                                        std::string& why) {
     const fs::path exr = dir / "gt.exr", png = dir / "gt.png";
@@ -177,34 +183,56 @@ std::optional<Image> storedGroundTruth(const fs::path& dir, const std::string& k
         why = "its size differs";
         return std::nullopt;
     }
-    auto find = [&](const char* name) {
-        const auto it = std::find(spec.channelnames.begin(), spec.channelnames.end(), name);
-        return it == spec.channelnames.end() ? -1
-                                             : static_cast<int>(it - spec.channelnames.begin());
-    };
-    const int r = find("R"), g = find("G"), b = find("B"), a = find("A");
-    if (r < 0 || g < 0 || b < 0 || a < 0) {
-        why = "gt.exr lacks R, G, B or A";
-        return std::nullopt;
-    }
     std::vector<float> all(static_cast<std::size_t>(w) * h * spec.nchannels);
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
         why = "gt.exr unreadable";
         return std::nullopt;
     }
-    Image gt{"gt", "ground_truth", 0, spec.get_float_attribute("gabortrace:renderTime", 0.0f)};
-    gt.spp = spec.get_int_attribute("gabortrace:spp", 0);
-    gt.rgb.resize(static_cast<std::size_t>(w) * h * 3);
-    gt.alpha.resize(static_cast<std::size_t>(w) * h);
-    for (std::size_t p = 0; p < gt.alpha.size(); ++p) {
-        const float* px = &all[p * spec.nchannels];
-        gt.rgb[3 * p] = px[r];
-        gt.rgb[3 * p + 1] = px[g];
-        gt.rgb[3 * p + 2] = px[b];
-        gt.alpha[p] = px[a];
+    Image gt{"gt", "ground_truth", spec.get_int_attribute("gabortrace:spp", 0),
+             spec.get_float_attribute("gabortrace:renderTime", 0.0f)};
+    keepLayers(gt, all, spec.channelnames);
+    if (gt.rgb.empty() || gt.alpha.empty() || gt.normal.empty()) {
+        why = "gt.exr lacks R, G, B, A or N";
+        return std::nullopt;
     }
     gt.reused = true;
     return gt;
+}
+
+// The pixels the metrics count: the inside of noise-textured surfaces. The pixel and its 8
+// neighbours were hit by every ground-truth sample, read a noise texture, and have normals
+// within about 25 degrees of each other; that leaves out the sky and the silhouettes, whose
+// geometric aliasing no texture filter addresses (compare with --integrator albedo and the
+// "hits" figures of results.json, which count every hit pixel).
+std::vector<std::uint8_t> noiseInteriorMask(const Image& gt, int w, int h) {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
+    const bool haveNoise = !gt.radii.empty();
+    auto full = [&](std::size_t p) {
+        return gt.alpha[p] > 0.999f && (!haveNoise || gt.radii[p] > 0.0f);
+    };
+    auto unit = [&](std::size_t p) {
+        const float* n = &gt.normal[3 * p];
+        const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        return len > 0.0f ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len}
+                          : std::array<float, 3>{0, 0, 0};
+    };
+    for (int y = 1; y + 1 < h; ++y) {
+        for (int x = 1; x + 1 < w; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
+            if (!full(p)) continue;
+            const auto np = unit(p);
+            bool keep = true;
+            for (int dy = -1; dy <= 1 && keep; ++dy) {
+                for (int dx = -1; dx <= 1 && keep; ++dx) {
+                    const std::size_t q = static_cast<std::size_t>(y + dy) * w + (x + dx);
+                    const auto nq = unit(q);
+                    keep = full(q) && np[0] * nq[0] + np[1] * nq[1] + np[2] * nq[2] > 0.9f;
+                }
+            }
+            mask[p] = keep ? 1 : 0;
+        }
+    }
+    return mask;
 }
 
 void writeMaskExr(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h,
@@ -363,7 +391,6 @@ int runCompare(const CompareOptions& o) {
         };
 
         Staging staging(dir);
-        const int alphaIndex = channelIndex("A"), radiiIndex = channelIndex("footprint.radii");
         auto metadata = [&](const std::string& mode, int s, const RenderStats& stats) {
             Metadata md;
             md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
@@ -397,15 +424,14 @@ int runCompare(const CompareOptions& o) {
             rs.maxDepth = o.maxDepth;
             rs.integrator = integrator;
             rs.threads = o.threads;
+            rs.centreSingleSample = mode == "filtered";
             RenderStats stats;
             const Film film =
                 renderImage(scene(mode == "filtered").context(), rs, nullptr, nullptr, &stats);
             writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, s, stats));
             writePreviewPng(staging / (name + ".png"), film);
-            const std::vector<float> all = film.resolve();
-            Image im{name, mode, s, stats.seconds, rgbOf(all)};
-            if (mode == "ground_truth") im.alpha = channel(all, alphaIndex);
-            if (radiiIndex >= 0 && mode != "ground_truth") im.radii = channel(all, radiiIndex);
+            Image im{name, mode, s, stats.seconds};
+            keepLayers(im, film.resolve(), Film::channelNames());
             return im;
         };
 
@@ -435,11 +461,15 @@ int runCompare(const CompareOptions& o) {
         // --- masks ------------------------------------------------------------------------
         const auto started = std::chrono::steady_clock::now();
         const std::size_t pixels = static_cast<std::size_t>(w) * h;
-        std::vector<std::uint8_t> valid(pixels);
+        std::vector<std::uint8_t> hits(pixels);
         for (std::size_t p = 0; p < pixels; ++p)
-            valid[p] = gt->alpha[p] > 0.5f ? 1 : 0;
-        if (std::count(valid.begin(), valid.end(), 1) == 0)
-            fail(scenePath.string() + ": the camera sees no surface (every pixel is background)");
+            hits[p] = gt->alpha[p] > 0.5f ? 1 : 0;
+        const std::vector<std::uint8_t> valid = noiseInteriorMask(*gt, w, h);
+        if (std::count(valid.begin(), valid.end(), 1) == 0) {
+            fail(scenePath.string() +
+                 ": the camera sees no noise-textured surface (give the scene Gabor noise, e.g. "
+                 "with --overlay)");
+        }
         // Footprints from the render with the fewest samples: its ray differentials are
         // scaled by max(1/8, 1/sqrt(spp)), which is undone so a mask means one pixel's size.
         const Image* footprintSource = nullptr;
@@ -474,8 +504,10 @@ int runCompare(const CompareOptions& o) {
         for (const Mask& m : masks) {
             writeMaskExr(staging / ("mask_" + m.name + ".exr"), m.pixels, w, h, m.meaning);
         }
-        writeMaskExr(staging / "valid.exr", valid, w, h,
-                     "pixels whose camera rays hit a surface (alpha > 0.5 in the ground truth)");
+        const std::string validMeaning =
+            "inside of noise-textured surfaces: the pixel and its 8 neighbours fully hit, read "
+            "noise, normals within 25 degrees (no sky, no silhouettes)";
+        writeMaskExr(staging / "valid.exr", valid, w, h, validMeaning);
 
         // --- C++ metrics ------------------------------------------------------------------
         const ImageView gtView{w, h, 3, gt->rgb};

@@ -16,7 +16,7 @@
 namespace gabortrace {
 
 void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
-                       std::uint64_t seed, PrimaryBlock& block) {
+                       std::uint64_t seed, PrimaryBlock& block, bool centred) {
     bool active[PrimaryBlock::kSize] = {};
     glm::vec3 origins[PrimaryBlock::kSize], directions[PrimaryBlock::kSize];
     float tMin[PrimaryBlock::kSize];
@@ -30,7 +30,8 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
             sampler = PixelSampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
                                    static_cast<std::uint32_t>(sampleIndex), seed);
             sampler.setDimension(PixelSampler::kFilmDimension);
-            const glm::vec2 offset = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
+            const glm::vec2 jitter = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
+            const glm::vec2 offset = centred ? glm::vec2(0.0f) : jitter;
             block.x[n] = x;
             block.y[n] = y;
             block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});
@@ -94,7 +95,8 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
             for (int by = y0; by < y1; by += 4) {
                 for (int bx = x0; bx < x1; bx += 4) {
                     tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, x1), std::min(by + 4, y1), s,
-                                      settings.seed, block);
+                                      settings.seed, block,
+                                      settings.centreSingleSample && settings.spp == 1);
                     for (int k = 0; k < block.count; ++k) {
                         const SampleResult r =
                             traceSample(ctx, settings.integrator, settings.maxDepth, block.rays[k],

@@ -23,6 +23,10 @@ struct RenderSettings {
     IntegratorKind integrator = IntegratorKind::Path;
     int threads = 0;  // 0 = TBB's default (all cores)
     int tileSize = 16;
+    // With spp == 1, trace the one sample through the pixel centre instead of drawing it from
+    // the Gaussian pixel filter: what analytically filtered textures want (their footprint
+    // already integrates the pixel filter, DESIGN 4), at the price of aliased silhouettes.
+    bool centreSingleSample = false;
 };
 
 struct RenderProgress {
@@ -52,9 +56,9 @@ struct PrimaryBlock {
     PrimaryHit hits[kSize];
     PixelSampler samplers[kSize];
 };
-// Pixels [x0, x1) x [y0, y1), at most 4 x 4.
+// Pixels [x0, x1) x [y0, y1), at most 4 x 4; `centred`: rays through the pixel centres.
 void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
-                       std::uint64_t seed, PrimaryBlock& block);
+                       std::uint64_t seed, PrimaryBlock& block, bool centred = false);
 
 Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
                  const ProgressCallback& progress = nullptr,
