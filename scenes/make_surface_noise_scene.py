@@ -25,11 +25,11 @@ import base64
 import json
 import math
 import os
-import struct
 import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ left in scenes/ by the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_default_scene import Builder as DefaultSceneBuilder  # noqa: E402
 from make_default_scene import (box, quaternion_about, quaternion_from_minus_z_to,  # noqa: E402
                                 rounded, torus, uv_sphere)
 
@@ -71,40 +71,8 @@ NOISES = [
 ]
 
 
-class Builder:
-    """Meshes in one buffer, with or without TEXCOORD_0."""
-
-    def __init__(self):
-        self.blob = bytearray()
-        self.views, self.accessors, self.meshes = [], [], []
-
-    def _view(self, data, target):
-        while len(self.blob) % 4:
-            self.blob.append(0)
-        self.views.append({"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data),
-                           "target": target})
-        self.blob += data
-        return len(self.views) - 1
-
-    def _floats(self, rows, kind, bounds=False):
-        width = len(rows[0])
-        data = b"".join(struct.pack("<%df" % width, *r) for r in rows)
-        acc = {"bufferView": self._view(data, 34962), "componentType": 5126,
-               "count": len(rows), "type": kind}
-        if bounds:  # min/max of the stored float32 values, as the validator checks them
-            stored = [struct.unpack("<%df" % width, struct.pack("<%df" % width, *r)) for r in rows]
-            acc["min"] = [min(r[k] for r in stored) for k in range(width)]
-            acc["max"] = [max(r[k] for r in stored) for k in range(width)]
-        self.accessors.append(acc)
-        return len(self.accessors) - 1
-
-    def _indices(self, idx):
-        big = max(idx) > 65535
-        data = struct.pack("<%d%s" % (len(idx), "I" if big else "H"), *idx)
-        self.accessors.append({"bufferView": self._view(data, 34963),
-                               "componentType": 5125 if big else 5123,
-                               "count": len(idx), "type": "SCALAR"})
-        return len(self.accessors) - 1
+class Builder(DefaultSceneBuilder):
+    """The default scene's buffer builder, with meshes with or without TEXCOORD_0."""
 
     def mesh(self, name, geometry, material, with_uv):
         pos, nrm, uv, idx = geometry

@@ -2,9 +2,14 @@
 // their scenes from, so each test edits one field of a shared valid file.
 #pragma once
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
+#include "gabortrace/material.h"
+#include "gabortrace/noise_texture.h"
 #include "gltf_test_builder.h"
+#include "render_test_scenes.h"
 
 namespace gabortrace::test {
 
@@ -36,6 +41,22 @@ inline void addTwoQuads(GltfBuilder& b, bool withUv = true) {
     b.addNode({{"mesh", 1}, {"translation", {2, 0, 0}}});
     b.doc["scenes"] = {{{"nodes", {0, 1}}}};
     b.doc["scene"] = 0;
+}
+
+// The first-hit albedo (the noise texel times the base colour factor) of `scene` seen by
+// `camera`: a width x height render with spp samples per pixel, on one thread, noise filtered
+// as `filter` says.
+inline testing::TestRender renderAlbedo(const Scene& scene, const Camera& camera, int width,
+                                        int height, int spp, TextureFilter filter) {
+    RenderSettings settings;
+    settings.width = width;
+    settings.height = height;
+    settings.spp = spp;
+    settings.integrator = IntegratorKind::Albedo;
+    settings.threads = 1;
+    MaterialOptions options;
+    options.textureFilter = filter;
+    return testing::render(scene, std::nullopt, camera, settings, options);
 }
 
 }  // namespace gabortrace::test

@@ -170,6 +170,17 @@ TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
         return json({{"noises", noises}, {"materials", json(materials)}}).dump();
     };
     expectOverlayError("", {"file is empty"});
+    // The 3D-space fields are read by the same code as in the extension.
+    json surface = isotropic();
+    surface["space"] = "surface";
+    expectOverlayError(
+        json({{"noises", {surface}}, {"materials", json::array({onGround()})}}).dump(),
+        {"noises[0].uvScale: applies only to uv space (space is surface)"});
+    surface.erase("uvScale");
+    surface["coordinates"] = "view";
+    expectOverlayError(
+        json({{"noises", {surface}}, {"materials", json::array({onGround()})}}).dump(),
+        {"noises[0].coordinates: 'view' is not object or world"});
     expectOverlayError("{\"materials\": [\n  {\"material\": 0,,}\n]}", {"invalid JSON", "line 2"});
     expectOverlayError("[]", {"expected an object"});
     expectOverlayError(json({{"materail", json::array()}}).dump(),

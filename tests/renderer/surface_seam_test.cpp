@@ -12,6 +12,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "gabortrace/noise_texture.h"
+#include "noise_test_scenes.h"
 #include "render_test_scenes.h"
 
 namespace gabortrace {
@@ -61,14 +62,7 @@ struct AlbedoImage {
 };
 
 AlbedoImage renderAlbedo(const Scene& scene, const Camera& camera, TextureFilter filter) {
-    RenderSettings settings;
-    settings.width = settings.height = 48;
-    settings.spp = 4;
-    settings.integrator = IntegratorKind::Albedo;
-    settings.threads = 1;
-    MaterialOptions options;
-    options.textureFilter = filter;
-    const testing::TestRender r = testing::render(scene, std::nullopt, camera, settings, options);
+    const testing::TestRender r = test::renderAlbedo(scene, camera, 48, 48, 4, filter);
     AlbedoImage out;
     out.width = r.width;
     out.height = r.height;

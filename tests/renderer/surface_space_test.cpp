@@ -19,6 +19,7 @@
 #include "gabortrace/ray_differentials.h"
 #include "gabortrace/surface.h"
 #include "gabortrace/textures.h"
+#include "noise_test_scenes.h"
 #include "render_test_scenes.h"
 
 namespace gabortrace {
@@ -253,15 +254,7 @@ RowSpread groundSpread(NoiseSpace space, TextureFilter filter) {
     addInstance(scene, makePlane(400.0f, 0));
     testing::computeBounds(scene);
     const Camera camera = testing::lookAt({0, 1, 0}, {0, 0.6f, -10}, 0.6f);
-    RenderSettings settings;
-    settings.width = 48;
-    settings.height = 48;
-    settings.spp = 1;
-    settings.integrator = IntegratorKind::Albedo;
-    settings.threads = 1;
-    MaterialOptions options;
-    options.textureFilter = filter;
-    const testing::TestRender r = testing::render(scene, std::nullopt, camera, settings, options);
+    const testing::TestRender r = test::renderAlbedo(scene, camera, 48, 48, 1, filter);
     // Rows just below the horizon (grazing, many noise cells per pixel) and the bottom rows.
     const auto spread = [&](int y0, int y1) {
         double sum = 0.0, sum2 = 0.0;
