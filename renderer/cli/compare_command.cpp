@@ -520,12 +520,13 @@ int runCompare(const CompareOptions& o) {
                 const double e = rmse(view, gtView, region);
                 return json{{"rmse", finiteOrNull(e)},
                             {"rel_mse", finiteOrNull(relativeMse(view, gtView, region))},
-                            {"psnr", finiteOrNull(psnr(e * e, peak))},
+                            {"psnr", std::isfinite(e) ? json(psnr(e * e, peak)) : json(nullptr)},
                             {"pixels", std::count(region.begin(), region.end(), 1)}};
             };
             json metrics = {{"all", figures(valid)}};
             for (const Mask& m : masks)
                 metrics[m.name] = figures(m.pixels);
+            metrics["hits"] = figures(hits);  // C++ only: every hit pixel, silhouettes included
             cxx[im.name] = {{"rmse", metrics["all"]["rmse"]},
                             {"rel_mse", metrics["all"]["rel_mse"]},
                             {"psnr", metrics["all"]["psnr"]}};
@@ -599,8 +600,11 @@ int runCompare(const CompareOptions& o) {
             {"psnr_peak", peak},
             {"valid_mask",
              {{"exr", "valid.exr"},
-              {"meaning", "pixels whose camera rays hit a surface"},
+              {"meaning", validMeaning},
               {"pixels", std::count(valid.begin(), valid.end(), 1)}}},
+            {"regions_note",
+             "'all' is the valid mask; small/medium/large are footprint masks within it; 'hits' "
+             "is every pixel most ground-truth samples hit (silhouettes included), C++ only"},
             {"masks", maskInfo},
             {"footprint_thresholds_radii", {kSmallBelow, kLargeFrom}},
             {"images", resultImages}};

@@ -1,0 +1,252 @@
+// `gabortrace compare` as a user runs it: a small run of the default scene (every field of
+// results.json; filtered 1 spp beats unfiltered 16 spp on RMSE, and on FLIP when the report's
+// venv is there; report.html names only files that exist), ground-truth reuse and its refusal
+// when an input changes, the warning path without Python, and every bad flag.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+
+namespace gabortrace::test {
+namespace {
+
+const fs::path kVenvPython = fs::path(GABORTRACE_SOURCE_DIR) / ".venv" / "bin" / "python";
+
+// The texture alone (albedo): the path tracer's lighting noise would swamp the texture
+// aliasing at these sample counts (docs/experiments.md).
+const std::vector<std::string> kSmallRun = {
+    "compare",        "--res", "64",           "48",     "--gt-spp",  "256", "--spp", "1,4,16",
+    "--filtered-spp", "1",     "--integrator", "albedo", "--threads", "2",   "--out", "out"};
+
+// Sets an environment variable for the commands run in one scope (the child inherits it).
+class ScopedEnv {
+public:
+    ScopedEnv(const char* name, const char* value) : name_(name) {
+        if (const char* old = std::getenv(name)) old_ = old;
+        ::setenv(name, value, 1);
+    }
+    ~ScopedEnv() {
+        if (old_.empty()) {
+            ::unsetenv(name_);
+        } else {
+            ::setenv(name_, old_.c_str(), 1);
+        }
+    }
+
+private:
+    const char* name_;
+    std::string old_;
+};
+
+const nlohmann::json& image(const nlohmann::json& list, const std::string& name) {
+    for (const nlohmann::json& e : list) {
+        if (e["name"] == name) return e;
+    }
+    throw std::runtime_error("no image " + name);
+}
+
+void expectCxxResults(const nlohmann::json& cxx) {
+    EXPECT_EQ(cxx["schema"], "gabortrace-compare-cxx/1");
+    for (const char* key : {"command_line", "software", "scene", "camera", "environment",
+                            "resolution", "seed", "integrator", "max_depth", "pixel_filter_sigma",
+                            "machine", "ground_truth", "ground_truth_key", "psnr_peak",
+                            "valid_mask", "masks", "footprint_thresholds_radii", "images"}) {
+        EXPECT_TRUE(cxx.contains(key)) << key;
+    }
+    EXPECT_EQ(cxx["integrator"], "albedo");
+    EXPECT_EQ(cxx["resolution"], nlohmann::json::array({64, 48}));
+    EXPECT_EQ(cxx["ground_truth"]["spp"], 256);
+    EXPECT_GT(cxx["valid_mask"]["pixels"].get<int>(), 64 * 48 / 4);
+    ASSERT_EQ(cxx["masks"].size(), 3u);
+    ASSERT_EQ(cxx["images"].size(), 4u);
+    for (const nlohmann::json& e : cxx["images"]) {
+        EXPECT_GE(e["time_s"].get<double>(), 0.0);
+        for (const char* region : {"all", "small", "medium", "large", "hits"}) {
+            ASSERT_TRUE(e["metrics"].contains(region)) << e["name"] << " " << region;
+            EXPECT_TRUE(e["metrics"][region].contains("pixels")) << region;
+        }
+        for (const char* f : {"rmse", "rel_mse", "psnr"}) {
+            EXPECT_TRUE(e["metrics"]["all"][f].is_number()) << e["name"] << " " << f;
+        }
+    }
+}
+
+// Every src= and href= of the page, which must all be relative files that exist.
+void expectPageReferencesExistingFiles(const fs::path& dir) {
+    const std::string page = readWhole(dir / "report.html");
+    const std::regex ref(R"re((?:src|href)\s*=\s*"([^"]*)")re");
+    int count = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), ref);
+         it != std::sregex_iterator(); ++it) {
+        const std::string target = (*it)[1].str();
+        if (target.empty() || target[0] == '#') continue;
+        ++count;
+        EXPECT_EQ(target.find("://"), std::string::npos) << target;
+        EXPECT_TRUE(fs::exists(dir / target)) << target;
+    }
+    EXPECT_GT(count, 5);
+}
+
+TEST(CompareCli, SmallDefaultSceneRunFilteredBeatsSupersampling) {
+    ScratchFolder dir("compare_small");
+    const RunResult r = runGabortrace(kSmallRun, dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    // A progress line per stage.
+    for (const char* stage : {"compare: [1/", "ground truth 256 spp", "unfiltered 16 spp",
+                              "filtered 1 spp", "masks, C++ metrics"}) {
+        EXPECT_NE(r.err.find(stage), std::string::npos) << stage << "\n" << r.err;
+    }
+    const fs::path out = dir / "out";
+    for (const char* f : {"gt.exr", "gt.png", "unfiltered_1spp.exr", "unfiltered_16spp.png",
+                          "filtered_1spp.exr", "filtered_1spp.png", "valid.exr", "mask_small.exr",
+                          "mask_medium.exr", "mask_large.exr", "manifest.json", "results.json"}) {
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    }
+    const nlohmann::json manifest = nlohmann::json::parse(readWhole(out / "manifest.json"));
+    EXPECT_EQ(manifest["schema"], "gabortrace-compare/1");
+    EXPECT_EQ(manifest["kind"], "scene");
+    EXPECT_EQ(manifest["images"].size(), 4u);
+
+    const nlohmann::json results = nlohmann::json::parse(readWhole(out / "results.json"));
+    const bool reported = results.value("schema", "") == "gabortrace-compare-results/1";
+    const nlohmann::json& cxx = reported ? results["cxx"] : results;
+    expectCxxResults(cxx);
+    const double filtered = image(cxx["images"], "filtered_1spp")["metrics"]["all"]["rmse"];
+    const double u16 = image(cxx["images"], "unfiltered_16spp")["metrics"]["all"]["rmse"];
+    const double u1 = image(cxx["images"], "unfiltered_1spp")["metrics"]["all"]["rmse"];
+    EXPECT_LT(filtered, u16);
+    EXPECT_LT(u16, u1);  // the unfiltered series converges
+    EXPECT_DOUBLE_EQ(manifest["cxx_metrics"]["filtered_1spp"]["rmse"].get<double>(), filtered);
+
+    if (!fs::exists(kVenvPython)) {
+        EXPECT_NE(r.err.find("scripts/setup-python"), std::string::npos) << r.err;
+        GTEST_SKIP() << "no " << kVenvPython << " (scripts/setup-python): FLIP and report.html "
+                     << "not checked";
+    }
+    ASSERT_TRUE(reported) << "the venv exists but results.json is not the report's";
+    const double flipFiltered =
+        image(results["images"], "filtered_1spp")["metrics"]["all"]["flip_hdr"];
+    const double flip16 =
+        image(results["images"], "unfiltered_16spp")["metrics"]["all"]["flip_hdr"];
+    EXPECT_LT(flipFiltered, flip16);
+    for (const nlohmann::json& e : results["images"]) {
+        for (const char* f : {"rmse", "rel_mse", "psnr"}) {
+            EXPECT_LT(std::abs(e["cxx_check"][f]["rel_diff"].get<double>()), 1e-3)
+                << e["name"] << " " << f;
+        }
+    }
+    EXPECT_TRUE(fs::exists(out / "report.html"));
+    expectPageReferencesExistingFiles(out);
+}
+
+std::vector<std::string> tinyRun(const std::string& seed) {
+    return {"compare",     "--res",          "32", "24",           "--gt-spp", "16",     "--spp",
+            "1",           "--filtered-spp", "1",  "--integrator", "albedo",   "--seed", seed,
+            "--no-report", "--out",          "out"};
+}
+
+TEST(CompareCli, GroundTruthIsReusedOnlyWhenItsInputsMatch) {
+    ScratchFolder dir("compare_reuse");
+    RunResult r = runGabortrace(tinyRun("1"), dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("not reused: none in the folder"), std::string::npos) << r.err;
+    const auto firstWrite = fs::last_write_time(dir / "out" / "gt.exr");
+    const std::string firstResults = readWhole(dir / "out" / "results.json");
+
+    r = runGabortrace(tinyRun("1"), dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("ground truth 16 spp: reused"), std::string::npos) << r.err;
+    EXPECT_EQ(fs::last_write_time(dir / "out" / "gt.exr"), firstWrite);
+    const nlohmann::json again = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_TRUE(again["ground_truth"]["reused"].get<bool>());
+    // Same inputs, same seed: the same figures.
+    const nlohmann::json first = nlohmann::json::parse(firstResults)["images"];
+    ASSERT_EQ(again["images"].size(), first.size());
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        EXPECT_EQ(again["images"][i]["metrics"], first[i]["metrics"]) << i;
+    }
+
+    r = runGabortrace(tinyRun("2"), dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("not reused: its inputs differ"), std::string::npos) << r.err;
+    const nlohmann::json third = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_FALSE(third["ground_truth"]["reused"].get<bool>());
+    EXPECT_EQ(third["ground_truth_key"]["seed"], "2");
+    // No staging folder is left behind.
+    for (const auto& e : fs::directory_iterator(dir / "out")) {
+        EXPECT_EQ(e.path().filename().string().rfind(".compare-staging", 0), std::string::npos)
+            << e.path();
+    }
+}
+
+TEST(CompareCli, WithoutPythonItWarnsAndKeepsTheCxxMetrics) {
+    ScratchFolder dir("compare_nopython");
+    ScopedEnv env("GABORTRACE_PYTHON", "/nonexistent/python");
+    std::vector<std::string> args = tinyRun("1");
+    args.erase(std::find(args.begin(), args.end(), "--no-report"));
+    const RunResult r = runGabortrace(args, dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("gabortrace: warning: no Python for the report at /nonexistent/python"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("scripts/setup-python"), std::string::npos) << r.err;
+    const nlohmann::json results = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_EQ(results["schema"], "gabortrace-compare-cxx/1");
+    EXPECT_FALSE(fs::exists(dir / "out" / "report.html"));
+}
+
+TEST(CompareCli, BadInputIsOneLineAndWritesNothing) {
+    ScratchFolder assets("compare_assets");
+    { std::ofstream(assets / "bad_overlay.json") << "{\"noises\": 3}"; }
+    const std::string badOverlay = (assets / "bad_overlay.json").string();
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--out", "out", "--gt-spp", "0"}, "--gt-spp"},
+        {{"--out", "out", "--spp", "0"}, "--spp"},
+        {{"--out", "out", "--spp", "4,4"}, "--spp"},
+        {{"--out", "out", "--filtered-spp", "-1"}, "--filtered-spp"},
+        {{"--out", "out", "--res", "0", "10"}, "--res"},
+        {{"--out", "out", "--threads", "-1"}, "--threads"},
+        {{"--out", "out", "--max-depth", "-1"}, "--max-depth"},
+        {{"--out", "out", "--integrator", "normal"}, "--integrator"},
+        {{"--out", "out", "--overlay", "missing.json"}, "--overlay"},
+        {{"--out", "out", "--overlay", badOverlay}, "bad_overlay.json"},
+        {{"--out", "out", "--camera", "nobody"}, "--camera"},
+        {{"--out", "out", "--env", "missing.hdr"}, "--env"},
+        {{"missing.gltf", "--out", "out"}, "missing.gltf"},
+        {{"--spp", "1"}, "--out"},
+        {{"--out", "out", "--spp", "x"}, "--spp"},
+    };
+    for (const auto& [flags, name] : cases) {
+        ScratchFolder dir("compare_bad");
+        std::vector<std::string> args = {"compare", "--res", "16", "12", "--gt-spp", "4"};
+        args.insert(args.end(), flags.begin(), flags.end());
+        const RunResult r = runGabortrace(args, dir.path());
+        std::string shown;
+        for (const auto& f : flags)
+            shown += f + " ";
+        EXPECT_NE(r.exitCode, 0) << shown;
+        EXPECT_NE(r.err.find(name), std::string::npos) << shown << "-> " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "-> " << r.err;
+        EXPECT_TRUE(dir.entries().empty()) << shown;
+    }
+    // --out naming a file.
+    ScratchFolder dir("compare_bad_out");
+    { std::ofstream(dir / "file") << "x"; }
+    const RunResult r = runGabortrace({"compare", "--out", "file"}, dir.path());
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.err.find("--out file: exists and is not a folder"), std::string::npos) << r.err;
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"file"});
+}
+
+}  // namespace
+}  // namespace gabortrace::test
