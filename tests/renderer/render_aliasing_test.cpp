@@ -34,8 +34,10 @@ Scene defaultGround() {
     return scene;
 }
 
-testing::TestRender renderGround(const Scene& scene, TextureFilter filter, int spp) {
+testing::TestRender renderGround(const Scene& scene, TextureFilter filter, int spp,
+                                 bool centred = false) {
     RenderSettings s;
+    s.centreSingleSample = centred;
     s.width = kWidth;
     s.height = kHeight;
     s.spp = spp;
@@ -80,13 +82,17 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     const testing::TestRender filtered1 = renderGround(scene, TextureFilter::Analytic, 1);
     const testing::TestRender unfiltered1 = renderGround(scene, TextureFilter::None, 1);
     const testing::TestRender unfiltered16 = renderGround(scene, TextureFilter::None, 16);
+    // The one filtered sample through the pixel centre (RenderSettings::centreSingleSample):
+    // the footprint alone then stands for the pixel filter, as DESIGN section 4 has it.
+    const testing::TestRender centred1 = renderGround(scene, TextureFilter::Analytic, 1, true);
     const double F0 = scene.noises[0].definition().params.F0;
     // All of the ground, and the part toward the horizon where the pixel filter's sigma spans
     // at least half a stripe period (two pixel-filter sigmas, one pixel, a whole period: the
     // stripes are beyond twice the Nyquist frequency there and alias into moire). Nearer,
     // where the stripes are resolved, one filtered sample still lands at a random offset
-    // from the pixel centre and is no better than one unfiltered sample, while 16 samples
-    // average their offsets out: there 16 spp wins, as it should.
+    // from the pixel centre (the render's default: silhouettes need the jitter) and is no
+    // better than one unfiltered sample, while 16 samples average their offsets out: there
+    // 16 spp wins, as it should.
     int nAll = 0, nFar = 0;
     const double allFiltered1 = rmse(filtered1, truth, filtered1, F0, 0.0, &nAll);
     const double allUnfiltered1 = rmse(unfiltered1, truth, filtered1, F0, 0.0, &nAll);
@@ -94,19 +100,28 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     const double farFiltered1 = rmse(filtered1, truth, filtered1, F0, 0.5, &nFar);
     const double farUnfiltered1 = rmse(unfiltered1, truth, filtered1, F0, 0.5, &nFar);
     const double farUnfiltered16 = rmse(unfiltered16, truth, filtered1, F0, 0.5, &nFar);
+    const double allCentred1 = rmse(centred1, truth, filtered1, F0, 0.0, &nAll);
+    const double farCentred1 = rmse(centred1, truth, filtered1, F0, 0.5, &nFar);
     std::printf(
         "[ aliasing ] %dx%d, RMSE of the albedo against unfiltered 256 spp\n"
         "[ aliasing ] whole ground (%d px): filtered 1 spp %.5f, unfiltered 1 spp %.5f, "
         "unfiltered 16 spp %.5f\n"
         "[ aliasing ] footprint >= 0.5 periods (%d px): filtered 1 spp %.5f, unfiltered 1 spp "
-        "%.5f, unfiltered 16 spp %.5f\n",
+        "%.5f, unfiltered 16 spp %.5f\n"
+        "[ aliasing ] filtered 1 spp through the pixel centre: whole ground %.5f, footprint >= "
+        "0.5 periods %.5f\n",
         kWidth, kHeight, nAll, allFiltered1, allUnfiltered1, allUnfiltered16, nFar, farFiltered1,
-        farUnfiltered1, farUnfiltered16);
+        farUnfiltered1, farUnfiltered16, allCentred1, farCentred1);
     EXPECT_GT(nAll, kWidth * kHeight / 3);  // the ground fills most of the view
     EXPECT_GT(nFar, nAll / 4);
     EXPECT_LT(farFiltered1, farUnfiltered16);
     EXPECT_LT(farFiltered1, 0.25 * farUnfiltered1);
     EXPECT_LT(allFiltered1, 0.5 * allUnfiltered1);
+    // Through the pixel centre the filtered sample is the pixel-filtered texture itself: it
+    // beats 16 unfiltered samples everywhere, down to about the ground truth's own noise
+    // (256 samples leave about 1/16 of the unfiltered 1-spp error, 0.005 here).
+    EXPECT_LT(allCentred1, 0.5 * allUnfiltered16);
+    EXPECT_LT(farCentred1, 0.5 * farUnfiltered16);
     // The texture has contrast to alias with: unfiltered single samples are far off.
     EXPECT_GT(farUnfiltered1, 0.05);
 }
