@@ -11,3 +11,10 @@ set_tests_properties(experiments_python PROPERTIES
 add_test(NAME experiments_browser COMMAND "${_gabortrace_pytest}" browser)
 set_tests_properties(experiments_browser PROPERTIES
     LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The shipped experiments at publication settings (experiments/run-all): label "heavy", which
+# CI leaves out (scripts/test runs ctest --label-exclude heavy).
+add_test(NAME experiments_run_all
+    COMMAND "${PROJECT_SOURCE_DIR}/experiments/run-all" --out "${PROJECT_BINARY_DIR}/experiments")
+set_tests_properties(experiments_run_all PROPERTIES LABELS heavy TIMEOUT 10800
+    ENVIRONMENT "GABORTRACE_EXE=$<TARGET_FILE:gabortrace>;GABORTRACE_SHARED_DIR=${GABORTRACE_SHARED_DIR}")
