@@ -60,7 +60,7 @@ Scene planeScene(const NoiseDefinition& definition, const std::vector<glm::mat4>
 glm::mat4 tiltedTransform() {
     glm::mat4 t = glm::translate(glm::mat4(1.0f), glm::vec3(1.5f, -2.0f, 0.75f));
     t = glm::rotate(t, 0.7f, glm::normalize(glm::vec3(1.0f, 1.0f, 0.3f)));
-    return glm::scale(t, glm::vec3(2.0f));
+    return glm::scale(t, glm::vec3(2.0f, 0.7f, 1.4f));  // non-uniform: normals need care
 }
 
 // The object-space point of barycentrics (u, v) on triangle `primitive` of makePlane(8).
@@ -161,6 +161,43 @@ TEST(SurfaceSpaceNoise, MaterialReadsSurfaceNoiseInObjectAndWorldCoordinates) {
     for (std::size_t k = 0; k < a.size(); ++k)
         diff = std::max(diff, std::abs(double(a[k] - b[k])));
     EXPECT_GT(diff, 0.05);
+}
+
+// "direction": "tangent": the mesh's TANGENT, mapped like any vector into the noise's
+// coordinates (object: as stored; world: by the instance's transform).
+TEST(SurfaceSpaceNoise, TangentDirectionIsTheMeshTangentInTheNoisesCoordinates) {
+    const glm::mat4 toWorld = tiltedTransform();
+    const glm::mat3 linear(toWorld);
+    const glm::vec3 worldNormal =
+        glm::normalize(glm::transpose(glm::inverse(linear)) * glm::vec3(0, 1, 0));
+    const glm::vec3 objectTangent = glm::normalize(glm::vec3(1.0f, 0.0f, 0.6f));
+    for (NoiseCoordinates coords : {NoiseCoordinates::Object, NoiseCoordinates::World}) {
+        SCOPED_TRACE(std::string(toString(coords)));
+        NoiseDefinition d = greyDefinition(NoiseSpace::Surface, coords, 5.0f);
+        d.directionSource = NoiseDirection::Tangent;
+        Scene scene = planeScene(d, {toWorld});
+        scene.meshes[0].tangents.assign(4, glm::vec4(objectTangent, 1.0f));
+        const gabor::SurfaceNoise reference(d.params);
+        const double sigma = std::sqrt(gabor::analyticSurfaceVariance(d.params));
+        const bool object = coords == NoiseCoordinates::Object;
+        const std::vector<float> got = rendererValues(scene, 0, TextureFilter::None, {}, {});
+        for (std::size_t k = 0; k < got.size(); ++k) {
+            const Probe& pr = kProbes[k];
+            const glm::vec3 po = planePoint(scene, pr.primitive, pr.u, pr.v);
+            gabor::SurfacePoint s;
+            s.p = 5.0f * (object ? po : glm::vec3(toWorld * glm::vec4(po, 1.0f)));
+            s.n = object ? glm::vec3(0, 1, 0) : worldNormal;
+            s.direction = object ? objectTangent : linear * objectTangent;
+            EXPECT_NEAR(got[k], normalized(sigma, reference.evaluate(s)), 2e-4f) << k;
+        }
+        // A different field gives a different pattern: the tangent is really read.
+        scene.meshes[0].tangents.assign(4, glm::vec4(0.0f, 0.0f, 1.0f, 1.0f));
+        const std::vector<float> turned = rendererValues(scene, 0, TextureFilter::None, {}, {});
+        double diff = 0.0;
+        for (std::size_t k = 0; k < got.size(); ++k)
+            diff = std::max(diff, std::abs(double(got[k] - turned[k])));
+        EXPECT_GT(diff, 0.05);
+    }
 }
 
 TEST(SurfaceSpaceNoise, SlicedAndSolidSpacesReadSolidNoise) {
