@@ -25,6 +25,7 @@
 #include "gabortrace/image_output.h"
 #include "gabortrace/noise_image.h"
 #include "noise_options.h"
+#include "output_files.h"
 
 namespace gabortrace::cli {
 namespace {
@@ -147,27 +148,11 @@ OutputPlan planOutputs(const NoiseOptions& o, const std::optional<ColorRamp>& ra
                          plan.exr ? "preview" : "-o"));
     }
     // Probe every destination before any work, so a bad path costs nothing and writes nothing.
-    // Probing creates missing output folders; if a later probe fails, remove the ones made here.
-    std::vector<fs::path> madeFolders;
-    auto probe = [&](const std::string& flag, const fs::path& p) {
-        for (fs::path d = fs::absolute(p).parent_path(); !d.empty() && !fs::exists(d);
-             d = d.parent_path()) {
-            madeFolders.push_back(d);
-        }
-        try {
-            checkOutputWritable(p);
-        } catch (const std::exception& e) {
-            std::sort(madeFolders.begin(), madeFolders.end());
-            for (auto it = madeFolders.rbegin(); it != madeFolders.rend(); ++it) {
-                std::error_code ec;
-                fs::remove(*it, ec);  // only removes empty folders
-            }
-            fail(flag + ": " + e.what());
-        }
-    };
-    if (plan.exr) probe("-o", *plan.exr);
-    if (plan.png) probe(plan.exr ? "-o (preview)" : "-o", *plan.png);
-    if (plan.spectrum) probe("--spectrum", *plan.spectrum);
+    // Probing creates missing output folders; if a later probe fails, the ones made go again.
+    FolderGuard folders;
+    if (plan.exr) folders.probe("-o", *plan.exr);
+    if (plan.png) folders.probe(plan.exr ? "-o (preview)" : "-o", *plan.png);
+    if (plan.spectrum) folders.probe("--spectrum", *plan.spectrum);
     return plan;
 }
 
@@ -252,22 +237,10 @@ int runNoise(const NoiseOptions& o) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    // Outputs go out one by one; if a later one fails (say, the disk fills), remove the
-    // earlier ones too, so a failed run leaves no output at all.
-    std::vector<fs::path> written;
-    auto write = [&](const fs::path& path, const auto& writer) {
-        try {
-            writer();
-            written.push_back(path);
-        } catch (...) {
-            for (const fs::path& w : written) {
-                std::error_code ec;
-                fs::remove(w, ec);
-            }
-            throw;
-        }
-    };
-    if (plan.exr) write(*plan.exr, [&] {
+    // Outputs go out one by one; if a later one fails (say, the disk fills), the earlier ones
+    // go too, so a failed run leaves no output at all.
+    OutputSet outputs;
+    if (plan.exr) outputs.write(*plan.exr, [&] {
         ImageSpecOut spec;
         spec.width = width;
         spec.height = height;
@@ -276,7 +249,7 @@ int runNoise(const NoiseOptions& o) {
         spec.metadata = noiseMetadata(params, o.scale, variance, width, height);
         writeImageAtomic(*plan.exr, spec, raster.values);
     });
-    if (plan.png) write(*plan.png, [&] {
+    if (plan.png) outputs.write(*plan.png, [&] {
         DisplayImage img;
         arena.execute([&] {
             img = o.height ? shadeHeightField(raster, sigma, rampPtr)
@@ -284,7 +257,7 @@ int runNoise(const NoiseOptions& o) {
         });
         writeDisplay(*plan.png, img);
     });
-    if (plan.spectrum) write(*plan.spectrum, [&] {
+    if (plan.spectrum) outputs.write(*plan.spectrum, [&] {
         DisplayImage img;
         arena.execute(
             [&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
@@ -293,7 +266,7 @@ int runNoise(const NoiseOptions& o) {
 
     if (!o.quiet) {
         std::string files;
-        for (const fs::path& p : written) files += (files.empty() ? "" : ", ") + p.string();
+        for (const fs::path& p : outputs.written()) files += (files.empty() ? "" : ", ") + p.string();
         const double evaluations = static_cast<double>(width) * height;
         fmt::print(stderr,
                    "gabortrace noise: {}x{} {} noise, {} impulses/kernel, {:.3f} s on {} "
