@@ -10,6 +10,7 @@
 #include <limits>
 #include <string>
 
+#include "expect_scene_error.h"
 #include "gabortrace/gltf_loader.h"
 #include "gltf_test_builder.h"
 
@@ -23,18 +24,7 @@ std::filesystem::path testData() { return GABORTRACE_SOURCE_DIR "/tests/data/glt
 // Loads `file` expecting SceneError: one line, naming the file and every fragment.
 void expectError(const std::filesystem::path& file, std::initializer_list<std::string> fragments) {
     SCOPED_TRACE(file.string());
-    try {
-        loadGltf(file);
-        ADD_FAILURE() << "loaded without error";
-    } catch (const SceneError& e) {
-        const std::string what = e.what();
-        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-        EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
-        for (const std::string& f : fragments)
-            EXPECT_NE(what.find(f), std::string::npos) << "'" << f << "' not in: " << what;
-    } catch (const std::exception& e) {
-        ADD_FAILURE() << "threw something other than SceneError: " << e.what();
-    }
+    test::expectLoadError(file, fragments);
 }
 
 // A valid triangle with one edit applied, written as .gltf + .bin.
