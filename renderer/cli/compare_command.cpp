@@ -253,25 +253,30 @@ json finiteOrNull(double v) {
     return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-// A zoom on the large-footprint pixels for the montage: half the mask's bounding box in each
-// direction (at least 8 px), centred on its centroid, inside the image.
+// A zoom on the large-footprint pixels for the montage: a quarter of the image in each
+// direction (at least 8 px), placed where it holds the most of the mask.
 std::optional<json> farCrop(const std::vector<std::uint8_t>& mask, int w, int h) {
-    int x0 = w, y0 = h, x1 = -1, y1 = -1;
-    double cx = 0, cy = 0;
-    std::size_t n = 0;
+    const int cw = std::min(w, std::max(8, w / 4)), ch = std::min(h, std::max(8, h / 4));
+    // Summed-area table: sum[(y)(w + 1) + x] = mask pixels above and left of (x, y).
+    std::vector<long> sum(static_cast<std::size_t>(w + 1) * (h + 1), 0);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
-            if (!mask[static_cast<std::size_t>(y) * w + x]) continue;
-            x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-            cx += x, cy += y, ++n;
+            sum[(y + 1) * (w + 1) + x + 1] = mask[static_cast<std::size_t>(y) * w + x] +
+                                             sum[y * (w + 1) + x + 1] + sum[(y + 1) * (w + 1) + x] -
+                                             sum[y * (w + 1) + x];
         }
     }
-    if (n < 16) return std::nullopt;
-    const int cw = std::clamp((x1 - x0 + 1) / 2, std::min(8, w), w);
-    const int ch = std::clamp((y1 - y0 + 1) / 2, std::min(8, h), h);
-    const int x = std::clamp(static_cast<int>(std::lround(cx / n)) - cw / 2, 0, w - cw);
-    const int y = std::clamp(static_cast<int>(std::lround(cy / n)) - ch / 2, 0, h - ch);
-    return json{{"name", "far field"}, {"x", x}, {"y", y}, {"w", cw}, {"h", ch}};
+    long best = 0;
+    int bx = 0, by = 0;
+    for (int y = 0; y + ch <= h; ++y) {
+        for (int x = 0; x + cw <= w; ++x) {
+            const long n = sum[(y + ch) * (w + 1) + x + cw] - sum[y * (w + 1) + x + cw] -
+                           sum[(y + ch) * (w + 1) + x] + sum[y * (w + 1) + x];
+            if (n > best) best = n, bx = x, by = y;
+        }
+    }
+    if (best < 16) return std::nullopt;
+    return json{{"name", "far field"}, {"x", bx}, {"y", by}, {"w", cw}, {"h", ch}};
 }
 
 class Staging {
