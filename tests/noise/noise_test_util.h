@@ -180,24 +180,38 @@ inline double kernelEnergy(const GaborParams& p, double rho0, double rho1) {
     return p.K * p.K * kPi * sum * h / 3.0;
 }
 
-// Sample mean and population variance in double.
+// Sample mean and population variance in double, and the Pearson correlation of two equally
+// long series: of noise samples (float) or of spectra (double).
 struct Moments {
     double mean = 0.0, variance = 0.0;
 };
-inline Moments moments(std::span<const float> values) {
+
+namespace detail {
+template <class T>
+Moments momentsOf(std::span<const T> values) {
     double sum = 0.0;
-    for (float v : values) sum += v;
+    for (T v : values) sum += v;
     const double mean = sum / static_cast<double>(values.size());
     double ss = 0.0;
-    for (float v : values) ss += (v - mean) * (v - mean);
+    for (T v : values) ss += (v - mean) * (v - mean);
     return {mean, ss / static_cast<double>(values.size())};
 }
 
-inline double pearson(std::span<const float> x, std::span<const float> y) {
-    const Moments mx = moments(x), my = moments(y);
+template <class T>
+double pearsonOf(std::span<const T> x, std::span<const T> y) {
+    const Moments mx = momentsOf(x), my = momentsOf(y);
     double sxy = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx.mean) * (y[i] - my.mean);
     return sxy / static_cast<double>(x.size()) / std::sqrt(mx.variance * my.variance);
+}
+}  // namespace detail
+
+inline Moments moments(std::span<const float> values) { return detail::momentsOf(values); }
+inline double pearson(std::span<const float> x, std::span<const float> y) {
+    return detail::pearsonOf(x, y);
+}
+inline double pearson(std::span<const double> x, std::span<const double> y) {
+    return detail::pearsonOf(x, y);
 }
 
 // An nx x ny grid of samples, row-major, sample (i, j) at origin + (i, j) * d, via evaluateRow.

@@ -46,23 +46,6 @@ SpectrumImage averagedPeriodogram(GaborParams p, int tiles, int side, double pix
     return sum;
 }
 
-double pearson(const std::vector<double>& x, const std::vector<double>& y) {
-    double mx = 0.0, my = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        mx += x[i];
-        my += y[i];
-    }
-    mx /= x.size();
-    my /= y.size();
-    double sxy = 0.0, sxx = 0.0, syy = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        sxy += (x[i] - mx) * (y[i] - my);
-        sxx += (x[i] - mx) * (x[i] - mx);
-        syy += (y[i] - my) * (y[i] - my);
-    }
-    return sxy / std::sqrt(sxx * syy);
-}
-
 // Correlations of a 32 x 32 periodogram at 0.4 samples per unit with the analytic spectrum of
 // the noise's parameters (right) and with that of `wrong`, a nearby mistake it must tell apart.
 struct ShapeMatch {
