@@ -327,9 +327,7 @@ struct NoiseHits {
                                                             : m.metallicRoughnessTexture.noise;
                 if (n < 0) continue;
                 const RayDifferential rd{r.origin, r.direction, r.dOdx, r.dOdy, r.dDdx, r.dDdy};
-                const TextureContext tc = textureContext(d.scene, sp, rd);
-                sp.uvJacobian[0] = tc.J[0];
-                sp.uvJacobian[1] = tc.J[1];
+                applyDifferentials(textureContext(d.scene, sp, rd), sp);
                 points.push_back(sp);
                 noise.push_back(n);
             }
