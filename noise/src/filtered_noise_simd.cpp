@@ -463,6 +463,165 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
     return c.amplitude * s.sum;
 }
 
+// ---- The gather path, for round supports within a 9 x 9 box: the noise's own neighbourhood
+// gatherer collects the impulses of the cells within the support's disc (the ellipse, for a
+// round support), the sum cuts them exactly. Measured faster there than the path above, whose
+// ellipse culling and pre-cuts pay only when the ellipse fills little of that disc.
+namespace gathered {
+
+// Per impulse, with d its offset and F its frequency vector: u = pi d^T Q d, t = u + pi F^T M F
+// and phase = (2 pi Q A F) . d, in the same operation order as filteredCellSumScalar.
+struct Terms {
+    VF u, t, phase;
+};
+
+template <bool kConstantF>
+HWY_INLINE Terms KernelTerms(const FootprintFilter::Coefficients& c, VF dx, VF dy,
+                             const float* HWY_RESTRICT fxs, const float* HWY_RESTRICT fys) {
+    const DF df;
+    const VF two = hn::Set(df, 2.0f);
+    Terms k;
+    k.u = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.qxx), dx), dx),
+                          hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.qxy)), dx), dy)),
+                  hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
+    if constexpr (kConstantF) {
+        k.t = hn::Add(k.u, hn::Set(df, c.exponent));
+        k.phase = hn::MulAdd(hn::Set(df, c.phaseX), dx, hn::Mul(hn::Set(df, c.phaseY), dy));
+    } else {
+        const VF fx = hn::Load(df, fxs), fy = hn::Load(df, fys);
+        const VF e = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.mxx), fx), fx),
+                                     hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.mxy)), fx), fy)),
+                             hn::Mul(hn::Mul(hn::Set(df, c.myy), fy), fy));
+        k.t = hn::Add(k.u, e);
+        const VF px = hn::Add(hn::Mul(hn::Set(df, c.gxx), fx), hn::Mul(hn::Set(df, c.gxy), fy));
+        const VF py = hn::Add(hn::Mul(hn::Set(df, c.gxy), fx), hn::Mul(hn::Set(df, c.gyy), fy));
+        k.phase = hn::MulAdd(px, dx, hn::Mul(py, dy));
+    }
+    return k;
+}
+
+// Lanes inside both cuts. Padding lanes (beyond imp.count) have weight 0, so they add nothing
+// even when kept; they are masked off only where kept lanes are counted.
+HWY_INLINE MF InsideCuts(const FootprintFilter::Coefficients& c, const Terms& k) {
+    const DF df;
+    return hn::And(hn::Lt(k.u, hn::Set(df, c.cutRelative)),
+                   hn::Lt(k.t, hn::Set(df, c.cutAbsolute)));
+}
+
+HWY_INLINE MF Kept(const FootprintFilter::Coefficients& c, const Terms& k, std::size_t i,
+                   std::size_t count) {
+    const DF df;
+    return hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, k));
+}
+
+// Sum over the gathered impulses of w exp(-t) cos(phase), each lane masked by the cuts. Best
+// when nearly every gathered impulse is kept (round, small footprints).
+template <bool kConstantF, bool kCount>
+HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
+                            detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::size_t count = imp.count;
+    std::size_t keptCount = 0;
+    auto term = [&](std::size_t i) {
+        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
+        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
+        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
+        MF keep;
+        if constexpr (kCount) {
+            keep = Kept(c, k, i, count);
+            keptCount += hn::CountTrue(df, keep);
+        } else {
+            keep = InsideCuts(c, k);
+        }
+        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), k.t, k.phase);
+    };
+    // Two independent sums: a point has only a few vectors of impulses, so latency dominates.
+    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
+    std::size_t i = 0;
+    for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
+        sum0 = hn::Add(sum0, term(i));
+        sum1 = hn::Add(sum1, term(i + lanes));
+    }
+    for (; i < imp.paddedCount; i += lanes)
+        sum0 = hn::Add(sum0, term(i));
+    if constexpr (kCount) *kept = static_cast<int>(keptCount);
+    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+}
+
+// The same sum in two passes: the cuts first, compacting (w, t, phase) of the kept impulses in
+// place (into the weight, dx and dy arrays; a store at n <= i only overwrites lanes already
+// read), then exp and cos over the kept ones only. Best when the cuts drop many (long, thin
+// footprints, whose ellipse fills little of the gathered disc, or kernels cut by K').
+template <bool kConstantF>
+HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
+                               detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::size_t count = imp.count;
+    float* HWY_RESTRICT w = imp.weight();
+    float* HWY_RESTRICT t = imp.dx();
+    float* HWY_RESTRICT phase = imp.dy();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < imp.paddedCount; i += lanes) {
+        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
+        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
+        const VF weight = hn::Load(df, w + i);
+        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
+        const MF keep = Kept(c, k, i, count);
+        hn::StoreU(hn::Compress(weight, keep), df, w + n);
+        hn::StoreU(hn::Compress(k.t, keep), df, t + n);
+        hn::StoreU(hn::Compress(k.phase, keep), df, phase + n);
+        n += hn::CountTrue(df, keep);
+    }
+    if (kept) *kept = static_cast<int>(n);
+    auto term = [&](std::size_t j) {
+        const MF valid = hn::FirstN(df, n - j);
+        const VF wj = hn::IfThenElseZero(valid, hn::LoadU(df, w + j));
+        const VF tj = hn::IfThenElseZero(valid, hn::LoadU(df, t + j));
+        return KernelValue(wj, tj, hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
+    };
+    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
+    std::size_t j = 0;
+    for (; j + 2 * lanes <= n; j += 2 * lanes) {
+        sum0 = hn::Add(sum0, term(j));
+        sum1 = hn::Add(sum1, term(j + lanes));
+    }
+    for (; j < n; j += lanes)
+        sum0 = hn::Add(sum0, term(j));
+    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+}
+
+template <bool kConstantF>
+HWY_INLINE float MaskedSumCounted(const FootprintFilter::Coefficients& c,
+                                  detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+    return kept ? MaskedSumT<kConstantF, true>(c, imp, sx, sy, kept)
+                : MaskedSumT<kConstantF, false>(c, imp, sx, sy, kept);
+}
+
+// The sum over gathered impulses whose offsets are from a point (sx, sy) away from the one
+// filtered: d = (dx + sx, dy + sy). Both sums are exact; `compact` only chooses the faster.
+// Stores the number of kernels kept in *kept unless it is null.
+HWY_INLINE float GatheredSumImpl(const FootprintFilter::Coefficients& c,
+                                 detail::NeighbourhoodImpulses& imp, float sx, float sy,
+                                 bool compact, int* kept) {
+    const DF df;
+    const VF vx = hn::Set(df, sx), vy = hn::Set(df, sy);
+    if (c.constantFrequency) {
+        return compact ? CompactedSumT<true>(c, imp, vx, vy, kept)
+                       : MaskedSumCounted<true>(c, imp, vx, vy, kept);
+    }
+    return compact ? CompactedSumT<false>(c, imp, vx, vy, kept)
+                   : MaskedSumCounted<false>(c, imp, vx, vy, kept);
+}
+
+}  // namespace gathered
+
+float GatheredSum(const FootprintFilter::Coefficients& c, detail::NeighbourhoodImpulses& imp,
+                  bool compact, int* kept) {
+    return gathered::GatheredSumImpl(c, imp, 0.0f, 0.0f, compact, kept);
+}
+
 float FilteredPoint(const detail::NoiseConstants& k, const FootprintFilter& fp, glm::vec2 x,
                     FilterStats* stats) {
     switch (k.type) {
@@ -485,6 +644,10 @@ namespace gabor {
 namespace filtered {
 
 HWY_EXPORT(FilteredPoint);
+HWY_EXPORT(GatheredSum);
+
+// The gatherer's widest neighbourhood: 9 x 9 cells.
+constexpr int kMaxGatherExtent = 4;
 
 }  // namespace filtered
 
@@ -493,8 +656,39 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     if (fp.mode() != FootprintFilter::Mode::Filtered || !usablePoint(x, noise.radius())) {
         return evaluateFilteredScalar(noise, x, fp, stats);
     }
-    return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
-                                                         stats);
+    const float r = noise.radius();
+    const glm::dvec2 h = fp.supportHalfExtent();
+    // Cells -e..e around x's cell cover x +- h whenever e >= h / r.
+    int extent = static_cast<int>(std::ceil(std::max(h.x, h.y) / r));
+    if (extent > filtered::kMaxGatherExtent || fp.supportAxisRatio2() < 0.5) {
+        return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
+                                                             stats);
+    }
+    // A small footprint's support reaches just past r, but the 3 x 3 cells reach from x to at
+    // least r + the distance to its cell's nearest side: usually enough, and then far cheaper.
+    if (extent == 2) {
+        const glm::vec2 xc = x / r;
+        const glm::vec2 frac = xc - glm::floor(xc);
+        const float reach =
+            r * (1.0f + std::min(std::min(frac.x, 1.0f - frac.x), std::min(frac.y, 1.0f - frac.y)));
+        if (h.x <= reach && h.y <= reach) extent = 1;
+    }
+    // The gatherer keeps the impulses within the disc holding the support ellipse (the margin
+    // covers float rounding of the cuts); the sum's exact cuts keep those within the ellipse.
+    detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
+    const auto cull2 = static_cast<float>(fp.supportRadius2() * (1.0 + 1e-4));
+    detail::gatherNeighbourhood(noise, x, cull2, imp, extent);
+    int kept = 0;
+    // When the amplitude cut is likely to drop kernels (K'max below 0.2 K, log -1.6),
+    // compacting first saves exp and cos on dropped lanes; otherwise one masked pass is cheaper.
+    const bool compact = fp.logMaxAmplitudeRatio() < -1.6;
+    const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredSum)(fp.coefficients(), imp, compact,
+                                                                  stats ? &kept : nullptr);
+    if (stats) {
+        const int side = 2 * extent + 1;
+        *stats = FilterStats{side * side, static_cast<int>(imp.count), kept, fp.mode()};
+    }
+    return fp.coefficients().amplitude * sum;
 }
 
 }  // namespace gabor

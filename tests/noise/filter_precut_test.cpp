@@ -94,17 +94,20 @@ TEST(FilterPreCut, WideSupportsAreWalkedInChunks) {
 // The cells drawn are those the support ellipse meets, not its bounding box or disc: the
 // count matches a brute-force test of every cell of the box against the ellipse (in double,
 // by the minimum of the form over the cell's edges), up to the cells within float rounding of
-// its boundary.
+// its boundary. (Round supports within a 9 x 9 box take the gather path, whose cells are those
+// of the support's disc: the same for a round ellipse.)
 TEST(FilterPreCut, DrawsOnlyCellsTheEllipseMeets) {
     const GaborNoise noise(test::filterTestParams(NoiseType::Anisotropic));
     const double r = noise.radius();
     std::mt19937 rng(43);
     std::uniform_real_distribution<double> unit(-3000.0, 3000.0);
-    for (double aspect : {1.0, 0.1, 0.02}) {
-        // Small enough that the amplitude cut leaves the 5% support: u < ln 20.
-        const glm::dmat2 J = jacobian(0.4 * r, 0.4 * r * aspect, 0.9);
+    int compared = 0;
+    for (double aspect : {0.05, 0.02}) {
+        // Long supports (axis ratio below 0.7), their long axis along the stripes (w0 = 0.5).
+        const glm::dmat2 J = jacobian(1.2 * r, 1.2 * r * aspect, 0.5 + 1.5708);
         const FootprintFilter fp(noise, J);
         ASSERT_EQ(fp.mode(), FootprintFilter::Mode::Filtered);
+        ASSERT_LT(fp.supportAxisRatio2(), 0.5);
         const auto& c = fp.coefficients();
         const double limit = std::min<double>(c.cutRelative, c.cutAbsolute - c.exponent);
         // pi Q from the coefficients (as float, then exact in double).
@@ -116,8 +119,8 @@ TEST(FilterPreCut, DrawsOnlyCellsTheEllipseMeets) {
             const glm::vec2 x(unit(rng), unit(rng));
             const glm::dvec2 frac = glm::dvec2(x) / r - glm::floor(glm::dvec2(x) / r);
             int meets = 0;
-            for (int dj = -12; dj <= 12; ++dj) {
-                for (int di = -12; di <= 12; ++di) {
+            for (int dj = -16; dj <= 16; ++dj) {
+                for (int di = -16; di <= 16; ++di) {
                     // d = x - impulse over the cell spans [(frac - d - 1) r, (frac - d) r].
                     const double x0 = (frac.x - di - 1.0) * r, x1 = (frac.x - di) * r;
                     const double y0 = (frac.y - dj - 1.0) * r, y1 = (frac.y - dj) * r;
@@ -133,10 +136,12 @@ TEST(FilterPreCut, DrawsOnlyCellsTheEllipseMeets) {
             }
             FilterStats stats;
             evaluateFiltered(noise, x, fp, &stats);
+            ++compared;
             EXPECT_GE(stats.cells, meets) << "aspect " << aspect;
             EXPECT_LE(stats.cells, meets + 2) << "aspect " << aspect;
         }
     }
+    EXPECT_EQ(compared, 60);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// The SIMD filtered evaluator (the cells of a support box of up to 9 x 9 cells culled in lanes,
+// The SIMD filtered evaluator (round supports within 9 x 9 cells: one gather of the support's
+// disc; others: the cells the ellipse meets, from a box of up to 9 x 9 cells culled in lanes,
 // or row by row beyond) against the scalar walk: same kernels kept, same sum to float rounding,
 // over round, long and rank-1 footprints, in every mode, with both cut sets.
 #include <gtest/gtest.h>
