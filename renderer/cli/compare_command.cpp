@@ -7,8 +7,10 @@
 // DIR holds one rendered with the same inputs.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -310,6 +312,29 @@ private:
     fs::path path_;
 };
 
+// Set by SIGINT (lock-free, so the handler may touch it): the render stops between tiles, the
+// run fails, and the staged files go with it.
+std::atomic<bool> gInterrupted{false};
+
+extern "C" void onCompareInterrupt(int) {
+    gInterrupted.store(true);
+    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+class InterruptScope {
+public:
+    InterruptScope() {
+        gInterrupted.store(false);
+        previous_ = std::signal(SIGINT, onCompareInterrupt);
+    }
+    ~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
+    InterruptScope(const InterruptScope&) = delete;
+    InterruptScope& operator=(const InterruptScope&) = delete;
+
+private:
+    void (*previous_)(int) = SIG_DFL;
+};
+
 int runCompare(const CompareOptions& o) {
     // --- every flag, before any work ------------------------------------------------------
     if (o.out.empty()) fail("--out: required (the folder for the experiment's files)");
@@ -345,6 +370,7 @@ int runCompare(const CompareOptions& o) {
 
     FolderGuard folders;
     folders.probe("--out", dir / "gt.exr");
+    const InterruptScope interrupts;
     try {
         const bool report = !o.noReport;
         const int stages = 1 + static_cast<int>(spp.size() + filteredSpp.size()) + 1 + report;
@@ -373,6 +399,10 @@ int runCompare(const CompareOptions& o) {
             {"overlay_hash",
              o.overlay.empty() ? "" : fmt::format("{:016x}", fnv1a(readFile(o.overlay)))},
             {"environment", setup.environmentName},
+            {"environment_hash",
+             fs::is_regular_file(setup.environmentName)
+                 ? fmt::format("{:016x}", fnv1a(readFile(setup.environmentName)))
+                 : ""},
             {"camera", cameraName},
             {"resolution", {w, h}},
             {"gt_spp", o.gtSpp},
@@ -431,8 +461,9 @@ int runCompare(const CompareOptions& o) {
             rs.threads = o.threads;
             rs.centreSingleSample = mode == "filtered";
             RenderStats stats;
-            const Film film =
-                renderImage(scene(mode == "filtered").context(), rs, nullptr, nullptr, &stats);
+            const Film film = renderImage(scene(mode == "filtered").context(), rs, nullptr,
+                                          &gInterrupted, &stats);
+            if (stats.cancelled) fail("interrupted; nothing written");
             writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, s, stats));
             writePreviewPng(staging / (name + ".png"), film);
             Image im{name, mode, s, stats.seconds};

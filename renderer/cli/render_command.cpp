@@ -11,7 +11,6 @@
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -20,13 +19,10 @@
 
 #include <fmt/core.h>
 #include <tbb/global_control.h>
-#include <nlohmann/json.hpp>
 
 #include "command_line.h"
 #include "commands.h"
 #include "gabortrace/camera.h"
-#include "gabortrace/gltf_loader.h"
-#include "gabortrace/overlay.h"
 #include "gabortrace/prepared_scene.h"
 #include "gabortrace/progress.h"
 #include "gabortrace/render.h"
