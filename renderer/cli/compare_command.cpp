@@ -459,7 +459,7 @@ int runCompare(const CompareOptions& o) {
             rs.maxDepth = o.maxDepth;
             rs.integrator = integrator;
             rs.threads = o.threads;
-            rs.centreSingleSample = mode == "filtered";
+            rs.splitPixelFilter = mode == "filtered";
             RenderStats stats;
             const Film film = renderImage(scene(mode == "filtered").context(), rs, nullptr,
                                           &gInterrupted, &stats);

@@ -201,6 +201,9 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     settings.maxDepth = o.maxDepth;
     settings.integrator = integrator;
     settings.threads = o.threads;
+    // Filtered noise textures carry part of the pixel filter; the jitter carries the rest.
+    settings.splitPixelFilter =
+        materialOptions.textureFilter == TextureFilter::Analytic && !scene.noises.empty();
 
     ProgressBar bar(!o.quiet);
     RenderStats stats;
@@ -230,7 +233,12 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:maxDepth", o.maxDepth);
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
-    md.set("gabortrace:pixelFilter", "gaussian sigma 0.5 px");
+    md.set("gabortrace:pixelFilter",
+           settings.splitPixelFilter
+               ? fmt::format("gaussian sigma 0.5 px (sample jitter sigma {:.3f} px, the rest in "
+                             "the noise textures' analytic footprint)",
+                             kPixelFilterSigma * jitterScale(settings))
+               : std::string("gaussian sigma 0.5 px"));
     md.set("gabortrace:layers",
            "R,G,B: beauty (linear Rec.709); A: fraction of samples whose camera ray hit a surface; "
            "albedo: first-hit base colour; N: first-hit shading normal (world); Z: depth of first "

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -16,7 +17,7 @@
 namespace gabortrace {
 
 void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
-                       std::uint64_t seed, PrimaryBlock& block, bool centred) {
+                       std::uint64_t seed, PrimaryBlock& block, float jitterScale) {
     bool active[PrimaryBlock::kSize] = {};
     glm::vec3 origins[PrimaryBlock::kSize], directions[PrimaryBlock::kSize];
     float tMin[PrimaryBlock::kSize];
@@ -30,8 +31,8 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
             sampler = PixelSampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
                                    static_cast<std::uint32_t>(sampleIndex), seed);
             sampler.setDimension(PixelSampler::kFilmDimension);
-            const glm::vec2 jitter = squareToGaussian(sampler.next2D()) * kPixelFilterSigma;
-            const glm::vec2 offset = centred ? glm::vec2(0.0f) : jitter;
+            const glm::vec2 offset =
+                squareToGaussian(sampler.next2D()) * (kPixelFilterSigma * jitterScale);
             block.x[n] = x;
             block.y[n] = y;
             block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});
@@ -53,11 +54,18 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
     }
 }
 
+float jitterScale(const RenderSettings& settings) {
+    if (!settings.splitPixelFilter) return 1.0f;
+    const float s = differentialScaleForSamples(settings.spp);
+    return std::sqrt(std::max(0.0f, 1.0f - s * s));
+}
+
 Film renderImage(const RenderContext& context, const RenderSettings& settings,
                  const ProgressCallback& progress, const std::atomic<bool>* cancel,
                  RenderStats* stats) {
     RenderContext ctx = context;
     ctx.differentialScale = differentialScaleForSamples(settings.spp);
+    const float jitter = jitterScale(settings);
     if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 ||
         settings.tileSize <= 0) {
         throw std::invalid_argument("renderImage: bad settings");
@@ -95,8 +103,7 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
             for (int by = y0; by < y1; by += 4) {
                 for (int bx = x0; bx < x1; bx += 4) {
                     tracePrimaryBlock(ctx, bx, by, std::min(bx + 4, x1), std::min(by + 4, y1), s,
-                                      settings.seed, block,
-                                      settings.centreSingleSample && settings.spp == 1);
+                                      settings.seed, block, jitter);
                     for (int k = 0; k < block.count; ++k) {
                         const SampleResult r =
                             traceSample(ctx, settings.integrator, settings.maxDepth, block.rays[k],

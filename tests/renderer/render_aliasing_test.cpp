@@ -35,9 +35,9 @@ Scene defaultGround() {
 }
 
 testing::TestRender renderGround(const Scene& scene, TextureFilter filter, int spp,
-                                 bool centred = false) {
+                                 bool split = false) {
     RenderSettings s;
-    s.centreSingleSample = centred;
+    s.splitPixelFilter = split;
     s.width = kWidth;
     s.height = kHeight;
     s.spp = spp;
@@ -82,8 +82,8 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     const testing::TestRender filtered1 = renderGround(scene, TextureFilter::Analytic, 1);
     const testing::TestRender unfiltered1 = renderGround(scene, TextureFilter::None, 1);
     const testing::TestRender unfiltered16 = renderGround(scene, TextureFilter::None, 16);
-    // The one filtered sample through the pixel centre (RenderSettings::centreSingleSample):
-    // the footprint alone then stands for the pixel filter, as DESIGN section 4 has it.
+    // The one filtered sample through the pixel centre (RenderSettings::splitPixelFilter at
+    // 1 spp): the footprint alone then stands for the pixel filter, as DESIGN section 4 has it.
     const testing::TestRender centred1 = renderGround(scene, TextureFilter::Analytic, 1, true);
     const double F0 = scene.noises[0].definition().params.F0;
     // All of the ground, and the part toward the horizon where the pixel filter's sigma spans

@@ -23,10 +23,14 @@ struct RenderSettings {
     IntegratorKind integrator = IntegratorKind::Path;
     int threads = 0;  // 0 = TBB's default (all cores)
     int tileSize = 16;
-    // With spp == 1, trace the one sample through the pixel centre instead of drawing it from
-    // the Gaussian pixel filter: what analytically filtered textures want (their footprint
-    // already integrates the pixel filter, DESIGN 4), at the price of aliased silhouettes.
-    bool centreSingleSample = false;
+    // Analytically filtered textures already integrate a Gaussian of sigma s * sigma_p around
+    // each sample (s = differentialScaleForSamples(spp), ray_differentials.h). With this set,
+    // the samples' own jitter is narrowed to sigma_p sqrt(1 - s^2), so jitter and footprint
+    // together make exactly the pixel filter (Gaussians add in variance) and the filtered
+    // texture estimates the same pixel value as supersampling: at 1 spp the sample goes
+    // through the pixel centre (DESIGN 4). Silhouettes and lighting see the narrower jitter,
+    // which only matters at a few samples per pixel.
+    bool splitPixelFilter = false;
 };
 
 struct RenderProgress {
@@ -56,9 +60,14 @@ struct PrimaryBlock {
     PrimaryHit hits[kSize];
     PixelSampler samplers[kSize];
 };
-// Pixels [x0, x1) x [y0, y1), at most 4 x 4; `centred`: rays through the pixel centres.
+// Pixels [x0, x1) x [y0, y1), at most 4 x 4; `jitterScale` multiplies the Gaussian filter
+// offsets (0: rays through the pixel centres).
 void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
-                       std::uint64_t seed, PrimaryBlock& block, bool centred = false);
+                       std::uint64_t seed, PrimaryBlock& block, float jitterScale = 1.0f);
+
+// The factor renderImage applies to the Gaussian filter offsets: sqrt(1 - s^2) with
+// splitPixelFilter, s = differentialScaleForSamples(spp); 1 without.
+float jitterScale(const RenderSettings& settings);
 
 Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
                  const ProgressCallback& progress = nullptr,
