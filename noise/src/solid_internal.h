@@ -37,7 +37,9 @@ inline Lcg cellStream(const Lattice3D& lattice, glm::ivec3 cell, int& count) {
 }
 
 // uniform(lo, hi) as Lcg computes it, with span = hi - lo computed once in float.
-inline float uniformSpan(Lcg& rng, float lo, float span) { return lo + span * rng.uniform(); }
+inline float uniformSpan(Lcg& rng, float lo, float span) {
+    return lo + span * rng.uniform();
+}
 
 inline RawImpulse drawImpulse(const Lattice3D& lattice, Lcg& rng) {
     RawImpulse d;
@@ -50,7 +52,8 @@ inline RawImpulse drawImpulse(const Lattice3D& lattice, Lcg& rng) {
                       : lattice.magnitude;
     d.o0 = d.o1 = 0.0f;
     switch (lattice.orientation) {
-        case ImpulseOrientation::Fixed: break;
+        case ImpulseOrientation::Fixed:
+            break;
         case ImpulseOrientation::Sphere:
             d.o0 = uniformSpan(rng, -1.0f, 2.0f);
             d.o1 = uniformSpan(rng, 0.0f, kTwoPiF);
@@ -210,8 +213,8 @@ void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn
     double reach[3], slope[3], invSlope[3];
     for (int s = 0; s < 3; ++s) {
         const glm::dvec3 a = fp.axis[s];
-        reach[s] = fp.reach[s] + 0.5 * r * (std::abs(a.x) + std::abs(a.y) + std::abs(a.z)) +
-                   1e-6 * r;
+        reach[s] =
+            fp.reach[s] + 0.5 * r * (std::abs(a.x) + std::abs(a.y) + std::abs(a.z)) + 1e-6 * r;
         slope[s] = r * a[K];
         invSlope[s] = std::abs(slope[s]) < 1e-12 * r ? 0.0 : 1.0 / slope[s];
     }
@@ -236,8 +239,8 @@ void forEachSupportCell3D(glm::vec3 p, float r, const PlaneFootprint& fp, CellFn
             const double lowK = -frac[K] * r;
             int kLo = std::max(lo[K], ceilSmall(std::clamp((-rest - lowK) * invR2 - 1.0,
                                                            lo[K] - 1.0, hi[K] + 1.0)));
-            int kHi = std::min(hi[K], floorSmall(std::clamp((rest - lowK) * invR2, lo[K] - 1.0,
-                                                            hi[K] + 1.0)));
+            int kHi = std::min(
+                hi[K], floorSmall(std::clamp((rest - lowK) * invR2, lo[K] - 1.0, hi[K] + 1.0)));
             if (slabs) {
                 // Cell centre minus p, noise units, at k = 0; the k-th cell adds k r along K.
                 glm::dvec3 c0(0.0);

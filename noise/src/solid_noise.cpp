@@ -15,7 +15,9 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-bool fullCircle(const GaborParams& p) { return p.w0Max - p.w0Min >= kTwoPi * (1.0 - 1e-12); }
+bool fullCircle(const GaborParams& p) {
+    return p.w0Max - p.w0Min >= kTwoPi * (1.0 - 1e-12);
+}
 
 GaborParams checked(const SolidParams& params) {
     if (std::string error = validateSolidParams(params); !error.empty()) {

@@ -21,9 +21,12 @@ const GaborParams& checked(const GaborParams& p) {
 
 ImpulseOrientation surfaceOrientation(const GaborParams& p) {
     switch (p.type) {
-        case NoiseType::Anisotropic: return ImpulseOrientation::Fixed;
-        case NoiseType::Isotropic: return ImpulseOrientation::Sphere;
-        case NoiseType::BandLimited: break;
+        case NoiseType::Anisotropic:
+            return ImpulseOrientation::Fixed;
+        case NoiseType::Isotropic:
+            return ImpulseOrientation::Sphere;
+        case NoiseType::BandLimited:
+            break;
     }
     // Over the whole circle an angle from the field is a uniform direction in the plane, which
     // the frame-free random vector gives without reading the field at all.
@@ -119,8 +122,7 @@ float SurfaceNoise::evaluateFiltered(const SurfacePoint& s, glm::vec3 dpdx, glm:
 }
 
 float SurfaceNoise::evaluateFilteredScalar(const SurfacePoint& s, glm::vec3 dpdx, glm::vec3 dpdy,
-                                           const FilterOptions& options,
-                                           FilterStats* stats) const {
+                                           const FilterOptions& options, FilterStats* stats) const {
     const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
     const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
     return filteredInFrame(s, f, M, options, stats, true);

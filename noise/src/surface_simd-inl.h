@@ -96,7 +96,9 @@ struct Block3D {
 template <ImpulseOrientation kO, bool kMag>
 constexpr int drawsPerImpulse3D() {
     return 4 + (kMag ? 1 : 0) +
-           (kO == ImpulseOrientation::Sphere ? 2 : kO == ImpulseOrientation::PlaneAngle ? 1 : 0);
+           (kO == ImpulseOrientation::Sphere       ? 2
+            : kO == ImpulseOrientation::PlaneAngle ? 1
+                                                   : 0);
 }
 
 template <ImpulseOrientation kO, bool kMag, class Sink>
@@ -206,10 +208,10 @@ HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, 
                 q0 = hn::Add(hn::Add(hn::Mul(dx, tx), hn::Mul(dy, ty)), hn::Mul(dz, tz));
                 q1 = hn::Add(hn::Add(hn::Mul(dx, bx), hn::Mul(dy, by)), hn::Mul(dz, bz));
                 q2 = hn::Add(hn::Add(hn::Mul(dx, nx), hn::Mul(dy, ny)), hn::Mul(dz, nz));
-                q3 = hn::Add(hn::Add(hn::Add(hn::Mul(hn::Mul(qxx, q0), q0),
-                                             hn::Mul(hn::Mul(qxy2, q0), q1)),
-                                     hn::Mul(hn::Mul(qyy, q1), q1)),
-                             hn::Mul(hn::Mul(piA2, q2), q2));
+                q3 = hn::Add(
+                    hn::Add(hn::Add(hn::Mul(hn::Mul(qxx, q0), q0), hn::Mul(hn::Mul(qxy2, q0), q1)),
+                            hn::Mul(hn::Mul(qyy, q1), q1)),
+                    hn::Mul(hn::Mul(piA2, q2), q2));
                 keep = hn::And(b.valid, hn::Lt(q3, cutRelative));
             } else {
                 q0 = dx;
@@ -356,8 +358,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             VF fx, fy, amp, extraPhase = hn::Zero(df);
             MF ok;
             if constexpr (kKind == Job3DKind::SurfaceFiltered) {
-                SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy,
-                                     amp, ok);
+                SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy, amp, ok);
             } else {
                 const VF m = mag;
                 const Dir3 v = SolidDir<kO>(job, o0, o1);
@@ -380,8 +381,8 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             const VF px = hn::Add(hn::Mul(gxx, fx), hn::Mul(gxy, fy));
             const VF py = hn::Add(hn::Mul(gxy, fx), hn::Mul(gyy, fy));
             const VF phase = hn::Add(hn::Add(hn::Mul(px, a0), hn::Mul(py, a1)), extraPhase);
-            const VF value = hn::Mul(hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f)))),
-                                     hn::Cos(df, phase));
+            const VF value =
+                hn::Mul(hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f)))), hn::Cos(df, phase));
             sum = hn::Add(sum, hn::IfThenElseZero(keep, hn::Mul(amp, value)));
         }
     }
@@ -405,9 +406,8 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
     s.counts.ensure(batchSlots);
     s.seeds.ensure(batchSlots);
     s.states.ensure(batchSlots);
-    const std::size_t capacity =
-        kCellBatch * static_cast<std::size_t>(l.cap) + 2 * NeighbourhoodImpulses::kImpulseBlock +
-        2 * kMaxLanes;
+    const std::size_t capacity = kCellBatch * static_cast<std::size_t>(l.cap) +
+                                 2 * NeighbourhoodImpulses::kImpulseBlock + 2 * kMaxLanes;
     Gathered g = Buffers(s, capacity);
 
     NoiseConstants poisson;  // what PoissonCounts reads
@@ -419,7 +419,8 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
     std::size_t batch = 0;
     auto flush = [&] {
         if (batch == 0) return;
-        for (std::size_t i = batch; i < batch + kMaxLanes; ++i) cx[i] = cy[i] = cz[i] = 0;
+        for (std::size_t i = batch; i < batch + kMaxLanes; ++i)
+            cx[i] = cy[i] = cz[i] = 0;
         CellSeeds3D(l, cx, cy, cz, batch, s.seeds.data());
         PoissonCounts(poisson, s.seeds.data(), batch, s.counts.data(), s.states.data());
         for (std::size_t i = 0; i < batch; ++i) {
@@ -479,9 +480,8 @@ HWY_INLINE float Evaluate3DImpl(const Lattice3D& l, const Job3D& job, Scratch3D&
                                 FilterStats* stats) {
     switch (l.orientation) {
         case ImpulseOrientation::Fixed:
-            return l.drawsMagnitude
-                       ? EvaluateT<ImpulseOrientation::Fixed, true>(l, job, s, stats)
-                       : EvaluateT<ImpulseOrientation::Fixed, false>(l, job, s, stats);
+            return l.drawsMagnitude ? EvaluateT<ImpulseOrientation::Fixed, true>(l, job, s, stats)
+                                    : EvaluateT<ImpulseOrientation::Fixed, false>(l, job, s, stats);
         case ImpulseOrientation::Sphere:
             return l.drawsMagnitude
                        ? EvaluateT<ImpulseOrientation::Sphere, true>(l, job, s, stats)

@@ -75,7 +75,9 @@ void recordCommandLine(int argc, const char* const* argv) {
     }
 }
 
-const std::string& recordedCommandLine() { return storage(); }
+const std::string& recordedCommandLine() {
+    return storage();
+}
 
 CLI::Option* addSeedOption(CLI::App& sub, std::uint32_t& seed, const std::string& description) {
     return addSeed(sub, seed, description);

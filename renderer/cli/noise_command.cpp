@@ -54,9 +54,13 @@ struct NoiseOptions {
                 *rampOpt = nullptr;
 };
 
-[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+[[noreturn]] void fail(const std::string& message) {
+    throw std::runtime_error(message);
+}
 
-bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
+bool given(const CLI::Option* opt) {
+    return opt != nullptr && opt->count() > 0;
+}
 
 std::string rampNameList() {
     std::string names;
@@ -78,8 +82,7 @@ std::string parameterFlags(const gabor::GaborParams& p, double scale, int w, int
     return noiseFlagsString(p) + fmt::format(" --res {} {} --scale {}", w, h, scale);
 }
 
-Metadata noiseMetadata(const gabor::GaborParams& p, double scale, double variance, int w,
-                       int h) {
+Metadata noiseMetadata(const gabor::GaborParams& p, double scale, double variance, int w, int h) {
     Metadata m;
     m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
     m.set("gabortrace:commandLine", recordedCommandLine());
@@ -160,8 +163,8 @@ void writeDisplay(const fs::path& path, const DisplayImage& img) {
     ImageSpecOut spec;
     spec.width = img.width;
     spec.height = img.height;
-    spec.channels = img.channels == 1 ? std::vector<std::string>{"Y"}
-                                      : std::vector<std::string>{"R", "G", "B"};
+    spec.channels =
+        img.channels == 1 ? std::vector<std::string>{"Y"} : std::vector<std::string>{"R", "G", "B"};
     spec.type = PixelType::UInt8;
     spec.metadata.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
     writeImageAtomic(path, spec, img.pixels);
@@ -185,12 +188,12 @@ int runNoise(const NoiseOptions& o) {
     if (!std::isfinite(o.scale) || o.scale <= 0.0) {
         fail(fmt::format("--scale = {}: must be finite and > 0 (pixels per noise unit)", o.scale));
     }
-    const double spanInRadii =
-        std::max(width, height) / o.scale / gabor::kernelRadius(params.a);
+    const double spanInRadii = std::max(width, height) / o.scale / gabor::kernelRadius(params.a);
     if (spanInRadii > kMaxSpanInRadii) {
-        fail(fmt::format("--scale = {}: the image would span {:.3g} kernel radii (at most {:.3g}); "
-                         "raise --scale or lower --a",
-                         o.scale, spanInRadii, kMaxSpanInRadii));
+        fail(
+            fmt::format("--scale = {}: the image would span {:.3g} kernel radii (at most {:.3g}); "
+                        "raise --scale or lower --a",
+                        o.scale, spanInRadii, kMaxSpanInRadii));
     }
     SpectrumViewOptions spectrumOptions;
     if (given(o.spectrumZoomOpt)) {
@@ -199,9 +202,8 @@ int runNoise(const NoiseOptions& o) {
         }
         spectrumOptions.zoom = o.spectrumZoom;
     } else {
-        spectrumOptions.zoom =
-            automaticSpectrumZoom(params, o.scale, std::min(width, kMaxSpectrumTile),
-                                  std::min(height, kMaxSpectrumTile));
+        spectrumOptions.zoom = automaticSpectrumZoom(
+            params, o.scale, std::min(width, kMaxSpectrumTile), std::min(height, kMaxSpectrumTile));
     }
 
     std::optional<ColorRamp> ramp;
@@ -240,33 +242,37 @@ int runNoise(const NoiseOptions& o) {
     // Outputs go out one by one; if a later one fails (say, the disk fills), the earlier ones
     // go too, so a failed run leaves no output at all.
     OutputSet outputs;
-    if (plan.exr) outputs.write(*plan.exr, [&] {
-        ImageSpecOut spec;
-        spec.width = width;
-        spec.height = height;
-        spec.channels = {"Y"};
-        spec.type = PixelType::Float;
-        spec.metadata = noiseMetadata(params, o.scale, variance, width, height);
-        writeImageAtomic(*plan.exr, spec, raster.values);
-    });
-    if (plan.png) outputs.write(*plan.png, [&] {
-        DisplayImage img;
-        arena.execute([&] {
-            img = o.height ? shadeHeightField(raster, sigma, rampPtr)
-                           : mapNoise(raster, sigma, rampPtr);
+    if (plan.exr)
+        outputs.write(*plan.exr, [&] {
+            ImageSpecOut spec;
+            spec.width = width;
+            spec.height = height;
+            spec.channels = {"Y"};
+            spec.type = PixelType::Float;
+            spec.metadata = noiseMetadata(params, o.scale, variance, width, height);
+            writeImageAtomic(*plan.exr, spec, raster.values);
         });
-        writeDisplay(*plan.png, img);
-    });
-    if (plan.spectrum) outputs.write(*plan.spectrum, [&] {
-        DisplayImage img;
-        arena.execute(
-            [&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
-        writeDisplay(*plan.spectrum, img);
-    });
+    if (plan.png)
+        outputs.write(*plan.png, [&] {
+            DisplayImage img;
+            arena.execute([&] {
+                img = o.height ? shadeHeightField(raster, sigma, rampPtr)
+                               : mapNoise(raster, sigma, rampPtr);
+            });
+            writeDisplay(*plan.png, img);
+        });
+    if (plan.spectrum)
+        outputs.write(*plan.spectrum, [&] {
+            DisplayImage img;
+            arena.execute(
+                [&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
+            writeDisplay(*plan.spectrum, img);
+        });
 
     if (!o.quiet) {
         std::string files;
-        for (const fs::path& p : outputs.written()) files += (files.empty() ? "" : ", ") + p.string();
+        for (const fs::path& p : outputs.written())
+            files += (files.empty() ? "" : ", ") + p.string();
         const double evaluations = static_cast<double>(width) * height;
         fmt::print(stderr,
                    "gabortrace noise: {}x{} {} noise, {} impulses/kernel, {:.3f} s on {} "
@@ -294,8 +300,8 @@ Runner registerNoiseCommand(CLI::App& app) {
         ->expected(1, 2)
         ->type_name("N [H]")
         ->capture_default_str();
-    o->scaleOpt = sub->add_option("--scale", o->scale, "pixels per noise unit (> 0)")
-                      ->capture_default_str();
+    o->scaleOpt =
+        sub->add_option("--scale", o->scale, "pixels per noise unit (> 0)")->capture_default_str();
     sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
         ->capture_default_str();
     sub->add_option("-o,--output", o->output, ".exr (raw float, plus a .png preview) or .png")

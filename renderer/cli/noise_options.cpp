@@ -12,9 +12,13 @@
 namespace gabortrace::cli {
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw std::runtime_error(message); }
+[[noreturn]] void fail(const std::string& message) {
+    throw std::runtime_error(message);
+}
 
-bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
+bool given(const CLI::Option* opt) {
+    return opt != nullptr && opt->count() > 0;
+}
 
 void requireFinite(const std::string& flag, std::initializer_list<double> values) {
     for (double v : values) {
@@ -39,12 +43,12 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& f, const gabor::GaborParams& d) {
                                "range is given)")
                     ->capture_default_str();
     f.KOpt = sub.add_option("--K", f.K, "kernel magnitude")->capture_default_str();
-    f.aOpt = sub.add_option("--a", f.a, "envelope width, 1 / noise units (> 0)")
-                 ->capture_default_str();
+    f.aOpt =
+        sub.add_option("--a", f.a, "envelope width, 1 / noise units (> 0)")->capture_default_str();
     f.F0Opt = sub.add_option("--F0", f.F0, "frequency, cycles per noise unit (>= 0)")
                   ->capture_default_str();
-    f.w0Opt = sub.add_option("--w0", f.w0, "orientation, radians (anisotropic)")
-                  ->capture_default_str();
+    f.w0Opt =
+        sub.add_option("--w0", f.w0, "orientation, radians (anisotropic)")->capture_default_str();
     f.F0RangeOpt = sub.add_option("--F0-range", f.F0Range,
                                   "bandlimited: frequency range MIN MAX (default F0 F0)")
                        ->expected(2)
@@ -75,9 +79,10 @@ gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
     if (given(o.typeOpt)) {
         const auto t = gabor::parseNoiseType(o.type);
         if (!t) {
-            fail(fmt::format("--type: unknown noise type '{}' (anisotropic, isotropic, "
-                             "bandlimited)",
-                             o.type));
+            fail(
+                fmt::format("--type: unknown noise type '{}' (anisotropic, isotropic, "
+                            "bandlimited)",
+                            o.type));
         }
         p.type = *t;
     } else if (rangeGiven) {
@@ -90,8 +95,8 @@ gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
     // A flag the chosen type ignores would silently give a different noise than asked for.
     const std::string typeName(gabor::toString(p.type));
     if (p.type != gabor::NoiseType::BandLimited) {
-        for (const auto& [opt, flag] : {std::pair{o.F0RangeOpt, "--F0-range"},
-                                        std::pair{o.w0RangeOpt, "--w0-range"}}) {
+        for (const auto& [opt, flag] :
+             {std::pair{o.F0RangeOpt, "--F0-range"}, std::pair{o.w0RangeOpt, "--w0-range"}}) {
             if (given(opt)) {
                 fail(fmt::format("{}: only used by --type bandlimited, not {}", flag, typeName));
             }
@@ -101,8 +106,9 @@ gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
         if (given(o.w0Opt)) fail("--w0: bandlimited noise takes its orientations from --w0-range");
     }
     if (p.type == gabor::NoiseType::Isotropic && given(o.w0Opt)) {
-        fail("--w0: isotropic noise draws every impulse's orientation uniformly; use --type "
-             "anisotropic, or bandlimited with --w0-range");
+        fail(
+            "--w0: isotropic noise draws every impulse's orientation uniformly; use --type "
+            "anisotropic, or bandlimited with --w0-range");
     }
 
     p.K = o.K;

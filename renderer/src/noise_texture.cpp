@@ -251,8 +251,9 @@ NoiseTexture::NoiseTexture(NoiseDefinition definition)
             // needsDirection() mirrors the library's rule; a disagreement would silently give
             // the mean everywhere (no direction) or ignore the one given.
             if (surface_->usesDirection() != needsDirection(definition_))
-                throw std::invalid_argument("direction: the definition and gabor::SurfaceNoise "
-                                            "disagree on whether a direction is read");
+                throw std::invalid_argument(
+                    "direction: the definition and gabor::SurfaceNoise "
+                    "disagree on whether a direction is read");
             sigma_ = std::sqrt(gabor::analyticSurfaceVariance(definition_.params));
             break;
         case NoiseSpace::Sliced:

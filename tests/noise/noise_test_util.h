@@ -33,7 +33,9 @@ inline GaborParams anisotropicParams() {
     p.w0 = kPi / 6.0;  // 30 degrees: neither axis nor diagonal, so a swapped or mirrored axis shows
     return p;
 }
-inline GaborParams isotropicParams() { return GaborParams{}; }
+inline GaborParams isotropicParams() {
+    return GaborParams{};
+}
 inline GaborParams bandLimitedParams() {
     GaborParams p;
     p.type = NoiseType::BandLimited;
@@ -46,9 +48,12 @@ inline GaborParams bandLimitedParams() {
 
 inline GaborParams modeParams(NoiseType type) {
     switch (type) {
-        case NoiseType::Anisotropic: return anisotropicParams();
-        case NoiseType::Isotropic: return isotropicParams();
-        case NoiseType::BandLimited: return bandLimitedParams();
+        case NoiseType::Anisotropic:
+            return anisotropicParams();
+        case NoiseType::Isotropic:
+            return isotropicParams();
+        case NoiseType::BandLimited:
+            return bandLimitedParams();
     }
     return {};
 }
@@ -80,7 +85,8 @@ double averageOverFrequencies(const GaborParams& p, Fn&& fn, int nodesF0 = 48, i
     double sum = 0.0;
     for (int i = 0; i < nf; ++i) {
         const double f0 = f0Lo + (i + 0.5) * (f0Hi - f0Lo) / nf;
-        for (int j = 0; j < nw; ++j) sum += fn(f0, wLo + (j + 0.5) * (wHi - wLo) / nw);
+        for (int j = 0; j < nw; ++j)
+            sum += fn(f0, wLo + (j + 0.5) * (wHi - wLo) / nw);
     }
     return sum / (static_cast<double>(nf) * nw);
 }
@@ -95,8 +101,8 @@ inline double analyticCovariance(const GaborParams& p, glm::dvec2 h) {
         return std::cos(2.0 * kPi * f0 * (std::cos(w) * h.x + std::sin(w) * h.y)) +
                std::exp(-2.0 * kPi * f0 * f0 / a2);
     });
-    return impulseDensity(p) * kMeanW2 * p.K * p.K / (4.0 * a2) *
-           std::exp(-kPi * a2 * h2 / 2.0) * bracket;
+    return impulseDensity(p) * kMeanW2 * p.K * p.K / (4.0 * a2) * std::exp(-kPi * a2 * h2 / 2.0) *
+           bracket;
 }
 
 // Excess kurtosis of the (untruncated) shot noise: lambda E[w^4] E[int g^4] / sigma^4, with
@@ -104,11 +110,11 @@ inline double analyticCovariance(const GaborParams& p, glm::dvec2 h) {
 // 8.1 / impulsesPerKernel here: 0.13 at 64 impulses, 2.0 at 4.
 inline double excessKurtosis(const GaborParams& p) {
     const double a2 = p.a * p.a;
-    const double g4 = p.K * p.K * p.K * p.K / (4.0 * a2) *
-                      averageOverFrequencies(p, [&](double f0, double) {
-                          return 0.375 + 0.5 * std::exp(-kPi * f0 * f0 / a2) +
-                                 0.125 * std::exp(-4.0 * kPi * f0 * f0 / a2);
-                      });
+    const double g4 =
+        p.K * p.K * p.K * p.K / (4.0 * a2) * averageOverFrequencies(p, [&](double f0, double) {
+            return 0.375 + 0.5 * std::exp(-kPi * f0 * f0 / a2) +
+                   0.125 * std::exp(-4.0 * kPi * f0 * f0 / a2);
+        });
     const double sigma2 = analyticVariance(p);
     return impulseDensity(p) * kMeanW4 * g4 / (sigma2 * sigma2);
 }
@@ -123,9 +129,9 @@ inline double excessKurtosis(const GaborParams& p) {
 //   kappa(h) / sigma^4 = excessKurtosis exp(-pi a^2 |h|^2) (2/3 + <cos(4 pi F.h)> / 3).
 // The sums run over lags |h| < 5 r, beyond which rho < 1e-16.
 struct GridSamplingError {
-    double meanVariance = 0.0;    // sum_ij rho_ij / N^2
-    double rhoSquared = 0.0;      // sum_ij rho_ij^2 / N^2
-    double kappa = 0.0;           // sum_ij kappa_ij / (sigma^4 N^2)
+    double meanVariance = 0.0;  // sum_ij rho_ij / N^2
+    double rhoSquared = 0.0;    // sum_ij rho_ij^2 / N^2
+    double kappa = 0.0;         // sum_ij kappa_ij / (sigma^4 N^2)
     // Standard deviations relative to sigma (mean) and to sigma^2 (variance) for one grid.
     double meanSd() const { return std::sqrt(meanVariance); }
     double varianceSd() const { return std::sqrt(2.0 * rhoSquared + kappa); }
@@ -176,7 +182,8 @@ inline double kernelEnergy(const GaborParams& p, double rho0, double rho1) {
         return std::exp(-2.0 * kPi * a2 * s * s) * (1.0 + j0) * s;
     };
     double sum = integrand(rho0) + integrand(rho1);
-    for (int k = 1; k < steps; ++k) sum += (k % 2 == 1 ? 4.0 : 2.0) * integrand(rho0 + k * h);
+    for (int k = 1; k < steps; ++k)
+        sum += (k % 2 == 1 ? 4.0 : 2.0) * integrand(rho0 + k * h);
     return p.K * p.K * kPi * sum * h / 3.0;
 }
 
@@ -190,10 +197,12 @@ namespace detail {
 template <class T>
 Moments momentsOf(std::span<const T> values) {
     double sum = 0.0;
-    for (T v : values) sum += v;
+    for (T v : values)
+        sum += v;
     const double mean = sum / static_cast<double>(values.size());
     double ss = 0.0;
-    for (T v : values) ss += (v - mean) * (v - mean);
+    for (T v : values)
+        ss += (v - mean) * (v - mean);
     return {mean, ss / static_cast<double>(values.size())};
 }
 
@@ -201,12 +210,15 @@ template <class T>
 double pearsonOf(std::span<const T> x, std::span<const T> y) {
     const Moments mx = momentsOf(x), my = momentsOf(y);
     double sxy = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) sxy += (x[i] - mx.mean) * (y[i] - my.mean);
+    for (std::size_t i = 0; i < x.size(); ++i)
+        sxy += (x[i] - mx.mean) * (y[i] - my.mean);
     return sxy / static_cast<double>(x.size()) / std::sqrt(mx.variance * my.variance);
 }
 }  // namespace detail
 
-inline Moments moments(std::span<const float> values) { return detail::momentsOf(values); }
+inline Moments moments(std::span<const float> values) {
+    return detail::momentsOf(values);
+}
 inline double pearson(std::span<const float> x, std::span<const float> y) {
     return detail::pearsonOf(x, y);
 }

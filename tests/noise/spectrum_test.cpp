@@ -31,17 +31,19 @@ SpectrumImage averagedPeriodogram(GaborParams p, int tiles, int side, double pix
     for (int t = 0; t < tiles; ++t) {
         p.seed = 1u + static_cast<std::uint32_t>(t) * kSeedStride;
         const GaborNoise noise(p);
-        const std::vector<float> tile = sampleGrid(noise, {-0.37 * side * d, -0.61 * side * d}, d,
-                                                   side, side);
+        const std::vector<float> tile =
+            sampleGrid(noise, {-0.37 * side * d, -0.61 * side * d}, d, side, side);
         SpectrumImage s = measureSpectrum(tile, side, side, pixelsPerUnit);
         if (t == 0) {
             sum = std::move(s);
             continue;
         }
-        for (std::size_t k = 0; k < s.density.size(); ++k) sum.density[k] += s.density[k];
+        for (std::size_t k = 0; k < s.density.size(); ++k)
+            sum.density[k] += s.density[k];
         sum.totalPower += s.totalPower;
     }
-    for (double& v : sum.density) v /= tiles;
+    for (double& v : sum.density)
+        v /= tiles;
     sum.totalPower /= tiles;
     return sum;
 }
@@ -66,7 +68,8 @@ glm::ivec2 peakBin(const SpectrumImage& s, glm::dvec2 dir) {
             if (f.x * dir.x + f.y * dir.y <= 0.0) continue;
             double box = 0.0;
             for (int dj = -1; dj <= 1; ++dj)
-                for (int di = -1; di <= 1; ++di) box += s.at(i + di, j + dj);
+                for (int di = -1; di <= 1; ++di)
+                    box += s.at(i + di, j + dj);
             if (box > bestSum) {
                 bestSum = box;
                 best = {i, j};
@@ -216,7 +219,8 @@ TEST(NoiseSpectrum, TotalPowerIsTheSampleVariance) {
                 << toString(base.type) << " " << size.x << "x" << size.y;
             // The density summed by hand gives the same total.
             double sum = 0.0;
-            for (double v : s.density) sum += v * s.binWidth.x * s.binWidth.y;
+            for (double v : s.density)
+                sum += v * s.binWidth.x * s.binWidth.y;
             EXPECT_NEAR(sum / m.variance, 1.0, 1e-9);
             EXPECT_EQ(s.at(size.x / 2, size.y / 2), s.density[(size.y / 2) * size.x + size.x / 2]);
             EXPECT_NEAR(s.at(size.x / 2, size.y / 2), 0.0, 1e-12 * s.totalPower)
@@ -247,9 +251,9 @@ TEST(NoiseSpectrum, AnalyticSpectrumIntegratesToAnalyticVariance) {
         const double ratio = s.totalPower / analyticVariance(p);
         std::printf("  %s: integral of S / variance - 1 = %.2e\n",
                     std::string(toString(p.type)).c_str(), ratio - 1.0);
-        EXPECT_NEAR(ratio, 1.0, 1e-6) << toString(p.type) << " F0 " << p.F0 << " [" << p.F0Min
-                                      << ", " << p.F0Max << "] w0 [" << p.w0Min << ", "
-                                      << p.w0Max << "]";
+        EXPECT_NEAR(ratio, 1.0, 1e-6)
+            << toString(p.type) << " F0 " << p.F0 << " [" << p.F0Min << ", " << p.F0Max << "] w0 ["
+            << p.w0Min << ", " << p.w0Max << "]";
     }
 }
 
@@ -283,7 +287,8 @@ TEST(NoiseSpectrum, ScaledBesselI0) {
     for (double x : {0.25, 2.0, 7.5, 15.0, 29.5, 31.0, 45.0, 80.0, 200.0}) {
         const int n = 2000;
         double sum = 0.5 * (1.0 + std::exp(-2.0 * x));
-        for (int k = 1; k < n; ++k) sum += std::exp(x * (std::cos(kPi * k / n) - 1.0));
+        for (int k = 1; k < n; ++k)
+            sum += std::exp(x * (std::cos(kPi * k / n) - 1.0));
         const double reference = sum / n;
         EXPECT_NEAR(besselI0Scaled(x) / reference, 1.0, x >= 30.0 ? 3e-12 : 1e-13) << x;
     }

@@ -88,8 +88,10 @@ TEST(SurfaceDeterminism, SameValuesOnEveryThreadAndInstance) {
     for (int t = 0; t < 4; ++t) {
         threads.emplace_back([&, t] { results[t] = run(surface, solid); });
     }
-    for (std::thread& t : threads) t.join();
-    for (const std::vector<float>& r : results) EXPECT_EQ(r, alone);
+    for (std::thread& t : threads)
+        t.join();
+    for (const std::vector<float>& r : results)
+        EXPECT_EQ(r, alone);
     const SurfaceNoise surface2(p);
     const SolidNoise solid2(solidParams(NoiseType::Isotropic));
     EXPECT_EQ(run(surface2, solid2), alone);

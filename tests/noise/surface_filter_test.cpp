@@ -38,8 +38,7 @@ TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
     for (SurfaceMode mode : kSurfaceModes) {
         const SurfaceNoise noise(surfaceParams(mode));
         for (int i = 0; i < 100; ++i) {
-            const SurfacePoint s =
-                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
             const float v = noise.evaluate(s);
             ASSERT_EQ(noise.evaluateFiltered(s, glm::vec3(0.0f), glm::vec3(0.0f)), v);
             FilterOptions none;
@@ -51,8 +50,7 @@ TEST(SurfaceFilter, ZeroFootprintIsExactlyTheUnfilteredNoise) {
     for (NoiseType type : kSolidTypes) {
         const SolidNoise noise(solidParams(type));
         for (int i = 0; i < 100; ++i) {
-            const SurfacePoint s =
-                point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
+            const SurfacePoint s = point(glm::dvec3(pos(rng), pos(rng), pos(rng)), randomUnit(rng));
             ASSERT_EQ(noise.evaluateSliced(s, glm::vec3(0.0f), glm::vec3(0.0f)),
                       noise.evaluate(s.p));
         }
@@ -123,13 +121,13 @@ TEST(SurfaceFilter, BadInputGivesTheMean) {
     EXPECT_EQ(solid.evaluate(glm::vec3(1.0f, inf, 2.0f)), 0.0f);
     EXPECT_EQ(solid.evaluateSliced({p, glm::vec3(0.0f), glm::vec3(0.0f)}, dx, dx), 0.0f);
     EXPECT_EQ(solid.evaluateSliced({p, n, glm::vec3(0.0f)}, glm::vec3(inf), dx), 0.0f);
-    EXPECT_EQ(analyticSlicedVariance(solid.params(), glm::dvec3(nan), glm::dvec3(0.0),
-                                     glm::dvec3(0.0)),
-              0.0);
-    EXPECT_EQ(analyticSurfaceVariance(surfaceParams(SurfaceMode::Isotropic),
-                                      glm::dvec3(0.0, 0.0, 1.0), kField, glm::dvec3(inf),
-                                      glm::dvec3(0.0)),
-              0.0);
+    EXPECT_EQ(
+        analyticSlicedVariance(solid.params(), glm::dvec3(nan), glm::dvec3(0.0), glm::dvec3(0.0)),
+        0.0);
+    EXPECT_EQ(
+        analyticSurfaceVariance(surfaceParams(SurfaceMode::Isotropic), glm::dvec3(0.0, 0.0, 1.0),
+                                kField, glm::dvec3(inf), glm::dvec3(0.0)),
+        0.0);
 }
 
 TEST(SurfaceFilter, ValidationMessagesNameTheField) {
@@ -138,9 +136,8 @@ TEST(SurfaceFilter, ValidationMessagesNameTheField) {
     EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(1.0f, 0.0f, 0.0f)}, true), "");
     EXPECT_EQ(validateSurfacePoint({p, glm::vec3(0.0f), glm::vec3(0.0f)}, false),
               "normal = (0, 0, 0): must be finite and non-zero");
-    EXPECT_EQ(validateSurfacePoint({glm::vec3(std::numeric_limits<float>::infinity()), n,
-                                    glm::vec3(0.0f)},
-                                   false),
+    EXPECT_EQ(validateSurfacePoint(
+                  {glm::vec3(std::numeric_limits<float>::infinity()), n, glm::vec3(0.0f)}, false),
               "position = (inf, inf, inf): must be finite");
     EXPECT_EQ(validateSurfacePoint({p, n, glm::vec3(0.0f)}, true),
               "direction = (0, 0, 0): must be finite and non-zero");

@@ -29,10 +29,14 @@ inline constexpr SurfaceMode kSurfaceModes[] = {SurfaceMode::Anisotropic, Surfac
 
 inline std::string modeName(SurfaceMode m) {
     switch (m) {
-        case SurfaceMode::Anisotropic: return "anisotropic";
-        case SurfaceMode::Isotropic: return "isotropic";
-        case SurfaceMode::BandLimitedPartial: return "bandlimited-partial";
-        case SurfaceMode::BandLimitedFull: return "bandlimited-full";
+        case SurfaceMode::Anisotropic:
+            return "anisotropic";
+        case SurfaceMode::Isotropic:
+            return "isotropic";
+        case SurfaceMode::BandLimitedPartial:
+            return "bandlimited-partial";
+        case SurfaceMode::BandLimitedFull:
+            return "bandlimited-full";
     }
     return "";
 }
@@ -44,7 +48,9 @@ inline GaborParams surfaceParams(SurfaceMode m) {
             p.type = NoiseType::Anisotropic;
             p.w0 = std::numbers::pi / 6.0;
             break;
-        case SurfaceMode::Isotropic: p.type = NoiseType::Isotropic; break;
+        case SurfaceMode::Isotropic:
+            p.type = NoiseType::Isotropic;
+            break;
         case SurfaceMode::BandLimitedPartial:
             p.type = NoiseType::BandLimited;
             p.F0Min = 0.03;
@@ -186,8 +192,7 @@ inline double surfaceKernel(const GaborParams& p, const Impulse3D& imp, glm::dve
         if (s == 0.0) return 0.0;
         return p.K * imp.weight * s * env * std::cos(kTwoPi * imp.magnitude * glm::dot(vt, d) / s);
     }
-    const glm::dvec3 F =
-        imp.magnitude * (std::cos(imp.angle) * f.t + std::sin(imp.angle) * f.b);
+    const glm::dvec3 F = imp.magnitude * (std::cos(imp.angle) * f.t + std::sin(imp.angle) * f.b);
     return p.K * imp.weight * env * std::cos(kTwoPi * glm::dot(F, d));
 }
 

@@ -129,8 +129,8 @@ TEST(SolidVariance, InAVolumeMatchesTheClosedForm) {
             }
         }
         const double analytic = analyticSolidVariance(sp);
-        std::printf("  solid %s: measured / analytic = %.4f\n",
-                    std::string(toString(type)).c_str(), acc.variance() / analytic);
+        std::printf("  solid %s: measured / analytic = %.4f\n", std::string(toString(type)).c_str(),
+                    acc.variance() / analytic);
         EXPECT_NEAR(acc.variance() / analytic, 1.0, 0.05) << toString(type);
     }
 }

@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <iterator>
 #include <initializer_list>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -19,7 +19,9 @@ namespace {
 
 using test::GltfBuilder;
 
-std::filesystem::path testData() { return GABORTRACE_SOURCE_DIR "/tests/data/gltf"; }
+std::filesystem::path testData() {
+    return GABORTRACE_SOURCE_DIR "/tests/data/gltf";
+}
 
 // Loads `file` expecting SceneError: one line, naming the file and every fragment.
 void expectError(const std::filesystem::path& file, std::initializer_list<std::string> fragments) {
@@ -134,7 +136,9 @@ TEST(GltfLoaderBadInput, MaterialTextureAndImageIndicesOutOfRange) {
                        }),
                 {"materials[0].pbrMetallicRoughness.baseColorTexture.index", "index 2"});
     expectError(broken("source",
-                       [](GltfBuilder& b) { b.doc["textures"] = {{{"source", 0}}}; }),
+                       [](GltfBuilder& b) {
+                           b.doc["textures"] = {{{"source", 0}}};
+                       }),
                 {"textures[0].source", "index 0 out of range"});
     expectError(broken("noindex",
                        [](GltfBuilder& b) {
@@ -150,9 +154,9 @@ TEST(GltfLoaderBadInput, AccessorPastTheBufferViewsEnd) {
     expectError(broken("offset", [](GltfBuilder& b) { b.doc["accessors"][0]["byteOffset"] = 4; }),
                 {"accessors[0]", "byteOffset 4", "exceeds bufferViews[0].byteLength 36"});
     // A huge count must be refused before anything is allocated for it.
-    expectError(broken("huge",
-                       [](GltfBuilder& b) { b.doc["accessors"][0]["count"] = 2147483648u; }),
-                {"accessors[0]", "count 2147483648", "exceeds bufferViews[0].byteLength"});
+    expectError(
+        broken("huge", [](GltfBuilder& b) { b.doc["accessors"][0]["count"] = 2147483648u; }),
+        {"accessors[0]", "count 2147483648", "exceeds bufferViews[0].byteLength"});
     expectError(broken("huge64",
                        [](GltfBuilder& b) {
                            b.doc["accessors"][0]["count"] =
@@ -165,8 +169,7 @@ TEST(GltfLoaderBadInput, AccessorPastTheBufferViewsEnd) {
                            b.doc["accessors"][0]["count"] = 1u << 30;
                        }),
                 {"accessors[0]", "without a bufferView exceeds the loader's limit"});
-    expectError(broken("stride",
-                       [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteStride"] = 8; }),
+    expectError(broken("stride", [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteStride"] = 8; }),
                 {"bufferViews[0].byteStride", "8 is smaller than the 12-byte elements"});
     expectError(broken("sparse",
                        [](GltfBuilder& b) {
@@ -179,15 +182,15 @@ TEST(GltfLoaderBadInput, AccessorPastTheBufferViewsEnd) {
 }
 
 TEST(GltfLoaderBadInput, BufferViewPastTheBuffer) {
-    expectError(broken("length",
-                       [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteLength"] = 500; }),
-                {"bufferViews[0]", "byteLength 500 exceeds buffers[0].byteLength"});
-    expectError(broken("offset",
-                       [](GltfBuilder& b) { b.doc["bufferViews"][2]["byteOffset"] = 1u << 31; }),
-                {"bufferViews[2]", "exceeds buffers[0].byteLength"});
-    expectError(broken("stride4",
-                       [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteStride"] = 6; }),
-                {"bufferViews[0].byteStride", "6 is not a multiple of 4"});
+    expectError(
+        broken("length", [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteLength"] = 500; }),
+        {"bufferViews[0]", "byteLength 500 exceeds buffers[0].byteLength"});
+    expectError(
+        broken("offset", [](GltfBuilder& b) { b.doc["bufferViews"][2]["byteOffset"] = 1u << 31; }),
+        {"bufferViews[2]", "exceeds buffers[0].byteLength"});
+    expectError(
+        broken("stride4", [](GltfBuilder& b) { b.doc["bufferViews"][0]["byteStride"] = 6; }),
+        {"bufferViews[0].byteStride", "6 is not a multiple of 4"});
 }
 
 TEST(GltfLoaderBadInput, BufferLengthsAndFiles) {
@@ -236,23 +239,22 @@ TEST(GltfLoaderBadInput, MissingOrUndecodableImage) {
 TEST(GltfLoaderBadInput, BadComponentTypes) {
     expectError(broken("ct", [](GltfBuilder& b) { b.doc["accessors"][0]["componentType"] = 5000; }),
                 {"accessors[0].componentType", "5000"});
-    expectError(broken("int",
-                       [](GltfBuilder& b) { b.doc["accessors"][0]["componentType"] = 5124; }),
-                {"accessors[0].componentType", "5124"});
-    expectError(broken("ushortpos",
-                       [](GltfBuilder& b) { b.doc["accessors"][0]["componentType"] = 5123; }),
-                {"accessors[0]", "UNSIGNED_SHORT components cannot be used as",
-                 "attributes.POSITION"});
+    expectError(
+        broken("int", [](GltfBuilder& b) { b.doc["accessors"][0]["componentType"] = 5124; }),
+        {"accessors[0].componentType", "5124"});
+    expectError(
+        broken("ushortpos", [](GltfBuilder& b) { b.doc["accessors"][0]["componentType"] = 5123; }),
+        {"accessors[0]", "UNSIGNED_SHORT components cannot be used as", "attributes.POSITION"});
     expectError(broken("vec2pos", [](GltfBuilder& b) { b.doc["accessors"][0]["type"] = "VEC2"; }),
                 {"accessors[0]", "type VEC2 cannot be used as", "POSITION", "expected VEC3"});
     expectError(broken("type", [](GltfBuilder& b) { b.doc["accessors"][0]["type"] = "VEC5"; }),
                 {"accessors[0].type", "'VEC5'"});
-    expectError(broken("normfloat",
-                       [](GltfBuilder& b) { b.doc["accessors"][1]["normalized"] = true; }),
-                {"accessors[1]", "normalized FLOAT"});
-    expectError(broken("floatidx",
-                       [](GltfBuilder& b) { b.doc["accessors"][2]["componentType"] = 5126; }),
-                {"accessors[2]", "FLOAT components cannot be used as", "indices"});
+    expectError(
+        broken("normfloat", [](GltfBuilder& b) { b.doc["accessors"][1]["normalized"] = true; }),
+        {"accessors[1]", "normalized FLOAT"});
+    expectError(
+        broken("floatidx", [](GltfBuilder& b) { b.doc["accessors"][2]["componentType"] = 5126; }),
+        {"accessors[2]", "FLOAT components cannot be used as", "indices"});
 }
 
 TEST(GltfLoaderBadInput, IndexValuesAndCounts) {
@@ -262,20 +264,18 @@ TEST(GltfLoaderBadInput, IndexValuesAndCounts) {
                            b.doc["accessors"][2]["bufferView"] = b.addView(idx);
                        }),
                 {"accessors[2]", "index 7 (element 2) is not below the POSITION count 3"});
-    expectError(broken("count",
-                       [](GltfBuilder& b) { b.doc["accessors"][2]["count"] = 2; }),
+    expectError(broken("count", [](GltfBuilder& b) { b.doc["accessors"][2]["count"] = 2; }),
                 {"meshes[0].primitives[0]", "2 vertices is not a multiple of 3"});
-    expectError(broken("normalcount",
-                       [](GltfBuilder& b) { b.doc["accessors"][1]["count"] = 2; }),
+    expectError(broken("normalcount", [](GltfBuilder& b) { b.doc["accessors"][1]["count"] = 2; }),
                 {"accessors[1]", "count 2 differs from the POSITION count 3"});
-    expectError(broken("mode",
-                       [](GltfBuilder& b) { b.doc["meshes"][0]["primitives"][0]["mode"] = 9; }),
-                {"meshes[0].primitives[0].mode", "9 is outside [0, 6]"});
+    expectError(
+        broken("mode", [](GltfBuilder& b) { b.doc["meshes"][0]["primitives"][0]["mode"] = 9; }),
+        {"meshes[0].primitives[0].mode", "9 is outside [0, 6]"});
 }
 
 TEST(GltfLoaderBadInput, NonFinitePositions) {
-    for (const float bad : {std::numeric_limits<float>::quiet_NaN(),
-                            std::numeric_limits<float>::infinity()}) {
+    for (const float bad :
+         {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
         expectError(broken("nan",
                            [&](GltfBuilder& b) {
                                std::memcpy(b.bin.data() + 16, &bad, sizeof bad);  // vertex 1, y
@@ -346,16 +346,18 @@ TEST(GltfLoaderBadInput, NodeGraphsThatAreNotForests) {
                            b.doc["scenes"][0]["nodes"] = {0, 1};
                        }),
                 {"scenes[0].nodes", "nodes[0] is not a root node"});
-    expectError(broken("twice", [](GltfBuilder& b) { b.doc["scenes"][0]["nodes"] = {0, 0}; }),
+    expectError(broken("twice",
+                       [](GltfBuilder& b) {
+                           b.doc["scenes"][0]["nodes"] = {0, 0};
+                       }),
                 {"scenes[0].nodes", "listed twice"});
 }
 
 TEST(GltfLoaderBadInput, NodeTransformsCamerasAndLights) {
-    expectError(broken("matrix",
-                       [](GltfBuilder& b) {
-                           b.doc["nodes"][0]["matrix"] = std::vector<float>(15, 0.0f);
-                       }),
-                {"nodes[0].matrix", "has 15 elements, expected 16"});
+    expectError(
+        broken("matrix",
+               [](GltfBuilder& b) { b.doc["nodes"][0]["matrix"] = std::vector<float>(15, 0.0f); }),
+        {"nodes[0].matrix", "has 15 elements, expected 16"});
     expectError(broken("both",
                        [](GltfBuilder& b) {
                            b.doc["nodes"][0]["matrix"] = std::vector<float>(16, 0.0f);
@@ -363,7 +365,9 @@ TEST(GltfLoaderBadInput, NodeTransformsCamerasAndLights) {
                        }),
                 {"nodes[0].matrix", "together with"});
     expectError(broken("quat",
-                       [](GltfBuilder& b) { b.doc["nodes"][0]["rotation"] = {0, 0, 0, 0}; }),
+                       [](GltfBuilder& b) {
+                           b.doc["nodes"][0]["rotation"] = {0, 0, 0, 0};
+                       }),
                 {"nodes[0].rotation", "not a unit quaternion"});
     expectError(broken("yfov",
                        [](GltfBuilder& b) {
@@ -374,7 +378,9 @@ TEST(GltfLoaderBadInput, NodeTransformsCamerasAndLights) {
                        }),
                 {"cameras[0].perspective.yfov", "outside (0, pi)"});
     expectError(broken("camtype",
-                       [](GltfBuilder& b) { b.doc["cameras"] = {{{"type", "fisheye"}}}; }),
+                       [](GltfBuilder& b) {
+                           b.doc["cameras"] = {{{"type", "fisheye"}}};
+                       }),
                 {"cameras[0].type", "'fisheye'"});
     expectError(broken("cone",
                        [](GltfBuilder& b) {
@@ -385,10 +391,14 @@ TEST(GltfLoaderBadInput, NodeTransformsCamerasAndLights) {
                        }),
                 {"extensions.KHR_lights_punctual.lights[0].spot", "inner 0.6 and outer 0.5"});
     expectError(broken("alpha",
-                       [](GltfBuilder& b) { b.doc["materials"] = {{{"alphaMode", "CLIP"}}}; }),
+                       [](GltfBuilder& b) {
+                           b.doc["materials"] = {{{"alphaMode", "CLIP"}}};
+                       }),
                 {"materials[0].alphaMode", "'CLIP'"});
     expectError(broken("wrap",
-                       [](GltfBuilder& b) { b.doc["samplers"] = {{{"wrapS", 1234}}}; }),
+                       [](GltfBuilder& b) {
+                           b.doc["samplers"] = {{{"wrapS", 1234}}};
+                       }),
                 {"samplers[0].wrapS", "1234 is not a wrap mode"});
 }
 
