@@ -10,7 +10,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +38,7 @@
 #include "gabortrace/prepared_scene.h"
 #include "gabortrace/render.h"
 #include "gabortrace/render_output.h"
+#include "interrupt_scope.h"
 #include "output_files.h"
 #include "report_runner.h"
 #include "scene_setup.h"
@@ -312,29 +312,6 @@ private:
     fs::path path_;
 };
 
-// Set by SIGINT (lock-free, so the handler may touch it): the render stops between tiles, the
-// run fails, and the staged files go with it.
-std::atomic<bool> gInterrupted{false};
-
-extern "C" void onCompareInterrupt(int) {
-    gInterrupted.store(true);
-    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
-class InterruptScope {
-public:
-    InterruptScope() {
-        gInterrupted.store(false);
-        previous_ = std::signal(SIGINT, onCompareInterrupt);
-    }
-    ~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
-    InterruptScope(const InterruptScope&) = delete;
-    InterruptScope& operator=(const InterruptScope&) = delete;
-
-private:
-    void (*previous_)(int) = SIG_DFL;
-};
-
 int runCompare(const CompareOptions& o) {
     // --- every flag, before any work ------------------------------------------------------
     if (o.out.empty()) fail("--out: required (the folder for the experiment's files)");
@@ -462,7 +439,7 @@ int runCompare(const CompareOptions& o) {
             rs.splitPixelFilter = mode == "filtered";
             RenderStats stats;
             const Film film = renderImage(scene(mode == "filtered").context(), rs, nullptr,
-                                          &gInterrupted, &stats);
+                                          InterruptScope::flag(), &stats);
             if (stats.cancelled) fail("interrupted; nothing written");
             writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, s, stats));
             writePreviewPng(staging / (name + ".png"), film);

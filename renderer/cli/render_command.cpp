@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -28,6 +27,7 @@
 #include "gabortrace/render.h"
 #include "gabortrace/render_output.h"
 #include "gabortrace/resources.h"
+#include "interrupt_scope.h"
 #include "output_files.h"
 #include "scene_setup.h"
 
@@ -53,30 +53,6 @@ struct RenderOptions {
     std::string overlay;
     std::string textureFilter = "analytic";
     bool half = false, quiet = false;
-};
-
-// Set by SIGINT; lock-free, so the handler may touch it.
-std::atomic<bool> gInterrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void onInterrupt(int) {
-    gInterrupted.store(true);
-    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
-}
-
-// Installs the SIGINT handler for the duration of the render.
-class InterruptScope {
-public:
-    InterruptScope() {
-        gInterrupted.store(false);
-        previous_ = std::signal(SIGINT, onInterrupt);
-    }
-    ~InterruptScope() { std::signal(SIGINT, previous_ == SIG_ERR ? SIG_DFL : previous_); }
-    InterruptScope(const InterruptScope&) = delete;
-    InterruptScope& operator=(const InterruptScope&) = delete;
-
-private:
-    void (*previous_)(int) = SIG_DFL;
 };
 
 std::string lower(std::string s) {
@@ -211,7 +187,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         InterruptScope interrupts;
         return renderImage(
             prepared.context(), settings, [&bar](const RenderProgress& p) { bar.update(p); },
-            &gInterrupted, &stats);
+            InterruptScope::flag(), &stats);
     }();
     bar.finish(stats);
 
