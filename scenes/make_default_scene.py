@@ -166,6 +166,11 @@ class Builder:
         self.meshes.append({"name": name, "primitives": [prim]})
         return len(self.meshes) - 1
 
+    def embedded_buffers(self):
+        """The glTF "buffers" array: the one buffer, embedded as a base64 data URI."""
+        return [{"byteLength": len(self.blob), "uri": "data:application/octet-stream;base64," +
+                 base64.b64encode(bytes(self.blob)).decode("ascii")}]
+
 
 def quaternion_about(axis, angle):
     s = math.sin(angle / 2.0)
@@ -271,8 +276,7 @@ def build_gltf():
         "materials": materials,
         "accessors": b.accessors,
         "bufferViews": b.views,
-        "buffers": [{"byteLength": len(b.blob), "uri": "data:application/octet-stream;base64," +
-                     base64.b64encode(bytes(b.blob)).decode("ascii")}],
+        "buffers": b.embedded_buffers(),
     }
     return json.dumps(gltf, indent=1, sort_keys=False) + "\n"
 
@@ -326,10 +330,20 @@ def build_sky(width=256, height=128):
     return bytes(out)
 
 
+def write_text(folder, name, text):
+    """Writes a generated .gltf with fixed encoding and line ends (same bytes on every OS)."""
+    with open(os.path.join(folder, name), "w", encoding="ascii", newline="\n") as f:
+        f.write(text)
+
+
+def output_folder():
+    """The folder given on the command line, else the scenes/ folder of these scripts."""
+    return sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
+
+
 def main():
-    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(folder, "default.gltf"), "w", encoding="ascii", newline="\n") as f:
-        f.write(build_gltf())
+    folder = output_folder()
+    write_text(folder, "default.gltf", build_gltf())
     with open(os.path.join(folder, "sky.hdr"), "wb") as f:
         f.write(build_sky())
 

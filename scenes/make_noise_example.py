@@ -29,7 +29,8 @@ import zlib
 sys.dont_write_bytecode = True  # no __pycache__ left in scenes/ by the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from make_default_scene import (Builder, box, ground_plane, quaternion_about,  # noqa: E402
-                                quaternion_from_minus_z_to, rounded, uv_sphere)
+                                output_folder, quaternion_from_minus_z_to, rounded,
+                                uv_sphere, write_text)
 
 EXTENSION = "GABORTRACE_gabor_noise"
 
@@ -149,17 +150,13 @@ def build_gltf():
         "images": images,
         "accessors": b.accessors,
         "bufferViews": b.views,
-        "buffers": [{"byteLength": len(b.blob), "uri": "data:application/octet-stream;base64," +
-                     base64.b64encode(bytes(b.blob)).decode("ascii")}],
+        "buffers": b.embedded_buffers(),
     }
     return json.dumps(gltf, indent=1) + "\n"
 
 
 def main():
-    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(folder, "noise-example.gltf"), "w", encoding="ascii",
-              newline="\n") as f:
-        f.write(build_gltf())
+    write_text(output_folder(), "noise-example.gltf", build_gltf())
 
 
 if __name__ == "__main__":

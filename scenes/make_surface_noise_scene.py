@@ -21,7 +21,6 @@ Standard library only; the output is deterministic (same bytes on every run).
 Usage: python3 scenes/make_surface_noise_scene.py [output folder, default: this script's folder]
 """
 
-import base64
 import json
 import math
 import os
@@ -30,8 +29,9 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ left in scenes/ by the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from make_default_scene import Builder as DefaultSceneBuilder  # noqa: E402
-from make_default_scene import (box, quaternion_about, quaternion_from_minus_z_to,  # noqa: E402
-                                rounded, torus, uv_sphere)
+from make_default_scene import (box, output_folder, quaternion_about,  # noqa: E402
+                                quaternion_from_minus_z_to, rounded, torus, uv_sphere,
+                                write_text)
 
 EXTENSION = "GABORTRACE_gabor_noise"
 
@@ -173,17 +173,13 @@ def build_gltf():
         "materials": materials,
         "accessors": b.accessors,
         "bufferViews": b.views,
-        "buffers": [{"byteLength": len(b.blob), "uri": "data:application/octet-stream;base64," +
-                     base64.b64encode(bytes(b.blob)).decode("ascii")}],
+        "buffers": b.embedded_buffers(),
     }
     return json.dumps(gltf, indent=1) + "\n"
 
 
 def main():
-    folder = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    with open(os.path.join(folder, "surface-noise.gltf"), "w", encoding="ascii",
-              newline="\n") as f:
-        f.write(build_gltf())
+    write_text(output_folder(), "surface-noise.gltf", build_gltf())
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ The geometry helpers come from scenes/make_default_scene.py.
 Usage: python3 tests/renderer/scenes/make_test_scenes.py
 """
 
-import base64
 import json
 import math
 import os
@@ -52,8 +51,7 @@ def furnace_spheres():
         "materials": materials,
         "accessors": b.accessors,
         "bufferViews": b.views,
-        "buffers": [{"byteLength": len(b.blob), "uri": "data:application/octet-stream;base64," +
-                     base64.b64encode(bytes(b.blob)).decode("ascii")}],
+        "buffers": b.embedded_buffers(),
     }
     return json.dumps(gltf, indent=1) + "\n"
 
@@ -66,8 +64,7 @@ def white_hdr(width=16, height=8):
 
 
 def main():
-    with open(os.path.join(HERE, "furnace_spheres.gltf"), "w", encoding="ascii", newline="\n") as f:
-        f.write(furnace_spheres())
+    mds.write_text(HERE, "furnace_spheres.gltf", furnace_spheres())
     with open(os.path.join(HERE, "white.hdr"), "wb") as f:
         f.write(white_hdr())
 
