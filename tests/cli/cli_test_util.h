@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 
 namespace gabortrace::test {
 
@@ -92,7 +93,8 @@ inline RunResult runProgram(const std::string& exe, const std::vector<std::strin
         ::dup2(errFd, STDERR_FILENO);
         std::vector<char*> argv;
         argv.push_back(const_cast<char*>(exe.c_str()));
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        for (const std::string& a : args)
+            argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         ::execv(exe.c_str(), argv.data());
         ::_exit(127);
@@ -134,6 +136,27 @@ inline ReadImage readImage(const fs::path& p) {
     }
     in->close();
     return img;
+}
+
+// Each case appends its flags to `base` (the subcommand and small settings) and must be
+// refused: non-zero exit, exactly one line on stderr that names `name` (the flag or file at
+// fault), and nothing left in the run's scratch folder.
+using RefusedCase = std::pair<std::vector<std::string>, std::string>;
+inline void expectEachRefused(const std::vector<std::string>& base,
+                              const std::vector<RefusedCase>& cases) {
+    for (const auto& [flags, name] : cases) {
+        ScratchFolder dir("refused");
+        std::vector<std::string> args = base;
+        args.insert(args.end(), flags.begin(), flags.end());
+        const RunResult r = runGabortrace(args, dir.path());
+        std::string shown;
+        for (const auto& f : flags)
+            shown += f + " ";
+        EXPECT_NE(r.exitCode, 0) << shown;
+        EXPECT_NE(r.err.find(name), std::string::npos) << shown << "-> " << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "-> " << r.err;
+        EXPECT_TRUE(dir.entries().empty()) << shown;
+    }
 }
 
 }  // namespace gabortrace::test

@@ -209,7 +209,7 @@ TEST(CompareCli, BadInputIsOneLineAndWritesNothing) {
     ScratchFolder assets("compare_assets");
     { std::ofstream(assets / "bad_overlay.json") << "{\"noises\": 3}"; }
     const std::string badOverlay = (assets / "bad_overlay.json").string();
-    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+    const std::vector<RefusedCase> cases = {
         {{"--out", "out", "--gt-spp", "0"}, "--gt-spp"},
         {{"--out", "out", "--spp", "0"}, "--spp"},
         {{"--out", "out", "--spp", "4,4"}, "--spp"},
@@ -226,19 +226,7 @@ TEST(CompareCli, BadInputIsOneLineAndWritesNothing) {
         {{"--spp", "1"}, "--out"},
         {{"--out", "out", "--spp", "x"}, "--spp"},
     };
-    for (const auto& [flags, name] : cases) {
-        ScratchFolder dir("compare_bad");
-        std::vector<std::string> args = {"compare", "--res", "16", "12", "--gt-spp", "4"};
-        args.insert(args.end(), flags.begin(), flags.end());
-        const RunResult r = runGabortrace(args, dir.path());
-        std::string shown;
-        for (const auto& f : flags)
-            shown += f + " ";
-        EXPECT_NE(r.exitCode, 0) << shown;
-        EXPECT_NE(r.err.find(name), std::string::npos) << shown << "-> " << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "-> " << r.err;
-        EXPECT_TRUE(dir.entries().empty()) << shown;
-    }
+    expectEachRefused({"compare", "--res", "16", "12", "--gt-spp", "4"}, cases);
     // --out naming a file.
     ScratchFolder dir("compare_bad_out");
     { std::ofstream(dir / "file") << "x"; }

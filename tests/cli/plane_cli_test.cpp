@@ -123,7 +123,7 @@ TEST(PlaneCli, ExrHoldsRawValuesWithSkyAtZeroAndAPreview) {
 }
 
 TEST(PlaneCli, BadInputNamesTheFlagAndWritesNothing) {
-    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+    const std::vector<RefusedCase> cases = {
         {{"--pitch", "0"}, "--pitch"},
         {{"--pitch", "90"}, "--pitch"},
         {{"--pitch", "nan"}, "--pitch"},
@@ -154,19 +154,7 @@ TEST(PlaneCli, BadInputNamesTheFlagAndWritesNothing) {
         {{"--impulses", "0"}, "--impulses"},
         {{"--seeding", "random"}, "--seeding"},
     };
-    for (const auto& [flags, name] : cases) {
-        ScratchFolder dir("plane_bad");
-        std::vector<std::string> args = {"plane", "--res", "32", "20"};
-        args.insert(args.end(), flags.begin(), flags.end());
-        const RunResult r = runGabortrace(args, dir.path());
-        std::string shown;
-        for (const auto& f : flags)
-            shown += f + " ";
-        EXPECT_NE(r.exitCode, 0) << shown;
-        EXPECT_NE(r.err.find(name), std::string::npos) << shown << "-> " << r.err;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << shown << "-> " << r.err;
-        EXPECT_TRUE(dir.entries().empty()) << shown;
-    }
+    expectEachRefused({"plane", "--res", "32", "20"}, cases);
 }
 
 }  // namespace
