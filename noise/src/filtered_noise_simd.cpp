@@ -575,21 +575,7 @@ HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
         n += hn::CountTrue(df, keep);
     }
     if (kept) *kept = static_cast<int>(n);
-    auto term = [&](std::size_t j) {
-        const MF valid = hn::FirstN(df, n - j);
-        const VF wj = hn::IfThenElseZero(valid, hn::LoadU(df, w + j));
-        const VF tj = hn::IfThenElseZero(valid, hn::LoadU(df, t + j));
-        return KernelValue(wj, tj, hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
-    };
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t j = 0;
-    for (; j + 2 * lanes <= n; j += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(j));
-        sum1 = hn::Add(sum1, term(j + lanes));
-    }
-    for (; j < n; j += lanes)
-        sum0 = hn::Add(sum0, term(j));
-    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+    return SumKept(w, t, phase, n);
 }
 
 template <bool kConstantF>
