@@ -1,6 +1,9 @@
 """The time-to-quality curve: error (RMSE, HDR FLIP) against render time, one series for
 unfiltered and one for filtered, log-log, each point labelled with its spp."""
 
+import textwrap
+
+from matplotlib.ticker import FormatStrFormatter, LogLocator
 
 from .plotting import PNG_METADATA, SVG_METADATA, plt
 
@@ -19,7 +22,8 @@ def _points(entries, mode, metric):
 
 def write_time_quality(png_path, svg_path, entries, title):
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), constrained_layout=True)
-    fig.suptitle(title)
+    # A plane run's scene is its whole command line: wrap it rather than cut it at the edges.
+    fig.suptitle(textwrap.fill(title, 110), fontsize=10 if len(title) > 110 else None)
     for ax, metric, label in ((axes[0], "rmse", "RMSE"), (axes[1], "flip_hdr", "HDR FLIP (mean)")):
         drawn = False
         for mode, colour, marker in SERIES:
@@ -39,6 +43,10 @@ def write_time_quality(png_path, svg_path, entries, title):
         if drawn:
             ax.set_xscale("log")
             ax.set_yscale("log")
+            # Plain seconds at 1, 2, 3, 5 of each decade: the default 3x10^-2 labels run together.
+            ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
+            ax.xaxis.set_minor_locator(LogLocator(subs=(2.0, 3.0, 5.0)))
+            ax.xaxis.set_minor_formatter(FormatStrFormatter("%g"))
             ax.legend(loc="best", fontsize=8)
         ax.set_xlabel("render time (s)")
         ax.set_ylabel(label)
