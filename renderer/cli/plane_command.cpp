@@ -157,25 +157,6 @@ void writeDisplayImage(const fs::path& path, const std::vector<float>& rgb, int 
     writeImageAtomic(path, spec, rgb);
 }
 
-// Checks a destination before any work; removes output folders it created if it fails.
-void probe(const std::string& flag, const fs::path& p) {
-    std::vector<fs::path> made;
-    for (fs::path d = fs::absolute(p).parent_path(); !d.empty() && !fs::exists(d);
-         d = d.parent_path()) {
-        made.push_back(d);
-    }
-    try {
-        checkOutputWritable(p);
-    } catch (const std::exception& e) {
-        std::sort(made.begin(), made.end());
-        for (auto it = made.rbegin(); it != made.rend(); ++it) {
-            std::error_code ec;
-            fs::remove(*it, ec);  // only removes empty folders
-        }
-        fail(flag + ": " + e.what());
-    }
-}
-
 // A 0/1 mask as a single-channel EXR (the report counts a pixel where it is > 0.5).
 void writeMask(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h) {
     std::vector<float> values(mask.size());
@@ -232,16 +213,17 @@ int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const Pl
                                    {"unfiltered_4spp", PlaneFilter::None, 4},
                                    {"unfiltered_16spp", PlaneFilter::None, 16},
                                    {"filtered_1spp", PlaneFilter::Analytic, 1}};
+    FolderGuard folders;  // a failed probe removes the folders the earlier ones made
     for (const Job& j : jobs) {
-        probe("--compare", dir / (j.name + ".exr"));
-        probe("--compare", dir / (j.name + ".png"));
+        folders.probe("--compare", dir / (j.name + ".exr"));
+        folders.probe("--compare", dir / (j.name + ".png"));
         if (j.name != "ground_truth") {
-            probe("--compare", dir / ("error_" + j.name + ".exr"));
-            probe("--compare", dir / ("error_" + j.name + ".png"));
+            folders.probe("--compare", dir / ("error_" + j.name + ".exr"));
+            folders.probe("--compare", dir / ("error_" + j.name + ".png"));
         }
     }
     for (const char* mask : {"valid", "mask_near", "mask_middle", "mask_far"}) {
-        probe("--compare", dir / (std::string(mask) + ".exr"));
+        folders.probe("--compare", dir / (std::string(mask) + ".exr"));
     }
     // The image probes made the folder and checked it is writable; the JSON files go there too.
     for (const char* name : {"results.json", "manifest.json"}) {
@@ -502,8 +484,9 @@ int runPlane(const PlaneOptions& o) {
         fail(fmt::format("-o {}: unsupported extension '{}' (use .exr or .png)", o.output,
                          out.extension().string()));
     }
-    if (exr) probe("-o", *exr);
-    if (png) probe(exr ? "-o (preview)" : "-o", *png);
+    FolderGuard folders;
+    if (exr) folders.probe("-o", *exr);
+    if (png) folders.probe(exr ? "-o (preview)" : "-o", *png);
 
     // --- The work. ---
     const gabor::GaborNoise noise(params);
