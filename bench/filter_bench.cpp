@@ -15,10 +15,13 @@
 #include <benchmark/benchmark.h>
 #include <glm/glm.hpp>
 
+#include "bench_params.h"
 #include "gabor/filter.h"
 #include "gabor/noise.h"
 
 namespace {
+
+using gabor::bench::benchParams;
 
 using gabor::GaborNoise;
 using gabor::GaborParams;
@@ -28,18 +31,6 @@ constexpr int kPoints = 1024;
 constexpr double kSigmaP = 0.5;
 // sigma / r of the sweep.
 constexpr double kSizes[] = {0.01, 0.03, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 2.0, 3.0, 10.0, 100.0};
-
-GaborParams benchParams(NoiseType type) {
-    GaborParams p;  // K = 1, a = 0.05 (r = 19.5), F0 = 0.0625, w0 = pi / 4, 64 impulses
-    p.type = type;
-    if (type == NoiseType::BandLimited) {
-        p.F0Min = 0.03;
-        p.F0Max = 0.09;
-        p.w0Min = 0.0;
-        p.w0Max = 3.141592653589793;
-    }
-    return p;
-}
 
 std::vector<glm::vec2> points() {
     std::mt19937 rng(1);

@@ -11,29 +11,19 @@
 #include <benchmark/benchmark.h>
 #include <glm/vec2.hpp>
 
+#include "bench_params.h"
 #include "gabor/noise.h"
 #include "noise_simd.h"
 
 namespace {
+
+using gabor::bench::benchParams;
 
 using gabor::GaborNoise;
 using gabor::GaborParams;
 using gabor::NoiseType;
 
 constexpr int kImageSize = 512;
-
-GaborParams benchParams(NoiseType type, int impulses) {
-    GaborParams p;  // defaults: K = 1, a = 0.05, F0 = 0.0625, w0 = pi / 4
-    p.type = type;
-    p.impulsesPerKernel = impulses;
-    if (type == NoiseType::BandLimited) {
-        p.F0Min = 0.03;
-        p.F0Max = 0.09;
-        p.w0Min = 0.0;
-        p.w0Max = 3.141592653589793;
-    }
-    return p;
-}
 
 enum class Method { Scalar, Evaluate, Row };
 
@@ -56,7 +46,9 @@ void runRow(benchmark::State& state, NoiseType type, int impulses, Method method
                     row[i] = noise.evaluate(start + static_cast<float>(i) * step);
                 }
                 break;
-            case Method::Row: noise.evaluateRow(start, step, row); break;
+            case Method::Row:
+                noise.evaluateRow(start, step, row);
+                break;
         }
         benchmark::DoNotOptimize(row.data());
         benchmark::ClobberMemory();
@@ -67,9 +59,12 @@ void runRow(benchmark::State& state, NoiseType type, int impulses, Method method
 
 const char* methodName(Method m) {
     switch (m) {
-        case Method::Scalar: return "scalar";
-        case Method::Evaluate: return "evaluate";
-        case Method::Row: return "row";
+        case Method::Scalar:
+            return "scalar";
+        case Method::Evaluate:
+            return "evaluate";
+        case Method::Row:
+            return "row";
     }
     return "";
 }
