@@ -136,20 +136,7 @@ void BM_PrimaryBareIntersect1(benchmark::State& state) {
         rtcInitIntersectContext(&ctx);
         for (const CameraRay& r : d.rays) {
             RTCRayHit rh;
-            rh.ray.org_x = r.origin.x;
-            rh.ray.org_y = r.origin.y;
-            rh.ray.org_z = r.origin.z;
-            rh.ray.dir_x = r.direction.x;
-            rh.ray.dir_y = r.direction.y;
-            rh.ray.dir_z = r.direction.z;
-            rh.ray.tnear = r.tMin;
-            rh.ray.tfar = kInf;
-            rh.ray.time = 0.0f;
-            rh.ray.mask = ~0u;
-            rh.ray.id = 0;
-            rh.ray.flags = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            setRtcRayHit(rh, r.origin, r.direction, r.tMin, kInf);
             rtcIntersect1(scene, &ctx, &rh);
             hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
@@ -178,20 +165,7 @@ void BM_PrimaryBareIntersect16(benchmark::State& state) {
                     const CameraRay& r =
                         d.rays[static_cast<std::size_t>(std::min(y, kHeight - 1)) * kWidth +
                                std::min(x, kWidth - 1)];
-                    rh.ray.org_x[k] = r.origin.x;
-                    rh.ray.org_y[k] = r.origin.y;
-                    rh.ray.org_z[k] = r.origin.z;
-                    rh.ray.dir_x[k] = r.direction.x;
-                    rh.ray.dir_y[k] = r.direction.y;
-                    rh.ray.dir_z[k] = r.direction.z;
-                    rh.ray.tnear[k] = r.tMin;
-                    rh.ray.tfar[k] = kInf;
-                    rh.ray.time[k] = 0.0f;
-                    rh.ray.mask[k] = ~0u;
-                    rh.ray.id[k] = 0;
-                    rh.ray.flags[k] = 0;
-                    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+                    setRtcRayHit16(rh, k, r.origin, r.direction, r.tMin, kInf, 0);
                 }
                 rtcIntersect16(valid, scene, &ctx, &rh);
                 for (int k = 0; k < 16; ++k)

@@ -184,20 +184,7 @@ bool EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
     ctx.keys = &key;
     ctx.owner = this;
     RTCRayHit rh;
-    rh.ray.org_x = origin.x;
-    rh.ray.org_y = origin.y;
-    rh.ray.org_z = origin.z;
-    rh.ray.dir_x = direction.x;
-    rh.ray.dir_y = direction.y;
-    rh.ray.dir_z = direction.z;
-    rh.ray.tnear = tMin;
-    rh.ray.tfar = tMax;
-    rh.ray.time = 0.0f;
-    rh.ray.mask = ~0u;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    setRtcRayHit(rh, origin, direction, tMin, tMax);
     rtcIntersect1(scene_, &ctx.rtc, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     hit.t = rh.ray.tfar;
@@ -215,18 +202,7 @@ bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, 
     ctx.keys = &key;
     ctx.owner = this;
     RTCRay ray;
-    ray.org_x = origin.x;
-    ray.org_y = origin.y;
-    ray.org_z = origin.z;
-    ray.dir_x = direction.x;
-    ray.dir_y = direction.y;
-    ray.dir_z = direction.z;
-    ray.tnear = tMin;
-    ray.tfar = tMax;
-    ray.time = 0.0f;
-    ray.mask = ~0u;
-    ray.id = 0;
-    ray.flags = 0;
+    setRtcRay(ray, origin, direction, tMin, tMax);
     rtcOccluded1(scene_, &ctx.rtc, &ray);
     return ray.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
 }
@@ -246,20 +222,8 @@ void EmbreeScene::intersect16(const bool active[kPacketSize], const glm::vec3 or
         valid[k] = active[k] ? -1 : 0;
         const glm::vec3& o = active[k] ? origins[k] : origins[0];
         const glm::vec3& d = active[k] ? directions[k] : glm::vec3(0.0f, 0.0f, 1.0f);
-        rh.ray.org_x[k] = o.x;
-        rh.ray.org_y[k] = o.y;
-        rh.ray.org_z[k] = o.z;
-        rh.ray.dir_x[k] = d.x;
-        rh.ray.dir_y[k] = d.y;
-        rh.ray.dir_z[k] = d.z;
-        rh.ray.tnear[k] = active[k] ? tMin[k] : 0.0f;
-        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-        rh.ray.time[k] = 0.0f;
-        rh.ray.mask[k] = ~0u;
-        rh.ray.id[k] = static_cast<unsigned>(k);
-        rh.ray.flags[k] = 0;
-        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+        setRtcRayHit16(rh, k, o, d, active[k] ? tMin[k] : 0.0f,
+                       std::numeric_limits<float>::infinity(), static_cast<unsigned>(k));
     }
     rtcIntersect16(valid, scene_, &ctx.rtc, &rh);
     for (int k = 0; k < kPacketSize; ++k) {

@@ -41,6 +41,48 @@ struct RayHit {
 using OpacityFunction =
     std::function<float(std::uint32_t instance, std::uint32_t primitive, float u, float v)>;
 
+// Embree ray records (or lane k of a 16-ray packet) filled as every query here wants them: no
+// motion blur time, every mask bit, no hit yet. Shared by EmbreeScene's queries and the bare
+// Embree loops of bench/render_bench.cpp, which must trace exactly the same rays.
+inline void setRtcRay(RTCRay& ray, const glm::vec3& origin, const glm::vec3& direction, float tMin,
+                      float tMax, unsigned id = 0) {
+    ray.org_x = origin.x;
+    ray.org_y = origin.y;
+    ray.org_z = origin.z;
+    ray.dir_x = direction.x;
+    ray.dir_y = direction.y;
+    ray.dir_z = direction.z;
+    ray.tnear = tMin;
+    ray.tfar = tMax;
+    ray.time = 0.0f;
+    ray.mask = ~0u;
+    ray.id = id;
+    ray.flags = 0;
+}
+inline void setRtcRayHit(RTCRayHit& rh, const glm::vec3& origin, const glm::vec3& direction,
+                         float tMin, float tMax) {
+    setRtcRay(rh.ray, origin, direction, tMin, tMax);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+inline void setRtcRayHit16(RTCRayHit16& rh, int k, const glm::vec3& origin,
+                           const glm::vec3& direction, float tMin, float tMax, unsigned id) {
+    rh.ray.org_x[k] = origin.x;
+    rh.ray.org_y[k] = origin.y;
+    rh.ray.org_z[k] = origin.z;
+    rh.ray.dir_x[k] = direction.x;
+    rh.ray.dir_y[k] = direction.y;
+    rh.ray.dir_z[k] = direction.z;
+    rh.ray.tnear[k] = tMin;
+    rh.ray.tfar[k] = tMax;
+    rh.ray.time[k] = 0.0f;
+    rh.ray.mask[k] = ~0u;
+    rh.ray.id[k] = id;
+    rh.ray.flags[k] = 0;
+    rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+}
+
 class EmbreeScene {
 public:
     // `scene` must outlive this object. `opacity` is needed only when some material is
