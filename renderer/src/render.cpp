@@ -19,9 +19,10 @@ namespace gabortrace {
 void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1, int sampleIndex,
                        std::uint64_t seed, PrimaryBlock& block, float jitterScale) {
     bool active[PrimaryBlock::kSize] = {};
-    glm::vec3 origins[PrimaryBlock::kSize], directions[PrimaryBlock::kSize];
-    float tMin[PrimaryBlock::kSize];
-    std::uint64_t keys[PrimaryBlock::kSize];
+    // Zeroed so that lanes past the block's pixels hold defined values (Embree ignores them).
+    glm::vec3 origins[PrimaryBlock::kSize]{}, directions[PrimaryBlock::kSize]{};
+    float tMin[PrimaryBlock::kSize]{};
+    std::uint64_t keys[PrimaryBlock::kSize]{};
     RayHit hits[PrimaryBlock::kSize];
     bool hit[PrimaryBlock::kSize];
     int n = 0;

@@ -147,7 +147,9 @@ TEST(SurfaceSpaceNoise, MaterialReadsSurfaceNoiseInObjectAndWorldCoordinates) {
                 maxChange = std::max(maxChange, std::abs(static_cast<double>(n - unfiltered)));
             }
             // The footprint is large enough to change the values: filtering really happened.
-            if (filter == TextureFilter::Analytic) EXPECT_GT(maxChange, 0.05 * sigma);
+            if (filter == TextureFilter::Analytic) {
+                EXPECT_GT(maxChange, 0.05 * sigma);
+            }
         }
     }
     // Object and world coordinates are different patterns under this transform.
