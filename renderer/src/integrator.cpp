@@ -92,7 +92,7 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
     SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
     attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
-    const ShadingInputs sh = ctx.materials.evaluate(sp);
+    const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/true);
     recordFirstHit(ctx, sp, sh, r);
     switch (kind) {
         case IntegratorKind::Albedo:
@@ -156,7 +156,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         SurfacePoint sp = ctx.geometry.at(hit, dir);
         TextureContext tc;
         if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
-        const ShadingInputs sh = ctx.materials.evaluate(sp);
+        const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
         if (depth == 0) recordFirstHit(ctx, sp, sh, r);
         if (sh.emission != glm::vec3(0.0f)) {
             const float w = depth == 0

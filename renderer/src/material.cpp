@@ -125,18 +125,20 @@ float MaterialSystem::opacity(const SurfaceGeometry& geometry, std::uint32_t ins
     return std::clamp(a, 0.0f, 1.0f);
 }
 
-ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp) const {
+ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprint) const {
     const Material& m = material(sp.material);
     ShadingInputs s;
+    ShadingInputs* footprint = withFootprint ? &s : nullptr;
     glm::vec4 base = m.baseColorFactor * sp.color;
     if (m.baseColorTexture.present() || m.baseColorTexture.noise >= 0)
-        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb, &s);
+        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb, footprint);
     s.baseColor = glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
     s.opacity = std::clamp(base.a, 0.0f, 1.0f);
     s.metallic = m.metallicFactor;
     s.roughness = m.roughnessFactor;
     if (m.metallicRoughnessTexture.present() || m.metallicRoughnessTexture.noise >= 0) {
-        const glm::vec4 mr = sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear, &s);
+        const glm::vec4 mr =
+            sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear, footprint);
         s.roughness *= mr.g;
         s.metallic *= mr.b;
     }

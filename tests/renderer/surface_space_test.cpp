@@ -265,10 +265,12 @@ TEST(SurfaceSpaceNoise, TheFootprintAovUsesTheTangentPlaneJacobianInNoiseUnits) 
     tc.dpdx = glm::vec3(0.4f, 0.0f, 0.0f);
     tc.dpdy = glm::vec3(0.0f, 0.0f, 0.1f);
     applyDifferentials(tc, sp);
-    const ShadingInputs s = materials.evaluate(sp);
+    const ShadingInputs s = materials.evaluate(sp, /*withFootprint=*/true);
     // sigma_p = 0.5 times the larger axis, 0.4 world units = 1.2 noise units.
     EXPECT_NEAR(s.noiseFootprint, 0.5f * 1.2f, 1e-5f);
     EXPECT_NEAR(s.noiseFootprintRadii, 0.6f / scene.noises[0].noise().radius(), 1e-6f);
+    // Deeper path vertices ask for no footprint and get none.
+    EXPECT_EQ(materials.evaluate(sp).noiseFootprint, 0.0f);
 }
 
 // A ground plane seen from 1 m up toward the horizon, its albedo (the noise texel) rendered

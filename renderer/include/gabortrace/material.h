@@ -46,7 +46,9 @@ public:
     MaterialSystem(const Scene& scene, const TextureStore& textures,
                    const MaterialOptions& options = {});
 
-    ShadingInputs evaluate(const SurfacePoint& sp) const;
+    // `withFootprint` fills ShadingInputs::noiseFootprint*; only the first hit's is recorded (the
+    // footprint AOVs), so deeper path vertices skip its singular value decomposition.
+    ShadingInputs evaluate(const SurfacePoint& sp, bool withFootprint = false) const;
     glm::vec3 emission(const SurfacePoint& sp) const;
     // Alpha (factor x texture x vertex colour) at barycentrics, for the intersection filter.
     float opacity(const SurfaceGeometry& geometry, std::uint32_t instance, std::uint32_t primitive,
