@@ -55,10 +55,10 @@ constexpr const char* kResultsSchema = "gabortrace-compare-cxx/1";
 constexpr const char* kGroundTruthKey = "gabortrace:compareGroundTruth";
 
 // Footprint masks, in kernel radii r of the noise read at the first hit (the footprint.radii
-// layer: major axis of sigma_p J). With the library's default F0 = 1.25 a a period is about
-// 0.8 r, so a pixel (2 sigma_p) passes the Nyquist limit near 0.2 r: below 0.1 r the noise is
-// well sampled and the filter changes a kernel by under a quarter; from 0.3 r on, unfiltered
-// sampling aliases and the filtered kernel has faded to almost nothing.
+// layer: major axis of sigma_p J). A pixel (2 sigma_p) reaches the Nyquist limit when the
+// footprint passes a quarter period: 0.2 r for the library's default F0 = 1.25 a, 0.08 r for
+// the default scene's ground (F0 = 3.1 a). Below 0.05 r the noise is well sampled for both;
+// from 0.2 r on, unfiltered sampling aliases for both (docs/compare-manifest.md).
 constexpr double kSmallBelow = 0.05;
 constexpr double kLargeFrom = 0.2;
 
