@@ -41,7 +41,7 @@ std::vector<glm::vec2> points() {
     return p;
 }
 
-enum class Method { Unfiltered, Filtered, FilteredScalar };
+enum class Method { Unfiltered, Filtered, FilteredScalar, SetUp };
 
 // One iteration evaluates kPoints scattered points.
 void run(benchmark::State& state, NoiseType type, Method method, double sizeInRadii,
@@ -67,6 +67,13 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
                     sum += gabor::evaluateFilteredScalar(
                         noise, x, gabor::FootprintFilter(noise, glm::dmat2(J), options));
                     break;
+                case Method::SetUp: {
+                    // The set-up alone, J scaled by the point so that nothing is hoisted.
+                    const gabor::FootprintFilter fp(noise, glm::dmat2(J) * (1.0 + 1e-3 * x.x),
+                                                    options);
+                    sum += fp.coefficients().amplitude + fp.supportRadius2();
+                    break;
+                }
             }
         }
         benchmark::DoNotOptimize(sum);
@@ -106,6 +113,8 @@ int main(int argc, char** argv) {
             char name[96];
             std::snprintf(name, sizeof name, "filtered_scalar/%s/sigma=%gr", mode.c_str(), size);
             benchmark::RegisterBenchmark(name, run, type, Method::FilteredScalar, size, 1.0);
+            std::snprintf(name, sizeof name, "setup/%s/sigma=%gr", mode.c_str(), size);
+            benchmark::RegisterBenchmark(name, run, type, Method::SetUp, size, 1.0);
         }
     }
     benchmark::Initialize(&argc, argv);

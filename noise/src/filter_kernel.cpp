@@ -21,13 +21,6 @@ double quadraticForm(const glm::dmat2& m, glm::dvec2 v) {
     return m[0][0] * v.x * v.x + (m[1][0] + m[0][1]) * v.x * v.y + m[1][1] * v.y * v.y;
 }
 
-// Smallest eigenvalue of a symmetric 2x2 matrix, clamped at 0 (M is positive semi-definite).
-double smallestEigenvalue(const glm::dmat2& m) {
-    const double half = 0.5 * (m[0][0] + m[1][1]);
-    const double d = 0.5 * (m[0][0] - m[1][1]);
-    return std::max(0.0, half - std::sqrt(d * d + m[1][0] * m[1][0]));
-}
-
 // The matrices of DESIGN §4 for B = 2 pi Sigma_f, written so that small footprints lose no
 // precision: N = I + a^2 B, G = N^-1 = Q / a^2, Q = a^2 G, M = A - A Q A = G B (G and B commute),
 // det(a^2 P) = det N = 1 + a^2 tr B + a^4 det B.
@@ -147,24 +140,38 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     if (S[0][0] == 0.0 && S[1][1] == 0.0) {  // S is positive semi-definite: S = 0
         mode_ = Mode::Unfiltered;
         halfExtent_ = glm::dvec2(noise.radius());
+        halfExtent2_ = halfExtent_ * halfExtent_;
         return;
     }
+
+    // This set-up runs once per shaded point, in front of a sum of ~64 kernels: S's
+    // eigenvalues (one square root) give the exponent bound, the support's radius and its axis
+    // ratio, so the route decision needs no further square root or division.
+    const double mid = 0.5 * (S[0][0] + S[1][1]), half = 0.5 * (S[0][0] - S[1][1]);
+    const double spread = std::sqrt(half * half + S[1][0] * S[1][0]);
+    // For a nearly rank-1 S, mid - spread cancels to within 1e-16 mid of the truth; the
+    // exponent bound it feeds is loosened by far more than that for float rounding (eSlack).
+    const double sMax = mid + spread, sMin = std::max(0.0, mid - spread);
 
     const double a = p.a;
     const FilterMatrices fm = filterMatrices(a, S, detS);
     detN_ = fm.detN;
     glm::dvec2 F(0.0);  // anisotropic noise: the one frequency vector
-    switch (p.type) {   // the smallest pi F^T M F over the kernels the noise can draw
+    // M = B (I + a^2 B)^-1 has eigenvalues beta / (1 + a^2 beta), beta = 2 pi lambda(S); the
+    // smaller is beta_min (1 + a^2 beta_max) / det N.
+    const double a2 = a * a, bMin = 2.0 * kPi * sMin, bMax = 2.0 * kPi * sMax;
+    const double mMin = bMin * (1.0 + a2 * bMax) * fm.invDetN;
+    switch (p.type) {  // the smallest pi F^T M F over the kernels the noise can draw
         case NoiseType::Anisotropic:
             F = frequencyVector(p.F0, p.w0);
             minExponent_ = kPi * quadraticForm(fm.M, F);
             break;
         case NoiseType::Isotropic:
-            minExponent_ = kPi * p.F0 * p.F0 * smallestEigenvalue(fm.M);
+            minExponent_ = kPi * p.F0 * p.F0 * mMin;
             break;
         case NoiseType::BandLimited:
         default:
-            minExponent_ = kPi * p.F0Min * p.F0Min * smallestEigenvalue(fm.M);
+            minExponent_ = kPi * p.F0Min * p.F0Min * mMin;
             break;
     }
 
@@ -179,26 +186,23 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
         mode_ = Mode::Mean;
         return;
     }
-    mode_ = Mode::Filtered;
     support_ = support * (1.0 / kPi);  // the ellipse d^T Q d <= support_
+    // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = I / a^2 + B; its
+    // semi-axes are sqrt(s lambda(P)), lambda(P) = 1 / a^2 + beta.
+    const double invA2 = inverseSquare(a);
+    pMin_ = invA2 + bMin;
+    pMax_ = invA2 + bMax;
+    halfExtent2_ = support_ * glm::dvec2(invA2 + 2.0 * kPi * S[0][0], invA2 + 2.0 * kPi * S[1][1]);
+    const double maxSupport = kMaxSupportInRadii * noise.radius();
+    if (std::max(halfExtent2_.x, halfExtent2_.y) > maxSupport * maxSupport) {
+        halfExtent2_ = glm::dvec2(0.0);  // reachable only with minAmplitude far below its default
+        return;
+    }
+    mode_ = Mode::Filtered;
+    halfExtent_ = glm::dvec2(std::sqrt(halfExtent2_.x), std::sqrt(halfExtent2_.y));
     sQxx_ = fm.Q[0][0];
     sQxy_ = fm.Q[1][0];
     sDetQ_ = fm.Q[0][0] * fm.Q[1][1] - fm.Q[1][0] * fm.Q[1][0];
-    // Bounding box of d^T Q d <= s: half-extents sqrt(s P_ii), P = Q^-1 = (I + a^2 B) / a^2;
-    // its semi-axes are sqrt(s lambda(P)).
-    const double invA2 = inverseSquare(a);
-    const double pxx = invA2 + 2.0 * kPi * S[0][0];
-    const double pyy = invA2 + 2.0 * kPi * S[1][1];
-    const double pxy = 2.0 * kPi * S[1][0];
-    halfExtent_ = glm::dvec2(std::sqrt(support_ * pxx), std::sqrt(support_ * pyy));
-    if (std::max(halfExtent_.x, halfExtent_.y) > kMaxSupportInRadii * noise.radius()) {
-        mode_ = Mode::Mean;  // reachable only with minAmplitude far below its default
-        halfExtent_ = glm::dvec2(0.0);
-        return;
-    }
-    pxx_ = pxx;
-    pyy_ = pyy;
-    pxy_ = pxy;
 
     const double fMax = p.type == NoiseType::BandLimited ? std::max(p.F0Min, p.F0Max) : p.F0;
     exponentScale_ = kPi * fMax * fMax *
@@ -227,17 +231,14 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
 }
 
 double FootprintFilter::supportRadius2() const {
-    if (mode_ == Mode::Unfiltered) return halfExtent_.x * halfExtent_.x;
+    if (mode_ == Mode::Unfiltered) return halfExtent2_.x;
     if (mode_ != Mode::Filtered) return 0.0;
-    const double mid = 0.5 * (pxx_ + pyy_), half = 0.5 * (pxx_ - pyy_);
-    return support_ * (mid + std::sqrt(half * half + pxy_ * pxy_));
+    return support_ * pMax_;
 }
 
 double FootprintFilter::supportAxisRatio2() const {
     if (mode_ != Mode::Filtered) return 1.0;
-    const double mid = 0.5 * (pxx_ + pyy_), half = 0.5 * (pxx_ - pyy_);
-    const double spread = std::sqrt(half * half + pxy_ * pxy_);
-    return std::max(mid - spread, 0.0) / (mid + spread);
+    return pMin_ / pMax_;
 }
 
 double FootprintFilter::supportRadius() const {

@@ -465,76 +465,62 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
 
 // ---- The gather path, for round supports within a 9 x 9 box: the noise's own neighbourhood
 // gatherer collects the impulses of the cells within the support's disc (the ellipse, for a
-// round support), the sum cuts them exactly. Measured faster there than the path above, whose
-// ellipse culling and pre-cuts pay only when the ellipse fills little of that disc.
+// round support), and the sum cuts them exactly, in one call as unfiltered evaluation does.
+// Measured faster there than the path above, whose ellipse culling and pre-cuts pay only when
+// the ellipse fills little of that disc.
 namespace gathered {
 
 // Per impulse, with d its offset and F its frequency vector: u = pi d^T Q d, t = u + pi F^T M F
-// and phase = (2 pi Q A F) . d, in the same operation order as filteredCellSumScalar.
+// and phase = (2 pi Q A F) . d, in the same operation order as filteredCellSumScalar. F comes
+// from the impulse's raw draws (angle, frequency), as the unfiltered sum makes it.
 struct Terms {
     VF u, t, phase;
 };
 
-template <bool kConstantF>
-HWY_INLINE Terms KernelTerms(const FootprintFilter::Coefficients& c, VF dx, VF dy,
-                             const float* HWY_RESTRICT fxs, const float* HWY_RESTRICT fys) {
+template <NoiseType kType>
+HWY_INLINE Terms KernelTerms(const detail::NoiseConstants& k, const Coefficients& c, VF dx, VF dy,
+                             const float* HWY_RESTRICT angles, const float* HWY_RESTRICT freqs) {
     const DF df;
-    const VF two = hn::Set(df, 2.0f);
-    Terms k;
-    k.u = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.qxx), dx), dx),
-                          hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.qxy)), dx), dy)),
-                  hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
-    if constexpr (kConstantF) {
-        k.t = hn::Add(k.u, hn::Set(df, c.exponent));
-        k.phase = hn::MulAdd(hn::Set(df, c.phaseX), dx, hn::Mul(hn::Set(df, c.phaseY), dy));
+    Terms t;
+    t.u = Envelope(c, dx, dy);
+    if constexpr (kType == NoiseType::Anisotropic) {
+        t.t = hn::Add(t.u, hn::Set(df, c.exponent));
+        t.phase = hn::MulAdd(hn::Set(df, c.phaseX), dx, hn::Mul(hn::Set(df, c.phaseY), dy));
     } else {
-        const VF fx = hn::Load(df, fxs), fy = hn::Load(df, fys);
-        const VF e = hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.mxx), fx), fx),
-                                     hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.mxy)), fx), fy)),
-                             hn::Mul(hn::Mul(hn::Set(df, c.myy), fy), fy));
-        k.t = hn::Add(k.u, e);
-        const VF px = hn::Add(hn::Mul(hn::Set(df, c.gxx), fx), hn::Mul(hn::Set(df, c.gxy), fy));
-        const VF py = hn::Add(hn::Mul(hn::Set(df, c.gxy), fx), hn::Mul(hn::Set(df, c.gyy), fy));
-        k.phase = hn::MulAdd(px, dx, hn::Mul(py, dy));
+        VF fx, fy;
+        dn::FrequencyOf<kType>(k, hn::Load(df, angles), hn::Load(df, freqs), fx, fy);
+        t.t = hn::Add(t.u, AmplitudeExponent(c, fx, fy));
+        t.phase = Phase(c, fx, fy, dx, dy);
     }
-    return k;
+    return t;
 }
 
 // Lanes inside both cuts. Padding lanes (beyond imp.count) have weight 0, so they add nothing
 // even when kept; they are masked off only where kept lanes are counted.
-HWY_INLINE MF InsideCuts(const FootprintFilter::Coefficients& c, const Terms& k) {
+HWY_INLINE MF InsideCuts(const Coefficients& c, const Terms& t) {
     const DF df;
-    return hn::And(hn::Lt(k.u, hn::Set(df, c.cutRelative)),
-                   hn::Lt(k.t, hn::Set(df, c.cutAbsolute)));
-}
-
-HWY_INLINE MF Kept(const FootprintFilter::Coefficients& c, const Terms& k, std::size_t i,
-                   std::size_t count) {
-    const DF df;
-    return hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, k));
+    return hn::And(hn::Lt(t.u, hn::Set(df, c.cutRelative)),
+                   hn::Lt(t.t, hn::Set(df, c.cutAbsolute)));
 }
 
 // Sum over the gathered impulses of w exp(-t) cos(phase), each lane masked by the cuts. Best
 // when nearly every gathered impulse is kept (round, small footprints).
-template <bool kConstantF, bool kCount>
-HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
-                            detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+template <NoiseType kType, bool kCount>
+HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& c,
+                           detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
     const std::size_t count = imp.count;
     std::size_t keptCount = 0;
-    auto term = [&](std::size_t i) {
-        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
-        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
-        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
-        MF keep;
+    auto term = [&](std::size_t i) GABOR_ALWAYS_INLINE {
+        const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
+        const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+        MF keep = InsideCuts(c, t);
         if constexpr (kCount) {
-            keep = Kept(c, k, i, count);
+            keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
             keptCount += hn::CountTrue(df, keep);
-        } else {
-            keep = InsideCuts(c, k);
         }
-        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), k.t, k.phase);
+        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t, t.phase);
     };
     // Two independent sums: a point has only a few vectors of impulses, so latency dominates.
     VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
@@ -551,11 +537,11 @@ HWY_INLINE float MaskedSumT(const FootprintFilter::Coefficients& c,
 
 // The same sum in two passes: the cuts first, compacting (w, t, phase) of the kept impulses in
 // place (into the weight, dx and dy arrays; a store at n <= i only overwrites lanes already
-// read), then exp and cos over the kept ones only. Best when the cuts drop many (long, thin
-// footprints, whose ellipse fills little of the gathered disc, or kernels cut by K').
-template <bool kConstantF>
-HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
-                               detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
+// read), then exp and cos over the kept ones only. Best when the cuts drop many (kernels cut
+// by K').
+template <NoiseType kType>
+HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficients& c,
+                              detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
     const std::size_t count = imp.count;
@@ -564,48 +550,59 @@ HWY_INLINE float CompactedSumT(const FootprintFilter::Coefficients& c,
     float* HWY_RESTRICT phase = imp.dy();
     std::size_t n = 0;
     for (std::size_t i = 0; i < imp.paddedCount; i += lanes) {
-        const VF dx = hn::Add(hn::Load(df, imp.dx() + i), sx);
-        const VF dy = hn::Add(hn::Load(df, imp.dy() + i), sy);
+        const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const VF weight = hn::Load(df, w + i);
-        const Terms k = KernelTerms<kConstantF>(c, dx, dy, imp.fx() + i, imp.fy() + i);
-        const MF keep = Kept(c, k, i, count);
+        const Terms terms = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+        const MF keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, terms));
         hn::StoreU(hn::Compress(weight, keep), df, w + n);
-        hn::StoreU(hn::Compress(k.t, keep), df, t + n);
-        hn::StoreU(hn::Compress(k.phase, keep), df, phase + n);
+        hn::StoreU(hn::Compress(terms.t, keep), df, t + n);
+        hn::StoreU(hn::Compress(terms.phase, keep), df, phase + n);
         n += hn::CountTrue(df, keep);
     }
     if (kept) *kept = static_cast<int>(n);
     return SumKept(w, t, phase, n);
 }
 
-template <bool kConstantF>
-HWY_INLINE float MaskedSumCounted(const FootprintFilter::Coefficients& c,
-                                  detail::NeighbourhoodImpulses& imp, VF sx, VF sy, int* kept) {
-    return kept ? MaskedSumT<kConstantF, true>(c, imp, sx, sy, kept)
-                : MaskedSumT<kConstantF, false>(c, imp, sx, sy, kept);
-}
-
-// The sum over gathered impulses whose offsets are from a point (sx, sy) away from the one
-// filtered: d = (dx + sx, dy + sy). Both sums are exact; `compact` only chooses the faster.
-// Stores the number of kernels kept in *kept unless it is null.
-HWY_INLINE float GatheredSumImpl(const FootprintFilter::Coefficients& c,
-                                 detail::NeighbourhoodImpulses& imp, float sx, float sy,
-                                 bool compact, int* kept) {
-    const DF df;
-    const VF vx = hn::Set(df, sx), vy = hn::Set(df, sy);
-    if (c.constantFrequency) {
-        return compact ? CompactedSumT<true>(c, imp, vx, vy, kept)
-                       : MaskedSumCounted<true>(c, imp, vx, vy, kept);
+template <NoiseType kType>
+HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
+                        float cull2, int extent, bool compact, detail::NeighbourhoodImpulses& imp,
+                        int* kept) {
+    // Extent 1 (every small footprint) as its own copy, its loops of known length as in
+    // unfiltered evaluation.
+    if (extent == 1) {
+        dn::GatherRaw<kType>(k, x, cull2, 1, imp);
+    } else {
+        dn::GatherRaw<kType>(k, x, cull2, extent, imp);
     }
-    return compact ? CompactedSumT<false>(c, imp, vx, vy, kept)
-                   : MaskedSumCounted<false>(c, imp, vx, vy, kept);
+    if (compact) return CompactedSum<kType>(k, c, imp, kept);
+    return kept ? MaskedSum<kType, true>(k, c, imp, kept) : MaskedSum<kType, false>(k, c, imp, kept);
 }
 
 }  // namespace gathered
 
-float GatheredSum(const FootprintFilter::Coefficients& c, detail::NeighbourhoodImpulses& imp,
-                  bool compact, int* kept) {
-    return gathered::GatheredSumImpl(c, imp, 0.0f, 0.0f, compact, kept);
+// The impulses of the (2 extent + 1)^2 cells around x within sqrt(cull2) of it, gathered and
+// summed with their filtered kernels. Both sums are exact; `compact` only chooses the faster.
+// Stores the number of kernels kept in *kept and of impulses gathered in *gatheredCount unless
+// kept is null.
+float GatheredPoint(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
+                    float cull2, int extent, bool compact, int* kept, int* gatheredCount) {
+    detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
+    float sum = 0.0f;
+    switch (k.type) {
+        case NoiseType::Anisotropic:
+            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact, imp,
+                                                           kept);
+            break;
+        case NoiseType::Isotropic:
+            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact, imp, kept);
+            break;
+        case NoiseType::BandLimited:
+            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact, imp,
+                                                           kept);
+            break;
+    }
+    if (kept) *gatheredCount = static_cast<int>(imp.count);
+    return sum;
 }
 
 float FilteredPoint(const detail::NoiseConstants& k, const FootprintFilter& fp, glm::vec2 x,
@@ -630,7 +627,7 @@ namespace gabor {
 namespace filtered {
 
 HWY_EXPORT(FilteredPoint);
-HWY_EXPORT(GatheredSum);
+HWY_EXPORT(GatheredPoint);
 
 // The gatherer's widest neighbourhood: 9 x 9 cells.
 constexpr int kMaxGatherExtent = 4;
@@ -642,10 +639,13 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     if (fp.mode() != FootprintFilter::Mode::Filtered || !usablePoint(x, noise.radius())) {
         return evaluateFilteredScalar(noise, x, fp, stats);
     }
-    const float r = noise.radius();
-    const glm::dvec2 h = fp.supportHalfExtent();
+    // The route, decided from squares: no square root or division on this per-point path.
+    const double r = noise.radius();
+    const glm::dvec2 h2 = fp.supportHalfExtent2();
+    const double reach2 = std::max(h2.x, h2.y);
     // Cells -e..e around x's cell cover x +- h whenever e >= h / r.
-    int extent = static_cast<int>(std::ceil(std::max(h.x, h.y) / r));
+    int extent = 1;
+    while (extent <= filtered::kMaxGatherExtent && reach2 > extent * extent * r * r) ++extent;
     if (extent > filtered::kMaxGatherExtent || fp.supportAxisRatio2() < 0.5) {
         return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
                                                              stats);
@@ -653,26 +653,26 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     // A small footprint's support reaches just past r, but the 3 x 3 cells reach from x to at
     // least r + the distance to its cell's nearest side: usually enough, and then far cheaper.
     if (extent == 2) {
-        const glm::vec2 xc = x / r;
+        const float rf = noise.radius();
+        const glm::vec2 xc = x / rf;
         const glm::vec2 frac = xc - glm::floor(xc);
-        const float reach =
+        const double reach =
             r * (1.0f + std::min(std::min(frac.x, 1.0f - frac.x), std::min(frac.y, 1.0f - frac.y)));
-        if (h.x <= reach && h.y <= reach) extent = 1;
+        if (h2.x <= reach * reach && h2.y <= reach * reach) extent = 1;
     }
     // The gatherer keeps the impulses within the disc holding the support ellipse (the margin
     // covers float rounding of the cuts); the sum's exact cuts keep those within the ellipse.
-    detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
     const auto cull2 = static_cast<float>(fp.supportRadius2() * (1.0 + 1e-4));
-    detail::gatherNeighbourhood(noise, x, cull2, imp, extent);
-    int kept = 0;
     // When the amplitude cut is likely to drop kernels (K'max below 0.2 K, log -1.6),
     // compacting first saves exp and cos on dropped lanes; otherwise one masked pass is cheaper.
     const bool compact = fp.logMaxAmplitudeRatio() < -1.6;
-    const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredSum)(fp.coefficients(), imp, compact,
-                                                                  stats ? &kept : nullptr);
+    int kept = 0, gathered = 0;
+    const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredPoint)(
+        detail::noiseConstants(noise), fp.coefficients(), x, cull2, extent, compact,
+        stats ? &kept : nullptr, &gathered);
     if (stats) {
         const int side = 2 * extent + 1;
-        *stats = FilterStats{side * side, static_cast<int>(imp.count), kept, fp.mode()};
+        *stats = FilterStats{side * side, gathered, kept, fp.mode()};
     }
     return fp.coefficients().amplitude * sum;
 }

@@ -73,6 +73,8 @@ public:
     // Half-extent, in noise units, of the box around the point that holds every impulse whose
     // filtered kernel reaches it (the support ellipse's bounding box); 0 in Mean mode.
     glm::dvec2 supportHalfExtent() const { return halfExtent_; }
+    // Its square, which the route decision reads (no square root on the per-point path).
+    glm::dvec2 supportHalfExtent2() const { return halfExtent2_; }
     // Largest semi-axis of the support ellipse: a circle of this radius around the point holds
     // every impulse that counts.
     double supportRadius() const;
@@ -120,9 +122,9 @@ private:
     double minExponent_ = 0.0;  // smallest pi F^T M F over the noise's kernels
     double exponentScale_ = 0.0;
     double logMaxAmplitudeRatio_ = 0.0;
-    glm::dvec2 halfExtent_{0.0};
-    // P = Q^-1 (its semi-axes and the radius follow on demand, off the per-point set-up).
-    double pxx_ = 0.0, pyy_ = 0.0, pxy_ = 0.0;
+    glm::dvec2 halfExtent_{0.0}, halfExtent2_{0.0};
+    // Eigenvalues of P = Q^-1: the support's squared semi-axes over support_.
+    double pMin_ = 0.0, pMax_ = 0.0;
     // Support ellipse d^T Q d <= support_, for the row extents.
     double sQxx_ = 0.0, sQxy_ = 0.0, sDetQ_ = 0.0, support_ = 0.0;
 };
