@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "filtered_noise_simd.cpp"
@@ -263,9 +264,67 @@ HWY_INLINE void CullCells(const PointState& s, LiveCells& live, hn::Vec<DI> ix, 
     live.n += hn::CountTrue(df, keep);
 }
 
+// Isotropic and band-limited impulses that passed the envelope's pre-cut on their position
+// alone, waiting for their weight and frequency draws (made from their stream state).
+struct StagedImpulses {
+    static constexpr std::size_t kSize = 1024;
+    HWY_ALIGN float dx[kSize + detail::kMaxLanes];
+    HWY_ALIGN float dy[kSize + detail::kMaxLanes];
+    HWY_ALIGN std::uint32_t state[kSize + detail::kMaxLanes];
+    std::size_t n = 0;
+};
+
+// The staged impulses' remaining draws (as DrawCellImpulses makes them), the exponent's
+// pre-cut where it pays, and the survivors appended for SumVaryingF.
+template <NoiseType kType, bool kBoundExponent>
+HWY_NOINLINE void DrainStaged(PointState& s, StagedImpulses& st) {
+    const DF df;
+    const dn::DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    const detail::NoiseConstants& k = s.k;
+    const VF scale = hn::Set(df, 0x1p-32f);
+    // An impulse's draw `after` places past its u draw: its u state times a^after.
+    auto draw = [&](hn::Vec<dn::DU> state, int after) GABOR_ALWAYS_INLINE {
+        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, detail::lcgPower(after))));
+    };
+    for (std::size_t i = 0; i < st.n; i += lanes) {
+        if (s.n + lanes > kFlushImpulses) Flush<kType>(s);
+        const MF valid = hn::FirstN(df, st.n - i);
+        const auto state = hn::Load(du, st.state + i);
+        const VF dx = hn::Load(df, st.dx + i), dy = hn::Load(df, st.dy + i);
+        const VF weight = hn::MulAdd(draw(state, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
+        VF freq = hn::Zero(df), angle;
+        if constexpr (kType == NoiseType::Isotropic) {
+            angle = hn::Add(hn::Set(df, k.angleLo),
+                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 3), scale)));
+        } else {
+            freq = hn::Add(hn::Set(df, k.freqLo),
+                           hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(state, 3), scale)));
+            angle = hn::Add(hn::Set(df, k.angleLo),
+                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 4), scale)));
+        }
+        MF keep = valid;
+        if constexpr (kBoundExponent) {
+            const VF low = ExponentLowerBound<kType>(s, angle, freq);
+            keep = hn::And(keep, hn::Lt(hn::Add(Envelope(s.c, dx, dy), low), hn::Set(df, s.cutLoose)));
+        }
+        dn::AppendSelected(dx, keep, s.imp.dx() + s.n);
+        dn::AppendSelected(dy, keep, s.imp.dy() + s.n);
+        dn::AppendSelected(weight, keep, s.imp.weight() + s.n);
+        dn::AppendSelected(angle, keep, s.imp.fx() + s.n);
+        if constexpr (kType == NoiseType::BandLimited) {
+            dn::AppendSelected(freq, keep, s.imp.fy() + s.n);
+        }
+        s.n += hn::CountTrue(df, keep);
+    }
+    st.n = 0;
+}
+
 // Draws the impulses of the live cells and cuts them: anisotropic kernels (one F) by both exact
-// cuts, storing (w, t, phase) of the kept ones; the others by the envelope's pre-cut, storing
-// (dx, dy, w, raw angle, raw frequency) for SumVaryingF.
+// cuts, storing (w, t, phase) of the kept ones; the others in two passes: their positions and
+// the envelope's pre-cut first, staging (dx, dy, stream state) of the few that pass, whose
+// other draws DrainStaged then makes (most impulses of a long footprint's cells fall outside
+// its thin ellipse, and so never have their weight and frequency drawn).
 template <NoiseType kType, bool kBoundExponent>
 HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
     const DF df;
@@ -284,18 +343,21 @@ HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
     dn::PoissonCounts(k, live.seeds, n, counts, states);
     s.cells += static_cast<int>(n);
 
-    float* HWY_RESTRICT dx = s.imp.dx();
-    float* HWY_RESTRICT dy = s.imp.dy();
-    float* HWY_RESTRICT weight = s.imp.weight();
-    float* HWY_RESTRICT angle = s.imp.fx();
-    float* HWY_RESTRICT freq = s.imp.fy();
     const VF r = hn::Set(df, k.r);
     const VF limit = hn::Set(df, s.uLimit);
     const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
+    StagedImpulses staged;
     for (std::size_t l = 0; l < n; ++l) {
         if (counts[l] == 0) continue;
         s.impulses += counts[l];
-        if (s.n + static_cast<std::size_t>(counts[l]) + lanes > kFlushImpulses) Flush<kType>(s);
+        const auto count = static_cast<std::size_t>(counts[l]);
+        if constexpr (kType == NoiseType::Anisotropic) {
+            if (s.n + count + lanes > kFlushImpulses) Flush<kType>(s);
+        } else {
+            if (staged.n + count + lanes > StagedImpulses::kSize) {
+                DrainStaged<kType, kBoundExponent>(s, staged);
+            }
+        }
         const VF ox = hn::Set(df, live.ox[l]), oy = hn::Set(df, live.oy[l]);
         dn::DrawCellImpulses<kType>(
             k, states[l], counts[l], [&](const dn::ImpulseBlock& b) GABOR_ALWAYS_INLINE {
@@ -309,29 +371,21 @@ HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
                         hn::And(b.valid, hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
                     const VF phase =
                         hn::MulAdd(hn::Set(df, c.phaseX), ddx, hn::Mul(hn::Set(df, c.phaseY), ddy));
-                    dn::AppendSelected(b.weight, keep, weight + s.n);
-                    dn::AppendSelected(t, keep, dx + s.n);
-                    dn::AppendSelected(phase, keep, dy + s.n);
+                    dn::AppendSelected(b.weight, keep, s.imp.weight() + s.n);
+                    dn::AppendSelected(t, keep, s.imp.dx() + s.n);
+                    dn::AppendSelected(phase, keep, s.imp.dy() + s.n);
                     s.n += hn::CountTrue(df, keep);
                 } else {
-                    // Only impulses whose exponent, bounded from below without their F, leaves
-                    // them inside the amplitude cut: F is computed for those alone.
-                    MF keep = hn::And(b.valid, hn::Lt(u, limit));
-                    if constexpr (kBoundExponent) {
-                        const VF low = ExponentLowerBound<kType>(s, b.angle, b.freq);
-                        keep = hn::And(keep, hn::Lt(hn::Add(u, low), hn::Set(df, s.cutLoose)));
-                    }
-                    dn::AppendSelected(ddx, keep, dx + s.n);
-                    dn::AppendSelected(ddy, keep, dy + s.n);
-                    dn::AppendSelected(b.weight, keep, weight + s.n);
-                    dn::AppendSelected(b.angle, keep, angle + s.n);
-                    if constexpr (kType == NoiseType::BandLimited) {
-                        dn::AppendSelected(b.freq, keep, freq + s.n);
-                    }
-                    s.n += hn::CountTrue(df, keep);
+                    const MF keep = hn::And(b.valid, hn::Lt(u, limit));
+                    dn::AppendSelected(ddx, keep, staged.dx + staged.n);
+                    dn::AppendSelected(ddy, keep, staged.dy + staged.n);
+                    hn::StoreU(hn::Compress(b.state, hn::RebindMask(dn::DU(), keep)), dn::DU(),
+                               staged.state + staged.n);
+                    staged.n += hn::CountTrue(df, keep);
                 }
             });
     }
+    if constexpr (kType != NoiseType::Anisotropic) DrainStaged<kType, kBoundExponent>(s, staged);
 }
 
 // Cell offsets (di, dj) of a box `width` cells wide, row by row: the candidates of a support
@@ -646,7 +700,8 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     // Cells -e..e around x's cell cover x +- h whenever e >= h / r.
     int extent = 1;
     while (extent <= filtered::kMaxGatherExtent && reach2 > extent * extent * r * r) ++extent;
-    if (extent > filtered::kMaxGatherExtent || fp.supportAxisRatio2() < 0.5) {
+    static const bool forceWalk = std::getenv("EXP_WALK") != nullptr;
+    if (forceWalk || extent > filtered::kMaxGatherExtent || fp.supportAxisRatio2() < 0.5) {
         return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
                                                              stats);
     }

@@ -203,6 +203,7 @@ constexpr int drawsPerImpulse(NoiseType type) {
 // integers float(state) = u 2^32; OffsetTimesR turns them into offsets. freq is drawn only by
 // band-limited noise and angle only by isotropic and band-limited noise (else zero).
 struct ImpulseBlock {
+    VU state;     // each lane's stream state at its u draw (its later draws: times A^c)
     VF u32, v32;  // u 2^32, v 2^32 (exact integers in float)
     VF weight, freq, angle;
     MF valid;  // lanes that are impulses of the cell
@@ -234,7 +235,8 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
         const VU base = hn::Set(du, state);
         ImpulseBlock b;
         b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.u32 = draw(base, 0);
+        b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
+        b.u32 = hn::ConvertTo(df, b.state);
         b.v32 = draw(base, 1);
         // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u
         // is exact, so one fused multiply-add rounds as the scalar sum does.
