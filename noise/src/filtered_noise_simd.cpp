@@ -493,7 +493,24 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
                       hn::Sub(fy, hn::ConvertTo(df, dJ)), hn::FirstN(df, n - i));
         }
     } else {
-        // A wide support: row by row, each row's cells from the ellipse's extent over it.
+        // A wide support: row by row, each row's cells from the ellipse's extent over it,
+        // packed across rows (a thin ellipse crosses many rows of a few cells each) and culled
+        // a full vector at a time.
+        constexpr std::size_t kPacked = 128;
+        HWY_ALIGN std::int32_t packI[kPacked + detail::kMaxLanes];
+        HWY_ALIGN std::int32_t packJ[kPacked + detail::kMaxLanes];
+        std::size_t m = 0;
+        const auto cx = hn::Set(di, cell.x), cy = hn::Set(di, cell.y);
+        auto cullPacked = [&] {
+            for (std::size_t i = 0; i < m; i += lanes) {
+                const auto dI = hn::Load(di, packI + i), dJ = hn::Load(di, packJ + i);
+                CullCells(s, live, hn::Add(cx, dI), hn::Add(cy, dJ),
+                          hn::Sub(fx, hn::ConvertTo(df, dI)), hn::Sub(fy, hn::ConvertTo(df, dJ)),
+                          hn::FirstN(df, m - i));
+                if (live.n + lanes > LiveCells::kCells) DrawCells<kType>(s, live);
+            }
+            m = 0;
+        };
         for (int dj = jLo; dj <= jHi; ++dj) {
             double dxLo, dxHi;
             fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
@@ -501,15 +518,14 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
             const int rowLo = static_cast<int>(std::floor(frac.x - dxHi * invR));
             const int rowHi = static_cast<int>(std::floor(frac.x - dxLo * invR));
             const auto dJ = hn::Set(di, dj);
-            const VF oy = hn::Sub(fy, hn::ConvertTo(df, dJ));
             for (int d = rowLo; d <= rowHi; d += static_cast<int>(lanes)) {
-                const auto dI = hn::Iota(di, d);
-                CullCells(s, live, hn::Add(hn::Set(di, cell.x), dI),
-                          hn::Add(hn::Set(di, cell.y), dJ), hn::Sub(fx, hn::ConvertTo(df, dI)), oy,
-                          hn::FirstN(df, static_cast<std::size_t>(rowHi - d + 1)));
-                if (live.n + lanes > LiveCells::kCells) DrawCells<kType>(s, live);
+                hn::StoreU(hn::Iota(di, d), di, packI + m);
+                hn::StoreU(dJ, di, packJ + m);
+                m += std::min(lanes, static_cast<std::size_t>(rowHi - d + 1));
+                if (m >= kPacked) cullPacked();
             }
         }
+        cullPacked();
     }
     DrawCells<kType>(s, live);
     Flush<kType>(s);
