@@ -230,17 +230,6 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     }
 }
 
-double FootprintFilter::supportRadius2() const {
-    if (mode_ == Mode::Unfiltered) return halfExtent2_.x;
-    if (mode_ != Mode::Filtered) return 0.0;
-    return support_ * pMax_;
-}
-
-double FootprintFilter::supportAxisRatio2() const {
-    if (mode_ != Mode::Filtered) return 1.0;
-    return pMin_ / pMax_;
-}
-
 double FootprintFilter::supportRadius() const {
     return std::sqrt(supportRadius2());
 }

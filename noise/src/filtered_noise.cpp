@@ -9,11 +9,6 @@
 
 namespace gabor {
 
-bool usablePoint(glm::vec2 x, float r) {
-    const float limit = 0x1p24f * r;
-    return std::abs(x.x) < limit && std::abs(x.y) < limit;  // false for NaN too
-}
-
 float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,
                             float ox, float oy, float r, int& kernels) {
     // ox, oy: the point's offset from the cell's corner, in cell units.

@@ -48,7 +48,10 @@ float forEachSupportCell(const GaborNoise& noise, glm::vec2 x, const FootprintFi
 
 // Beyond 2^24 cells from the origin a float point has no fractional cell position left (and
 // the cell index would soon overflow): such points, and non-finite ones, get the mean.
-bool usablePoint(glm::vec2 x, float r);
+inline bool usablePoint(glm::vec2 x, float r) {
+    const float limit = 0x1p24f * r;
+    return std::abs(x.x) < limit && std::abs(x.y) < limit;  // false for NaN too
+}
 
 // Sum over one cell's impulses of w exp(-t) cos(phase), counting the kernels kept.
 float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellImpulses& imp,

@@ -78,11 +78,18 @@ public:
     // Largest semi-axis of the support ellipse: a circle of this radius around the point holds
     // every impulse that counts.
     double supportRadius() const;
-    double supportRadius2() const;
+    double supportRadius2() const {
+        if (mode_ == Mode::Unfiltered) return halfExtent2_.x;
+        return mode_ == Mode::Filtered ? support_ * pMax_ : 0.0;
+    }
     // Smallest over largest semi-axis of the support ellipse (1 for a round footprint), and
     // its square.
     double supportAxisRatio() const;
-    double supportAxisRatio2() const;
+    double supportAxisRatio2() const { return mode_ == Mode::Filtered ? pMin_ / pMax_ : 1.0; }
+    // Whether that ratio is below `ratio2` (squared), without dividing.
+    bool supportThinnerThan(double ratio2) const {
+        return mode_ == Mode::Filtered && pMin_ < ratio2 * pMax_;
+    }
     // Smallest exponent pi F^T M F of K'/K over every kernel the noise can draw, and
     // |F|max^2 (|pi Mxx| + 2 |pi Mxy| + |pi Myy|), the scale of that form's float rounding (the
     // SIMD path's pre-cuts are made conservative by it).
