@@ -12,38 +12,42 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-bool allFinite(const glm::dmat2& m) {
-    return std::isfinite(m[0][0]) && std::isfinite(m[0][1]) && std::isfinite(m[1][0]) &&
-           std::isfinite(m[1][1]);
-}
-
-double quadraticForm(const glm::dmat2& m, glm::dvec2 v) {
-    return m[0][0] * v.x * v.x + (m[1][0] + m[0][1]) * v.x * v.y + m[1][1] * v.y * v.y;
-}
+// A symmetric 2x2 matrix.
+struct Sym2 {
+    double xx, xy, yy;
+    double det() const { return xx * yy - xy * xy; }
+    double form(double x, double y) const { return xx * x * x + 2.0 * xy * x * y + yy * y * y; }
+};
 
 // The matrices of DESIGN §4 for B = 2 pi Sigma_f, written so that small footprints lose no
-// precision: N = I + a^2 B, G = N^-1 = Q / a^2, Q = a^2 G, M = A - A Q A = G B (G and B commute),
-// det(a^2 P) = det N = 1 + a^2 tr B + a^4 det B.
+// precision: N = I + a^2 B, G = N^-1 = Q / a^2, Q = a^2 G, M = A - A Q A = G B (G and B commute,
+// so M is symmetric), det(a^2 P) = det N = 1 + a^2 tr B + a^4 det B. In scalars, for the
+// per-point set-up's sake: it runs in front of every filtered evaluation.
 struct FilterMatrices {
-    glm::dmat2 G, Q, M;
+    Sym2 B, G, Q, M;
     double detN, invDetN;
 };
 
-FilterMatrices filterMatrices(double a, const glm::dmat2& sigmaF, double detSigmaF) {
+FilterMatrices filterMatrices(double a, const Sym2& sigmaF, double detSigmaF) {
     const double a2 = a * a;
-    const glm::dmat2 B = 2.0 * kPi * sigmaF;
-    const double detB = 4.0 * kPi * kPi * std::max(0.0, detSigmaF);
     FilterMatrices fm;
-    fm.detN = 1.0 + a2 * (B[0][0] + B[1][1]) + a2 * a2 * detB;
-    const double nxx = 1.0 + a2 * B[0][0], nyy = 1.0 + a2 * B[1][1], nxy = a2 * B[1][0];
-    fm.invDetN = 1.0 / fm.detN;  // one division: the set-up runs once per point
-    fm.G = glm::dmat2(nyy * fm.invDetN, -nxy * fm.invDetN, -nxy * fm.invDetN, nxx * fm.invDetN);
-    fm.Q = a2 * fm.G;
-    fm.M = fm.G * B;
-    // G B is symmetric in exact arithmetic; make it so in floating point too.
-    const double mxy = 0.5 * (fm.M[1][0] + fm.M[0][1]);
-    fm.M[1][0] = fm.M[0][1] = mxy;
+    const Sym2 B{2.0 * kPi * sigmaF.xx, 2.0 * kPi * sigmaF.xy, 2.0 * kPi * sigmaF.yy};
+    fm.B = B;
+    const double detB = 4.0 * kPi * kPi * std::max(0.0, detSigmaF);
+    fm.detN = 1.0 + a2 * (B.xx + B.yy) + a2 * a2 * detB;
+    fm.invDetN = 1.0 / fm.detN;  // the one division
+    const double nxx = 1.0 + a2 * B.xx, nyy = 1.0 + a2 * B.yy, nxy = a2 * B.xy;
+    fm.G = {nyy * fm.invDetN, -nxy * fm.invDetN, nxx * fm.invDetN};
+    fm.Q = {a2 * fm.G.xx, a2 * fm.G.xy, a2 * fm.G.yy};
+    // G B; its two off-diagonal products agree in exact arithmetic, their mean in rounding.
+    fm.M = {fm.G.xx * B.xx + fm.G.xy * B.xy,
+            0.5 * ((fm.G.xx * B.xy + fm.G.xy * B.yy) + (fm.G.xy * B.xx + fm.G.yy * B.xy)),
+            fm.G.xy * B.xy + fm.G.yy * B.yy};
     return fm;
+}
+
+Sym2 symmetric(const glm::dmat2& m) {
+    return {m[0][0], 0.5 * (m[1][0] + m[0][1]), m[1][1]};
 }
 
 // Checked per point, so the common case must not build a message.
@@ -72,18 +76,18 @@ glm::dmat2 footprintCovariance(const glm::dmat2& J, double sigmaPixels) {
 }
 
 FilteredKernel filterKernel(double K, double a, glm::dvec2 F, const glm::dmat2& sigmaF) {
-    const double detS = sigmaF[0][0] * sigmaF[1][1] - sigmaF[1][0] * sigmaF[0][1];
-    const FilterMatrices fm = filterMatrices(a, sigmaF, detS);
+    const Sym2 S = symmetric(sigmaF);
+    const FilterMatrices fm = filterMatrices(a, S, S.det());
     FilteredKernel k;
-    k.envelope = fm.Q;
-    k.frequency = fm.G * F;  // Q A F
+    k.envelope = glm::dmat2(fm.Q.xx, fm.Q.xy, fm.Q.xy, fm.Q.yy);
+    k.frequency = glm::dvec2(fm.G.xx * F.x + fm.G.xy * F.y, fm.G.xy * F.x + fm.G.yy * F.y);  // Q A F
     // F^T A F - F'^T P F' = F^T M F; K' = K exp(-pi F^T M F) / sqrt(det(a^2 P)).
-    k.amplitude = K * std::exp(-kPi * quadraticForm(fm.M, F)) / std::sqrt(fm.detN);
+    k.amplitude = K * std::exp(-kPi * fm.M.form(F.x, F.y)) / std::sqrt(fm.detN);
     return k;
 }
 
 double evaluateKernel(const FilteredKernel& k, glm::dvec2 x) {
-    return k.amplitude * std::exp(-kPi * quadraticForm(k.envelope, x)) *
+    return k.amplitude * std::exp(-kPi * symmetric(k.envelope).form(x.x, x.y)) *
            std::cos(2.0 * kPi * (k.frequency.x * x.x + k.frequency.y * x.y));
 }
 
@@ -129,26 +133,31 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
                                  const FilterOptions& options) {
     if (!validOptions(options)) throw std::invalid_argument(validateFilterOptions(options));
     const GaborParams& p = noise.params();
+    // Sigma_f = sigma_p^2 J J^T (J's columns are dx/dpx and dx/dpy).
     const double sigma2 = options.sigmaPixels * options.sigmaPixels;
-    const glm::dmat2 S = footprintCovariance(J, options.sigmaPixels);
-    const double detJ = J[0][0] * J[1][1] - J[1][0] * J[0][1];
+    const double jxx = J[0][0], jyx = J[0][1], jxy = J[1][0], jyy = J[1][1];
+    const Sym2 S{sigma2 * (jxx * jxx + jxy * jxy), sigma2 * (jxx * jyx + jxy * jyy),
+                 sigma2 * (jyx * jyx + jyy * jyy)};
+    const double detJ = jxx * jyy - jxy * jyx;
     const double detS = sigma2 * sigma2 * detJ * detJ;
-    if (!allFinite(J) || !allFinite(S) || !std::isfinite(detS)) {
+    // One test for NaN or inf anywhere in J, or an overflow in S: the sum of magnitudes is
+    // non-finite exactly then (or when it overflows itself, as large as S's overflow).
+    if (!std::isfinite(std::abs(jxx) + std::abs(jyx) + std::abs(jxy) + std::abs(jyy) + S.xx +
+                       S.yy + detS)) {
         mode_ = Mode::Mean;
         return;
     }
-    if (S[0][0] == 0.0 && S[1][1] == 0.0) {  // S is positive semi-definite: S = 0
+    if (S.xx == 0.0 && S.yy == 0.0) {  // S is positive semi-definite: S = 0
         mode_ = Mode::Unfiltered;
         halfExtent_ = glm::dvec2(noise.radius());
         halfExtent2_ = halfExtent_ * halfExtent_;
         return;
     }
 
-    // This set-up runs once per shaded point, in front of a sum of ~64 kernels: S's
-    // eigenvalues (one square root) give the exponent bound, the support's radius and its axis
-    // ratio, so the route decision needs no further square root or division.
-    const double mid = 0.5 * (S[0][0] + S[1][1]), half = 0.5 * (S[0][0] - S[1][1]);
-    const double spread = std::sqrt(half * half + S[1][0] * S[1][0]);
+    // S's eigenvalues (one square root) give the exponent bound, the support's radius and its
+    // axis ratio, so that the route decision needs no further square root or division.
+    const double mid = 0.5 * (S.xx + S.yy), half = 0.5 * (S.xx - S.yy);
+    const double spread = std::sqrt(half * half + S.xy * S.xy);
     // For a nearly rank-1 S, mid - spread cancels to within 1e-16 mid of the truth; the
     // exponent bound it feeds is loosened by far more than that for float rounding (eSlack).
     const double sMax = mid + spread, sMin = std::max(0.0, mid - spread);
@@ -164,7 +173,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     switch (p.type) {  // the smallest pi F^T M F over the kernels the noise can draw
         case NoiseType::Anisotropic:
             F = frequencyVector(p.F0, p.w0);
-            minExponent_ = kPi * quadraticForm(fm.M, F);
+            minExponent_ = kPi * fm.M.form(F.x, F.y);
             break;
         case NoiseType::Isotropic:
             minExponent_ = kPi * p.F0 * p.F0 * mMin;
@@ -192,7 +201,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     const double invA2 = inverseSquare(a);
     pMin_ = invA2 + bMin;
     pMax_ = invA2 + bMax;
-    halfExtent2_ = support_ * glm::dvec2(invA2 + 2.0 * kPi * S[0][0], invA2 + 2.0 * kPi * S[1][1]);
+    halfExtent2_ = support_ * glm::dvec2(invA2 + fm.B.xx, invA2 + fm.B.yy);
     const double maxSupport = kMaxSupportInRadii * noise.radius();
     if (std::max(halfExtent2_.x, halfExtent2_.y) > maxSupport * maxSupport) {
         halfExtent2_ = glm::dvec2(0.0);  // reachable only with minAmplitude far below its default
@@ -200,32 +209,31 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     }
     mode_ = Mode::Filtered;
     halfExtent_ = glm::dvec2(std::sqrt(halfExtent2_.x), std::sqrt(halfExtent2_.y));
-    sQxx_ = fm.Q[0][0];
-    sQxy_ = fm.Q[1][0];
-    sDetQ_ = fm.Q[0][0] * fm.Q[1][1] - fm.Q[1][0] * fm.Q[1][0];
+    sQxx_ = fm.Q.xx;
+    sQxy_ = fm.Q.xy;
+    sDetQ_ = fm.Q.det();
 
     const double fMax = p.type == NoiseType::BandLimited ? std::max(p.F0Min, p.F0Max) : p.F0;
-    exponentScale_ = kPi * fMax * fMax *
-                     (std::abs(fm.M[0][0]) + 2.0 * std::abs(fm.M[1][0]) + std::abs(fm.M[1][1]));
+    exponentScale_ =
+        kPi * fMax * fMax * (std::abs(fm.M.xx) + 2.0 * std::abs(fm.M.xy) + std::abs(fm.M.yy));
 
     const auto f = [](double v) { return static_cast<float>(v); };
-    c_.qxx = f(kPi * fm.Q[0][0]);
-    c_.qxy = f(kPi * fm.Q[1][0]);
-    c_.qyy = f(kPi * fm.Q[1][1]);
-    c_.mxx = f(kPi * fm.M[0][0]);
-    c_.mxy = f(kPi * fm.M[1][0]);
-    c_.myy = f(kPi * fm.M[1][1]);
-    c_.gxx = f(2.0 * kPi * fm.G[0][0]);
-    c_.gxy = f(2.0 * kPi * 0.5 * (fm.G[1][0] + fm.G[0][1]));
-    c_.gyy = f(2.0 * kPi * fm.G[1][1]);
+    c_.qxx = f(kPi * fm.Q.xx);
+    c_.qxy = f(kPi * fm.Q.xy);
+    c_.qyy = f(kPi * fm.Q.yy);
+    c_.mxx = f(kPi * fm.M.xx);
+    c_.mxy = f(kPi * fm.M.xy);
+    c_.myy = f(kPi * fm.M.yy);
+    c_.gxx = f(2.0 * kPi * fm.G.xx);
+    c_.gxy = f(2.0 * kPi * fm.G.xy);
+    c_.gyy = f(2.0 * kPi * fm.G.yy);
     c_.cutRelative = f(cutRelative);
     c_.cutAbsolute = f(cutAbsolute);
     c_.amplitude = f(p.K * std::sqrt(fm.invDetN));
     if (p.type == NoiseType::Anisotropic) {
         c_.constantFrequency = true;
-        const glm::dvec2 Fp = 2.0 * kPi * (fm.G * F);
-        c_.phaseX = f(Fp.x);
-        c_.phaseY = f(Fp.y);
+        c_.phaseX = f(2.0 * kPi * (fm.G.xx * F.x + fm.G.xy * F.y));
+        c_.phaseY = f(2.0 * kPi * (fm.G.xy * F.x + fm.G.yy * F.y));
         c_.exponent = f(minExponent_);
     }
 }
