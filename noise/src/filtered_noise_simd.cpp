@@ -633,12 +633,45 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
     return SumKept(w, t, phase, n);
 }
 
+// Band-limited kernels that the amplitude cut will drop whatever their angle, dropped while
+// gathered: pi F^T M F >= |F|^2 lambda_min(pi M) (less a bound on its float rounding), and the
+// relative cut on u, computed as the sums compute it. At larger footprints only the lowest
+// frequencies survive, and this spares the others their sine and cosine.
+struct BandPreCut {
+    const Coefficients& c;
+    float lowCoef;   // lambda_min(pi M), from the float coefficients
+    float slack;     // the exponent's float rounding
+    float cutLoose;  // cutAbsolute, loosened by the rounding of u + the bound
+    HWY_INLINE MF operator()(VF dx, VF dy, const dn::ImpulseBlock& b) const {
+        const DF df;
+        const VF u = Envelope(c, dx, dy);
+        const VF low = hn::MulSub(hn::Mul(b.freq, b.freq), hn::Set(df, lowCoef), hn::Set(df, slack));
+        return hn::And(hn::Lt(u, hn::Set(df, c.cutRelative)),
+                       hn::Lt(hn::Add(u, low), hn::Set(df, cutLoose)));
+    }
+};
+
+HWY_INLINE BandPreCut MakeBandPreCut(const Coefficients& c, float exponentScale) {
+    const double mxx = c.mxx, mxy = c.mxy, myy = c.myy;
+    const double half = 0.5 * (mxx - myy);
+    const double low = 0.5 * (mxx + myy) - std::sqrt(half * half + mxy * mxy);
+    return BandPreCut{c, static_cast<float>(std::max(0.0, low)),
+                      static_cast<float>(2e-5 * exponentScale + 1e-6),
+                      c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute))};
+}
+
 template <NoiseType kType>
 HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
-                        float cull2, int extent, bool compact, detail::NeighbourhoodImpulses& imp,
-                        int* kept) {
+                        float cull2, int extent, bool compact, float exponentScale,
+                        detail::NeighbourhoodImpulses& imp, int* kept) {
     // Extent 1 (every small footprint) as its own copy, its loops of known length as in
     // unfiltered evaluation.
+    if constexpr (kType == NoiseType::BandLimited) {
+        if (compact) {
+            dn::GatherRaw<kType>(k, x, cull2, extent, imp, MakeBandPreCut(c, exponentScale));
+            return CompactedSum<kType>(k, c, imp, kept);
+        }
+    }
     if (extent == 1) {
         dn::GatherRaw<kType>(k, x, cull2, 1, imp);
     } else {
@@ -655,19 +688,20 @@ HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, 
 // Stores the number of kernels kept in *kept and of impulses gathered in *gatheredCount unless
 // kept is null.
 float GatheredPoint(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
-                    float cull2, int extent, bool compact, int* kept, int* gatheredCount) {
+                    float cull2, int extent, bool compact, float exponentScale, int* kept,
+                    int* gatheredCount) {
     detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
     float sum = 0.0f;
     switch (k.type) {
         case NoiseType::Anisotropic:
-            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact, imp,
+            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact, exponentScale, imp,
                                                            kept);
             break;
         case NoiseType::Isotropic:
-            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact, imp, kept);
+            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact, exponentScale, imp, kept);
             break;
         case NoiseType::BandLimited:
-            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact, imp,
+            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact, exponentScale, imp,
                                                            kept);
             break;
     }
@@ -740,6 +774,7 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     int kept = 0, gathered = 0;
     const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredPoint)(
         detail::noiseConstants(noise), fp.coefficients(), x, cull2, extent, compact,
+        static_cast<float>(fp.exponentScale()),
         stats ? &kept : nullptr, &gathered);
     if (stats) {
         const int side = 2 * extent + 1;

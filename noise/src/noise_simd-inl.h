@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
@@ -354,9 +355,13 @@ inline constexpr CellOffsets kCellOffsets[kMaxExtent + 1] = {
 // Gathers the impulses within sqrt(cullRadius2) of x from its (2 extent + 1)^2 cells (see
 // gatherNeighbourhood in neighbourhood.h). Stores dx, dy, weight and the raw frequency draws
 // (angle in the fx array, freq in the fy array); FinishFrequencies turns them into F.
-template <NoiseType kType>
+// GatherRaw's optional second cut: refine(dx, dy, block) returns the lanes to keep of those
+// within the cull radius (the filtered evaluator drops kernels its amplitude cut will drop).
+struct NoRefine {};
+
+template <NoiseType kType, class Refine = NoRefine>
 HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int extent,
-                          NeighbourhoodImpulses& out) {
+                          NeighbourhoodImpulses& out, const Refine& refine = {}) {
     const DF df;
     const DI di;
     const DU du;
@@ -423,7 +428,10 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             const VF ddx = OffsetTimesR(ox, b.u32, r);
             const VF ddy = OffsetTimesR(oy, b.v32, r);
             const VF d2 = hn::Add(hn::Mul(ddx, ddx), hn::Mul(ddy, ddy));
-            const MF keep = hn::And(b.valid, hn::Lt(d2, cull));
+            MF keep = hn::And(b.valid, hn::Lt(d2, cull));
+            if constexpr (!std::is_same_v<Refine, NoRefine>) {
+                keep = hn::And(keep, refine(ddx, ddy, b));
+            }
             AppendSelected(ddx, keep, dx + n);
             AppendSelected(ddy, keep, dy + n);
             AppendSelected(b.weight, keep, weight + n);
