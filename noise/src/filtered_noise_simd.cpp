@@ -634,28 +634,30 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
 }
 
 // Band-limited kernels that the amplitude cut will drop whatever their angle, dropped while
-// gathered: pi F^T M F >= |F|^2 lambda_min(pi M) (less a bound on its float rounding), and the
-// relative cut on u, computed as the sums compute it. At larger footprints only the lowest
-// frequencies survive, and this spares the others their sine and cosine.
+// gathered: u + pi F^T M F >= |d|^2 lambda_min(pi Q) + |F|^2 lambda_min(pi M), both lowered
+// by a bound on their float rounding. At larger footprints only the lowest frequencies
+// survive, and this spares the others their sine and cosine (and a place in the buffers).
 struct BandPreCut {
-    const Coefficients& c;
-    float lowCoef;   // lambda_min(pi M), from the float coefficients
+    float qLow;      // lambda_min(pi Q) (1 - 1e-5)
+    float mLow;      // lambda_min(pi M)
     float slack;     // the exponent's float rounding
     float cutLoose;  // cutAbsolute, loosened by the rounding of u + the bound
-    HWY_INLINE MF operator()(VF dx, VF dy, const dn::ImpulseBlock& b) const {
+    HWY_INLINE MF operator()(VF d2, const dn::ImpulseBlock& b) const {
         const DF df;
-        const VF u = Envelope(c, dx, dy);
-        const VF low = hn::MulSub(hn::Mul(b.freq, b.freq), hn::Set(df, lowCoef), hn::Set(df, slack));
-        return hn::And(hn::Lt(u, hn::Set(df, c.cutRelative)),
-                       hn::Lt(hn::Add(u, low), hn::Set(df, cutLoose)));
+        const VF low = hn::MulAdd(hn::Mul(b.freq, b.freq), hn::Set(df, mLow),
+                                  hn::MulSub(d2, hn::Set(df, qLow), hn::Set(df, slack)));
+        return hn::Lt(low, hn::Set(df, cutLoose));
     }
 };
 
+HWY_INLINE double SmallestEigenvalue(double xx, double xy, double yy) {
+    const double half = 0.5 * (xx - yy);
+    return std::max(0.0, 0.5 * (xx + yy) - std::sqrt(half * half + xy * xy));
+}
+
 HWY_INLINE BandPreCut MakeBandPreCut(const Coefficients& c, float exponentScale) {
-    const double mxx = c.mxx, mxy = c.mxy, myy = c.myy;
-    const double half = 0.5 * (mxx - myy);
-    const double low = 0.5 * (mxx + myy) - std::sqrt(half * half + mxy * mxy);
-    return BandPreCut{c, static_cast<float>(std::max(0.0, low)),
+    return BandPreCut{static_cast<float>(SmallestEigenvalue(c.qxx, c.qxy, c.qyy) * (1.0 - 1e-5)),
+                      static_cast<float>(SmallestEigenvalue(c.mxx, c.mxy, c.myy)),
                       static_cast<float>(2e-5 * exponentScale + 1e-6),
                       c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute))};
 }

@@ -355,7 +355,7 @@ inline constexpr CellOffsets kCellOffsets[kMaxExtent + 1] = {
 // Gathers the impulses within sqrt(cullRadius2) of x from its (2 extent + 1)^2 cells (see
 // gatherNeighbourhood in neighbourhood.h). Stores dx, dy, weight and the raw frequency draws
 // (angle in the fx array, freq in the fy array); FinishFrequencies turns them into F.
-// GatherRaw's optional second cut: refine(dx, dy, block) returns the lanes to keep of those
+// GatherRaw's optional second cut: refine(d2, block) returns the lanes to keep of those
 // within the cull radius (the filtered evaluator drops kernels its amplitude cut will drop).
 struct NoRefine {};
 
@@ -430,7 +430,7 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             const VF d2 = hn::Add(hn::Mul(ddx, ddx), hn::Mul(ddy, ddy));
             MF keep = hn::And(b.valid, hn::Lt(d2, cull));
             if constexpr (!std::is_same_v<Refine, NoRefine>) {
-                keep = hn::And(keep, refine(ddx, ddy, b));
+                keep = hn::And(keep, refine(d2, b));
             }
             AppendSelected(ddx, keep, dx + n);
             AppendSelected(ddy, keep, dy + n);
