@@ -82,17 +82,20 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
     if (method == Method::Filtered) {
         // What the SIMD path did per point, untimed: cells drawn, impulses drawn, kernels kept.
         const gabor::FootprintFilter fp(noise, glm::dmat2(J), options);
-        double cells = 0.0, impulses = 0.0, kernels = 0.0;
+        double cells = 0.0, impulses = 0.0, kernels = 0.0, walked = 0.0;
         for (const glm::vec2& x : xs) {
             gabor::FilterStats stats;
             gabor::evaluateFiltered(noise, x, fp, &stats);
             cells += stats.cells;
             impulses += stats.impulses;
             kernels += stats.kernels;
+            walked += stats.route == gabor::FilterStats::Route::EllipseWalk;
         }
         state.counters["cells"] = cells / kPoints;
         state.counters["impulses"] = impulses / kPoints;
         state.counters["kernels"] = kernels / kPoints;
+        // Share of the points on the SIMD path's ellipse walk (else the disc gather, or none).
+        state.counters["walked"] = walked / kPoints;
     }
 }
 

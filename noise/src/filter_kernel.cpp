@@ -80,7 +80,8 @@ FilteredKernel filterKernel(double K, double a, glm::dvec2 F, const glm::dmat2& 
     const FilterMatrices fm = filterMatrices(a, S, S.det());
     FilteredKernel k;
     k.envelope = glm::dmat2(fm.Q.xx, fm.Q.xy, fm.Q.xy, fm.Q.yy);
-    k.frequency = glm::dvec2(fm.G.xx * F.x + fm.G.xy * F.y, fm.G.xy * F.x + fm.G.yy * F.y);  // Q A F
+    k.frequency =
+        glm::dvec2(fm.G.xx * F.x + fm.G.xy * F.y, fm.G.xy * F.x + fm.G.yy * F.y);  // Q A F
     // F^T A F - F'^T P F' = F^T M F; K' = K exp(-pi F^T M F) / sqrt(det(a^2 P)).
     k.amplitude = K * std::exp(-kPi * fm.M.form(F.x, F.y)) / std::sqrt(fm.detN);
     return k;
@@ -142,8 +143,8 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     const double detS = sigma2 * sigma2 * detJ * detJ;
     // One test for NaN or inf anywhere in J, or an overflow in S: the sum of magnitudes is
     // non-finite exactly then (or when it overflows itself, as large as S's overflow).
-    if (!std::isfinite(std::abs(jxx) + std::abs(jyx) + std::abs(jxy) + std::abs(jyy) + S.xx +
-                       S.yy + detS)) {
+    if (!std::isfinite(std::abs(jxx) + std::abs(jyx) + std::abs(jxy) + std::abs(jyy) + S.xx + S.yy +
+                       detS)) {
         mode_ = Mode::Mean;
         return;
     }

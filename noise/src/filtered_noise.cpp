@@ -36,14 +36,14 @@ float evaluateFilteredScalar(const GaborNoise& noise, glm::vec2 x, const Footpri
     if (fp.mode() == FootprintFilter::Mode::Unfiltered) return noise.evaluate(x);
     int cells = 0, impulses = 0, kernels = 0;
     CellImpulses imp;
-    const float sum = forEachSupportCell(
-        noise, x, fp, [&](glm::ivec2 cell, float ox, float oy) {
-            noise.cellImpulses(cell, imp);
-            ++cells;
-            impulses += imp.count;
-            return filteredCellSumScalar(fp.coefficients(), imp, ox, oy, noise.radius(), kernels);
-        });
+    const float sum = forEachSupportCell(noise, x, fp, [&](glm::ivec2 cell, float ox, float oy) {
+        noise.cellImpulses(cell, imp);
+        ++cells;
+        impulses += imp.count;
+        return filteredCellSumScalar(fp.coefficients(), imp, ox, oy, noise.radius(), kernels);
+    });
     if (stats) {
+        stats->route = FilterStats::Route::ScalarWalk;
         stats->cells = cells;
         stats->impulses = impulses;
         stats->kernels = kernels;

@@ -306,7 +306,8 @@ HWY_NOINLINE void DrainStaged(PointState& s, StagedImpulses& st) {
         MF keep = valid;
         if constexpr (kBoundExponent) {
             const VF low = ExponentLowerBound<kType>(s, angle, freq);
-            keep = hn::And(keep, hn::Lt(hn::Add(Envelope(s.c, dx, dy), low), hn::Set(df, s.cutLoose)));
+            keep =
+                hn::And(keep, hn::Lt(hn::Add(Envelope(s.c, dx, dy), low), hn::Set(df, s.cutLoose)));
         }
         dn::AppendSelected(dx, keep, s.imp.dx() + s.n);
         dn::AppendSelected(dy, keep, s.imp.dy() + s.n);
@@ -529,7 +530,10 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
     }
     DrawCells<kType>(s, live);
     Flush<kType>(s);
-    if (stats) *stats = FilterStats{s.cells, s.impulses, s.kept, fp.mode()};
+    if (stats) {
+        *stats =
+            FilterStats{s.cells, s.impulses, s.kept, fp.mode(), FilterStats::Route::EllipseWalk};
+    }
     return c.amplitude * s.sum;
 }
 
@@ -680,7 +684,8 @@ HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, 
         dn::GatherRaw<kType>(k, x, cull2, extent, imp);
     }
     if (compact) return CompactedSum<kType>(k, c, imp, kept);
-    return kept ? MaskedSum<kType, true>(k, c, imp, kept) : MaskedSum<kType, false>(k, c, imp, kept);
+    return kept ? MaskedSum<kType, true>(k, c, imp, kept)
+                : MaskedSum<kType, false>(k, c, imp, kept);
 }
 
 }  // namespace gathered
@@ -696,15 +701,16 @@ float GatheredPoint(const detail::NoiseConstants& k, const Coefficients& c, glm:
     float sum = 0.0f;
     switch (k.type) {
         case NoiseType::Anisotropic:
-            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact, exponentScale, imp,
-                                                           kept);
+            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact,
+                                                           exponentScale, imp, kept);
             break;
         case NoiseType::Isotropic:
-            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact, exponentScale, imp, kept);
+            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact,
+                                                         exponentScale, imp, kept);
             break;
         case NoiseType::BandLimited:
-            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact, exponentScale, imp,
-                                                           kept);
+            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact,
+                                                           exponentScale, imp, kept);
             break;
     }
     if (kept) *gatheredCount = static_cast<int>(imp.count);
@@ -751,7 +757,8 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     const double reach2 = std::max(h2.x, h2.y);
     // Cells -e..e around x's cell cover x +- h whenever e >= h / r.
     int extent = 1;
-    while (extent <= filtered::kMaxGatherExtent && reach2 > extent * extent * r * r) ++extent;
+    while (extent <= filtered::kMaxGatherExtent && reach2 > extent * extent * r * r)
+        ++extent;
     static const bool forceWalk = std::getenv("EXP_WALK") != nullptr;
     if (forceWalk || extent > filtered::kMaxGatherExtent || fp.supportThinnerThan(0.5)) {
         return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
@@ -776,11 +783,11 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     int kept = 0, gathered = 0;
     const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredPoint)(
         detail::noiseConstants(noise), fp.coefficients(), x, cull2, extent, compact,
-        static_cast<float>(fp.exponentScale()),
-        stats ? &kept : nullptr, &gathered);
+        static_cast<float>(fp.exponentScale()), stats ? &kept : nullptr, &gathered);
     if (stats) {
         const int side = 2 * extent + 1;
-        *stats = FilterStats{side * side, gathered, kept, fp.mode()};
+        *stats =
+            FilterStats{side * side, gathered, kept, fp.mode(), FilterStats::Route::DiscGather};
     }
     return fp.coefficients().amplitude * sum;
 }

@@ -21,10 +21,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <type_traits>
 #include <cstdint>
 #include <cstring>
 #include <numbers>
+#include <type_traits>
 
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
@@ -79,8 +79,8 @@ HWY_INLINE VU CellSeedsV(const NoiseConstants& k, VU x, VU y) {
     if (k.seeding == Seeding::Paper) {
         s = hn::Add(hn::Or(SpreadBitsV(du, x), hn::ShiftLeft<1>(SpreadBitsV(du, y))), offset);
     } else {
-        const VU h = MixBitsV(du, hn::Xor(hn::Mul(x, hn::Set(du, 0x9e3779b1u)),
-                                          MixBitsV(du, hn::Add(y, offset))));
+        const VU h = MixBitsV(
+            du, hn::Xor(hn::Mul(x, hn::Set(du, 0x9e3779b1u)), MixBitsV(du, hn::Add(y, offset))));
         s = MixBitsV(du, hn::Add(h, offset));
     }
     return hn::IfThenElse(hn::Eq(s, hn::Zero(du)), hn::Set(du, 1u), s);
@@ -163,7 +163,8 @@ HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_R
             step();
             steps += 2;
         } else {
-            for (; steps < k.cap; ++steps) step();
+            for (; steps < k.cap; ++steps)
+                step();
             break;
         }
     }
@@ -281,12 +282,14 @@ HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     const VF sinT = hn::MulAdd(hn::Mul(t, z), sp, t);
     VF cp = hn::MulAdd(z, hn::Set(df, 2.443315711809948e-5f), hn::Set(df, -1.388731625493765e-3f));
     cp = hn::MulAdd(z, cp, hn::Set(df, 4.166664568298827e-2f));
-    const VF cosT = hn::MulAdd(hn::Mul(z, z), cp, hn::MulAdd(z, hn::Set(df, -0.5f), hn::Set(df, 1.0f)));
+    const VF cosT =
+        hn::MulAdd(hn::Mul(z, z), cp, hn::MulAdd(z, hn::Set(df, -0.5f), hn::Set(df, 1.0f)));
     const auto qi = hn::ConvertTo(di, q);
     const auto odd = hn::RebindMask(df, hn::Ne(hn::And(qi, hn::Set(di, 1)), hn::Zero(di)));
     const auto signMask = hn::Set(di, static_cast<std::int32_t>(0x80000000u));
     const VF sinSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(qi), signMask));
-    const VF cosSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(hn::Add(qi, hn::Set(di, 1))), signMask));
+    const VF cosSign =
+        hn::BitCast(df, hn::And(hn::ShiftLeft<30>(hn::Add(qi, hn::Set(di, 1))), signMask));
     sine = hn::Xor(hn::IfThenElse(odd, cosT, sinT), sinSign);
     cosine = hn::Xor(hn::IfThenElse(odd, sinT, cosT), cosSign);
 }
@@ -324,7 +327,8 @@ HWY_INLINE void FinishFrequencies(const NoiseConstants& k, float* HWY_RESTRICT f
 // Zeroes dst[from, to), to - from < kMaxLanes (the padding after a gather).
 HWY_INLINE void ZeroTail(float* HWY_RESTRICT dst, std::size_t from, std::size_t to) {
     const DF df;
-    for (std::size_t i = from; i < to; i += hn::Lanes(df)) hn::StoreU(hn::Zero(df), df, dst + i);
+    for (std::size_t i = from; i < to; i += hn::Lanes(df))
+        hn::StoreU(hn::Zero(df), df, dst + i);
 }
 
 // ------------------------------------------------------------------ neighbourhood
@@ -348,9 +352,9 @@ constexpr CellOffsets makeCellOffsets(int extent) {
     return t;
 }
 
-inline constexpr CellOffsets kCellOffsets[kMaxExtent + 1] = {
-    makeCellOffsets(0), makeCellOffsets(1), makeCellOffsets(2), makeCellOffsets(3),
-    makeCellOffsets(4)};
+inline constexpr CellOffsets kCellOffsets[kMaxExtent + 1] = {makeCellOffsets(0), makeCellOffsets(1),
+                                                             makeCellOffsets(2), makeCellOffsets(3),
+                                                             makeCellOffsets(4)};
 
 // Gathers the impulses within sqrt(cullRadius2) of x from its (2 extent + 1)^2 cells (see
 // gatherNeighbourhood in neighbourhood.h). Stores dx, dy, weight and the raw frequency draws
@@ -401,8 +405,9 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const VF near2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey));
         const auto keep = hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2)));
         hn::StoreU(hn::Compress(seed, hn::RebindMask(du, keep)), du, seeds + liveCells);
-        hn::StoreU(hn::Compress(hn::Iota(di, static_cast<std::int32_t>(i)), hn::RebindMask(di, keep)),
-                   di, live + liveCells);
+        hn::StoreU(
+            hn::Compress(hn::Iota(di, static_cast<std::int32_t>(i)), hn::RebindMask(di, keep)), di,
+            live + liveCells);
         liveCells += hn::CountTrue(df, keep);
     }
     for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
@@ -442,7 +447,8 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
     const std::size_t padded = (n + block - 1) / block * block;
-    for (float* a : {dx, dy, weight, angle, freq}) ZeroTail(a, n, padded);
+    for (float* a : {dx, dy, weight, angle, freq})
+        ZeroTail(a, n, padded);
     out.count = n;
     out.paddedCount = padded;
 }
@@ -458,9 +464,12 @@ HWY_INLINE void GatherT(const NoiseConstants& k, glm::vec2 x, float cullRadius2,
 HWY_INLINE void Gather(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int extent,
                        NeighbourhoodImpulses& out) {
     switch (k.type) {
-        case NoiseType::Anisotropic: return GatherT<NoiseType::Anisotropic>(k, x, cullRadius2, extent, out);
-        case NoiseType::Isotropic: return GatherT<NoiseType::Isotropic>(k, x, cullRadius2, extent, out);
-        case NoiseType::BandLimited: return GatherT<NoiseType::BandLimited>(k, x, cullRadius2, extent, out);
+        case NoiseType::Anisotropic:
+            return GatherT<NoiseType::Anisotropic>(k, x, cullRadius2, extent, out);
+        case NoiseType::Isotropic:
+            return GatherT<NoiseType::Isotropic>(k, x, cullRadius2, extent, out);
+        case NoiseType::BandLimited:
+            return GatherT<NoiseType::BandLimited>(k, x, cullRadius2, extent, out);
     }
 }
 
@@ -491,7 +500,8 @@ HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp)
         sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
         sum1 = hn::Add(sum1, KernelTerms<kType>(k, imp, i + lanes));
     }
-    for (; i < imp.paddedCount; i += lanes) sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
+    for (; i < imp.paddedCount; i += lanes)
+        sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
     return k.K * hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
@@ -505,9 +515,12 @@ HWY_INLINE float EvaluatePointT(const NoiseConstants& k, glm::vec2 x,
 HWY_INLINE float EvaluatePointImpl(const NoiseConstants& k, glm::vec2 x,
                                    NeighbourhoodImpulses& scratch) {
     switch (k.type) {
-        case NoiseType::Anisotropic: return EvaluatePointT<NoiseType::Anisotropic>(k, x, scratch);
-        case NoiseType::Isotropic: return EvaluatePointT<NoiseType::Isotropic>(k, x, scratch);
-        case NoiseType::BandLimited: return EvaluatePointT<NoiseType::BandLimited>(k, x, scratch);
+        case NoiseType::Anisotropic:
+            return EvaluatePointT<NoiseType::Anisotropic>(k, x, scratch);
+        case NoiseType::Isotropic:
+            return EvaluatePointT<NoiseType::Isotropic>(k, x, scratch);
+        case NoiseType::BandLimited:
+            return EvaluatePointT<NoiseType::BandLimited>(k, x, scratch);
     }
     return 0.0f;
 }
@@ -551,7 +564,8 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
         hn::Store(hn::ConvertTo(di, base), di, cellIndex + j);
     }
     const std::int32_t cellMin = cellIndex[0], cellMax = cellIndex[n - 1];
-    for (std::size_t j = 0; j < n; ++j) cellRel[j] = static_cast<float>(cellIndex[j] - cellMin);
+    for (std::size_t j = 0; j < n; ++j)
+        cellRel[j] = static_cast<float>(cellIndex[j] - cellMin);
     std::fill(frac + n, frac + padded, 0.0f);
     std::fill(cellRel + n, cellRel + padded, 0.0f);
     std::fill(acc, acc + padded, 0.0f);
@@ -564,10 +578,12 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
     // Index window of an impulse, from its position; the exact cut decides inside it. Its
     // margin covers the rounding of pixel positions and of x / r (a few 1e-7 relative).
     const double as = std::abs(static_cast<double>(stepX));
-    const double firstX = std::min(static_cast<double>(start.x),
-                                   static_cast<double>(start.x + static_cast<float>(n - 1) * stepX));
-    const double reach = static_cast<double>(k.r) * (1.0 + 1e-5) +
-                         4e-6 * (std::abs(static_cast<double>(start.x)) + static_cast<double>(n) * as);
+    const double firstX =
+        std::min(static_cast<double>(start.x),
+                 static_cast<double>(start.x + static_cast<float>(n - 1) * stepX));
+    const double reach =
+        static_cast<double>(k.r) * (1.0 + 1e-5) +
+        4e-6 * (std::abs(static_cast<double>(start.x)) + static_cast<double>(n) * as);
 
     const int maxColumnImpulses = 3 * k.cap;
     const std::size_t columnCapacity = static_cast<std::size_t>(maxColumnImpulses) + 2 * kMaxLanes;
@@ -603,8 +619,10 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
 
         for (int col = 0; col < columns; ++col) {
             const std::int32_t c = chunk + col;
-            while (lo < n && cellIndex[lo] < c - 1) ++lo;
-            while (hi < n && cellIndex[hi] <= c + 1) ++hi;
+            while (lo < n && cellIndex[lo] < c - 1)
+                ++lo;
+            while (hi < n && cellIndex[hi] <= c + 1)
+                ++hi;
             if (lo >= hi) continue;
 
             // The column's impulses that reach the row: dy^2 < r^2 (dx^2 >= 0 cannot help).
@@ -622,7 +640,8 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                     if constexpr (kType != NoiseType::Anisotropic) {
                         AppendSelected(b.angle, keep, impFx + m);
                     }
-                    if constexpr (kType == NoiseType::BandLimited) AppendSelected(b.freq, keep, impFy + m);
+                    if constexpr (kType == NoiseType::BandLimited)
+                        AppendSelected(b.freq, keep, impFy + m);
                     m += hn::CountTrue(df, keep);
                 });
             }
@@ -651,33 +670,41 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                 for (std::size_t j = j0; j < j1; j += lanes) {
                     // As evaluateScalar: dx = (frac - (c - own cell) - u) r, d2 = dx^2 + dy^2.
                     const VF cellOffset = hn::Sub(cF, hn::LoadU(df, cellRel + j));
-                    const VF dx = hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
+                    const VF dx =
+                        hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
                     const VF d2 = hn::Add(hn::Mul(dx, dx), dy2);
                     const MF inside = hn::And(hn::Lt(d2, vr2), hn::FirstN(df, j1 - j));
                     const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
                     const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fxv, dx), fydy));
                     const VF value = hn::Mul(hn::Mul(w, envelope), hn::Cos(df, phase));
-                    const VF sum = hn::Add(hn::LoadU(df, acc + j), hn::IfThenElseZero(inside, value));
+                    const VF sum =
+                        hn::Add(hn::LoadU(df, acc + j), hn::IfThenElseZero(inside, value));
                     hn::StoreU(sum, df, acc + j);
                 }
             }
         }
     }
-    for (std::size_t j = 0; j < n; ++j) out[ascending ? j : n - 1 - j] = k.K * acc[j];
+    for (std::size_t j = 0; j < n; ++j)
+        out[ascending ? j : n - 1 - j] = k.K * acc[j];
 }
 
 HWY_INLINE void EvaluateRowImpl(const NoiseConstants& k, glm::vec2 start, float stepX,
                                 float* HWY_RESTRICT out, std::size_t n, RowScratch& s) {
     switch (k.type) {
-        case NoiseType::Anisotropic: return EvaluateRowT<NoiseType::Anisotropic>(k, start, stepX, out, n, s);
-        case NoiseType::Isotropic: return EvaluateRowT<NoiseType::Isotropic>(k, start, stepX, out, n, s);
-        case NoiseType::BandLimited: return EvaluateRowT<NoiseType::BandLimited>(k, start, stepX, out, n, s);
+        case NoiseType::Anisotropic:
+            return EvaluateRowT<NoiseType::Anisotropic>(k, start, stepX, out, n, s);
+        case NoiseType::Isotropic:
+            return EvaluateRowT<NoiseType::Isotropic>(k, start, stepX, out, n, s);
+        case NoiseType::BandLimited:
+            return EvaluateRowT<NoiseType::BandLimited>(k, start, stepX, out, n, s);
     }
 }
 
 // ------------------------------------------------------------------ exported entry points
 
-inline const char* TargetNameImpl() { return hwy::TargetName(HWY_TARGET); }
+inline const char* TargetNameImpl() {
+    return hwy::TargetName(HWY_TARGET);
+}
 
 }  // namespace gabor::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();

@@ -25,7 +25,7 @@ TEST(FilterSimd, MatchesTheScalarWalk) {
         const GaborNoise noise(p);
         const double r = noise.radius(), sigma = std::sqrt(analyticVariance(p));
         double sum2 = 0.0, maxDiff = 0.0;
-        int n = 0, keptDiffers = 0, walked = 0;
+        int n = 0, keptDiffers = 0, walked = 0, gathered = 0, ellipse = 0;
         for (int trial = 0; trial < 60; ++trial) {
             const double s1 = r * std::pow(10.0, -2.0 + 2.7 * unit(rng));
             const double s2 = trial % 4 == 0 ? 0.0 : s1 * std::pow(10.0, -2.0 * unit(rng));
@@ -44,6 +44,11 @@ TEST(FilterSimd, MatchesTheScalarWalk) {
                 keptDiffers += fast.kernels != slow.kernels;
                 walked +=
                     fast.cells > 81;  // more cells than a 9 x 9 box holds: the row-by-row path
+                gathered += fast.route == FilterStats::Route::DiscGather;
+                ellipse += fast.route == FilterStats::Route::EllipseWalk;
+                EXPECT_EQ(slow.route, fp.mode() == FootprintFilter::Mode::Filtered
+                                          ? FilterStats::Route::ScalarWalk
+                                          : FilterStats::Route::None);
                 sum2 += (a - b) * (a - b);
                 maxDiff = std::max(maxDiff, std::abs(a - b));
                 ++n;
@@ -52,7 +57,9 @@ TEST(FilterSimd, MatchesTheScalarWalk) {
         // A kernel on the edge of the amplitude cut can flip between the two (their F differ
         // by a rounding of cos and sin); it weighs at most minAmplitude K there.
         EXPECT_LE(keptDiffers, n / 100) << toString(mode);
-        EXPECT_GT(walked, 0) << toString(mode);  // both SIMD paths were exercised
+        EXPECT_GT(walked, 0) << toString(mode);  // both SIMD routes, and the row-by-row walk
+        EXPECT_GT(gathered, n / 10) << toString(mode);
+        EXPECT_GT(ellipse, n / 10) << toString(mode);
         EXPECT_LT(walked, n / 2) << toString(mode);
         EXPECT_LT(std::sqrt(sum2 / n), 1e-4 * sigma) << toString(mode);
         EXPECT_LT(maxDiff, 0.011 * p.K) << toString(mode);

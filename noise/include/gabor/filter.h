@@ -138,10 +138,14 @@ private:
 
 // What one filtered evaluation did: observable so tests can check the support and early exit.
 struct FilterStats {
-    int cells = 0;     // cells whose impulses were drawn (SIMD: those the support ellipse meets)
-    int impulses = 0;  // impulses generated and looked at
+    // Which evaluator summed the kernels: none (the mean, or unfiltered evaluation at J = 0),
+    // the scalar walk, or one of the SIMD path's two routes (docs/filtering.md).
+    enum class Route { None, ScalarWalk, DiscGather, EllipseWalk };
+    int cells = 0;     // cells visited (disc gather: its square of cells; else those drawn)
+    int impulses = 0;  // impulses looked at (disc gather: those it kept within its disc)
     int kernels = 0;   // kernels inside their cut, evaluated
     FootprintFilter::Mode mode = FootprintFilter::Mode::Mean;
+    Route route = Route::None;
 };
 
 // Noise at x filtered by the pixel footprint J (columns dx/dpx, dx/dpy in noise units per
