@@ -232,7 +232,6 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     c_.cutAbsolute = f(cutAbsolute);
     c_.amplitude = f(p.K * std::sqrt(fm.invDetN));
     if (p.type == NoiseType::Anisotropic) {
-        c_.constantFrequency = true;
         c_.phaseX = f(2.0 * kPi * (fm.G.xx * F.x + fm.G.xy * F.y));
         c_.phaseY = f(2.0 * kPi * (fm.G.xy * F.x + fm.G.yy * F.y));
         c_.exponent = f(minExponent_);

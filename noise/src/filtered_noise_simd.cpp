@@ -265,9 +265,12 @@ HWY_INLINE void CullCells(const PointState& s, LiveCells& live, hn::Vec<DI> ix, 
 }
 
 // Isotropic and band-limited impulses that passed the envelope's pre-cut on their position
-// alone, waiting for their weight and frequency draws (made from their stream state).
+// alone, waiting for their weight and frequency draws (made from their stream state). It is
+// drained before a cell that might not fit, so it must hold the largest cell and a vector:
+// at kMaxImpulsesPerKernel a cell holds at most 1024 / pi + 12 sqrt(1024 / pi) + 16 = 559.
 struct StagedImpulses {
     static constexpr std::size_t kSize = 1024;
+    static_assert(kMaxImpulsesPerKernel <= 1024);
     HWY_ALIGN float dx[kSize + detail::kMaxLanes];
     HWY_ALIGN float dy[kSize + detail::kMaxLanes];
     HWY_ALIGN std::uint32_t state[kSize + detail::kMaxLanes];

@@ -113,7 +113,6 @@ public:
         float amplitude;      // K / sqrt(det(I + a^2 B)): K'/K for F = 0, times K
         // Anisotropic noise: every kernel has the same F, so its phase gradient G F and its
         // exponent pi F^T M F are constants.
-        bool constantFrequency = false;
         float phaseX = 0.0f, phaseY = 0.0f, exponent = 0.0f;
     };
     const Coefficients& coefficients() const { return c_; }
