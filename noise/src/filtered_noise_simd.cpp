@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "filtered_noise_simd.cpp"
@@ -762,8 +761,7 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     int extent = 1;
     while (extent <= filtered::kMaxGatherExtent && reach2 > extent * extent * r * r)
         ++extent;
-    static const bool forceWalk = std::getenv("EXP_WALK") != nullptr;
-    if (forceWalk || extent > filtered::kMaxGatherExtent || fp.supportThinnerThan(0.5)) {
+    if (extent > filtered::kMaxGatherExtent || fp.supportThinnerThan(0.5)) {
         return HWY_DYNAMIC_DISPATCH(filtered::FilteredPoint)(detail::noiseConstants(noise), fp, x,
                                                              stats);
     }
