@@ -171,6 +171,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     // smaller is beta_min (1 + a^2 beta_max) / det N.
     const double a2 = a * a, bMin = 2.0 * kPi * sMin, bMax = 2.0 * kPi * sMax;
     const double mMin = bMin * (1.0 + a2 * bMax) * fm.invDetN;
+    piMMin_ = kPi * mMin;
     switch (p.type) {  // the smallest pi F^T M F over the kernels the noise can draw
         case NoiseType::Anisotropic:
             F = frequencyVector(p.F0, p.w0);

@@ -13,6 +13,19 @@
 
 namespace gabor {
 
+// The cells of row dj (relative to x's cell, x at `frac` within it, cells of side r, invR =
+// 1 / r) whose impulses can lie within the support ellipse: [lo, hi], false when it has none.
+inline bool supportRowCells(const FootprintFilter& fp, glm::vec2 frac, int dj, double r,
+                            double invR, int& lo, int& hi) {
+    // d = x - impulse; impulses of this row have d.y in [(frac.y - dj - 1) r, (frac.y - dj) r].
+    double dxLo, dxHi;
+    fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
+    if (dxLo > dxHi) return false;
+    lo = static_cast<int>(std::floor(frac.x - dxHi * invR));
+    hi = static_cast<int>(std::floor(frac.x - dxLo * invR));
+    return true;
+}
+
 // Calls cellSum(cell, ox, oy) for every cell of side r holding impulses whose filtered kernel
 // can reach x, where (ox, oy) is x's offset from the cell's corner in cell units; returns the sum
 // of what it returns. Offsets are formed from x's fractional cell position, as the unfiltered
@@ -32,12 +45,8 @@ float forEachSupportCell(const GaborNoise& noise, glm::vec2 x, const FootprintFi
     const int jHi = static_cast<int>(std::floor(frac.y + h.y));
     float sum = 0.0f;
     for (int dj = jLo; dj <= jHi; ++dj) {
-        // d = x - impulse; impulses of this row have d.y in [(frac.y - dj - 1) r, (frac.y - dj) r].
-        double dxLo, dxHi;
-        fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
-        if (dxLo > dxHi) continue;
-        const int iLo = static_cast<int>(std::floor(frac.x - dxHi * invR));
-        const int iHi = static_cast<int>(std::floor(frac.x - dxLo * invR));
+        int iLo, iHi;
+        if (!supportRowCells(fp, frac, dj, r, invR, iLo, iHi)) continue;
         const float oy = frac.y - static_cast<float>(dj);
         for (int di = iLo; di <= iHi; ++di) {
             sum += cellSum(cell + glm::ivec2(di, dj), frac.x - static_cast<float>(di), oy);

@@ -115,23 +115,12 @@ HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
 HWY_INLINE float SumKept(const float* HWY_RESTRICT w, const float* HWY_RESTRICT t,
                          const float* HWY_RESTRICT phase, std::size_t n) {
     const DF df;
-    const std::size_t lanes = hn::Lanes(df);
-    auto term = [&](std::size_t j) GABOR_ALWAYS_INLINE {
+    return dn::SumVectors(n, [&](std::size_t j) GABOR_ALWAYS_INLINE {
         const MF valid = hn::FirstN(df, n - j);
         return KernelValue(hn::IfThenElseZero(valid, hn::LoadU(df, w + j)),
                            hn::IfThenElseZero(valid, hn::LoadU(df, t + j)),
                            hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
-    };
-    // Two independent sums: a point has only a few vectors of kernels, so latency dominates.
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t j = 0;
-    for (; j + 2 * lanes <= n; j += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(j));
-        sum1 = hn::Add(sum1, term(j + lanes));
-    }
-    for (; j < n; j += lanes)
-        sum0 = hn::Add(sum0, term(j));
-    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+    });
 }
 
 // Isotropic and band-limited kernels gathered by the envelope's pre-cut alone, with their raw
@@ -141,10 +130,8 @@ template <NoiseType kType>
 HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients& c,
                              detail::NeighbourhoodImpulses& imp, std::size_t n, int& kept) {
     const DF df;
-    const std::size_t lanes = hn::Lanes(df);
     const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    auto term = [&](std::size_t i) GABOR_ALWAYS_INLINE {
+    return dn::SumVectors(n, [&](std::size_t i) GABOR_ALWAYS_INLINE {
         VF fx, fy;
         dn::FrequencyOf<kType>(k, hn::Load(df, imp.fx() + i), hn::Load(df, imp.fy() + i), fx, fy);
         const VF x = hn::Load(df, imp.dx() + i), y = hn::Load(df, imp.dy() + i);
@@ -155,15 +142,7 @@ HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients
         kept += static_cast<int>(hn::CountTrue(df, keep));
         return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t,
                            Phase(c, fx, fy, x, y));
-    };
-    std::size_t i = 0;
-    for (; i + 2 * lanes <= n; i += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(i));
-        sum1 = hn::Add(sum1, term(i + lanes));
-    }
-    for (; i < n; i += lanes)
-        sum0 = hn::Add(sum0, term(i));
-    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+    });
 }
 
 // Cells that the support ellipse meets, waiting to be drawn: absolute coordinates and the
@@ -515,11 +494,8 @@ HWY_INLINE float FilteredPointT(const detail::NoiseConstants& k, const Footprint
             m = 0;
         };
         for (int dj = jLo; dj <= jHi; ++dj) {
-            double dxLo, dxHi;
-            fp.rowExtent((frac.y - dj - 1.0) * r, (frac.y - dj) * r, dxLo, dxHi);
-            if (dxLo > dxHi) continue;
-            const int rowLo = static_cast<int>(std::floor(frac.x - dxHi * invR));
-            const int rowHi = static_cast<int>(std::floor(frac.x - dxLo * invR));
+            int rowLo, rowHi;
+            if (!supportRowCells(fp, frac, dj, r, invR, rowLo, rowHi)) continue;
             const auto dJ = hn::Set(di, dj);
             for (int d = rowLo; d <= rowHi; d += static_cast<int>(lanes)) {
                 hn::StoreU(hn::Iota(di, d), di, packI + m);
@@ -585,10 +561,9 @@ template <NoiseType kType, bool kCount>
 HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& c,
                            detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
-    const std::size_t lanes = hn::Lanes(df);
     const std::size_t count = imp.count;
     std::size_t keptCount = 0;
-    auto term = [&](std::size_t i) GABOR_ALWAYS_INLINE {
+    const float sum = dn::SumVectors(imp.paddedCount, [&](std::size_t i) GABOR_ALWAYS_INLINE {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
         MF keep = InsideCuts(c, t);
@@ -597,18 +572,9 @@ HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& 
             keptCount += hn::CountTrue(df, keep);
         }
         return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t, t.phase);
-    };
-    // Two independent sums: a point has only a few vectors of impulses, so latency dominates.
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t i = 0;
-    for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
-        sum0 = hn::Add(sum0, term(i));
-        sum1 = hn::Add(sum1, term(i + lanes));
-    }
-    for (; i < imp.paddedCount; i += lanes)
-        sum0 = hn::Add(sum0, term(i));
+    });
     if constexpr (kCount) *kept = static_cast<int>(keptCount);
-    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+    return sum;
 }
 
 // The same sum in two passes: the cuts first, compacting (w, t, phase) of the kept impulses in
@@ -656,30 +622,27 @@ struct BandPreCut {
     }
 };
 
-HWY_INLINE double SmallestEigenvalue(double xx, double xy, double yy) {
-    const double half = 0.5 * (xx - yy);
-    return std::max(0.0, 0.5 * (xx + yy) - std::sqrt(half * half + xy * xy));
-}
-
-HWY_INLINE BandPreCut MakeBandPreCut(const Coefficients& c, float exponentScale) {
-    return BandPreCut{static_cast<float>(SmallestEigenvalue(c.qxx, c.qxy, c.qyy) * (1.0 - 1e-5)),
-                      static_cast<float>(SmallestEigenvalue(c.mxx, c.mxy, c.myy)),
-                      static_cast<float>(2e-5 * exponentScale + 1e-6),
-                      c.cutAbsolute + 1e-5f * (1.0f + std::abs(c.cutAbsolute))};
+HWY_INLINE BandPreCut MakeBandPreCut(const FootprintFilter& fp) {
+    const float cutAbsolute = fp.coefficients().cutAbsolute;
+    return BandPreCut{static_cast<float>(fp.envelopeFloor() * (1.0 - 1e-5)),
+                      static_cast<float>(fp.exponentFloor()),
+                      static_cast<float>(2e-5 * fp.exponentScale() + 1e-6),
+                      cutAbsolute + 1e-5f * (1.0f + std::abs(cutAbsolute))};
 }
 
 template <NoiseType kType>
-HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
-                        float cull2, int extent, bool compact, float exponentScale,
-                        detail::NeighbourhoodImpulses& imp, int* kept) {
-    // Extent 1 (every small footprint) as its own copy, its loops of known length as in
-    // unfiltered evaluation.
+HWY_INLINE float PointT(const detail::NoiseConstants& k, const FootprintFilter& fp, glm::vec2 x,
+                        float cull2, int extent, bool compact, detail::NeighbourhoodImpulses& imp,
+                        int* kept) {
+    const Coefficients& c = fp.coefficients();
     if constexpr (kType == NoiseType::BandLimited) {
         if (compact) {
-            dn::GatherRaw<kType>(k, x, cull2, extent, imp, MakeBandPreCut(c, exponentScale));
+            dn::GatherRaw<kType>(k, x, cull2, extent, imp, MakeBandPreCut(fp));
             return CompactedSum<kType>(k, c, imp, kept);
         }
     }
+    // Extent 1 (every small footprint) as its own copy, its loops of known length as in
+    // unfiltered evaluation.
     if (extent == 1) {
         dn::GatherRaw<kType>(k, x, cull2, 1, imp);
     } else {
@@ -696,23 +659,22 @@ HWY_INLINE float PointT(const detail::NoiseConstants& k, const Coefficients& c, 
 // summed with their filtered kernels. Both sums are exact; `compact` only chooses the faster.
 // Stores the number of kernels kept in *kept and of impulses gathered in *gatheredCount unless
 // kept is null.
-float GatheredPoint(const detail::NoiseConstants& k, const Coefficients& c, glm::vec2 x,
-                    float cull2, int extent, bool compact, float exponentScale, int* kept,
-                    int* gatheredCount) {
+float GatheredPoint(const detail::NoiseConstants& k, const FootprintFilter& fp, glm::vec2 x,
+                    float cull2, int extent, bool compact, int* kept, int* gatheredCount) {
     detail::NeighbourhoodImpulses& imp = detail::threadNeighbourhood();
     float sum = 0.0f;
     switch (k.type) {
         case NoiseType::Anisotropic:
-            sum = gathered::PointT<NoiseType::Anisotropic>(k, c, x, cull2, extent, compact,
-                                                           exponentScale, imp, kept);
+            sum = gathered::PointT<NoiseType::Anisotropic>(k, fp, x, cull2, extent, compact, imp,
+                                                           kept);
             break;
         case NoiseType::Isotropic:
-            sum = gathered::PointT<NoiseType::Isotropic>(k, c, x, cull2, extent, compact,
-                                                         exponentScale, imp, kept);
+            sum =
+                gathered::PointT<NoiseType::Isotropic>(k, fp, x, cull2, extent, compact, imp, kept);
             break;
         case NoiseType::BandLimited:
-            sum = gathered::PointT<NoiseType::BandLimited>(k, c, x, cull2, extent, compact,
-                                                           exponentScale, imp, kept);
+            sum = gathered::PointT<NoiseType::BandLimited>(k, fp, x, cull2, extent, compact, imp,
+                                                           kept);
             break;
     }
     if (kept) *gatheredCount = static_cast<int>(imp.count);
@@ -783,8 +745,8 @@ float evaluateFiltered(const GaborNoise& noise, glm::vec2 x, const FootprintFilt
     const bool compact = fp.logMaxAmplitudeRatio() < -1.6;
     int kept = 0, gathered = 0;
     const float sum = HWY_DYNAMIC_DISPATCH(filtered::GatheredPoint)(
-        detail::noiseConstants(noise), fp.coefficients(), x, cull2, extent, compact,
-        static_cast<float>(fp.exponentScale()), stats ? &kept : nullptr, &gathered);
+        detail::noiseConstants(noise), fp, x, cull2, extent, compact, stats ? &kept : nullptr,
+        &gathered);
     if (stats) {
         const int side = 2 * extent + 1;
         *stats =

@@ -475,6 +475,24 @@ HWY_INLINE void Gather(const NoiseConstants& k, glm::vec2 x, float cullRadius2, 
 
 // ------------------------------------------------------------------ kernel sums
 
+// The sum of term(i) over the vectors i = 0, Lanes, ... below n, reduced to a scalar. Two
+// independent chains of additions: a point has only a few vectors of kernels, so the
+// additions' latency, not their count, is what costs.
+template <class Term>
+HWY_INLINE float SumVectors(std::size_t n, Term&& term) {
+    const DF df;
+    const std::size_t lanes = hn::Lanes(df);
+    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
+    std::size_t i = 0;
+    for (; i + 2 * lanes <= n; i += 2 * lanes) {
+        sum0 = hn::Add(sum0, term(i));
+        sum1 = hn::Add(sum1, term(i + lanes));
+    }
+    for (; i < n; i += lanes)
+        sum0 = hn::Add(sum0, term(i));
+    return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+}
+
 // w exp(-pi a^2 |d|^2) cos(2 pi F . d) of the gathered impulses [j, j + Lanes).
 template <NoiseType kType>
 HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, std::size_t j) {
@@ -492,17 +510,8 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
 // already), with the frequency vectors made from the raw draws on the fly.
 template <NoiseType kType>
 HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp) {
-    const DF df;
-    const std::size_t lanes = hn::Lanes(df);
-    VF sum0 = hn::Zero(df), sum1 = hn::Zero(df);
-    std::size_t i = 0;
-    for (; i + 2 * lanes <= imp.paddedCount; i += 2 * lanes) {
-        sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
-        sum1 = hn::Add(sum1, KernelTerms<kType>(k, imp, i + lanes));
-    }
-    for (; i < imp.paddedCount; i += lanes)
-        sum0 = hn::Add(sum0, KernelTerms<kType>(k, imp, i));
-    return k.K * hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
+    return k.K * SumVectors(imp.paddedCount,
+                            [&](std::size_t i) { return KernelTerms<kType>(k, imp, i); });
 }
 
 template <NoiseType kType>

@@ -3,6 +3,7 @@
 // 2x2 envelope, so anti-aliased noise is evaluated exactly, in one pass, at 1 sample per pixel.
 #pragma once
 
+#include <numbers>
 #include <string>
 
 #include <glm/mat2x2.hpp>
@@ -94,6 +95,12 @@ public:
     // |F|max^2 (|pi Mxx| + 2 |pi Mxy| + |pi Myy|), the scale of that form's float rounding (the
     // SIMD path's pre-cuts are made conservative by it).
     double minimumExponent() const { return minExponent_; }
+    // The smallest eigenvalues of pi Q and pi M: u >= |d|^2 envelopeFloor() and
+    // pi F^T M F >= |F|^2 exponentFloor() for every offset d and frequency F.
+    double envelopeFloor() const {
+        return mode_ == Mode::Filtered ? std::numbers::pi / pMax_ : 0.0;
+    }
+    double exponentFloor() const { return piMMin_; }
     double exponentScale() const { return exponentScale_; }
     // Upper bound, relative to the unfiltered noise's standard deviation, of the standard
     // deviation of the filtered noise at this footprint: what returning the mean would miss.
@@ -131,6 +138,7 @@ private:
     glm::dvec2 halfExtent_{0.0}, halfExtent2_{0.0};
     // Eigenvalues of P = Q^-1: the support's squared semi-axes over support_.
     double pMin_ = 0.0, pMax_ = 0.0;
+    double piMMin_ = 0.0;  // pi lambda_min(M)
     // Support ellipse d^T Q d <= support_, for the row extents.
     double sQxx_ = 0.0, sQxy_ = 0.0, sDetQ_ = 0.0, support_ = 0.0;
 };
