@@ -23,14 +23,14 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "gabortrace/camera.h"
-#include "gabortrace/gltf_loader.h"
-#include "gabortrace/prepared_scene.h"
-#include "gabortrace/ray_differentials.h"
-#include "gabortrace/render.h"
-#include "gabortrace/resources.h"
-#include "gabortrace/sampler.h"
-#include "gabortrace/sampling.h"
+#include "geometry/camera.h"
+#include "scene/gltf_loader.h"
+#include "render/prepared_scene.h"
+#include "geometry/ray_differentials.h"
+#include "render/render.h"
+#include "scene/resources.h"
+#include "sampling/sampler.h"
+#include "sampling/sampling.h"
 
 namespace {
 

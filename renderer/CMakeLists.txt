@@ -1,14 +1,75 @@
-# renderer/: scene loading, Embree tracing, textures, film and image output; uses noise/.
-# Every .cpp under src/ belongs to the library (one concept per file).
-file(GLOB renderer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(gabortrace_renderer ${renderer_sources})
-target_include_directories(gabortrace_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gabortrace_renderer
-    PUBLIC gabor::noise glm::glm OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO
-           embree TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json TBB::tbb fmt::fmt
-    PRIVATE gabortrace_warnings)
-target_compile_definitions(gabortrace_renderer PUBLIC
+# renderer/: the path tracer, one library per concern (docs/architecture.md). Each module is a
+# folder whose headers sit beside its sources and are included as "module/file.h"; it links
+# only the modules below it. The graph below is the one place that says what each module may
+# use: gabortrace_module() links it, and tools/check_module_deps.cmake fails the build (and the
+# ModuleDependencies test) when a file includes a header it may not.
+#
+# gabortrace_module(NAME [USES modules...] [INCLUDES external include roots...]
+#                   [PUBLIC_LIBS targets...] [PRIVATE_LIBS targets...])
+# USES are the renderer modules (and `gabor`, the noise library) it may include, given in full
+# (not just the direct ones: a module may include anything below it that it names here);
+# INCLUDES are the third-party header roots its files may include.
+set(GABORTRACE_MODULE_GRAPH "")
+function(gabortrace_module name)
+    cmake_parse_arguments(M "" "" "USES;INCLUDES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+    add_library(gabortrace_${name} ${sources})
+    add_library(gabortrace::${name} ALIAS gabortrace_${name})
+    target_include_directories(gabortrace_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    set(module_links "")
+    foreach(dep ${M_USES})
+        if(dep STREQUAL "gabor")
+            list(APPEND module_links gabor::noise)
+        else()
+            list(APPEND module_links gabortrace_${dep})
+        endif()
+    endforeach()
+    target_link_libraries(gabortrace_${name}
+        PUBLIC glm::glm ${module_links} ${M_PUBLIC_LIBS}
+        PRIVATE ${M_PRIVATE_LIBS} gabortrace_warnings)
+    add_dependencies(gabortrace_${name} gabortrace_module_check)
+    string(JOIN " " uses ${M_USES})
+    string(JOIN " " includes ${M_INCLUDES})
+    set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}${name}|${uses}|${includes}\n"
+        PARENT_SCOPE)
+endfunction()
+
+# Bottom to top.
+gabortrace_module(sampling)
+gabortrace_module(texture  USES gabor INCLUDES fmt PRIVATE_LIBS fmt::fmt)
+gabortrace_module(scene    USES texture gabor INCLUDES tiny_gltf.h nlohmann fmt
+                           PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt)
+gabortrace_module(geometry USES scene texture sampling gabor INCLUDES embree3 PUBLIC_LIBS embree)
+gabortrace_module(shading  USES geometry scene texture sampling gabor INCLUDES OpenImageIO
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO)
+gabortrace_module(render   USES shading geometry scene texture sampling gabor
+                           INCLUDES OpenImageIO tbb fmt
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO TBB::tbb fmt::fmt)
+gabortrace_module(output   USES render shading geometry scene texture sampling gabor
+                           INCLUDES OpenImageIO OpenColorIO tbb
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO TBB::tbb)
+gabortrace_module(aliasing USES output render shading geometry scene texture sampling gabor
+                           INCLUDES OpenImageIO nlohmann tbb fmt
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+                                        TBB::tbb fmt::fmt)
+# The command sits on top and may use every module.
+set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}cli|aliasing output render shading geometry scene texture sampling gabor|OpenImageIO nlohmann tbb fmt CLI\n")
+# The noise library is pure: no renderer module, no renderer dependency.
+set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}noise:${PROJECT_SOURCE_DIR}/noise|gabor|hwy fftw3.h\n")
+
+target_compile_definitions(gabortrace_scene PUBLIC
     GABORTRACE_VERSION="${PROJECT_VERSION}"
     GABORTRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One target with every module, for programs that use the renderer as a whole (bench, tests).
+add_library(gabortrace_renderer INTERFACE)
+target_link_libraries(gabortrace_renderer INTERFACE gabortrace_aliasing)
+
+file(WRITE ${PROJECT_BINARY_DIR}/module_graph.txt "${GABORTRACE_MODULE_GRAPH}")
+set(GABORTRACE_MODULE_CHECK
+    ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -DGRAPH=${PROJECT_BINARY_DIR}/module_graph.txt
+    -P ${PROJECT_SOURCE_DIR}/cmake/check_module_deps.cmake CACHE INTERNAL "")
+add_custom_target(gabortrace_module_check ALL COMMAND ${GABORTRACE_MODULE_CHECK}
+    COMMENT "Checking the renderer's module dependencies" VERBATIM)
 
 add_subdirectory(cli)

@@ -16,7 +16,32 @@ endfunction()
 # (GTEST_SKIP with a message) when the folder is absent, as in a user's lone clone.
 set(GABORTRACE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared test assets")
 
+# Test helpers shared by the renderer modules' tests (scene builders, test scenes).
+add_library(gabortrace_test_support INTERFACE)
+target_include_directories(gabortrace_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(gabortrace_test_support INTERFACE
+    GABORTRACE_SHARED_DIR="${GABORTRACE_SHARED_DIR}")
+
+# gabortrace_add_module_tests(MODULE [LIBS extra...]): every *_test.cpp in tests/MODULE joins
+# one executable MODULE_tests, linked to that renderer module (and what its helpers need).
+function(gabortrace_add_module_tests module)
+    cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+    gabortrace_add_gtest(${module}_tests SOURCES ${sources}
+                         LIBS gabortrace_${module} gabortrace_test_support ${T_LIBS}
+                         LABELS renderer ${module})
+endfunction()
+
 add_subdirectory(noise)
+# One folder (and executable) per renderer module, bottom to top. A test links the module it
+# tests; those whose test scenes render (support/render_test_scenes.h) link render too.
+gabortrace_add_module_tests(scene)
+gabortrace_add_module_tests(geometry LIBS gabortrace_render gabortrace_aliasing)
+gabortrace_add_module_tests(shading LIBS gabortrace_render)
+gabortrace_add_module_tests(render LIBS gabortrace_output gabortrace_aliasing)
+gabortrace_add_module_tests(output)
+gabortrace_add_module_tests(aliasing)
+add_subdirectory(architecture)
+add_subdirectory(image)
 add_subdirectory(cli)
-add_subdirectory(renderer)
 add_subdirectory(experiments)

@@ -21,9 +21,9 @@
 #include "gabor/noise.h"
 #include "gabor/params.h"
 #include "gabor/statistics.h"
-#include "gabortrace/color_ramp.h"
-#include "gabortrace/image_output.h"
-#include "gabortrace/noise_image.h"
+#include "texture/color_ramp.h"
+#include "output/image_output.h"
+#include "output/noise_image.h"
 #include "noise_options.h"
 #include "output_files.h"
 

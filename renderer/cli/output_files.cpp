@@ -6,7 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "gabortrace/image_output.h"
+#include "output/image_output.h"
 
 namespace gabortrace::cli {
 

@@ -10,9 +10,9 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
-#include "gabortrace/gltf_loader.h"
-#include "gabortrace/overlay.h"
-#include "gabortrace/resources.h"
+#include "scene/gltf_loader.h"
+#include "scene/overlay.h"
+#include "scene/resources.h"
 
 namespace gabortrace::cli {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "gabortrace/camera.h"
-#include "gabortrace/environment.h"
-#include "gabortrace/scene.h"
+#include "geometry/camera.h"
+#include "render/environment.h"
+#include "scene/scene.h"
 
 namespace gabortrace::cli {
 

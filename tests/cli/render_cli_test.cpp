@@ -52,7 +52,7 @@ struct BadCase {
 };
 
 TEST(RenderCli, BadInputIsRefusedWithOneLineAndNoOutput) {
-    const std::string furnace = (kSource / "tests/renderer/scenes/furnace_spheres.gltf").string();
+    const std::string furnace = (kSource / "tests/scenes/furnace_spheres.gltf").string();
     const std::vector<BadCase> cases = {
         {{"--res", "0", "48"}, "--res"},
         {{"--res", "64", "16385"}, "--res"},

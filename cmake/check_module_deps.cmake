@@ -1,0 +1,76 @@
+# Fails when a file of a module includes a header it may not: another renderer module that
+# its line of the graph does not name, or a third-party library it does not name. Run by the
+# build (target gabortrace_module_check) and by the ModuleDependencies test:
+#   cmake -DROOT=<renderer dir> -DGRAPH=<module_graph.txt> -P check_module_deps.cmake
+# GRAPH has one line per module, "name[:dir]|modules it may use|third-party roots it may
+# include", written by renderer/CMakeLists.txt from its gabortrace_module() calls.
+cmake_minimum_required(VERSION 3.25)
+if(NOT ROOT OR NOT GRAPH)
+    message(FATAL_ERROR "usage: cmake -DROOT=renderer-dir -DGRAPH=graph-file -P ${CMAKE_CURRENT_LIST_FILE}")
+endif()
+
+# Header roots that belong to a third-party library (anything else in <...> is the standard
+# library, GLM or a test framework, which every module may use).
+set(third_party embree3 OpenImageIO OpenColorIO tiny_gltf.h nlohmann tbb oneapi fmt CLI hwy
+    fftw3.h stb_image.h stb_image_write.h)
+
+file(STRINGS ${GRAPH} lines)
+set(module_names gabor)
+foreach(line ${lines})
+    string(REPLACE "|" ";" fields "${line}")
+    list(GET fields 0 head)
+    string(REGEX REPLACE ":.*" "" name "${head}")
+    list(APPEND module_names ${name})
+endforeach()
+
+set(violations "")
+set(file_count 0)
+foreach(line ${lines})
+    string(REPLACE "|" ";" fields "${line}")
+    list(GET fields 0 head)
+    list(GET fields 1 uses)
+    list(GET fields 2 includes)
+    separate_arguments(uses)
+    separate_arguments(includes)
+    if(head MATCHES "^([^:]+):(.+)$")
+        set(name ${CMAKE_MATCH_1})
+        set(dir ${CMAKE_MATCH_2})
+    else()
+        set(name ${head})
+        set(dir ${ROOT}/${head})
+    endif()
+    file(GLOB_RECURSE files ${dir}/*.h ${dir}/*.cpp)
+    if(NOT files)
+        list(APPEND violations "${dir}: module ${name} has no files (is the graph out of date?)")
+    endif()
+    foreach(path_abs ${files})
+        math(EXPR file_count "${file_count} + 1")
+        file(RELATIVE_PATH f ${ROOT}/.. ${path_abs})
+        file(STRINGS ${path_abs} incs REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"]")
+        foreach(inc ${incs})
+            if(NOT inc MATCHES "include[ \t]*([<\"])([^>\"]+)[>\"]")
+                continue()
+            endif()
+            set(path ${CMAKE_MATCH_2})
+            string(REGEX REPLACE "/.*" "" root "${path}")
+            if(path MATCHES "/" AND root IN_LIST module_names)
+                if(NOT root STREQUAL name AND NOT root IN_LIST uses)
+                    list(APPEND violations "${f}: includes ${path}: module ${name} may not use ${root}")
+                endif()
+            elseif(root IN_LIST third_party)
+                if(NOT root IN_LIST includes)
+                    list(APPEND violations "${f}: includes ${path}: module ${name} may not include ${root}")
+                endif()
+            endif()
+        endforeach()
+    endforeach()
+endforeach()
+
+if(violations)
+    list(SORT violations)
+    list(LENGTH violations n)
+    string(JOIN "\n  " text ${violations})
+    message(FATAL_ERROR "module dependencies: ${n} include(s) break the graph "
+                        "(renderer/CMakeLists.txt, docs/architecture.md):\n  ${text}")
+endif()
+message(STATUS "module dependencies: ${file_count} files follow the graph")

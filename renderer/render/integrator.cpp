@@ -1,0 +1,250 @@
+#include "render/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+#include "shading/bsdf.h"
+#include "geometry/ray_differentials.h"
+#include "sampling/sampling.h"
+
+namespace gabortrace {
+
+IntegratorKind parseIntegrator(const std::string& name) {
+    if (name == "path") return IntegratorKind::Path;
+    if (name == "albedo") return IntegratorKind::Albedo;
+    if (name == "normal") return IntegratorKind::Normal;
+    if (name == "depth") return IntegratorKind::Depth;
+    throw std::invalid_argument("unknown integrator '" + name + "' (path, albedo, normal, depth)");
+}
+
+const char* integratorName(IntegratorKind kind) {
+    switch (kind) {
+        case IntegratorKind::Path:
+            return "path";
+        case IntegratorKind::Albedo:
+            return "albedo";
+        case IntegratorKind::Normal:
+            return "normal";
+        case IntegratorKind::Depth:
+            return "depth";
+    }
+    return "path";
+}
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+// Fixed offsets of each vertex's random numbers (PixelSampler::kDimensionsPerVertex apart):
+// 0 the ray's alpha key, 1-3 light choice and position, 4 the shadow ray's alpha key, 8-10
+// BSDF lobe and direction, 11 Russian roulette.
+constexpr std::uint32_t kLightDimension = 1;
+constexpr std::uint32_t kBsdfDimension = 8;
+constexpr std::uint32_t kRouletteDimension = 11;
+
+// Closest hit of the camera ray: the one traced by the caller, or a query now.
+bool cameraHit(const RenderContext& ctx, const CameraRay& ray, PixelSampler& sampler,
+               const PrimaryHit* primary, RayHit& hit) {
+    const std::uint64_t key = sampler.nextBits();
+    if (primary) {
+        hit = primary->rayHit;
+        return primary->hit;
+    }
+    return ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, key, hit);
+}
+
+// The camera ray's differentials, scaled for the sample count.
+RayDifferential cameraDifferential(const RenderContext& ctx, const CameraRay& ray) {
+    RayDifferential rd{ray.origin, ray.direction, ray.dOdx, ray.dOdy, ray.dDdx, ray.dDdy};
+    scaleDifferentials(rd, ctx.differentialScale);
+    return rd;
+}
+
+// Fills the surface point's uv Jacobians (what texture filtering reads) from `ray`.
+TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferential& ray,
+                                   SurfacePoint& sp) {
+    const TextureContext tc = textureContext(ctx.scene, sp, ray);
+    applyDifferentials(tc, sp);
+    return tc;
+}
+
+// The first-hit layers every integrator fills (albedo, normal, depth, uv, footprint).
+void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, const ShadingInputs& sh,
+                    SampleResult& r) {
+    r.hit = true;
+    r.albedo = sh.baseColor;
+    r.normal = sh.normal;
+    r.depth = ctx.camera.viewDepth(sp.position);
+    r.uv = sp.uv[0];
+    r.footprint = sh.noiseFootprint;
+    r.footprintRadii = sh.noiseFootprintRadii;
+}
+
+SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const CameraRay& ray,
+                          PixelSampler& sampler, const PrimaryHit* primary) {
+    SampleResult r;
+    sampler.startVertex(0);
+    RayHit hit;
+    r.rays = 1;
+    if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
+    SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
+    attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
+    const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/true);
+    recordFirstHit(ctx, sp, sh, r);
+    switch (kind) {
+        case IntegratorKind::Albedo:
+            r.radiance = r.albedo;
+            break;
+        case IntegratorKind::Normal:
+            r.radiance = 0.5f * r.normal + glm::vec3(0.5f);
+            break;
+        default:
+            r.radiance = glm::vec3(r.depth);
+            break;
+    }
+    return r;
+}
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+}  // namespace
+
+SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
+                         const CameraRay& cameraRay, PixelSampler& sampler,
+                         const PrimaryHit* primary) {
+    if (kind != IntegratorKind::Path) return firstHitView(ctx, kind, cameraRay, sampler, primary);
+
+    SampleResult r;
+    const Environment* env = ctx.lights.environment();
+    glm::vec3 L(0.0f), beta(1.0f);
+    glm::vec3 origin = cameraRay.origin, dir = cameraRay.direction;
+    float tMin = cameraRay.tMin;
+    float prevPdf = 0.0f;
+    glm::vec3 prevPosition(0.0f);
+    // Ray differentials along the path: exact through mirror reflections, ray cones after
+    // rough bounces (ray_differentials.h); the camera's angular spread per pixel seeds them.
+    RayDifferential rd = cameraDifferential(ctx, cameraRay);
+    const float cameraSpread = glm::length(rd.dDdy);
+    bool haveDifferentials = true;
+
+    for (int depth = 0;; ++depth) {
+        sampler.startVertex(depth);
+        const std::uint32_t vertexBase = sampler.dimension();
+        RayHit hit;
+        ++r.rays;
+        const bool found =
+            depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
+                       : ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit);
+        if (!found) {
+            if (env) {
+                float envPdf = 0.0f;
+                const glm::vec3 le = env->eval(dir, &envPdf);
+                const float w =
+                    depth == 0
+                        ? 1.0f
+                        : powerHeuristic(prevPdf,
+                                         ctx.lights.environmentSelectionProbability() * envPdf);
+                L += beta * le * w;
+            }
+            break;
+        }
+        SurfacePoint sp = ctx.geometry.at(hit, dir);
+        TextureContext tc;
+        if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
+        const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
+        if (depth == 0) recordFirstHit(ctx, sp, sh, r);
+        if (sh.emission != glm::vec3(0.0f)) {
+            const float w = depth == 0
+                                ? 1.0f
+                                : powerHeuristic(prevPdf, ctx.lights.trianglePdf(prevPosition, sp));
+            L += beta * sh.emission * w;
+        }
+        if (depth >= maxDepth) break;
+
+        const GltfBsdf bsdf(sh.baseColor, sh.metallic, sh.roughness, sh.specularWeight);
+        Frame frame = Frame::fromNormal(sh.normal);
+        glm::vec3 wo = frame.toLocal(-dir);
+        if (wo.z <= 0.0f) {
+            // A normal map can tilt the normal away from the viewer; the interpolated normal
+            // is guaranteed to face it.
+            frame = Frame::fromNormal(sp.shadingNormal);
+            wo = frame.toLocal(-dir);
+            if (wo.z <= 0.0f) break;
+        }
+        const glm::vec3& ng = sp.geometricNormal;
+
+        // Next-event estimation: one light, one shadow ray.
+        if (!ctx.lights.empty()) {
+            sampler.setDimension(vertexBase + kLightDimension);
+            const float uSelect = sampler.next1D();
+            const glm::vec2 uLight = sampler.next2D();
+            const LightSample ls = ctx.lights.sample(sp.position, uSelect, uLight);
+            if (ls.valid && ls.pdf > 0.0f && maxComponent(ls.radiance) > 0.0f &&
+                glm::dot(ls.direction, ng) > 0.0f) {
+                const glm::vec3 wi = frame.toLocal(ls.direction);
+                if (wi.z > 0.0f) {
+                    const glm::vec3 f = bsdf.eval(wo, wi);
+                    if (maxComponent(f) > 0.0f) {
+                        const glm::vec3 o = offsetRayOrigin(sp.position, ng, ls.direction);
+                        // Stop short of an area light's own surface.
+                        const float tMax =
+                            std::isinf(ls.distance) ? kInf : ls.distance * (1.0f - 1e-4f);
+                        ++r.rays;
+                        if (!ctx.embree.occluded(o, ls.direction, 0.0f, tMax, sampler.nextBits())) {
+                            const float w =
+                                ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
+                            L += beta * f * (wi.z * w / ls.pdf) * ls.radiance;
+                        }
+                    }
+                }
+            }
+        }
+        sampler.setDimension(vertexBase + kBsdfDimension);
+        const float uLobe = sampler.next1D();
+        const glm::vec2 uBsdf = sampler.next2D();
+        const BsdfSample bs = bsdf.sample(wo, uLobe, uBsdf);
+        if (!bs.valid) break;
+        const glm::vec3 wiWorld = frame.toWorld(bs.wi);
+        if (glm::dot(wiWorld, ng) <= 0.0f) break;  // would pass through the geometry
+        beta *= bs.weight;
+        if (!finite(beta) || maxComponent(beta) <= 0.0f) break;
+        prevPdf = bs.pdf;
+        prevPosition = sp.position;
+        origin = offsetRayOrigin(sp.position, ng, wiWorld);
+        dir = wiWorld;
+        tMin = 0.0f;
+        if (haveDifferentials && tc.hasDifferentials) {
+            // A sample along the mirror direction of the shading normal is a perfect
+            // specular bounce: transfer exactly; anything else widens like a ray cone.
+            if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
+                tc.normal = sh.normal;
+                rd = reflectDifferential(rd, tc);
+            } else {
+                rd = roughBounceDifferential(tc, origin, wiWorld, cameraSpread, sh.roughness);
+            }
+            rd.origin = origin;
+            rd.direction = wiWorld;
+        } else {
+            haveDifferentials = false;
+        }
+
+        if (depth >= 2) {
+            sampler.setDimension(vertexBase + kRouletteDimension);
+            const float m = maxComponent(beta);
+            if (m < 1.0f) {
+                const float q = std::max(0.0f, 1.0f - m);
+                if (sampler.next1D() < q) break;
+                beta /= 1.0f - q;
+            }
+        }
+    }
+    r.radiance = L;
+    return r;
+}
+
+}  // namespace gabortrace

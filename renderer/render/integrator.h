@@ -1,0 +1,65 @@
+// Integrators: what one camera sample sees. `path` is unidirectional path tracing with
+// next-event estimation (punctual lights, emissive triangles, environment), MIS with the
+// power heuristic between BSDF and light sampling, and Russian roulette; `albedo`,
+// `normal` and `depth` are quick views of the first hit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/embree_scene.h"
+#include "render/lights.h"
+#include "shading/material.h"
+#include "sampling/sampler.h"
+#include "geometry/surface.h"
+
+namespace gabortrace {
+
+enum class IntegratorKind { Path, Albedo, Normal, Depth };
+// "path", "albedo", "normal", "depth"; throws std::invalid_argument otherwise.
+IntegratorKind parseIntegrator(const std::string& name);
+const char* integratorName(IntegratorKind kind);
+
+// Everything a sample reads; the render owns these and they outlive the render.
+struct RenderContext {
+    const Scene& scene;
+    const EmbreeScene& embree;
+    const SurfaceGeometry& geometry;
+    const MaterialSystem& materials;
+    const LightSet& lights;
+    const RenderCamera& camera;
+    // Scale of the camera rays' differentials: max(1/8, 1/sqrt(spp)), set by renderImage.
+    float differentialScale = 1.0f;
+};
+
+struct SampleResult {
+    glm::vec3 radiance{0.0f};  // the beauty value of the chosen integrator
+    bool hit = false;          // the camera ray found a surface
+    glm::vec3 albedo{0.0f};    // first-hit base colour
+    glm::vec3 normal{0.0f};    // first-hit shading normal (world)
+    float depth = 0.0f;        // first-hit depth along the view axis
+    glm::vec2 uv{0.0f};        // first-hit TEXCOORD_0
+    // First-hit pixel footprint of the noise textures read (ShadingInputs::noiseFootprint):
+    // in noise units and in kernel radii; 0 where no noise is read.
+    float footprint = 0.0f;
+    float footprintRadii = 0.0f;
+    std::uint64_t rays = 0;  // rays traced, shadow rays included
+};
+
+// The camera ray's closest hit, when the caller has traced it already (in a packet).
+struct PrimaryHit {
+    bool hit = false;
+    RayHit rayHit;
+};
+
+// One camera sample. `sampler` must be at the state the render loop leaves it in (film
+// dimensions drawn); with `primary`, the camera ray is not traced again.
+SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
+                         const CameraRay& ray, PixelSampler& sampler,
+                         const PrimaryHit* primary = nullptr);
+
+}  // namespace gabortrace

@@ -1,0 +1,93 @@
+// loadGltf: the container and JSON checks, tinygltf's parse, then the conversion stages
+// (images, textures, materials, meshes, nodes) into a Scene.
+#include "scene/gltf_loader.h"
+
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "gltf_internal.h"
+#include "gltf_noise_extension.h"
+
+namespace gabortrace {
+namespace gltf {
+
+void Context::fail(std::string_view field, std::string_view problem) const {
+    if (field.empty()) throw SceneError(fmt::format("{}: {}", file_, problem));
+    throw SceneError(fmt::format("{}: {}: {}", file_, field, problem));
+}
+
+void Context::warn(std::string_view message) {
+    warnings_->push_back(fmt::format("{}: {}", file_, message));
+}
+
+void Context::warnOnce(std::string_view key, std::string_view message) {
+    if (warnedKeys_.insert(std::string(key)).second) warn(message);
+}
+
+namespace {
+
+// tinygltf reports problems as newline-separated text; its first line, kept short, is
+// the one line a SceneError may carry.
+std::string firstLine(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (line.empty()) continue;
+        if (line.size() > 200) line = line.substr(0, 197) + "...";
+        return line;
+    }
+    return "unknown error";
+}
+
+tinygltf::Model parseWithTinygltf(Context& ctx, const FileContents& contents) {
+    tinygltf::TinyGLTF parser;
+    parser.SetImageLoader(imageDecoder(), nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    const std::string baseDir = ctx.baseDir().string();
+    const bool ok =
+        contents.binary
+            ? parser.LoadBinaryFromMemory(&model, &err, &warn, contents.bytes.data(),
+                                          static_cast<unsigned int>(contents.bytes.size()),
+                                          baseDir)
+            : parser.LoadASCIIFromString(
+                  &model, &err, &warn, reinterpret_cast<const char*>(contents.bytes.data()),
+                  static_cast<unsigned int>(contents.bytes.size()), baseDir);
+    if (!ok) ctx.fail("", firstLine(err));
+    std::istringstream lines(warn);
+    for (std::string line; std::getline(lines, line);)
+        if (!line.empty()) ctx.warnOnce("tinygltf:" + line, "tinygltf: " + line);
+    return model;
+}
+
+}  // namespace
+}  // namespace gltf
+
+Scene loadGltf(const std::filesystem::path& file) {
+    Scene scene;
+    scene.source = file;
+    std::filesystem::path baseDir = file.parent_path();
+    if (baseDir.empty()) baseDir = ".";
+    gltf::Context ctx(file.string(), baseDir, &scene.warnings);
+
+    const gltf::FileContents contents = gltf::readGltfFile(ctx, file);
+    gltf::NoiseExtension noise;
+    {
+        const nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
+        gltf::checkGltfJson(ctx, doc, contents);
+        noise = gltf::readNoiseExtension(ctx, doc);
+    }
+    tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents);
+
+    gltf::loadImages(ctx, model, scene);
+    gltf::loadTextures(ctx, model, scene);
+    gltf::loadMaterials(ctx, model, scene);
+    const auto meshPrimitives = gltf::loadMeshes(ctx, model, scene);
+    gltf::placeNodes(ctx, model, meshPrimitives, scene);
+    gltf::applyNoiseExtension(ctx, std::move(noise), scene);
+    return scene;
+}
+
+}  // namespace gabortrace

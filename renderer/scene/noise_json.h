@@ -1,0 +1,69 @@
+// Internal to the renderer (not installed): reading GABORTRACE_gabor_noise JSON, shared by the
+// glTF extension (gltf_noise_extension.cpp) and the --overlay file (overlay.cpp) so that a
+// definition means, and fails, the same in both. Every error is a SceneError
+// "<file>: <field path>: <problem>".
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "texture/noise_texture.h"
+#include "scene/scene.h"
+
+namespace gabortrace::noisejson {
+
+inline constexpr std::string_view kExtensionName = "GABORTRACE_gabor_noise";
+
+// The material slots a noise can stand in for, with the key that names each in JSON.
+enum class Slot { BaseColor, MetallicRoughness };
+inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness};
+std::string_view slotKey(Slot slot);  // "baseColorTexture", "metallicRoughnessTexture"
+TextureRef& slotRef(Material& material, Slot slot);
+
+class Reader {
+public:
+    explicit Reader(std::string file) : file_(std::move(file)) {}
+    const std::string& file() const { return file_; }
+
+    [[noreturn]] void fail(std::string_view field, std::string_view problem) const;
+
+    // A noise definition object (docs/gltf-extension.md), fully validated.
+    NoiseTexture definition(const nlohmann::json& value, const std::string& path) const;
+    // The array of definitions at `path` (an array of objects).
+    std::vector<NoiseTexture> definitions(const nlohmann::json& value,
+                                          const std::string& path) const;
+    // A reference object {"noise": i}: returns i after checking it against `noiseCount`
+    // definitions listed at `arrayPath`.
+    int reference(const nlohmann::json& value, const std::string& path, std::size_t noiseCount,
+                  std::string_view arrayPath) const;
+
+    // Fails on any key of `object` outside `allowed` (plus "extensions" and "extras", which
+    // glTF allows on every object; "extensions" must be an object).
+    void onlyKeys(const nlohmann::json& object, const std::string& path,
+                  std::initializer_list<std::string_view> allowed) const;
+    void requireObject(const nlohmann::json& value, const std::string& path) const;
+
+private:
+    std::string file_;
+};
+
+// Points a material slot at noise `index` of scene.noises: the noise replaces any texture
+// there (TextureRef::texture becomes -1) and reads its definition's uv set.
+void bindNoise(Scene& scene, std::size_t material, Slot slot, int index);
+
+// Fails (one line naming the noise, the material and the mesh) where a mesh drawn with
+// `material` lacks what `noise` reads there: the uv set of a uv-space noise, or TANGENT for
+// surface noise oriented by "tangent". Such noise would be constant, or undefined, on the mesh.
+// `noiseField` is the JSON path of the definition (e.g. "noises[2]").
+void requireMeshInputs(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,
+                       const NoiseTexture& noise, const std::string& noiseField);
+
+std::string describe(const nlohmann::json& value);
+std::string member(const std::string& path, std::string_view key);
+std::string element(const std::string& path, std::size_t index);
+
+}  // namespace gabortrace::noisejson

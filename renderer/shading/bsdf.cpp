@@ -1,0 +1,252 @@
+#include "shading/bsdf.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "sampling/sampler.h"
+#include "sampling/sampling.h"
+
+namespace gabortrace {
+namespace ggx {
+
+float alphaFromRoughness(float roughness) {
+    const float r = std::clamp(roughness, 0.0f, 1.0f);
+    return std::max(r * r, kMinAlpha);
+}
+
+float ndf(float cosThetaH, float alpha) {
+    if (cosThetaH <= 0.0f) return 0.0f;
+    const float a2 = alpha * alpha;
+    const float d = cosThetaH * cosThetaH * (a2 - 1.0f) + 1.0f;
+    return a2 / (kPi * d * d);
+}
+
+float lambda(float cosTheta, float alpha) {
+    const float c2 = cosTheta * cosTheta;
+    if (c2 >= 1.0f) return 0.0f;
+    if (c2 <= 0.0f) return 1e30f;
+    const float tan2 = (1.0f - c2) / c2;
+    return 0.5f * (std::sqrt(1.0f + alpha * alpha * tan2) - 1.0f);
+}
+
+glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u) {
+    // Stretch the view direction to the hemisphere configuration, sample the projected
+    // disk (warped toward the visible half), and unstretch.
+    const glm::vec3 vh = glm::normalize(glm::vec3(alpha * wo.x, alpha * wo.y, wo.z));
+    const float lensq = vh.x * vh.x + vh.y * vh.y;
+    const glm::vec3 t1 = lensq > 0.0f ? glm::vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq)
+                                      : glm::vec3(1.0f, 0.0f, 0.0f);
+    const glm::vec3 t2 = glm::cross(vh, t1);
+    const float r = std::sqrt(u.x);
+    const float phi = 2.0f * kPi * u.y;
+    const float p1 = r * std::cos(phi);
+    const float s = 0.5f * (1.0f + vh.z);
+    const float p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * r * std::sin(phi);
+    const glm::vec3 nh =
+        p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
+    return glm::normalize(glm::vec3(alpha * nh.x, alpha * nh.y, std::max(1e-7f, nh.z)));
+}
+
+float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha) {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    const glm::vec3 h = glm::normalize(wo + wi);
+    // D_wo(h) = G1(wo) D(h) (wo.h) / wo.z, times the reflection Jacobian 1 / (4 wo.h).
+    const float g1 = 1.0f / (1.0f + lambda(wo.z, alpha));
+    return g1 * ndf(h.z, alpha) / (4.0f * wo.z);
+}
+
+namespace {
+
+// Directional albedo of single-scattering GGX, split by Fresnel as
+// E(f0) = f0 (A - B) + B with A = E[G2/G1] and B = E[G2/G1 (1 - v.h)^5] under visible-normal
+// sampling. Rows are cos(theta_o) at bin centres, columns roughness from 0 to 1.
+constexpr int kMuBins = 32;
+constexpr int kRoughBins = 32;
+constexpr int kStrata = 32;  // kStrata^2 stratified samples per entry
+
+struct AlbedoTables {
+    std::array<float, kMuBins * kRoughBins> a{}, b{};
+    std::array<float, kRoughBins> aAvg{}, bAvg{};
+
+    AlbedoTables() {
+        for (int j = 0; j < kRoughBins; ++j) {
+            const float alpha = alphaFromRoughness(static_cast<float>(j) / (kRoughBins - 1));
+            double sumA = 0.0, sumB = 0.0;
+            for (int i = 0; i < kMuBins; ++i) {
+                const float mu = (static_cast<float>(i) + 0.5f) / kMuBins;
+                const glm::vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+                const float lo = lambda(mu, alpha);
+                double ea = 0.0, eb = 0.0;
+                for (int s = 0; s < kStrata * kStrata; ++s) {
+                    // Jittered strata with a fixed hash, so the tables are reproducible.
+                    const std::uint64_t bits = mixBits(0x51ed27ull * (i * kRoughBins + j) + s);
+                    const glm::vec2 u(
+                        (s % kStrata + PixelSampler::toUnit(bits)) / kStrata,
+                        (s / kStrata + PixelSampler::toUnit(mixBits(bits))) / kStrata);
+                    const glm::vec3 h = sampleVisibleNormal(wo, alpha, u);
+                    const float voh = glm::dot(wo, h);
+                    const glm::vec3 wi = 2.0f * voh * h - wo;
+                    if (wi.z <= 0.0f || voh <= 0.0f) continue;
+                    const float w = (1.0f + lo) / (1.0f + lo + lambda(wi.z, alpha));
+                    const float c = std::pow(1.0f - voh, 5.0f);
+                    ea += w;
+                    eb += w * c;
+                }
+                const double n = kStrata * kStrata;
+                a[i * kRoughBins + j] = static_cast<float>(ea / n);
+                b[i * kRoughBins + j] = static_cast<float>(eb / n);
+                sumA += 2.0 * mu * ea / n / kMuBins;
+                sumB += 2.0 * mu * eb / n / kMuBins;
+            }
+            aAvg[j] = static_cast<float>(sumA);
+            bAvg[j] = static_cast<float>(sumB);
+        }
+    }
+};
+
+const AlbedoTables& tables() {
+    static const AlbedoTables t;
+    return t;
+}
+
+float lerpTable(const std::array<float, kMuBins * kRoughBins>& t, float mu, float roughness) {
+    const float x = std::clamp(mu * kMuBins - 0.5f, 0.0f, kMuBins - 1.0f);
+    const float y = std::clamp(roughness, 0.0f, 1.0f) * (kRoughBins - 1);
+    const int x0 = std::min(static_cast<int>(x), kMuBins - 2);
+    const int y0 = std::min(static_cast<int>(y), kRoughBins - 2);
+    const float fx = x - x0, fy = y - y0;
+    auto at = [&](int i, int j) { return t[i * kRoughBins + j]; };
+    return (1 - fx) * ((1 - fy) * at(x0, y0) + fy * at(x0, y0 + 1)) +
+           fx * ((1 - fy) * at(x0 + 1, y0) + fy * at(x0 + 1, y0 + 1));
+}
+
+float lerpAverage(const std::array<float, kRoughBins>& t, float roughness) {
+    const float y = std::clamp(roughness, 0.0f, 1.0f) * (kRoughBins - 1);
+    const int y0 = std::min(static_cast<int>(y), kRoughBins - 2);
+    const float fy = y - y0;
+    return (1 - fy) * t[y0] + fy * t[y0 + 1];
+}
+
+}  // namespace
+
+float directionalAlbedo(float cosThetaO, float roughness, float f0) {
+    const AlbedoTables& t = tables();
+    const float a = lerpTable(t.a, cosThetaO, roughness);
+    const float b = lerpTable(t.b, cosThetaO, roughness);
+    return f0 * (a - b) + b;
+}
+
+float averageAlbedo(float roughness, float f0) {
+    const AlbedoTables& t = tables();
+    const float a = lerpAverage(t.aAvg, roughness);
+    const float b = lerpAverage(t.bAvg, roughness);
+    return f0 * (a - b) + b;
+}
+
+}  // namespace ggx
+
+namespace {
+constexpr float kDielectricF0 = 0.04f;
+}
+
+GltfBsdf::GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
+                   float specularWeight)
+    : baseColor_(glm::clamp(baseColor, glm::vec3(0.0f), glm::vec3(1.0f))),
+      metallic_(std::clamp(metallic, 0.0f, 1.0f)),
+      roughness_(std::clamp(roughness, 0.0f, 1.0f)),
+      alpha_(ggx::alphaFromRoughness(roughness)),
+      specularWeight_(std::clamp(specularWeight, 0.0f, 1.0f)) {
+    dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, kDielectricF0);
+    metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
+    // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
+    // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
+    // Schlick's Fresnel.
+    const glm::vec3 fAvg = baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f;
+    const glm::vec3 fMs = fAvg * fAvg * metalAvg_ / (glm::vec3(1.0f) - fAvg * (1.0f - metalAvg_));
+    metalMsScale_ = fMs / (kPi * std::max(1.0f - metalAvg_, 1e-6f));
+}
+
+glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return glm::vec3(0.0f);
+    const glm::vec3 h = glm::normalize(wo + wi);
+    const float voh = std::max(0.0f, glm::dot(wo, h));
+    const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
+    const float microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
+    const float c5 = std::pow(1.0f - voh, 5.0f);
+
+    glm::vec3 f(0.0f);
+    if (metallic_ < 1.0f) {
+        const float spec =
+            specularWeight_ * (kDielectricF0 + (1.0f - kDielectricF0) * c5) * microfacet;
+        const float eo = outgoing(wo.z).dielectric;
+        const float ei = specularWeight_ * ggx::directionalAlbedo(wi.z, roughness_, kDielectricF0);
+        const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) /
+                           std::max(1.0f - dielectricAvg_, 1e-6f);
+        f += (1.0f - metallic_) * (glm::vec3(spec) + baseColor_ * (kInvPi * base));
+    }
+    if (metallic_ > 0.0f) {
+        const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
+        const float eo = outgoing(wo.z).metal;
+        const float ei = ggx::directionalAlbedo(wi.z, roughness_, 1.0f);
+        const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
+        f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms);
+    }
+    return f;
+}
+
+const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
+    if (outgoing_.cosTheta == cosThetaO) return outgoing_;
+    OutgoingTerms& o = outgoing_;
+    o.cosTheta = cosThetaO;
+    o.dielectric = specularWeight_ * ggx::directionalAlbedo(cosThetaO, roughness_, kDielectricF0);
+    o.metal = ggx::directionalAlbedo(cosThetaO, roughness_, 1.0f);
+    // Expected energy of the two sampled shapes (visible normals vs. cosine).
+    float spec = (1.0f - metallic_) * o.dielectric;
+    float diffuse = (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
+    if (metallic_ > 0.0f) {
+        const glm::vec3 metalSs(ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.r),
+                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.g),
+                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.b));
+        spec += metallic_ * luminance(metalSs);
+        diffuse += metallic_ * luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
+                   std::max(1.0f - metalAvg_, 1e-6f);
+    }
+    const float total = spec + diffuse;
+    if (!(total > 0.0f)) {
+        o.specularProbability = 0.5f;
+    } else if (spec <= 0.0f) {
+        o.specularProbability = 0.0f;  // pure Lambert: every sample from the cosine lobe
+    } else {
+        o.specularProbability = std::clamp(spec / total, 0.02f, 0.98f);
+    }
+    return o;
+}
+
+float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    const float ps = outgoing(wo.z).specularProbability;
+    return ps * ggx::reflectionPdf(wo, wi, alpha_) + (1.0f - ps) * cosineHemispherePdf(wi.z);
+}
+
+BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const {
+    BsdfSample s;
+    if (wo.z <= 0.0f) return s;
+    const float ps = outgoing(wo.z).specularProbability;
+    if (uLobe < ps) {
+        const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha_, u);
+        s.wi = 2.0f * glm::dot(wo, h) * h - wo;
+    } else {
+        s.wi = squareToCosineHemisphere(u);
+    }
+    if (s.wi.z <= 0.0f) return s;
+    s.pdf = ps * ggx::reflectionPdf(wo, s.wi, alpha_) + (1.0f - ps) * cosineHemispherePdf(s.wi.z);
+    if (!(s.pdf > 0.0f)) return s;
+    s.weight = eval(wo, s.wi) * (s.wi.z / s.pdf);
+    s.valid = true;
+    return s;
+}
+
+}  // namespace gabortrace

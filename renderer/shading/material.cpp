@@ -1,0 +1,190 @@
+#include "shading/material.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+#include "geometry/ray_differentials.h"
+
+namespace gabortrace {
+namespace {
+
+glm::vec2 transformUv(const TextureRef& ref, glm::vec2 uv) {
+    const glm::vec3 t = ref.uvTransform * glm::vec3(uv, 1.0f);
+    return {t.x, t.y};
+}
+
+// d(uv)/d(pixel) of uv set `set` at the shading point, from the ray differentials (zero where
+// the integrator has none, which evaluates textures unfiltered).
+glm::mat2 uvJacobianAt(const SurfacePoint& sp, int set) {
+    return sp.uvJacobian[set & 1];
+}
+
+NoiseGeometry noiseGeometry(const SurfacePoint& sp, NoiseCoordinates coordinates) {
+    // The file's front side: the pattern must not change with the side a ray sees.
+    const glm::vec3 n = sp.frontFacing ? sp.shadingNormal : -sp.shadingNormal;
+    NoiseGeometry g;
+    if (coordinates == NoiseCoordinates::World) {
+        g.p = sp.position;
+        g.normal = n;
+        g.tangent = glm::vec3(sp.tangent);
+        g.dpdx = sp.dpdx;
+        g.dpdy = sp.dpdy;
+        return g;
+    }
+    const glm::mat3& w = sp.worldToObject;
+    g.p = sp.objectPosition;
+    g.tangent = w * glm::vec3(sp.tangent);
+    g.dpdx = w * sp.dpdx;
+    g.dpdy = w * sp.dpdy;
+    // Normals map by the inverse transpose: the cross product of two mapped tangents gives it
+    // without inverting w (times det w, whose sign mirroring flips).
+    const glm::vec3 helper = std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    const glm::vec3 t = glm::cross(n, helper), b = glm::cross(n, t);
+    g.normal = glm::cross(w * t, w * b) * (glm::determinant(w) < 0.0f ? -1.0f : 1.0f);
+    return g;
+}
+
+void recordFootprint(float axis, const NoiseTexture& noise, ShadingInputs* footprint) {
+    if (footprint && std::isfinite(axis) && axis > footprint->noiseFootprint) {
+        footprint->noiseFootprint = axis;
+        footprint->noiseFootprintRadii = axis / noise.noise().radius();
+    }
+}
+
+}  // namespace
+
+MaterialSystem::MaterialSystem(const Scene& scene, const TextureStore& textures,
+                               const MaterialOptions& options)
+    : scene_(scene), textures_(textures), options_(options) {}
+
+const Material& MaterialSystem::material(int index) const {
+    if (index < 0 || static_cast<std::size_t>(index) >= scene_.materials.size()) return default_;
+    return scene_.materials[index];
+}
+
+glm::vec3 MaterialSystem::emissiveFactor(int index) const {
+    const Material& m = material(index);
+    return glm::max(m.emissiveFactor * m.emissiveStrength, glm::vec3(0.0f));
+}
+
+bool MaterialSystem::emissive(int index) const {
+    return glm::length(emissiveFactor(index)) > 0.0f;
+}
+
+glm::vec4 MaterialSystem::sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc,
+                                 ShadingInputs* footprint) const {
+    if (ref.noise >= 0) return sampleNoise(ref, sp, uvJacobianAt(sp, ref.texCoord & 1), footprint);
+    if (!ref.present()) return glm::vec4(1.0f);
+    // KHR_texture_transform maps the footprint by its linear part.
+    return textures_.lookup(ref.texture, transformUv(ref, sp.uv[ref.texCoord & 1]), enc,
+                            glm::mat2(ref.uvTransform) * uvJacobianAt(sp, ref.texCoord & 1));
+}
+
+glm::vec4 MaterialSystem::sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
+                                      const glm::mat2& uvJacobian, ShadingInputs* footprint) const {
+    const NoiseTexture& noise = scene_.noises[static_cast<std::size_t>(ref.noise)];
+    const float sigma = options_.filterSigmaPixels;
+    if (isVolumetric(noise.space())) {
+        const NoiseGeometry g = noiseGeometry(sp, noise.definition().coordinates);
+        // In noise units, the tangent-plane Jacobian's major axis (what the filter sees).
+        if (footprint)
+            recordFootprint(footprintMajorAxis(noise.tangentJacobian(g), sigma), noise, footprint);
+        return glm::vec4(noise.evaluate(g, options_.textureFilter, sigma), 1.0f);
+    }
+    if (footprint)
+        recordFootprint(footprintMajorAxis(noise.noiseJacobian(uvJacobian), sigma), noise,
+                        footprint);
+    return glm::vec4(
+        noise.evaluate(sp.uv[ref.texCoord & 1], uvJacobian, options_.textureFilter, sigma), 1.0f);
+}
+
+glm::vec3 MaterialSystem::emission(const SurfacePoint& sp) const {
+    const Material& m = material(sp.material);
+    glm::vec3 e = emissiveFactor(sp.material);
+    if (e == glm::vec3(0.0f)) return e;
+    if (m.emissiveTexture.present())
+        e *= glm::vec3(sample(m.emissiveTexture, sp, ColorEncoding::Srgb));
+    return e;
+}
+
+float MaterialSystem::opacity(const SurfaceGeometry& geometry, std::uint32_t instance,
+                              std::uint32_t primitive, float u, float v) const {
+    const int index = geometry.materialOf(instance);
+    const Material& m = material(index);
+    float a = m.baseColorFactor.a * geometry.colorAt(instance, primitive, u, v).a;
+    if (m.baseColorTexture.present()) {
+        SurfacePoint sp;
+        sp.uv[0] = geometry.uvAt(instance, primitive, 0, u, v);
+        sp.uv[1] = geometry.uvAt(instance, primitive, 1, u, v);
+        a *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb).a;
+    }
+    return std::clamp(a, 0.0f, 1.0f);
+}
+
+ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprint) const {
+    const Material& m = material(sp.material);
+    ShadingInputs s;
+    ShadingInputs* footprint = withFootprint ? &s : nullptr;
+    glm::vec4 base = m.baseColorFactor * sp.color;
+    if (m.baseColorTexture.present() || m.baseColorTexture.noise >= 0)
+        base *= sample(m.baseColorTexture, sp, ColorEncoding::Srgb, footprint);
+    s.baseColor = glm::clamp(glm::vec3(base), glm::vec3(0.0f), glm::vec3(1.0f));
+    s.opacity = std::clamp(base.a, 0.0f, 1.0f);
+    s.metallic = m.metallicFactor;
+    s.roughness = m.roughnessFactor;
+    if (m.metallicRoughnessTexture.present() || m.metallicRoughnessTexture.noise >= 0) {
+        const glm::vec4 mr =
+            sample(m.metallicRoughnessTexture, sp, ColorEncoding::Linear, footprint);
+        s.roughness *= mr.g;
+        s.metallic *= mr.b;
+    }
+    s.metallic = std::clamp(s.metallic, 0.0f, 1.0f);
+    s.roughness = std::clamp(s.roughness, 0.0f, 1.0f);
+    if (options_.diffuseOnly) {
+        s.metallic = 0.0f;
+        s.specularWeight = 0.0f;
+    }
+    s.emission = emission(sp);
+
+    s.normal = sp.shadingNormal;
+    if (m.normalTexture.present()) {
+        // The tangent frame as the file defines it (front side), then flipped with the
+        // surface, so a normal map bumps the same way seen from either side.
+        const float side = sp.frontFacing ? 1.0f : -1.0f;
+        const glm::vec3 n = side * sp.shadingNormal;
+        glm::vec3 t(0.0f);
+        float w = 1.0f;
+        if (sp.tangent != glm::vec4(0.0f)) {
+            t = glm::vec3(sp.tangent);
+            w = sp.tangent.w;
+        } else if (glm::length(sp.dpdu) > 0.0f) {
+            // glTF's v runs down the image while the map's +Y is up: +Y is along -dp/dv.
+            t = sp.dpdu;
+            w = glm::dot(glm::cross(n, t), -sp.dpdv) < 0.0f ? -1.0f : 1.0f;
+        }
+        t -= n * glm::dot(n, t);
+        const float tl = glm::length(t);
+        if (tl > 1e-12f) {
+            t /= tl;
+            const glm::vec3 b = glm::cross(n, t) * w;
+            glm::vec3 tn = glm::vec3(sample(m.normalTexture, sp, ColorEncoding::Linear)) * 2.0f -
+                           glm::vec3(1.0f);
+            tn.x *= m.normalTexture.scale;
+            tn.y *= m.normalTexture.scale;
+            glm::vec3 mapped = tn.x * t + tn.y * b + tn.z * n;
+            const float ml = glm::length(mapped);
+            if (ml > 1e-12f && std::isfinite(ml)) {
+                mapped = side * mapped / ml;
+                // Keep the viewer-side convention of the geometry.
+                if (glm::dot(mapped, sp.geometricNormal) > 0.0f) s.normal = mapped;
+            }
+        }
+    }
+    return s;
+}
+
+}  // namespace gabortrace

@@ -1,0 +1,76 @@
+// Material evaluation at a surface point: the glTF metallic-roughness inputs (factors times
+// textures times vertex colour), opacity for the alpha modes, emission, and the normal
+// after normal mapping. The BSDF (bsdf.h) is built from what this returns. occlusionTexture
+// is not applied: baked ambient occlusion would darken what path tracing already occludes.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat2x2.hpp>
+#include <glm/vec3.hpp>
+
+#include "scene/scene.h"
+#include "geometry/surface.h"
+#include "shading/textures.h"
+
+namespace gabortrace {
+
+struct ShadingInputs {
+    glm::vec3 baseColor{1.0f};
+    float opacity = 1.0f;
+    float metallic = 1.0f, roughness = 1.0f;
+    float specularWeight = 1.0f;  // 0 in diffuse-only (clay) shading
+    glm::vec3 emission{0.0f};
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+    // The pixel footprint seen by the noise textures read here (the "footprint" AOVs): the
+    // largest major axis of sigma_p * J over them, in noise units and in kernel radii r of
+    // that noise. 0 where no noise texture is read.
+    float noiseFootprint = 0.0f;
+    float noiseFootprintRadii = 0.0f;
+};
+
+struct MaterialOptions {
+    // Shade every material as Lambert with its base colour (no specular, no metal): a clay
+    // view for looking at lighting, and the reference case of the direct-light tests.
+    bool diffuseOnly = false;
+    // Gabor noise textures (--texture-filter): filtered by the pixel footprint, or evaluated at
+    // the hit point only. sigma is the pixel filter's, in pixels (the film's Gaussian).
+    TextureFilter textureFilter = TextureFilter::Analytic;
+    float filterSigmaPixels = 0.5f;
+};
+
+class MaterialSystem {
+public:
+    // Both must outlive this object.
+    MaterialSystem(const Scene& scene, const TextureStore& textures,
+                   const MaterialOptions& options = {});
+
+    // `withFootprint` fills ShadingInputs::noiseFootprint*; only the first hit's is recorded (the
+    // footprint AOVs), so deeper path vertices skip its singular value decomposition.
+    ShadingInputs evaluate(const SurfacePoint& sp, bool withFootprint = false) const;
+    glm::vec3 emission(const SurfacePoint& sp) const;
+    // Alpha (factor x texture x vertex colour) at barycentrics, for the intersection filter.
+    float opacity(const SurfaceGeometry& geometry, std::uint32_t instance, std::uint32_t primitive,
+                  float u, float v) const;
+
+    const Material& material(int index) const;  // -1 (or out of range) = glTF default
+    bool emissive(int index) const;
+    // The emitted radiance of a material without its texture (light selection weights).
+    glm::vec3 emissiveFactor(int index) const;
+
+private:
+    // `footprint` (optional) records what a noise texture read sees (ShadingInputs).
+    glm::vec4 sample(const TextureRef& ref, const SurfacePoint& sp, ColorEncoding enc,
+                     ShadingInputs* footprint = nullptr) const;
+    // A noise texel (linear RGB, alpha 1); uvJacobian is d(uv)/d(pixel) of the ref's uv set.
+    glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
+                          const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
+
+    const Scene& scene_;
+    const TextureStore& textures_;
+    MaterialOptions options_;
+    Material default_;
+};
+
+}  // namespace gabortrace
