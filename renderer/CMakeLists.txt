@@ -48,10 +48,11 @@ gabortrace_module(render   USES shading geometry scene texture sampling gabor
 gabortrace_module(output   USES render shading geometry scene texture sampling gabor
                            INCLUDES OpenImageIO OpenColorIO tbb
                            PRIVATE_LIBS OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO TBB::tbb)
+# Its headers speak JSON (manifests, results) and take a TBB arena (the plane's renders).
 gabortrace_module(aliasing USES output render shading geometry scene texture sampling gabor
                            INCLUDES OpenImageIO nlohmann tbb fmt
-                           PRIVATE_LIBS OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
-                                        TBB::tbb fmt::fmt)
+                           PUBLIC_LIBS nlohmann_json::nlohmann_json TBB::tbb
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO fmt::fmt)
 # The command sits on top and may use every module.
 set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}cli|aliasing output render shading geometry scene texture sampling gabor|OpenImageIO nlohmann tbb fmt CLI\n")
 # The noise library is pure: no renderer module, no renderer dependency.

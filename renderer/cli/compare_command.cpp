@@ -6,15 +6,10 @@
 // every output is staged and moved into place at the end, and the ground truth is reused when
 // DIR holds one rendered with the same inputs.
 #include <algorithm>
-#include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <initializer_list>
-#include <iterator>
 #include <memory>
 #include <optional>
 #include <set>
@@ -22,24 +17,27 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
-#include <OpenImageIO/imageio.h>
 #include <fmt/core.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
-#include <nlohmann/json.hpp>
 
+#include "aliasing/compare_image.h"
+#include "aliasing/compare_results.h"
+#include "aliasing/crops.h"
+#include "aliasing/experiment_manifest.h"
+#include "aliasing/experiment_masks.h"
+#include "aliasing/ground_truth_cache.h"
 #include "command_line.h"
 #include "commands.h"
-#include "render/film.h"
+#include "interrupt_scope.h"
+#include "output/atomic_outputs.h"
 #include "output/image_metrics.h"
 #include "output/image_output.h"
+#include "output/render_output.h"
+#include "output_files.h"
+#include "render/film.h"
 #include "render/prepared_scene.h"
 #include "render/render.h"
-#include "output/render_output.h"
-#include "interrupt_scope.h"
-#include "output_files.h"
 #include "report_runner.h"
 #include "scene_setup.h"
 
@@ -47,20 +45,9 @@ namespace gabortrace::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 
 constexpr int kMaxSpp = 1 << 16;
 constexpr int kCompareDefaultHeight = 270;
-constexpr const char* kResultsSchema = "gabortrace-compare-cxx/1";
-constexpr const char* kGroundTruthKey = "gabortrace:compareGroundTruth";
-
-// Footprint masks, in kernel radii r of the noise read at the first hit (the footprint.radii
-// layer: major axis of sigma_p J). A pixel (2 sigma_p) reaches the Nyquist limit when the
-// footprint passes a quarter period: 0.2 r for the library's default F0 = 1.25 a, 0.08 r for
-// the default scene's ground (F0 = 3.1 a). Below 0.05 r the noise is well sampled for both;
-// from 0.2 r on, unfiltered sampling aliases for both (docs/compare-manifest.md).
-constexpr double kSmallBelow = 0.05;
-constexpr double kLargeFrom = 0.2;
 
 struct CompareOptions {
     std::string scene, overlay, out, camera, env;
@@ -75,43 +62,6 @@ struct CompareOptions {
     bool noReport = false, quiet = false;
 };
 
-// FNV-1a, 64 bits: enough to tell whether an input file changed between two runs.
-std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 14695981039346656037ull) {
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
-std::string readFile(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-}
-
-// The scene file and, for a .gltf, the external buffers and images it names: a change to any
-// of them invalidates a stored ground truth.
-std::string contentHash(const fs::path& scene) {
-    const std::string text = readFile(scene);
-    std::uint64_t h = fnv1a(text);
-    const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (!j.is_discarded() && j.is_object()) {
-        for (const char* key : {"buffers", "images"}) {
-            const auto list = j.find(key);
-            if (list == j.end() || !list->is_array()) continue;
-            for (const json& item : *list) {
-                if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string())
-                    continue;
-                const std::string uri = item["uri"].get<std::string>();
-                if (uri.rfind("data:", 0) == 0) continue;
-                h = fnv1a(uri, h);
-                h = fnv1a(readFile(scene.parent_path() / uri), h);
-            }
-        }
-    }
-    return fmt::format("{:016x}", h);
-}
-
 std::vector<int> checkSppList(const std::string& flag, const std::vector<int>& list) {
     if (list.empty()) fail(flag + ": expects at least one sample count");
     std::set<int> seen;
@@ -121,196 +71,6 @@ std::vector<int> checkSppList(const std::string& flag, const std::vector<int>& l
     }
     return {seen.begin(), seen.end()};
 }
-
-// One render of the run, held as linear RGB; the ground truth also keeps the layers the
-// valid mask is made of (alpha, normal, noise footprint), the others the footprint alone.
-struct Image {
-    std::string name, mode;  // mode: ground_truth, unfiltered, filtered
-    int spp = 0;
-    double seconds = 0.0;
-    std::vector<float> rgb;
-    std::vector<float> alpha, normal, radii;  // normal: 3 per pixel; empty unless kept
-    bool reused = false;
-};
-
-// Interleaved channels `names` of a W x H image whose channel list is `all`; empty when one
-// of them is missing.
-std::vector<float> pickChannels(const std::vector<float>& data, const std::vector<std::string>& all,
-                                std::initializer_list<const char*> names) {
-    std::vector<int> index;
-    for (const char* n : names) {
-        const auto it = std::find(all.begin(), all.end(), n);
-        if (it == all.end()) return {};
-        index.push_back(static_cast<int>(it - all.begin()));
-    }
-    const std::size_t stride = all.size(), pixels = data.size() / stride;
-    std::vector<float> out(pixels * index.size());
-    for (std::size_t p = 0; p < pixels; ++p) {
-        for (std::size_t c = 0; c < index.size(); ++c) {
-            out[p * index.size() + c] = data[p * stride + index[c]];
-        }
-    }
-    return out;
-}
-
-void keepLayers(Image& im, const std::vector<float>& data, const std::vector<std::string>& names) {
-    im.rgb = pickChannels(data, names, {"R", "G", "B"});
-    im.radii = pickChannels(data, names, {"footprint.radii"});
-    if (im.mode == "ground_truth") {
-        im.alpha = pickChannels(data, names, {"A"});
-        im.normal = pickChannels(data, names, {"N.X", "N.Y", "N.Z"});
-    }
-}
-
-// A stored ground truth whose recorded key matches, read back; nullopt (and `why`) when there
-// is none, it does not match, or it cannot be read.
-std::optional<Image> storedGroundTruth(const fs::path& dir, const std::string& key, int w, int h,
-                                       std::string& why) {
-    const fs::path exr = dir / "gt.exr", png = dir / "gt.png";
-    if (!fs::is_regular_file(exr) || !fs::is_regular_file(png)) {
-        why = "none in the folder";
-        return std::nullopt;
-    }
-    auto in = OIIO::ImageInput::open(exr.string());
-    if (!in) {
-        why = "gt.exr unreadable";
-        return std::nullopt;
-    }
-    const OIIO::ImageSpec spec = in->spec();
-    if (spec.get_string_attribute(kGroundTruthKey) != key) {
-        why = "its inputs differ";
-        return std::nullopt;
-    }
-    if (spec.width != w || spec.height != h || spec.x != 0 || spec.y != 0) {
-        why = "its size differs";
-        return std::nullopt;
-    }
-    std::vector<float> all(static_cast<std::size_t>(w) * h * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data())) {
-        why = "gt.exr unreadable";
-        return std::nullopt;
-    }
-    Image gt{"gt", "ground_truth", spec.get_int_attribute("gabortrace:spp", 0),
-             spec.get_float_attribute("gabortrace:renderTime", 0.0f)};
-    keepLayers(gt, all, spec.channelnames);
-    if (gt.rgb.empty() || gt.alpha.empty() || gt.normal.empty()) {
-        why = "gt.exr lacks R, G, B, A or N";
-        return std::nullopt;
-    }
-    gt.reused = true;
-    return gt;
-}
-
-// The pixels the metrics count: the inside of noise-textured surfaces. The pixel and its 8
-// neighbours were hit by every ground-truth sample, read a noise texture, and have normals
-// within about 25 degrees of each other; that leaves out the sky and the silhouettes, whose
-// geometric aliasing no texture filter addresses (compare with --integrator albedo and the
-// "hits" figures of results.json, which count every hit pixel).
-std::vector<std::uint8_t> noiseInteriorMask(const Image& gt, int w, int h) {
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 0);
-    const bool haveNoise = !gt.radii.empty();
-    auto full = [&](std::size_t p) {
-        return gt.alpha[p] > 0.999f && (!haveNoise || gt.radii[p] > 0.0f);
-    };
-    auto unit = [&](std::size_t p) {
-        const float* n = &gt.normal[3 * p];
-        const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        return len > 0.0f ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len}
-                          : std::array<float, 3>{0, 0, 0};
-    };
-    for (int y = 1; y + 1 < h; ++y) {
-        for (int x = 1; x + 1 < w; ++x) {
-            const std::size_t p = static_cast<std::size_t>(y) * w + x;
-            if (!full(p)) continue;
-            const auto np = unit(p);
-            bool keep = true;
-            for (int dy = -1; dy <= 1 && keep; ++dy) {
-                for (int dx = -1; dx <= 1 && keep; ++dx) {
-                    const std::size_t q = static_cast<std::size_t>(y + dy) * w + (x + dx);
-                    const auto nq = unit(q);
-                    keep = full(q) && np[0] * nq[0] + np[1] * nq[1] + np[2] * nq[2] > 0.9f;
-                }
-            }
-            mask[p] = keep ? 1 : 0;
-        }
-    }
-    return mask;
-}
-
-void writeMaskExr(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h,
-                  const std::string& meaning) {
-    std::vector<float> values(mask.size());
-    for (std::size_t p = 0; p < mask.size(); ++p)
-        values[p] = mask[p] ? 1.0f : 0.0f;
-    ImageSpecOut spec;
-    spec.width = w;
-    spec.height = h;
-    spec.channels = {"Y"};
-    spec.metadata.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
-    spec.metadata.set("gabortrace:mask", meaning);
-    writeImageAtomic(path, spec, values);
-}
-
-json finiteOrNull(double v) {
-    return std::isfinite(v) ? json(v) : json(nullptr);
-}
-
-// A zoom on the large-footprint pixels for the montage: a quarter of the image in each
-// direction (at least 8 px), placed where it holds the most of the mask.
-std::optional<json> farCrop(const std::vector<std::uint8_t>& mask, int w, int h) {
-    const int cw = std::min(w, std::max(8, w / 4)), ch = std::min(h, std::max(8, h / 4));
-    // Summed-area table: sum[(y)(w + 1) + x] = mask pixels above and left of (x, y).
-    std::vector<long> sum(static_cast<std::size_t>(w + 1) * (h + 1), 0);
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            sum[(y + 1) * (w + 1) + x + 1] = mask[static_cast<std::size_t>(y) * w + x] +
-                                             sum[y * (w + 1) + x + 1] + sum[(y + 1) * (w + 1) + x] -
-                                             sum[y * (w + 1) + x];
-        }
-    }
-    long best = 0;
-    int bx = 0, by = 0;
-    for (int y = 0; y + ch <= h; ++y) {
-        for (int x = 0; x + cw <= w; ++x) {
-            const long n = sum[(y + ch) * (w + 1) + x + cw] - sum[y * (w + 1) + x + cw] -
-                           sum[(y + ch) * (w + 1) + x] + sum[y * (w + 1) + x];
-            if (n > best) best = n, bx = x, by = y;
-        }
-    }
-    if (best < 16) return std::nullopt;
-    return json{{"name", "far field"}, {"x", bx}, {"y", by}, {"w", cw}, {"h", ch}};
-}
-
-class Staging {
-public:
-    explicit Staging(const fs::path& dir)
-        : path_(dir / (".compare-staging-" + std::to_string(::getpid()))) {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-        fs::create_directories(path_);
-    }
-    ~Staging() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    Staging(const Staging&) = delete;
-    Staging& operator=(const Staging&) = delete;
-    fs::path operator/(const std::string& name) const { return path_ / name; }
-    // Moves every staged file into `dir`, manifest.json last: when it is there, so is all it
-    // names.
-    void commit(const fs::path& dir) {
-        std::vector<fs::path> files;
-        for (const auto& e : fs::directory_iterator(path_))
-            files.push_back(e.path());
-        std::stable_partition(files.begin(), files.end(),
-                              [](const fs::path& p) { return p.filename() != "manifest.json"; });
-        for (const fs::path& f : files)
-            fs::rename(f, dir / f.filename());
-    }
-
-private:
-    fs::path path_;
-};
 
 int runCompare(const CompareOptions& o) {
     // --- every flag, before any work ------------------------------------------------------
@@ -369,24 +129,9 @@ int runCompare(const CompareOptions& o) {
             !o.camera.empty()
                 ? o.camera
                 : (setup.camera.name.empty() ? std::string("(default)") : setup.camera.name);
-        const json gtKey = {
-            {"scene", sceneAbs},
-            {"scene_hash", contentHash(scenePath)},
-            {"overlay", overlayAbs},
-            {"overlay_hash",
-             o.overlay.empty() ? "" : fmt::format("{:016x}", fnv1a(readFile(o.overlay)))},
-            {"environment", setup.environmentName},
-            {"environment_hash",
-             fs::is_regular_file(setup.environmentName)
-                 ? fmt::format("{:016x}", fnv1a(readFile(setup.environmentName)))
-                 : ""},
-            {"camera", cameraName},
-            {"resolution", {w, h}},
-            {"gt_spp", o.gtSpp},
-            {"seed", std::to_string(o.seed)},
-            {"integrator", integratorName(integrator)},
-            {"max_depth", o.maxDepth},
-            {"software", GABORTRACE_VERSION}};
+        const nlohmann::json gtKey =
+            groundTruthKey({scenePath, o.overlay, setup.environmentName, cameraName, w, h, o.gtSpp,
+                            o.seed, integratorName(integrator), o.maxDepth});
         const std::string key = gtKey.dump();
 
         std::unique_ptr<PreparedScene> prepared[2];  // [0] unfiltered, [1] filtered
@@ -402,7 +147,7 @@ int runCompare(const CompareOptions& o) {
             return *p;
         };
 
-        Staging staging(dir);
+        StagingFolder staging(dir, ".compare-staging-");
         auto metadata = [&](const std::string& mode, int s, const RenderStats& stats) {
             Metadata md;
             md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
@@ -423,7 +168,7 @@ int runCompare(const CompareOptions& o) {
             md.set("gabortrace:compareMode", mode);
             if (!overlayAbs.empty()) md.set("gabortrace:overlay", overlayAbs);
             md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
-            if (mode == "ground_truth") md.set(kGroundTruthKey, key);
+            if (mode == "ground_truth") md.set(kGroundTruthKeyAttribute, key);
             return md;
         };
         auto renderOne = [&](const std::string& name, const std::string& mode, int s) {
@@ -443,14 +188,14 @@ int runCompare(const CompareOptions& o) {
             if (stats.cancelled) fail("interrupted; nothing written");
             writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, s, stats));
             writePreviewPng(staging / (name + ".png"), film);
-            Image im{name, mode, s, stats.seconds};
+            CompareImage im{name, mode, s, stats.seconds};
             keepLayers(im, film.resolve(), Film::channelNames());
             return im;
         };
 
         // --- the renders ------------------------------------------------------------------
-        std::string why;
-        std::optional<Image> gt = storedGroundTruth(dir, key, w, h, why);
+        StoredGroundTruth stored = readStoredGroundTruth(dir, key, w, h);
+        std::optional<CompareImage>& gt = stored.image;
         if (gt) {
             progress(fmt::format("ground truth {} spp: reused from {} (rendered in {:.1f} s)",
                                  gt->spp, (dir / "gt.exr").string(), gt->seconds),
@@ -458,10 +203,10 @@ int runCompare(const CompareOptions& o) {
         } else {
             gt = renderOne("gt", "ground_truth", o.gtSpp);
             progress(fmt::format("ground truth {} spp ({} {}x{}, not reused: {})", o.gtSpp,
-                                 integratorName(integrator), w, h, why),
+                                 integratorName(integrator), w, h, stored.whyNot),
                      gt->seconds);
         }
-        std::vector<Image> images;
+        std::vector<CompareImage> images;
         for (int s : spp) {
             images.push_back(renderOne(fmt::format("unfiltered_{}spp", s), "unfiltered", s));
             progress(fmt::format("unfiltered {} spp", s), images.back().seconds);
@@ -473,171 +218,92 @@ int runCompare(const CompareOptions& o) {
 
         // --- masks ------------------------------------------------------------------------
         const auto started = std::chrono::steady_clock::now();
-        const std::size_t pixels = static_cast<std::size_t>(w) * h;
-        std::vector<std::uint8_t> hits(pixels);
-        for (std::size_t p = 0; p < pixels; ++p)
-            hits[p] = gt->alpha[p] > 0.5f ? 1 : 0;
-        const std::vector<std::uint8_t> valid = noiseInteriorMask(*gt, w, h);
-        if (std::count(valid.begin(), valid.end(), 1) == 0) {
+        const PixelMask hits = hitMask(*gt);
+        const PixelMask valid = noiseInteriorMask(*gt, w, h);
+        if (countPixels(valid) == 0) {
             fail(scenePath.string() +
                  ": the camera sees no noise-textured surface (give the scene Gabor noise, e.g. "
                  "with --overlay)");
         }
         // Footprints from the render with the fewest samples: its ray differentials are
         // scaled by max(1/8, 1/sqrt(spp)), which is undone so a mask means one pixel's size.
-        const Image* footprintSource = nullptr;
-        for (const Image& im : images) {
-            if (!im.radii.empty() && (!footprintSource || im.spp < footprintSource->spp))
-                footprintSource = &im;
-        }
-        struct Mask {
-            std::string name, meaning;
-            std::vector<std::uint8_t> pixels;
-        };
-        std::vector<Mask> masks;
-        if (footprintSource) {
-            const double unscale = std::min(8.0, std::sqrt(double(footprintSource->spp)));
-            masks = {{"small", fmt::format("noise footprint below {} kernel radii", kSmallBelow),
-                      std::vector<std::uint8_t>(pixels)},
-                     {"medium",
-                      fmt::format("noise footprint {} to {} kernel radii", kSmallBelow, kLargeFrom),
-                      std::vector<std::uint8_t>(pixels)},
-                     {"large", fmt::format("noise footprint {} kernel radii or more", kLargeFrom),
-                      std::vector<std::uint8_t>(pixels)}};
-            for (std::size_t p = 0; p < pixels; ++p) {
-                const double r = footprintSource->radii[p] * unscale;
-                if (!valid[p] || !(r > 0.0)) continue;
-                masks[r < kSmallBelow ? 0 : (r < kLargeFrom ? 1 : 2)].pixels[p] = 1;
-            }
+        std::vector<NamedMask> masks;
+        if (const CompareImage* source = footprintSource(images)) {
+            const double unscale = std::min(8.0, std::sqrt(double(source->spp)));
+            masks = footprintMasks(source->radii, valid, unscale);
         } else if (!o.quiet) {
             fmt::print(stderr,
                        "gabortrace: warning: the film has no footprint.radii layer; no footprint "
                        "masks\n");
         }
-        for (const Mask& m : masks) {
+        for (const NamedMask& m : masks) {
             writeMaskExr(staging / ("mask_" + m.name + ".exr"), m.pixels, w, h, m.meaning);
         }
-        const std::string validMeaning =
-            "inside of noise-textured surfaces: the pixel and its 8 neighbours fully hit, read "
-            "noise, normals within 25 degrees (no sky, no silhouettes)";
-        writeMaskExr(staging / "valid.exr", valid, w, h, validMeaning);
+        writeMaskExr(staging / "valid.exr", valid, w, h, kNoiseInteriorMeaning);
 
-        // --- C++ metrics ------------------------------------------------------------------
-        const ImageView gtView{w, h, 3, gt->rgb};
-        const double peakRaw = maxValue(gtView, valid);
+        // --- C++ metrics, manifest.json, results.json ---------------------------------------
+        const double peakRaw = maxValue(ImageView{w, h, 3, gt->rgb}, valid);
         const double peak = peakRaw > 0.0 ? peakRaw : 1.0;
-        json cxx = json::object(), resultImages = json::array(), manifestImages = json::array();
-        for (const Image& im : images) {
-            const ImageView view{w, h, 3, im.rgb};
-            auto figures = [&](const std::vector<std::uint8_t>& region) {
-                const double e = rmse(view, gtView, region);
-                return json{{"rmse", finiteOrNull(e)},
-                            {"rel_mse", finiteOrNull(relativeMse(view, gtView, region))},
-                            {"psnr", std::isfinite(e) ? json(psnr(e * e, peak)) : json(nullptr)},
-                            {"pixels", std::count(region.begin(), region.end(), 1)}};
-            };
-            json metrics = {{"all", figures(valid)}};
-            for (const Mask& m : masks)
-                metrics[m.name] = figures(m.pixels);
-            metrics["hits"] = figures(hits);  // C++ only: every hit pixel, silhouettes included
-            cxx[im.name] = {{"rmse", metrics["all"]["rmse"]},
-                            {"rel_mse", metrics["all"]["rel_mse"]},
-                            {"psnr", metrics["all"]["psnr"]}};
-            resultImages.push_back({{"name", im.name},
-                                    {"mode", im.mode},
-                                    {"spp", im.spp},
-                                    {"time_s", im.seconds},
-                                    {"exr", im.name + ".exr"},
-                                    {"png", im.name + ".png"},
-                                    {"metrics", metrics}});
-            manifestImages.push_back({{"name", im.name},
-                                      {"mode", im.mode},
-                                      {"spp", im.spp},
-                                      {"exr", im.name + ".exr"},
-                                      {"png", im.name + ".png"},
-                                      {"time_s", im.seconds}});
+        const MachineInfo machine = MachineInfo::current(threads);
+        const ManifestImage groundTruth{"gt", "", gt->spp, gt->seconds, gt->reused};
+        ExperimentManifest manifest{
+            .kind = "scene",
+            .scene = o.overlay.empty() ? sceneAbs : sceneAbs + " + " + overlayAbs,
+            .camera = cameraName,
+            .width = w,
+            .height = h,
+            .seed = o.seed,
+            .pixelFilterSigma = kPixelFilterSigma,
+            .integrator = integratorName(integrator),
+            .maxDepth = o.maxDepth,
+            .commandLine = recordedCommandLine(),
+            .machine = machine,
+            .groundTruth = groundTruth};
+        CompareResults results{.commandLine = recordedCommandLine(),
+                               .scene = sceneAbs,
+                               .overlay = overlayAbs,
+                               .camera = cameraName,
+                               .environment = setup.environmentName,
+                               .width = w,
+                               .height = h,
+                               .seed = o.seed,
+                               .integrator = integratorName(integrator),
+                               .maxDepth = o.maxDepth,
+                               .pixelFilterSigma = kPixelFilterSigma,
+                               .machine = machine,
+                               .groundTruth = groundTruth,
+                               .groundTruthKey = gtKey,
+                               .psnrPeak = peak,
+                               .validPixels = countPixels(valid),
+                               .masks = masks};
+        for (const CompareImage& im : images) {
+            const ManifestImage entry{im.name, im.mode, im.spp, im.seconds, std::nullopt};
+            std::vector<RegionFigures> regions =
+                compareRegionFigures(im, *gt, w, h, valid, masks, hits, peak);
+            manifest.images.push_back(entry);
+            manifest.cxxMetrics.emplace_back(im.name, regions.front().figures);
+            results.images.push_back({entry, std::move(regions)});
         }
-        const json machine = {
-            {"cpu", cpuName()}, {"cores", tbb::info::default_concurrency()}, {"threads", threads}};
-        const json groundTruth = {{"name", "gt"},          {"exr", "gt.exr"},
-                                  {"png", "gt.png"},       {"spp", gt->spp},
-                                  {"time_s", gt->seconds}, {"reused", gt->reused}};
-        json maskList = json::array(), maskInfo = json::array();
-        for (const Mask& m : masks) {
-            maskList.push_back({{"name", m.name}, {"exr", "mask_" + m.name + ".exr"}});
-            maskInfo.push_back({{"name", m.name},
-                                {"exr", "mask_" + m.name + ".exr"},
-                                {"meaning", m.meaning},
-                                {"pixels", std::count(m.pixels.begin(), m.pixels.end(), 1)}});
-        }
-        json manifest = {{"schema", "gabortrace-compare/1"},
-                         {"kind", "scene"},
-                         {"scene", o.overlay.empty() ? sceneAbs : sceneAbs + " + " + overlayAbs},
-                         {"camera", cameraName},
-                         {"resolution", {w, h}},
-                         {"seed", o.seed},
-                         {"pixel_filter_sigma", kPixelFilterSigma},
-                         {"integrator", integratorName(integrator)},
-                         {"max_depth", o.maxDepth},
-                         {"command_line", recordedCommandLine()},
-                         {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
-                         {"machine", machine},
-                         {"ground_truth", groundTruth},
-                         {"images", manifestImages},
-                         {"valid_mask", "valid.exr"},
-                         {"cxx_metrics", cxx}};
-        if (!masks.empty()) {
-            manifest["masks"] = maskList;
-            if (auto crop = farCrop(masks.back().pixels, w, h))
-                manifest["crops"] = json::array({*crop});
-        }
-        const json results = {
-            {"schema", kResultsSchema},
-            {"note",
-             "the C++ figures of gabortrace compare; the Python report (report.py) keeps this "
-             "whole object under the key 'cxx' of the results.json it writes"},
-            {"command_line", recordedCommandLine()},
-            {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
-            {"scene", sceneAbs},
-            {"overlay", overlayAbs},
-            {"camera", cameraName},
-            {"environment", setup.environmentName},
-            {"resolution", {w, h}},
-            {"seed", o.seed},
-            {"integrator", integratorName(integrator)},
-            {"max_depth", o.maxDepth},
-            {"pixel_filter_sigma", kPixelFilterSigma},
-            {"machine", machine},
-            {"ground_truth", groundTruth},
-            {"ground_truth_key", gtKey},
-            {"psnr_peak", peak},
-            {"valid_mask",
-             {{"exr", "valid.exr"},
-              {"meaning", validMeaning},
-              {"pixels", std::count(valid.begin(), valid.end(), 1)}}},
-            {"regions_note",
-             "'all' is the valid mask; small/medium/large are footprint masks within it; 'hits' "
-             "is every pixel most ground-truth samples hit (silhouettes included), C++ only"},
-            {"masks", maskInfo},
-            {"footprint_thresholds_radii", {kSmallBelow, kLargeFrom}},
-            {"images", resultImages}};
-        writeTextAtomic(staging / "results.json", results.dump(2) + "\n");
-        writeTextAtomic(staging / "manifest.json", manifest.dump(2) + "\n");
-        staging.commit(dir);
+        for (const NamedMask& m : masks)
+            manifest.masks.push_back(m.name);
+        if (!masks.empty()) manifest.crop = densestCrop(masks.back().pixels, w, h);
+        writeTextAtomic(staging / "results.json", results.toJson().dump(2) + "\n");
+        writeTextAtomic(staging / "manifest.json", manifest.toJson().dump(2) + "\n");
+        staging.commit(dir, "manifest.json");
         progress("masks, C++ metrics, manifest.json, results.json",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 
         if (!o.quiet) {
             fmt::print(stderr, "compare: RMSE against the ground truth ({} spp{}):\n", gt->spp,
                        gt->reused ? ", reused" : "");
-            for (const json& e : resultImages) {
-                std::string line = fmt::format(
-                    "  {:<20} {:8.2f} s  all {:.5f}", e["name"].get<std::string>(),
-                    e["time_s"].get<double>(), e["metrics"]["all"]["rmse"].get<double>());
-                for (const Mask& m : masks) {
-                    const json& v = e["metrics"][m.name]["rmse"];
-                    line += v.is_null() ? fmt::format("  {} -", m.name)
-                                        : fmt::format("  {} {:.5f}", m.name, v.get<double>());
+            for (const CompareResultImage& e : results.images) {
+                std::string line = fmt::format("  {:<20} {:8.2f} s  all {:.5f}", e.image.name,
+                                               e.image.seconds, e.regions.front().figures.rmse);
+                for (const RegionFigures& r : e.regions) {
+                    if (r.region == "all" || r.region == "hits") continue;
+                    const double v = r.figures.rmse;
+                    line += std::isfinite(v) ? fmt::format("  {} {:.5f}", r.region, v)
+                                             : fmt::format("  {} -", r.region);
                 }
                 fmt::print(stderr, "{}\n", line);
             }

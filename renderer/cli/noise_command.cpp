@@ -25,6 +25,7 @@
 #include "output/image_output.h"
 #include "output/noise_image.h"
 #include "noise_options.h"
+#include "output/atomic_outputs.h"
 #include "output_files.h"
 
 namespace gabortrace::cli {

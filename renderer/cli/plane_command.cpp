@@ -4,12 +4,9 @@
 // 16 spp and filtered 1 spp, their error images, and results.json with RMSE per distance band.
 // Every input is checked, and every output path probed, before any noise is evaluated.
 #include <algorithm>
-#include <array>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -19,19 +16,18 @@
 #include <fmt/core.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "aliasing/plane_camera.h"
+#include "aliasing/plane_experiment.h"
+#include "aliasing/plane_images.h"
+#include "aliasing/plane_render.h"
 #include "command_line.h"
 #include "commands.h"
 #include "gabor/noise.h"
 #include "gabor/statistics.h"
-#include "output/image_metrics.h"
-#include "output/image_output.h"
-#include "output/noise_image.h"
-#include "aliasing/plane_camera.h"
-#include "aliasing/plane_render.h"
 #include "noise_options.h"
+#include "output/atomic_outputs.h"
 #include "output_files.h"
 #include "report_runner.h"
 
@@ -42,10 +38,6 @@ namespace fs = std::filesystem;
 
 constexpr int kMaxThreads = 1024;
 constexpr int kMaxSpp = 4096;
-constexpr double kSigmaPixels = 0.5;  // the Gaussian pixel filter (DESIGN §4)
-constexpr std::array<const char*, 3> kBandNames = {"near", "middle", "far"};
-// Display colour of pixels above the horizon (sRGB-encoded), so the sky never reads as noise.
-constexpr float kSky[3] = {0.62f, 0.74f, 0.88f};
 
 // The default scene: anisotropic stripes running across the view (F close to the depth axis),
 // a low camera looking 8 degrees down. Near the bottom a stripe spans about 15 pixels; toward
@@ -88,314 +80,34 @@ std::string lowerExtension(const fs::path& p) {
     return ext;
 }
 
-std::string viewFlags(const PlaneView& v) {
-    return fmt::format("--height {} --pitch {} --fov {} --scale {} --res {} {}", v.height,
-                       v.pitchDegrees, v.fovDegrees, v.scale, v.width, v.heightPixels);
-}
-
-Metadata planeMetadata(const gabor::GaborParams& p, const PlaneView& v, const std::string& filter,
-                       int spp, double sigma, double seconds) {
-    Metadata m;
-    m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
-    m.set("gabortrace:commandLine", recordedCommandLine());
-    m.set("gabortrace:plane", viewFlags(v));
-    m.set("gabor:parameters", noiseFlagsString(p));
-    m.set("gabortrace:filter", filter);
-    m.set("gabortrace:spp", spp);
-    m.set("gabortrace:pixelFilterSigma", kSigmaPixels);
-    m.set("gabor:analyticVariance", sigma * sigma);
-    m.set("gabortrace:renderSeconds", seconds);
-    m.set("gabortrace:sky", std::string("pixels above the horizon hold 0"));
-    return m;
-}
-
-// Grey display values where the plane is, the sky colour elsewhere: 3 channels.
-std::vector<float> displayPixels(const PlaneImage& img, const std::vector<float>& grey) {
-    std::vector<float> rgb(grey.size() * 3);
-    for (std::size_t p = 0; p < grey.size(); ++p) {
-        for (int c = 0; c < 3; ++c)
-            rgb[3 * p + c] = img.sky[p] ? kSky[c] : grey[p];
-    }
-    return rgb;
-}
-
-std::vector<float> noiseDisplay(const PlaneImage& img, double sigma) {
-    std::vector<float> grey(img.values.size());
-    for (std::size_t p = 0; p < grey.size(); ++p)
-        grey[p] = displayValue(img.values[p], sigma);
-    return displayPixels(img, grey);
-}
-
-// |error| / sigma, black (0) to white (1 sigma or more).
-std::vector<float> errorDisplay(const PlaneImage& img, const std::vector<float>& absError,
-                                double sigma) {
-    std::vector<float> grey(absError.size());
-    for (std::size_t p = 0; p < grey.size(); ++p) {
-        grey[p] = static_cast<float>(std::clamp(absError[p] / sigma, 0.0, 1.0));
-    }
-    return displayPixels(img, grey);
-}
-
-void writeFloatImage(const fs::path& path, const std::vector<float>& values, int w, int h,
-                     Metadata metadata) {
-    ImageSpecOut spec;
-    spec.width = w;
-    spec.height = h;
-    spec.channels = {"Y"};
-    spec.type = PixelType::Float;
-    spec.metadata = std::move(metadata);
-    writeImageAtomic(path, spec, values);
-}
-
-void writeDisplayImage(const fs::path& path, const std::vector<float>& rgb, int w, int h) {
-    ImageSpecOut spec;
-    spec.width = w;
-    spec.height = h;
-    spec.channels = {"R", "G", "B"};
-    spec.type = PixelType::UInt8;
-    spec.metadata.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
-    writeImageAtomic(path, spec, rgb);
-}
-
-// A 0/1 mask as a single-channel EXR (the report counts a pixel where it is > 0.5).
-void writeMask(const fs::path& path, const std::vector<std::uint8_t>& mask, int w, int h) {
-    std::vector<float> values(mask.size());
-    for (std::size_t p = 0; p < mask.size(); ++p)
-        values[p] = mask[p] ? 1.0f : 0.0f;
-    Metadata m;
-    m.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
-    writeFloatImage(path, values, w, h, std::move(m));
-}
-
-struct Rendered {
-    std::string name;
-    PlaneFilter filter;
-    int spp;
-    PlaneImage image;
-    double seconds = 0.0;
-};
-
-Rendered render(tbb::task_arena& arena, const PlaneCamera& camera, const gabor::GaborNoise& noise,
-                std::string name, PlaneFilter filter, int spp) {
-    PlaneRenderSettings s;
-    s.filter = filter;
-    s.samplesPerPixel = spp;
-    s.sigmaPixels = kSigmaPixels;
-    s.sampleSeed = noise.params().seed;
-    Rendered r{std::move(name), filter, spp, {}, 0.0};
-    const auto t0 = std::chrono::steady_clock::now();
-    arena.execute([&] { r.image = renderPlane(camera, noise, s); });
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return r;
-}
-
-const char* filterName(PlaneFilter f) {
-    return f == PlaneFilter::None ? "none" : "analytic";
-}
-
-nlohmann::json finiteOrNull(double v) {
-    return std::isfinite(v) ? nlohmann::json(v) : nullptr;
-}
-
 int runCompare(const PlaneOptions& o, const gabor::GaborParams& params, const PlaneCamera& camera,
                tbb::task_arena& arena, int threads) {
     const fs::path dir(o.compare);
     if (fs::exists(dir) && !fs::is_directory(dir)) {
         fail(fmt::format("--compare {}: exists and is not a folder", o.compare));
     }
-    struct Job {
-        std::string name;
-        PlaneFilter filter;
-        int spp;
-    };
-    const std::vector<Job> jobs = {{"ground_truth", PlaneFilter::None, o.gtSpp},
-                                   {"unfiltered_1spp", PlaneFilter::None, 1},
-                                   {"unfiltered_4spp", PlaneFilter::None, 4},
-                                   {"unfiltered_16spp", PlaneFilter::None, 16},
-                                   {"filtered_1spp", PlaneFilter::Analytic, 1}};
     FolderGuard folders;  // a failed probe removes the folders the earlier ones made
-    for (const Job& j : jobs) {
-        folders.probe("--compare", dir / (j.name + ".exr"));
-        folders.probe("--compare", dir / (j.name + ".png"));
-        if (j.name != "ground_truth") {
-            folders.probe("--compare", dir / ("error_" + j.name + ".exr"));
-            folders.probe("--compare", dir / ("error_" + j.name + ".png"));
-        }
-    }
-    for (const char* mask : {"valid", "mask_near", "mask_middle", "mask_far"}) {
-        folders.probe("--compare", dir / (std::string(mask) + ".exr"));
+    const std::vector<std::string> files = planeExperimentFiles();
+    for (const std::string& name : files) {
+        if (!name.ends_with(".json")) folders.probe("--compare", dir / name);
     }
     // The image probes made the folder and checked it is writable; the JSON files go there too.
-    for (const char* name : {"results.json", "manifest.json"}) {
-        if (fs::is_directory(dir / name)) {
+    for (const std::string& name : files) {
+        if (name.ends_with(".json") && fs::is_directory(dir / name)) {
             fail(fmt::format("--compare {}: {} is a folder", o.compare, (dir / name).string()));
         }
     }
 
-    const gabor::GaborNoise noise(params);
-    const double sigma = std::sqrt(gabor::analyticVariance(params));
-    std::vector<Rendered> images;
-    for (const Job& j : jobs) {
-        images.push_back(render(arena, camera, noise, j.name, j.filter, j.spp));
-    }
-    const Rendered& gt = images.front();
+    const nlohmann::json results = runPlaneExperiment(
+        camera, {params, noiseFlagsString(params), o.gtSpp, threads, recordedCommandLine()}, arena,
+        dir);
     const PlaneView& v = camera.view();
-
-    const std::vector<std::uint8_t> mask = planeMetricMask(camera, kSigmaPixels);
-    const std::vector<double> distance = planeDistances(camera, mask);
-    const Banding bands = quantileBands(distance, static_cast<int>(kBandNames.size()));
-
-    nlohmann::json results;
-    // report.py keeps this file under "cxx" of the results.json it writes (compare-manifest.md).
-    results["schema"] = "gabortrace-compare-cxx/1";
-    results["command"] = recordedCommandLine();
-    results["scene"] = {{"plane", viewFlags(v)},
-                        {"noise", noiseFlagsString(params)},
-                        {"pixelFilterSigma", kSigmaPixels},
-                        {"noiseSigma", sigma},
-                        {"kernelRadius", noise.radius()},
-                        {"horizonRow", camera.horizonRow()},
-                        {"threads", threads}};
-    const auto metricPixels = static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1));
-    results["metricPixels"] = metricPixels;
-    results["metricNote"] =
-        "pixels whose centre is at least 4 sigma_p below the horizon; sky and the horizon's "
-        "margin are left out of every metric";
-    nlohmann::json bandList = nlohmann::json::array();
-    for (std::size_t k = 0; k < kBandNames.size(); ++k) {
-        bandList.push_back({{"name", kBandNames[k]},
-                            {"minDistance", finiteOrNull(bands.edges[k])},
-                            {"maxDistance", finiteOrNull(bands.edges[k + 1])},
-                            {"pixels", std::count(bands.labels.begin(), bands.labels.end(),
-                                                  static_cast<int>(k))}});
-    }
-    results["bands"] = bandList;
-    results["distanceUnit"] = "world units from the camera";
-
-    OutputSet outputs;
-    nlohmann::json list = nlohmann::json::array();
-    const ImageView gtView{v.width, v.heightPixels, 1, gt.image.values};
-    for (const Rendered& r : images) {
-        const std::string filter = filterName(r.filter);
-        outputs.write(dir / (r.name + ".exr"), [&] {
-            writeFloatImage(dir / (r.name + ".exr"), r.image.values, v.width, v.heightPixels,
-                            planeMetadata(params, v, filter, r.spp, sigma, r.seconds));
-        });
-        outputs.write(dir / (r.name + ".png"), [&] {
-            writeDisplayImage(dir / (r.name + ".png"), noiseDisplay(r.image, sigma), v.width,
-                              v.heightPixels);
-        });
-        nlohmann::json entry = {{"name", r.name},         {"filter", filter},
-                                {"spp", r.spp},           {"seconds", r.seconds},
-                                {"exr", r.name + ".exr"}, {"png", r.name + ".png"}};
-        if (&r != &gt) {
-            const ImageView view{v.width, v.heightPixels, 1, r.image.values};
-            const std::vector<float> err = absoluteDifference(view, gtView);
-            outputs.write(dir / ("error_" + r.name + ".exr"), [&] {
-                writeFloatImage(dir / ("error_" + r.name + ".exr"), err, v.width, v.heightPixels,
-                                planeMetadata(params, v, filter, r.spp, sigma, r.seconds));
-            });
-            outputs.write(dir / ("error_" + r.name + ".png"), [&] {
-                writeDisplayImage(dir / ("error_" + r.name + ".png"),
-                                  errorDisplay(r.image, err, sigma), v.width, v.heightPixels);
-            });
-            const double all = rmse(view, gtView, mask);
-            const BandErrors be =
-                bandRmse(view, gtView, bands.labels, static_cast<int>(kBandNames.size()));
-            nlohmann::json rm = {{"all", finiteOrNull(all)}};
-            nlohmann::json rel = {{"all", finiteOrNull(all / sigma)}};
-            for (std::size_t k = 0; k < kBandNames.size(); ++k) {
-                rm[kBandNames[k]] = finiteOrNull(be.rmse[k]);
-                rel[kBandNames[k]] = finiteOrNull(be.rmse[k] / sigma);
-            }
-            entry["rmse"] = rm;
-            entry["rmseOverSigma"] = rel;
-            entry["errorPng"] = "error_" + r.name + ".png";
-        }
-        list.push_back(entry);
-    }
-    results["groundTruth"] = gt.name;
-    results["images"] = list;
-
-    // The masks and manifest of docs/compare-manifest.md, so the experiments report
-    // (experiments/report.py DIR) can add PSNR, SSIM and FLIP to these figures.
-    std::vector<std::uint8_t> bandMask(mask.size());
-    for (std::size_t k = 0; k < kBandNames.size(); ++k) {
-        for (std::size_t p = 0; p < mask.size(); ++p) {
-            bandMask[p] = bands.labels[p] == static_cast<int>(k) ? 1 : 0;
-        }
-        const fs::path path = dir / (std::string("mask_") + kBandNames[k] + ".exr");
-        outputs.write(path, [&] { writeMask(path, bandMask, v.width, v.heightPixels); });
-    }
-    outputs.write(dir / "valid.exr",
-                  [&] { writeMask(dir / "valid.exr", mask, v.width, v.heightPixels); });
-    const double peak = maxValue(gtView, mask);
-    nlohmann::json manifestImages = nlohmann::json::array();
-    nlohmann::json cxx = nlohmann::json::object();
-    for (const Rendered& r : images) {
-        if (&r == &gt) continue;
-        const ImageView view{v.width, v.heightPixels, 1, r.image.values};
-        const char* mode = r.filter == PlaneFilter::None ? "unfiltered" : "filtered";
-        manifestImages.push_back({{"name", r.name},
-                                  {"mode", mode},
-                                  {"spp", r.spp},
-                                  {"exr", r.name + ".exr"},
-                                  {"png", r.name + ".png"},
-                                  {"time_s", r.seconds}});
-        const double e = rmse(view, gtView, mask);
-        cxx[r.name] = {{"rmse", finiteOrNull(e)},
-                       {"rel_mse", finiteOrNull(relativeMse(view, gtView, mask))},
-                       {"psnr", finiteOrNull(psnr(e * e, peak))}};
-    }
-    // A zoom on the far band for the report's montage: the rows just below the horizon margin.
-    int firstRow = 0;
-    while (firstRow < v.heightPixels && !mask[static_cast<std::size_t>(firstRow) * v.width]) {
-        ++firstRow;
-    }
-    const int cropH = std::max(1, std::min((v.heightPixels - firstRow) / 4, v.heightPixels / 6));
-    nlohmann::json manifest = {
-        {"schema", "gabortrace-compare/1"},
-        {"kind", "plane"},
-        {"scene", viewFlags(v) + " " + noiseFlagsString(params)},
-        {"camera", "plane"},
-        {"resolution", {v.width, v.heightPixels}},
-        {"seed", params.seed},
-        {"pixel_filter_sigma", kSigmaPixels},
-        {"command_line", recordedCommandLine()},
-        {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
-        {"machine",
-         {{"cpu", cpuName()}, {"cores", tbb::info::default_concurrency()}, {"threads", threads}}},
-        {"ground_truth",
-         {{"name", gt.name},
-          {"exr", gt.name + ".exr"},
-          {"png", gt.name + ".png"},
-          {"spp", gt.spp},
-          {"time_s", gt.seconds}}},
-        {"images", manifestImages},
-        {"masks",
-         {{{"name", "near"}, {"exr", "mask_near.exr"}},
-          {{"name", "middle"}, {"exr", "mask_middle.exr"}},
-          {{"name", "far"}, {"exr", "mask_far.exr"}}}},
-        {"valid_mask", "valid.exr"},
-        {"cxx_metrics", cxx}};
-    if (firstRow < v.heightPixels) {
-        manifest["crops"] = {{{"name", "far field"},
-                              {"x", v.width / 4},
-                              {"y", firstRow},
-                              {"w", std::max(1, v.width / 2)},
-                              {"h", cropH}}};
-    }
-    outputs.write(dir / "manifest.json",
-                  [&] { writeTextAtomic(dir / "manifest.json", manifest.dump(2) + "\n"); });
-    outputs.write(dir / "results.json",
-                  [&] { writeTextAtomic(dir / "results.json", results.dump(2) + "\n"); });
-
     if (!o.quiet) {
         fmt::print(stderr,
                    "gabortrace plane --compare: {}x{}, ground truth {} spp; RMSE / sigma "
                    "against it (all / near / middle / far):\n",
                    v.width, v.heightPixels, o.gtSpp);
-        for (const nlohmann::json& e : list) {
+        for (const nlohmann::json& e : results["images"]) {
             if (!e.contains("rmseOverSigma")) {
                 fmt::print(stderr, "  {:<18} {:8.3f} s\n", e["name"].get<std::string>(),
                            e["seconds"].get<double>());
@@ -491,17 +203,19 @@ int runPlane(const PlaneOptions& o) {
     // --- The work. ---
     const gabor::GaborNoise noise(params);
     const double sigma = std::sqrt(gabor::analyticVariance(params));
-    const Rendered r = render(arena, camera, noise, "plane", filter, o.spp);
+    const PlaneRendered r = renderPlaneTimed(arena, camera, noise, "plane", filter, o.spp);
     OutputSet outputs;
     if (exr) {
         outputs.write(*exr, [&] {
-            writeFloatImage(*exr, r.image.values, view.width, view.heightPixels,
-                            planeMetadata(params, view, o.filter, o.spp, sigma, r.seconds));
+            writePlaneExr(*exr, r.image.values, view.width, view.heightPixels,
+                          planeMetadata({recordedCommandLine(), planeViewFlags(view),
+                                         noiseFlagsString(params), o.filter, o.spp,
+                                         kPlanePixelFilterSigma, sigma, r.seconds}));
         });
     }
     if (png) {
         outputs.write(*png, [&] {
-            writeDisplayImage(*png, noiseDisplay(r.image, sigma), view.width, view.heightPixels);
+            writePlanePng(*png, noiseDisplay(r.image, sigma), view.width, view.heightPixels);
         });
     }
     if (!o.quiet) {
