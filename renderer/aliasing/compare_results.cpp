@@ -1,5 +1,9 @@
 #include "aliasing/compare_results.h"
 
+#include <utility>
+
+#include "aliasing/crops.h"
+
 namespace gabortrace {
 
 using nlohmann::json;
@@ -14,6 +18,48 @@ std::vector<RegionFigures> compareRegionFigures(const CompareImage& image, const
         regions.push_back({m.name, errorFigures(view, gtView, m.pixels, peak)});
     regions.push_back({"hits", errorFigures(view, gtView, hits, peak)});
     return regions;
+}
+
+CompareResults measureCompare(CompareRun run, const CompareImage& gt,
+                              std::span<const CompareImage> images,
+                              std::span<const std::uint8_t> valid,
+                              std::span<const std::uint8_t> hits, std::vector<NamedMask> masks) {
+    const int w = run.width, h = run.height;
+    const double peakRaw = maxValue(ImageView{w, h, 3, gt.rgb}, valid);
+    CompareResults r{std::move(run),
+                     {gt.name, "", gt.spp, gt.seconds, gt.reused},
+                     peakRaw > 0.0 ? peakRaw : 1.0,
+                     countPixels(valid),
+                     std::move(masks),
+                     {}};
+    for (const CompareImage& im : images) {
+        r.images.push_back({{im.name, im.mode, im.spp, im.seconds, std::nullopt},
+                            compareRegionFigures(im, gt, w, h, valid, r.masks, hits, r.psnrPeak)});
+    }
+    return r;
+}
+
+ExperimentManifest CompareResults::manifest() const {
+    ExperimentManifest m{.kind = "scene",
+                         .scene = run.overlay.empty() ? run.scene : run.scene + " + " + run.overlay,
+                         .camera = run.camera,
+                         .width = run.width,
+                         .height = run.height,
+                         .seed = run.seed,
+                         .pixelFilterSigma = run.pixelFilterSigma,
+                         .integrator = run.integrator,
+                         .maxDepth = run.maxDepth,
+                         .commandLine = run.commandLine,
+                         .machine = run.machine,
+                         .groundTruth = groundTruth};
+    for (const CompareResultImage& im : images) {
+        m.images.push_back(im.image);
+        m.cxxMetrics.emplace_back(im.image.name, im.regions.front().figures);
+    }
+    for (const NamedMask& mask : masks)
+        m.masks.push_back(mask.name);
+    if (!masks.empty()) m.crop = densestCrop(masks.back().pixels, run.width, run.height);
+    return m;
 }
 
 json CompareResults::toJson() const {
@@ -37,20 +83,20 @@ json CompareResults::toJson() const {
             {"note",
              "the C++ figures of gabortrace compare; the Python report (report.py) keeps this "
              "whole object under the key 'cxx' of the results.json it writes"},
-            {"command_line", commandLine},
+            {"command_line", run.commandLine},
             {"software", std::string("gabortrace ") + GABORTRACE_VERSION},
-            {"scene", scene},
-            {"overlay", overlay},
-            {"camera", camera},
-            {"environment", environment},
-            {"resolution", {width, height}},
-            {"seed", seed},
-            {"integrator", integrator},
-            {"max_depth", maxDepth},
-            {"pixel_filter_sigma", pixelFilterSigma},
-            {"machine", machineJson(machine)},
+            {"scene", run.scene},
+            {"overlay", run.overlay},
+            {"camera", run.camera},
+            {"environment", run.environment},
+            {"resolution", {run.width, run.height}},
+            {"seed", run.seed},
+            {"integrator", run.integrator},
+            {"max_depth", run.maxDepth},
+            {"pixel_filter_sigma", run.pixelFilterSigma},
+            {"machine", machineJson(run.machine)},
             {"ground_truth", groundTruthJson(groundTruth)},
-            {"ground_truth_key", groundTruthKey},
+            {"ground_truth_key", run.groundTruthKey},
             {"psnr_peak", psnrPeak},
             {"valid_mask",
              {{"exr", "valid.exr"}, {"meaning", kNoiseInteriorMeaning}, {"pixels", validPixels}}},

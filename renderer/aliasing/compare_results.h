@@ -38,7 +38,8 @@ struct CompareResultImage {
     std::vector<RegionFigures> regions;  // the first is "all"
 };
 
-struct CompareResults {
+// What a run of `compare` is: the fields manifest.json and results.json both record.
+struct CompareRun {
     std::string commandLine;
     std::string scene, overlay;  // absolute; overlay empty when none
     std::string camera, environment;
@@ -48,14 +49,28 @@ struct CompareResults {
     int maxDepth = 0;
     double pixelFilterSigma = 0.5;
     MachineInfo machine;
+    nlohmann::json groundTruthKey;  // groundTruthKey(...)
+};
+
+struct CompareResults {
+    CompareRun run;
     ManifestImage groundTruth;
-    nlohmann::json groundTruthKey;
     double psnrPeak = 1.0;
     std::size_t validPixels = 0;  // valid.exr, meaning kNoiseInteriorMeaning
     std::vector<NamedMask> masks;
     std::vector<CompareResultImage> images;
 
     nlohmann::json toJson() const;
+    // The run's manifest.json: the images with their figures over "all", the masks, and a crop
+    // where the last mask (large footprints) is densest.
+    ExperimentManifest manifest() const;
 };
+
+// Every image against the ground truth over the valid mask, each of `masks` and every hit
+// pixel, with PSNR against the ground truth's brightest valid value (1 when none is above 0).
+CompareResults measureCompare(CompareRun run, const CompareImage& groundTruth,
+                              std::span<const CompareImage> images,
+                              std::span<const std::uint8_t> valid,
+                              std::span<const std::uint8_t> hits, std::vector<NamedMask> masks);
 
 }  // namespace gabortrace

@@ -23,7 +23,6 @@
 
 #include "aliasing/compare_image.h"
 #include "aliasing/compare_results.h"
-#include "aliasing/crops.h"
 #include "aliasing/experiment_manifest.h"
 #include "aliasing/experiment_masks.h"
 #include "aliasing/ground_truth_cache.h"
@@ -31,7 +30,6 @@
 #include "commands.h"
 #include "interrupt_scope.h"
 #include "output/atomic_outputs.h"
-#include "output/image_metrics.h"
 #include "output/image_output.h"
 #include "output/render_output.h"
 #include "output_files.h"
@@ -242,53 +240,13 @@ int runCompare(const CompareOptions& o) {
         writeMaskExr(staging / "valid.exr", valid, w, h, kNoiseInteriorMeaning);
 
         // --- C++ metrics, manifest.json, results.json ---------------------------------------
-        const double peakRaw = maxValue(ImageView{w, h, 3, gt->rgb}, valid);
-        const double peak = peakRaw > 0.0 ? peakRaw : 1.0;
-        const MachineInfo machine = MachineInfo::current(threads);
-        const ManifestImage groundTruth{"gt", "", gt->spp, gt->seconds, gt->reused};
-        ExperimentManifest manifest{
-            .kind = "scene",
-            .scene = o.overlay.empty() ? sceneAbs : sceneAbs + " + " + overlayAbs,
-            .camera = cameraName,
-            .width = w,
-            .height = h,
-            .seed = o.seed,
-            .pixelFilterSigma = kPixelFilterSigma,
-            .integrator = integratorName(integrator),
-            .maxDepth = o.maxDepth,
-            .commandLine = recordedCommandLine(),
-            .machine = machine,
-            .groundTruth = groundTruth};
-        CompareResults results{.commandLine = recordedCommandLine(),
-                               .scene = sceneAbs,
-                               .overlay = overlayAbs,
-                               .camera = cameraName,
-                               .environment = setup.environmentName,
-                               .width = w,
-                               .height = h,
-                               .seed = o.seed,
-                               .integrator = integratorName(integrator),
-                               .maxDepth = o.maxDepth,
-                               .pixelFilterSigma = kPixelFilterSigma,
-                               .machine = machine,
-                               .groundTruth = groundTruth,
-                               .groundTruthKey = gtKey,
-                               .psnrPeak = peak,
-                               .validPixels = countPixels(valid),
-                               .masks = masks};
-        for (const CompareImage& im : images) {
-            const ManifestImage entry{im.name, im.mode, im.spp, im.seconds, std::nullopt};
-            std::vector<RegionFigures> regions =
-                compareRegionFigures(im, *gt, w, h, valid, masks, hits, peak);
-            manifest.images.push_back(entry);
-            manifest.cxxMetrics.emplace_back(im.name, regions.front().figures);
-            results.images.push_back({entry, std::move(regions)});
-        }
-        for (const NamedMask& m : masks)
-            manifest.masks.push_back(m.name);
-        if (!masks.empty()) manifest.crop = densestCrop(masks.back().pixels, w, h);
+        const CompareResults results =
+            measureCompare({recordedCommandLine(), sceneAbs, overlayAbs, cameraName,
+                            setup.environmentName, w, h, o.seed, integratorName(integrator),
+                            o.maxDepth, kPixelFilterSigma, MachineInfo::current(threads), gtKey},
+                           *gt, images, valid, hits, std::move(masks));
         writeTextAtomic(staging / "results.json", results.toJson().dump(2) + "\n");
-        writeTextAtomic(staging / "manifest.json", manifest.toJson().dump(2) + "\n");
+        writeTextAtomic(staging / "manifest.json", results.manifest().toJson().dump(2) + "\n");
         staging.commit(dir, "manifest.json");
         progress("masks, C++ metrics, manifest.json, results.json",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());

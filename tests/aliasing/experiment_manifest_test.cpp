@@ -102,10 +102,14 @@ TEST(CompareResults, RegionsAreAllThenTheMasksThenHits) {
     EXPECT_DOUBLE_EQ(r[2].figures.rmse, 1.0);
     EXPECT_DOUBLE_EQ(r[0].figures.rmse, std::sqrt(0.5));
 
-    CompareResults results;
-    results.masks = masks;
-    results.validPixels = 2;
-    results.images = {{{im.name, im.mode, im.spp, im.seconds, std::nullopt}, r}};
+    CompareRun run;
+    run.width = 2;
+    run.height = 1;
+    run.scene = "/s.gltf";
+    const CompareResults results = measureCompare(run, gt, std::vector<CompareImage>{im},
+                                                  PixelMask{1, 1}, PixelMask{0, 1}, masks);
+    EXPECT_DOUBLE_EQ(results.psnrPeak, 1.0);
+    EXPECT_EQ(results.groundTruth.reused, false);
     const json j = results.toJson();
     EXPECT_EQ(j["schema"], "gabortrace-compare-cxx/1");
     EXPECT_EQ(j["valid_mask"]["pixels"], 2);
@@ -115,6 +119,28 @@ TEST(CompareResults, RegionsAreAllThenTheMasksThenHits) {
     EXPECT_EQ(j["images"][0]["metrics"]["large"]["pixels"], 1);
     EXPECT_EQ(j["images"][0]["metrics"]["all"]["rmse"], std::sqrt(0.5));
     EXPECT_EQ(j["footprint_thresholds_radii"], json::array({0.05, 0.2}));
+
+    const json m = results.manifest().toJson();
+    EXPECT_EQ(m["kind"], "scene");
+    EXPECT_EQ(m["scene"], "/s.gltf");
+    EXPECT_EQ(m["masks"].size(), 2u);
+    EXPECT_EQ(m["cxx_metrics"]["unfiltered_1spp"]["rmse"], std::sqrt(0.5));
+    EXPECT_FALSE(m.contains("crops"));  // the large mask has 1 pixel, too few for a zoom
+}
+
+TEST(CompareResults, PeakIsTheBrightestValidValueAndOneWhenNoneIsAboveZero) {
+    CompareImage gt{"gt", "ground_truth", 4, 1.0}, im{"filtered_1spp", "filtered", 1, 0.1};
+    gt.rgb = {0.25f, 0.5f, 0.0f, 9.0f, 9.0f, 9.0f};
+    im.rgb = gt.rgb;
+    CompareRun run;
+    run.width = 2;
+    run.height = 1;
+    const std::vector<CompareImage> images = {im};
+    EXPECT_DOUBLE_EQ(measureCompare(run, gt, images, PixelMask{1, 0}, PixelMask{1, 1}, {}).psnrPeak,
+                     0.5);
+    gt.rgb = {0.0f, 0.0f, 0.0f, 9.0f, 9.0f, 9.0f};
+    EXPECT_DOUBLE_EQ(measureCompare(run, gt, images, PixelMask{1, 0}, PixelMask{1, 1}, {}).psnrPeak,
+                     1.0);
 }
 
 }  // namespace
