@@ -35,6 +35,7 @@ endfunction()
 add_subdirectory(noise)
 # One folder (and executable) per renderer module, bottom to top. A test links the module it
 # tests; those whose test scenes render (support/render_test_scenes.h) link render too.
+gabortrace_add_module_tests(sampling)
 gabortrace_add_module_tests(scene)
 gabortrace_add_module_tests(geometry LIBS gabortrace_render gabortrace_aliasing)
 gabortrace_add_module_tests(shading LIBS gabortrace_render)

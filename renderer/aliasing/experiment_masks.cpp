@@ -12,8 +12,8 @@
 namespace gabortrace {
 
 const char* const kNoiseInteriorMeaning =
-    "inside of noise-textured surfaces: the pixel and its 8 neighbours fully hit, read noise, "
-    "normals within 25 degrees (no sky, no silhouettes)";
+    "inside of noise-textured surfaces: every pixel within 2 of it fully hit, read noise, "
+    "normals within 25 degrees (no sky, no silhouettes within the pixel filter's reach)";
 
 std::size_t countPixels(std::span<const std::uint8_t> mask) {
     return static_cast<std::size_t>(std::count(mask.begin(), mask.end(), 1));
@@ -45,14 +45,15 @@ PixelMask noiseInteriorMask(const CompareImage& gt, int w, int h) {
         return len > 0.0f ? std::array<float, 3>{n[0] / len, n[1] / len, n[2] / len}
                           : std::array<float, 3>{0, 0, 0};
     };
-    for (int y = 1; y + 1 < h; ++y) {
-        for (int x = 1; x + 1 < w; ++x) {
+    const int r = kNoiseInteriorReach;
+    for (int y = r; y + r < h; ++y) {
+        for (int x = r; x + r < w; ++x) {
             const std::size_t p = static_cast<std::size_t>(y) * w + x;
             if (!full(p)) continue;
             const auto np = unit(p);
             bool keep = true;
-            for (int dy = -1; dy <= 1 && keep; ++dy) {
-                for (int dx = -1; dx <= 1 && keep; ++dx) {
+            for (int dy = -r; dy <= r && keep; ++dy) {
+                for (int dx = -r; dx <= r && keep; ++dx) {
                     const std::size_t q = static_cast<std::size_t>(y + dy) * w + (x + dx);
                     const auto nq = unit(q);
                     // cos 25 degrees is 0.906.
@@ -74,7 +75,7 @@ const CompareImage* footprintSource(std::span<const CompareImage> images) {
 }
 
 std::vector<NamedMask> footprintMasks(std::span<const float> radii,
-                                      std::span<const std::uint8_t> valid, double unscale) {
+                                      std::span<const std::uint8_t> valid) {
     if (radii.size() != valid.size()) {
         throw std::invalid_argument(
             "footprint masks: the footprint layer and the valid mask "
@@ -91,7 +92,7 @@ std::vector<NamedMask> footprintMasks(std::span<const float> radii,
         {"large", fmt::format("noise footprint {} kernel radii or more", kFootprintLargeFrom),
          PixelMask(pixels)}};
     for (std::size_t p = 0; p < pixels; ++p) {
-        const double r = radii[p] * unscale;
+        const double r = radii[p];
         if (!valid[p] || !(r > 0.0)) continue;
         masks[r < kFootprintSmallBelow ? 0 : (r < kFootprintLargeFrom ? 1 : 2)].pixels[p] = 1;
     }

@@ -32,10 +32,15 @@ PixelMask hitMask(const CompareImage& groundTruth);
 // What noiseInteriorMask keeps, as the valid mask's meaning.
 extern const char* const kNoiseInteriorMeaning;
 
-// The pixels the metrics count: the inside of noise-textured surfaces. The pixel and its 8
-// neighbours were hit by every ground-truth sample, read a noise texture (footprint.radii > 0,
-// when the image has that layer), and have normals within about 25 degrees of each other; that
-// leaves out the sky and the silhouettes, whose geometric aliasing no texture filter addresses.
+// How far (pixels) a silhouette reaches into its neighbours: a sample of the Gaussian pixel
+// filter (sigma 0.5 px) lands up to about 3 sigma = 1.5 px from its pixel's centre.
+inline constexpr int kNoiseInteriorReach = 2;
+
+// The pixels the metrics count: the inside of noise-textured surfaces. Every pixel within
+// kNoiseInteriorReach of it (a 5 x 5 block) was hit by every ground-truth sample, read a noise
+// texture (footprint.radii > 0, when the image has that layer), and has a normal within about
+// 25 degrees of its own; that leaves out the sky and the silhouettes, whose geometric aliasing
+// no texture filter addresses (and whose jittered samples reach that far).
 // Throws std::invalid_argument when the ground truth's alpha or normal layer is not w x h.
 PixelMask noiseInteriorMask(const CompareImage& groundTruth, int width, int height);
 
@@ -51,11 +56,11 @@ inline constexpr double kFootprintLargeFrom = 0.2;
 // the masks are read from it.
 const CompareImage* footprintSource(std::span<const CompareImage> images);
 
-// The masks small, medium and large within `valid`, from each pixel's footprint radius times
-// `unscale` (which undoes a render's ray-differential scale, so a class means one pixel's size).
-// Pixels without a footprint are in none.
+// The masks small, medium and large within `valid`, from each pixel's footprint radius (the
+// footprint.radii layer: the whole pixel's, whatever the render's sample count). Pixels without
+// a footprint are in none.
 std::vector<NamedMask> footprintMasks(std::span<const float> radii,
-                                      std::span<const std::uint8_t> valid, double unscale);
+                                      std::span<const std::uint8_t> valid);
 
 // The pixels whose label is `band` (labels as quantileBands gives them).
 PixelMask bandMask(std::span<const int> labels, int band);

@@ -29,6 +29,7 @@ json groundTruthKey(const GroundTruthInputs& in) {
             {"seed", std::to_string(in.seed)},
             {"integrator", in.integrator},
             {"max_depth", in.maxDepth},
+            {"sampler", in.sampler},
             {"software", GABORTRACE_VERSION}};
 }
 

@@ -27,6 +27,7 @@ struct GroundTruthInputs {
     std::uint64_t seed = 0;
     std::string integrator;
     int maxDepth = 0;
+    std::string sampler;  // --sampler
 };
 
 // The key as results.json records it ("ground_truth_key"): absolute paths with content hashes

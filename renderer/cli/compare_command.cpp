@@ -48,7 +48,9 @@ constexpr int kMaxSpp = 1 << 16;
 constexpr int kCompareDefaultHeight = 270;
 
 struct CompareOptions {
-    std::string scene, overlay, out, camera, env;
+    std::string scene, overlay, out, camera;
+    EnvironmentFlags env;
+    std::string sampler = "sobol";
     std::string integrator = "path";
     int gtSpp = 1024;
     std::vector<int> spp{1, 4, 16, 64};
@@ -83,6 +85,7 @@ int runCompare(const CompareOptions& o) {
     checkResolutionFlag(o.res);
     checkThreadsFlag(o.threads);
     checkMaxDepthFlag(o.maxDepth);
+    const SamplerKind sampler = checkSamplerFlag(o.sampler);
     IntegratorKind integrator = IntegratorKind::Path;
     if (o.integrator == "albedo") {
         integrator = IntegratorKind::Albedo;
@@ -94,7 +97,7 @@ int runCompare(const CompareOptions& o) {
         fail("--overlay " + o.overlay + ": no such file");
     const fs::path scenePath = resolveScenePath(o.scene);
     std::string environmentName = "none";
-    std::optional<Environment> environment = loadEnvironmentFlag(o.env, environmentName);
+    std::optional<Environment> environment = loadEnvironmentFlags(o.env, environmentName);
 
     std::optional<tbb::global_control> threadLimit;
     if (o.threads > 0) {
@@ -127,9 +130,9 @@ int runCompare(const CompareOptions& o) {
             !o.camera.empty()
                 ? o.camera
                 : (setup.camera.name.empty() ? std::string("(default)") : setup.camera.name);
-        const nlohmann::json gtKey =
-            groundTruthKey({scenePath, o.overlay, setup.environmentName, cameraName, w, h, o.gtSpp,
-                            o.seed, integratorName(integrator), o.maxDepth});
+        const nlohmann::json gtKey = groundTruthKey(
+            {scenePath, o.overlay, setup.environmentName, cameraName, w, h, o.gtSpp, o.seed,
+             integratorName(integrator), o.maxDepth, std::string(toString(sampler))});
         const std::string key = gtKey.dump();
 
         std::unique_ptr<PreparedScene> prepared[2];  // [0] unfiltered, [1] filtered
@@ -146,13 +149,14 @@ int runCompare(const CompareOptions& o) {
         };
 
         StagingFolder staging(dir, ".compare-staging-");
-        auto metadata = [&](const std::string& mode, int s, const RenderStats& stats) {
+        auto metadata = [&](const std::string& mode, const RenderSettings& rs,
+                            const RenderStats& stats) {
             Metadata md;
             md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
             md.set("gabortrace:version", GABORTRACE_VERSION);
             md.set("gabortrace:commandLine", recordedCommandLine());
             md.set("gabortrace:scene", sceneAbs);
-            md.set("gabortrace:spp", s);
+            md.set("gabortrace:spp", rs.spp);
             md.set("gabortrace:seed", std::to_string(o.seed));
             md.set("gabortrace:resolution", fmt::format("{}x{}", w, h));
             md.set("gabortrace:renderTime", stats.seconds);
@@ -161,7 +165,8 @@ int runCompare(const CompareOptions& o) {
             md.set("gabortrace:maxDepth", o.maxDepth);
             md.set("gabortrace:camera", cameraName);
             md.set("gabortrace:environment", setup.environmentName);
-            md.set("gabortrace:pixelFilter", "gaussian sigma 0.5 px");
+            md.set("gabortrace:pixelFilter", describePixelFilter(rs));
+            md.set("gabortrace:sampler", std::string(toString(sampler)));
             md.set("gabortrace:textureFilter", mode == "filtered" ? "analytic" : "none");
             md.set("gabortrace:compareMode", mode);
             if (!overlayAbs.empty()) md.set("gabortrace:overlay", overlayAbs);
@@ -179,12 +184,13 @@ int runCompare(const CompareOptions& o) {
             rs.maxDepth = o.maxDepth;
             rs.integrator = integrator;
             rs.threads = o.threads;
-            rs.splitPixelFilter = mode == "filtered";
+            rs.sampler = sampler;
+            rs.footprint = mode == "filtered" ? FootprintMode::PixelCentre : FootprintMode::Scaled;
             RenderStats stats;
             const Film film = renderImage(scene(mode == "filtered").context(), rs, nullptr,
                                           InterruptScope::flag(), &stats);
             if (stats.cancelled) fail("interrupted; nothing written");
-            writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, s, stats));
+            writeRenderExr(staging / (name + ".exr"), film, false, metadata(mode, rs, stats));
             writePreviewPng(staging / (name + ".png"), film);
             CompareImage im{name, mode, s, stats.seconds};
             keepLayers(im, film.resolve(), Film::channelNames());
@@ -223,12 +229,11 @@ int runCompare(const CompareOptions& o) {
                  ": the camera sees no noise-textured surface (give the scene Gabor noise, e.g. "
                  "with --overlay)");
         }
-        // Footprints from the render with the fewest samples: its ray differentials are
-        // scaled by max(1/8, 1/sqrt(spp)), which is undone so a mask means one pixel's size.
+        // Footprints from the render with the fewest samples (the layer holds the whole
+        // pixel's footprint at any spp).
         std::vector<NamedMask> masks;
         if (const CompareImage* source = footprintSource(images)) {
-            const double unscale = std::min(8.0, std::sqrt(double(source->spp)));
-            masks = footprintMasks(source->radii, valid, unscale);
+            masks = footprintMasks(source->radii, valid);
         } else if (!o.quiet) {
             fmt::print(stderr,
                        "gabortrace: warning: the film has no footprint.radii layer; no footprint "
@@ -323,7 +328,8 @@ Runner registerCompareCommand(CLI::App& app) {
                     "path (beauty) | albedo (the texture alone, no lighting noise)")
         ->capture_default_str();
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
-    sub->add_option("--env", o->env, "lat-long environment image (.exr, .hdr)");
+    addEnvironmentOptions(*sub, o->env);
+    addSamplerOption(*sub, o->sampler);
     sub->add_flag("--no-report", o->noReport, "write the renders and C++ metrics only");
     sub->add_flag("-q,--quiet", o->quiet, "no progress lines on stderr");
     return [o] { return runCompare(*o); };

@@ -22,13 +22,13 @@
 #include "command_line.h"
 #include "commands.h"
 #include "geometry/camera.h"
+#include "interrupt_scope.h"
+#include "output/render_output.h"
+#include "output_files.h"
 #include "render/prepared_scene.h"
 #include "render/progress.h"
 #include "render/render.h"
-#include "output/render_output.h"
 #include "scene/resources.h"
-#include "interrupt_scope.h"
-#include "output_files.h"
 #include "scene_setup.h"
 
 namespace gabortrace::cli {
@@ -49,9 +49,11 @@ struct RenderOptions {
     std::vector<int> crop;
     int maxDepth = 8;
     std::string integrator = "path";
-    std::string env;
+    EnvironmentFlags env;
     std::string overlay;
     std::string textureFilter = "analytic";
+    std::string sampler = "sobol";
+    std::string footprint;  // empty: centre with the analytic filter, scaled without
     bool half = false, quiet = false;
 };
 
@@ -59,6 +61,19 @@ std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
+}
+
+FootprintMode footprintMode(const RenderOptions& o, TextureFilter filter) {
+    if (o.footprint.empty())
+        return filter == TextureFilter::Analytic ? FootprintMode::PixelCentre
+                                                 : FootprintMode::Scaled;
+    const std::optional<FootprintMode> mode = parseFootprintMode(o.footprint);
+    if (!mode) fail("--texture-footprint " + o.footprint + ": expected centre, scaled or split");
+    if (*mode == FootprintMode::PixelCentre && filter != TextureFilter::Analytic)
+        fail(
+            "--texture-footprint centre: needs --texture-filter analytic (point-sampled noise "
+            "stays at each sample's hit)");
+    return *mode;
 }
 
 void checkCrop(const std::vector<int>& c, int width, int height) {
@@ -107,6 +122,8 @@ int runRender(const RenderOptions& o) {
     } catch (const std::invalid_argument& e) {
         fail(std::string("--integrator: ") + e.what());
     }
+    checkSamplerFlag(o.sampler);
+    if (parseTextureFilter(o.textureFilter)) footprintMode(o, *parseTextureFilter(o.textureFilter));
     if (!parseTextureFilter(o.textureFilter))
         fail("--texture-filter " + o.textureFilter + ": expected none or analytic");
     if (!o.overlay.empty() && !fs::is_regular_file(o.overlay))
@@ -128,7 +145,7 @@ int runRender(const RenderOptions& o) {
 
     // The environment: --env, else the file's hint, else (decided later) the default sky.
     std::string environmentName = "none";
-    std::optional<Environment> environment = loadEnvironmentFlag(o.env, environmentName);
+    std::optional<Environment> environment = loadEnvironmentFlags(o.env, environmentName);
     // Probing the outputs creates missing folders; any failure before the images are
     // written removes the ones made here, so a failed run leaves nothing behind.
     FolderGuard folders;
@@ -177,9 +194,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     settings.maxDepth = o.maxDepth;
     settings.integrator = integrator;
     settings.threads = o.threads;
-    // Filtered noise textures carry part of the pixel filter; the jitter carries the rest.
-    settings.splitPixelFilter =
-        materialOptions.textureFilter == TextureFilter::Analytic && !scene.noises.empty();
+    settings.sampler = checkSamplerFlag(o.sampler);
+    settings.footprint = footprintMode(o, materialOptions.textureFilter);
 
     ProgressBar bar(!o.quiet);
     RenderStats stats;
@@ -209,12 +225,9 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:maxDepth", o.maxDepth);
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
-    md.set("gabortrace:pixelFilter",
-           settings.splitPixelFilter
-               ? fmt::format("gaussian sigma 0.5 px (sample jitter sigma {:.3f} px, the rest in "
-                             "the noise textures' analytic footprint)",
-                             kPixelFilterSigma * jitterScale(settings))
-               : std::string("gaussian sigma 0.5 px"));
+    md.set("gabortrace:pixelFilter", describePixelFilter(settings));
+    md.set("gabortrace:sampler", std::string(toString(settings.sampler)));
+    md.set("gabortrace:textureFootprint", std::string(toString(settings.footprint)));
     md.set("gabortrace:layers",
            "R,G,B: beauty (linear Rec.709); A: fraction of samples whose camera ray hit a surface; "
            "albedo: first-hit base colour; N: first-hit shading normal (world); Z: depth of first "
@@ -269,11 +282,15 @@ Runner registerRenderCommand(CLI::App& app) {
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
     sub->add_option("--integrator", o->integrator, "path | albedo | normal | depth")
         ->capture_default_str();
-    sub->add_option("--env", o->env, "lat-long environment image (.exr, .hdr)");
+    addEnvironmentOptions(*sub, o->env);
+    addSamplerOption(*sub, o->sampler);
     sub->add_option("--overlay", o->overlay,
                     "JSON putting Gabor noise on the scene's materials (docs/gltf-extension.md)");
     sub->add_option("--texture-filter", o->textureFilter, "noise textures: none | analytic")
         ->capture_default_str();
+    sub->add_option("--texture-footprint", o->footprint,
+                    "how textures share the pixel filter with the jitter (experiments): centre "
+                    "(default with analytic) | scaled (default with none) | split");
     sub->add_flag("--half", o->half, "half-float EXR layers (sampleCount stays float)");
     sub->add_flag("-q,--quiet", o->quiet, "no progress bar or summary on stderr");
     return [o] { return runRender(*o); };

@@ -58,16 +58,50 @@ fs::path resolveScenePath(const std::string& scene) {
     return path;
 }
 
-std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name) {
-    if (env.empty()) return std::nullopt;
-    if (!fs::is_regular_file(env)) fail("--env " + env + ": no such file");
+void addEnvironmentOptions(CLI::App& sub, EnvironmentFlags& flags) {
+    sub.add_option("--env", flags.file, "lat-long environment image (.exr, .hdr)");
+    sub.add_option("--env-constant", flags.constant,
+                   "a constant environment of linear radiance R G B instead (e.g. 1 1 1)")
+        ->expected(3)
+        ->type_name("R G B");
+}
+
+std::optional<Environment> loadEnvironmentFlags(const EnvironmentFlags& flags, std::string& name) {
+    if (!flags.constant.empty()) {
+        if (!flags.file.empty()) fail("--env-constant: give either --env or --env-constant");
+        const std::vector<float>& c = flags.constant;
+        for (float v : c) {
+            if (!std::isfinite(v) || v < 0.0f || v > 1e6f) {
+                fail(
+                    fmt::format("--env-constant {} {} {}: each value must be finite and lie in "
+                                "[0, 1e6]",
+                                c[0], c[1], c[2]));
+            }
+        }
+        name = fmt::format("constant {} {} {}", c[0], c[1], c[2]);
+        return Environment::uniform({c[0], c[1], c[2]});
+    }
+    if (flags.file.empty()) return std::nullopt;
+    if (!fs::is_regular_file(flags.file)) fail("--env " + flags.file + ": no such file");
     try {
-        std::optional<Environment> e = Environment::fromFile(env);
-        name = env;
+        std::optional<Environment> e = Environment::fromFile(flags.file);
+        name = flags.file;
         return e;
     } catch (const std::exception& e) {
         fail(std::string("--env: ") + e.what());
     }
+}
+
+void addSamplerOption(CLI::App& sub, std::string& sampler) {
+    sub.add_option("--sampler", sampler,
+                   "sobol (Owen-scrambled Sobol', stratified) | independent (hashed)")
+        ->capture_default_str();
+}
+
+SamplerKind checkSamplerFlag(const std::string& sampler) {
+    const std::optional<SamplerKind> kind = parseSamplerKind(sampler);
+    if (!kind) fail("--sampler " + sampler + ": expected sobol or independent");
+    return *kind;
 }
 
 // Anything unreadable here is ignored: the loader has already vetted the file.

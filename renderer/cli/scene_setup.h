@@ -8,8 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "geometry/camera.h"
 #include "render/environment.h"
+#include "sampling/sampler.h"
 #include "scene/scene.h"
 
 namespace gabortrace::cli {
@@ -29,8 +32,19 @@ void checkMaxDepthFlag(int maxDepth);
 // The scene file: `scene`, or scenes/default.gltf when empty. Throws when it does not exist.
 std::filesystem::path resolveScenePath(const std::string& scene);
 
-// --env, read now (before the slow part); `name` receives what the EXR header records.
-std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name);
+// The environment flags of render and compare: a lat-long image, or a constant radiance.
+struct EnvironmentFlags {
+    std::string file;             // --env FILE
+    std::vector<float> constant;  // --env-constant R G B
+};
+void addEnvironmentOptions(CLI::App& sub, EnvironmentFlags& flags);
+// The environment they name, read now (before the slow part), or none; `name` receives what
+// the EXR header records. Throws one line naming the flag when a value is unusable.
+std::optional<Environment> loadEnvironmentFlags(const EnvironmentFlags& flags, std::string& name);
+
+// --sampler sobol|independent (render and compare).
+void addSamplerOption(CLI::App& sub, std::string& sampler);
+SamplerKind checkSamplerFlag(const std::string& sampler);
 
 // The lat-long image a file names in its top-level extras
 // ({"extras": {"gabortrace": {"environment": "sky.hdr"}}}), relative to the file.

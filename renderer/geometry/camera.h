@@ -19,6 +19,11 @@ struct CameraRay {
     float tMin = 0.0f;                       // the near plane along this ray
     // Change of origin and direction per pixel in x and y (ray_differentials.h).
     glm::vec3 dOdx{0.0f}, dOdy{0.0f}, dDdx{0.0f}, dDdy{0.0f};
+    // The film position's offset from its pixel's centre, in pixels (the pixel filter's
+    // jitter), and the ray through that centre, set by the render loop when texture lookups
+    // are moved back to the pixel centre (FootprintMode::PixelCentre).
+    glm::vec2 pixelOffset{0.0f};
+    glm::vec3 centreOrigin{0.0f}, centreDirection{0.0f};
 };
 
 class RenderCamera {

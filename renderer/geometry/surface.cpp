@@ -136,6 +136,12 @@ void applyDifferentials(const TextureContext& context, SurfacePoint& sp) {
     sp.dpdy = context.dpdy;
 }
 
+void moveTextureLookups(SurfacePoint& sp, glm::vec2 pixels) {
+    for (int set = 0; set < 2; ++set)
+        sp.uv[set] += sp.uvJacobian[set] * pixels;
+    sp.textureShift += sp.dpdx * pixels.x + sp.dpdy * pixels.y;
+}
+
 glm::vec3 offsetRayOrigin(const glm::vec3& p, const glm::vec3& geometricNormal,
                           const glm::vec3& direction) {
     const float scale = std::max({1.0f, std::abs(p.x), std::abs(p.y), std::abs(p.z)});

@@ -39,6 +39,9 @@ struct SurfacePoint {
     // (the inverse of the instance's 3x3): noise in object coordinates sticks to the object.
     glm::vec3 objectPosition{0.0f};
     glm::mat3 worldToObject{1.0f};
+    // World offset from `position` to the point the 3D-space textures read (moveTextureLookups);
+    // zero = the hit itself.
+    glm::vec3 textureShift{0.0f};
     bool frontFacing = true;  // the ray hit the side the file's normals point to
     int material = -1;
     std::uint32_t instance = 0, primitive = 0;
@@ -72,6 +75,11 @@ private:
 // Copies what texture lookups need from the ray differentials at sp (uv Jacobians, dp/dx,
 // dp/dy) into sp.
 void applyDifferentials(const TextureContext& context, SurfacePoint& sp);
+
+// Moves what texture lookups read by `pixels` along the screen, to first order through the
+// differentials already in sp: uv sets by uvJacobian * pixels, the 3D point by
+// [dp/dx dp/dy] * pixels (textureShift). The geometry (position, normals) stays at the hit.
+void moveTextureLookups(SurfacePoint& sp, glm::vec2 pixels);
 
 // The origin of a ray leaving `p` toward `direction`, pushed off the surface along the
 // geometric normal by an amount that grows with the coordinates (float spacing).

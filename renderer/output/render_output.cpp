@@ -2,6 +2,7 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <vector>
@@ -11,6 +12,10 @@
 namespace OCIO = OCIO_NAMESPACE;
 
 namespace gabortrace {
+
+namespace {
+constexpr float kHalfMax = 65504.0f;
+}
 
 void writeRenderExr(const std::filesystem::path& path, const Film& film, bool half,
                     const Metadata& metadata) {
@@ -32,7 +37,17 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
     }
     spec.metadata = metadata;
     spec.metadata.set("oiio:ColorSpace", "lin_rec709");
-    writeImageAtomic(path, spec, film.resolve());
+    std::vector<float> pixels = film.resolve();
+    if (half) {
+        // Half tops out at 65504: a larger value (the footprint of a pixel at a grazing
+        // horizon) is saturated rather than written as infinity.
+        const std::size_t nc = spec.channels.size();
+        for (std::size_t i = 0; i < pixels.size(); ++i) {
+            if (spec.channelTypes[i % nc] == PixelType::Half)
+                pixels[i] = std::clamp(pixels[i], -kHalfMax, kHalfMax);
+        }
+    }
+    writeImageAtomic(path, spec, pixels);
 }
 
 std::filesystem::path defaultOcioConfigPath() {

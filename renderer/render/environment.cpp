@@ -19,6 +19,16 @@ Environment::Environment(std::vector<float> rgb, int width, int height)
     for (float& v : rgb_) {
         if (!std::isfinite(v) || v < 0.0f) v = 0.0f;
     }
+    float lo[3] = {rgb_[0], rgb_[1], rgb_[2]}, hi[3] = {rgb_[0], rgb_[1], rgb_[2]};
+    for (std::size_t i = 0; i < rgb_.size(); i += 3) {
+        for (int c = 0; c < 3; ++c) {
+            lo[c] = std::min(lo[c], rgb_[i + c]);
+            hi[c] = std::max(hi[c], rgb_[i + c]);
+        }
+    }
+    constant_ = true;
+    for (int c = 0; c < 3; ++c)
+        constant_ = constant_ && hi[c] - lo[c] <= 1e-3f * std::max({hi[0], hi[1], hi[2]});
     std::vector<float> lum(static_cast<std::size_t>(width) * height);
     double sum = 0.0, solidAngle = 0.0;
     for (int y = 0; y < height; ++y) {
@@ -161,11 +171,13 @@ glm::vec3 Environment::eval(const glm::vec3& direction, float* pdf) const {
 
 glm::vec3 Environment::sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const {
     float pdfUv = 0.0f;
-    const glm::vec2 uv = distribution_.sample(u, &pdfUv);
-    const float sinTheta = std::sin(kPi * uv.y);
-    *pdf = sinTheta > 0.0f ? pdfUv / (2.0f * kPi * kPi * sinTheta) : 0.0f;
-    if (radiance) *radiance = lookup(uv);
-    return uvToDirection(uv);
+    const glm::vec3 d = uvToDirection(distribution_.sample(u, &pdfUv));
+    // Density and radiance of the direction as pdf() and eval() see it: a sample on a texel's
+    // edge (stratified numbers land on such binary fractions) can round into the neighbour,
+    // and MIS needs both densities to agree.
+    const glm::vec3 le = eval(d, pdf);
+    if (radiance) *radiance = le;
+    return d;
 }
 
 float Environment::pdf(const glm::vec3& direction) const {

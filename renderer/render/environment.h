@@ -37,6 +37,10 @@ public:
 
     // Mean radiance luminance over the sphere (for light selection).
     float averageLuminance() const { return averageLuminance_; }
+    // Every pixel within 0.1% of the same colour: light sampling could only add variance to
+    // BSDF sampling (which then integrates it exactly per direction), so LightSet leaves such
+    // an environment to the BSDF alone, as Cycles does with a constant world.
+    bool constant() const { return constant_; }
     int width() const { return width_; }
     int height() const { return height_; }
 
@@ -51,6 +55,7 @@ private:
     int width_, height_;
     Distribution2D distribution_;
     float averageLuminance_ = 0.0f;
+    bool constant_ = false;
 };
 
 }  // namespace gabortrace

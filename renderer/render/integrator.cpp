@@ -7,9 +7,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "shading/bsdf.h"
 #include "geometry/ray_differentials.h"
 #include "sampling/sampling.h"
+#include "shading/bsdf.h"
 
 namespace gabortrace {
 
@@ -39,9 +39,9 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 // Fixed offsets of each vertex's random numbers (PixelSampler::kDimensionsPerVertex apart):
-// 0 the ray's alpha key, 1-3 light choice and position, 4 the shadow ray's alpha key, 8-10
-// BSDF lobe and direction, 11 Russian roulette.
-constexpr std::uint32_t kLightDimension = 1;
+// 0 the ray's alpha key, 2-3 light choice and position (one pair), 4 the shadow ray's alpha
+// key, 8-9 BSDF lobe and direction (one pair), 11 Russian roulette.
+constexpr std::uint32_t kLightDimension = 2;
 constexpr std::uint32_t kBsdfDimension = 8;
 constexpr std::uint32_t kRouletteDimension = 11;
 
@@ -71,6 +71,52 @@ TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferenti
     return tc;
 }
 
+// With FootprintMode::PixelCentre, moves the first hit's texture lookups to where the ray
+// through the pixel centre meets the hit's tangent plane, with that ray's own footprint (J,
+// dp/dx, dp/dy): exact on a planar triangle, where uv is affine in the point but projective in
+// the film position, and where the footprint itself changes across the pixel toward a grazing
+// horizon. Where the centre ray misses the plane (or meets it beyond the pixel filter's reach)
+// the first-order move, -pixelOffset through the hit's own differentials, stands in.
+void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, SurfacePoint& sp) {
+    const glm::vec3& n = sp.geometricNormal;
+    const float dn = glm::dot(ray.centreDirection, n);
+    const float t = std::abs(dn) > 1e-7f ? glm::dot(sp.position - ray.centreOrigin, n) / dn : -1.0f;
+    if (t > 0.0f && std::isfinite(t)) {
+        SurfacePoint centre = sp;
+        centre.position = ray.centreOrigin + t * ray.centreDirection;
+        const RayDifferential rd{
+            ray.centreOrigin, ray.centreDirection, ray.dOdx, ray.dOdy, ray.dDdx, ray.dDdy};
+        const TextureContext tc = textureContext(ctx.scene, centre, rd);
+        // s = a dp/dx + b dp/dy by least squares (s lies in their plane).
+        const glm::vec3 s = centre.position - sp.position;
+        const float xx = glm::dot(tc.dpdx, tc.dpdx), xy = glm::dot(tc.dpdx, tc.dpdy),
+                    yy = glm::dot(tc.dpdy, tc.dpdy);
+        const float det = xx * yy - xy * xy;
+        if (tc.hasDifferentials && det > 1e-12f * xx * yy) {
+            const float sx = glm::dot(s, tc.dpdx), sy = glm::dot(s, tc.dpdy);
+            const glm::vec2 offset((yy * sx - xy * sy) / det, (xx * sy - xy * sx) / det);
+            if (glm::dot(offset, offset) < 16.0f) {
+                applyDifferentials(tc, sp);
+                moveTextureLookups(sp, offset);
+                return;
+            }
+        }
+    }
+    moveTextureLookups(sp, -ray.pixelOffset);
+}
+
+// Texture lookups at the pixel centre (FootprintMode::PixelCentre) where the path's
+// differentials are exact: the camera ray's hit, and mirror reflections of it (to first order).
+void centreTextureLookups(const RenderContext& ctx, const CameraRay& ray, bool exact, int depth,
+                          SurfacePoint& sp) {
+    if (!ctx.centreTextureLookups || !exact) return;
+    if (depth == 0) {
+        centreFirstHitLookups(ctx, ray, sp);
+    } else {
+        moveTextureLookups(sp, -ray.pixelOffset);
+    }
+}
+
 // The first-hit layers every integrator fills (albedo, normal, depth, uv, footprint).
 void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, const ShadingInputs& sh,
                     SampleResult& r) {
@@ -79,8 +125,9 @@ void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, const Shad
     r.normal = sh.normal;
     r.depth = ctx.camera.viewDepth(sp.position);
     r.uv = sp.uv[0];
-    r.footprint = sh.noiseFootprint;
-    r.footprintRadii = sh.noiseFootprintRadii;
+    // The whole pixel's footprint, whatever the scale the lookups used.
+    r.footprint = sh.noiseFootprint / ctx.differentialScale;
+    r.footprintRadii = sh.noiseFootprintRadii / ctx.differentialScale;
 }
 
 SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const CameraRay& ray,
@@ -91,7 +138,8 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     r.rays = 1;
     if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
     SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
-    attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
+    const TextureContext tc = attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
+    centreTextureLookups(ctx, ray, tc.hasDifferentials, 0, sp);
     const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/true);
     recordFirstHit(ctx, sp, sh, r);
     switch (kind) {
@@ -131,6 +179,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
     RayDifferential rd = cameraDifferential(ctx, cameraRay);
     const float cameraSpread = glm::length(rd.dDdy);
     bool haveDifferentials = true;
+    // The differentials are the camera ray's, transferred exactly (mirror bounces only).
+    bool exactDifferentials = true;
 
     for (int depth = 0;; ++depth) {
         sampler.startVertex(depth);
@@ -156,6 +206,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         SurfacePoint sp = ctx.geometry.at(hit, dir);
         TextureContext tc;
         if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
+        centreTextureLookups(ctx, cameraRay, exactDifferentials && tc.hasDifferentials, depth, sp);
         const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
         if (depth == 0) recordFirstHit(ctx, sp, sh, r);
         if (sh.emission != glm::vec3(0.0f)) {
@@ -181,9 +232,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         // Next-event estimation: one light, one shadow ray.
         if (!ctx.lights.empty()) {
             sampler.setDimension(vertexBase + kLightDimension);
-            const float uSelect = sampler.next1D();
-            const glm::vec2 uLight = sampler.next2D();
-            const LightSample ls = ctx.lights.sample(sp.position, uSelect, uLight);
+            const LightSample ls = ctx.lights.sample(sp.position, sampler.next2D());
             if (ls.valid && ls.pdf > 0.0f && maxComponent(ls.radiance) > 0.0f &&
                 glm::dot(ls.direction, ng) > 0.0f) {
                 const glm::vec3 wi = frame.toLocal(ls.direction);
@@ -205,9 +254,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             }
         }
         sampler.setDimension(vertexBase + kBsdfDimension);
-        const float uLobe = sampler.next1D();
-        const glm::vec2 uBsdf = sampler.next2D();
-        const BsdfSample bs = bsdf.sample(wo, uLobe, uBsdf);
+        const BsdfSample bs = bsdf.sample(wo, sampler.next2D());
         if (!bs.valid) break;
         const glm::vec3 wiWorld = frame.toWorld(bs.wi);
         if (glm::dot(wiWorld, ng) <= 0.0f) break;  // would pass through the geometry
@@ -226,6 +273,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                 rd = reflectDifferential(rd, tc);
             } else {
                 rd = roughBounceDifferential(tc, origin, wiWorld, cameraSpread, sh.roughness);
+                exactDifferentials = false;
             }
             rd.origin = origin;
             rd.direction = wiWorld;

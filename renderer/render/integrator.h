@@ -12,10 +12,10 @@
 
 #include "geometry/camera.h"
 #include "geometry/embree_scene.h"
-#include "render/lights.h"
-#include "shading/material.h"
-#include "sampling/sampler.h"
 #include "geometry/surface.h"
+#include "render/lights.h"
+#include "sampling/sampler.h"
+#include "shading/material.h"
 
 namespace gabortrace {
 
@@ -32,8 +32,13 @@ struct RenderContext {
     const MaterialSystem& materials;
     const LightSet& lights;
     const RenderCamera& camera;
-    // Scale of the camera rays' differentials: max(1/8, 1/sqrt(spp)), set by renderImage.
+    // Scale of the camera rays' differentials (1, or max(1/8, 1/sqrt(spp))), set by renderImage
+    // from its FootprintMode.
     float differentialScale = 1.0f;
+    // Texture lookups moved back to the pixel centre (FootprintMode::PixelCentre) wherever the
+    // path's differentials are exact: the camera ray's hit and mirror reflections of it.
+    bool centreTextureLookups = false;
+    SamplerKind sampler = SamplerKind::Sobol;
 };
 
 struct SampleResult {
@@ -43,8 +48,9 @@ struct SampleResult {
     glm::vec3 normal{0.0f};    // first-hit shading normal (world)
     float depth = 0.0f;        // first-hit depth along the view axis
     glm::vec2 uv{0.0f};        // first-hit TEXCOORD_0
-    // First-hit pixel footprint of the noise textures read (ShadingInputs::noiseFootprint):
-    // in noise units and in kernel radii; 0 where no noise is read.
+    // First-hit pixel footprint of the noise textures read (ShadingInputs::noiseFootprint) for
+    // the whole pixel, whatever the differentials' scale: in noise units and in kernel radii;
+    // 0 where no noise is read.
     float footprint = 0.0f;
     float footprintRadii = 0.0f;
     std::uint64_t rays = 0;  // rays traced, shadow rays included

@@ -97,7 +97,8 @@ LightSet::LightSet(const Scene& scene, const SurfaceGeometry& geometry,
         }
     }
 
-    if (environment_) {
+    // A constant environment is left to BSDF sampling (Environment::constant).
+    if (environment_ && !environment_->constant()) {
         environmentEntry_ = static_cast<std::int64_t>(entries_.size());
         entries_.push_back({Entry::Kind::Environment, 0, 0, 0.0f});
         power.push_back(std::max(4.0f * kPi * disk * environment_->averageLuminance(), 1e-6f));
@@ -116,11 +117,11 @@ LightSet::LightSet(const Scene& scene, const SurfaceGeometry& geometry,
     }
 }
 
-LightSample LightSet::sample(const glm::vec3& p, float uSelect, glm::vec2 u) const {
+LightSample LightSet::sample(const glm::vec3& p, glm::vec2 u) const {
     LightSample s;
     if (entries_.empty()) return s;
     float pSelect = 0.0f;
-    const Entry& e = entries_[selection_.sampleDiscrete(uSelect, &pSelect)];
+    const Entry& e = entries_[selection_.sampleDiscrete(u.x, &pSelect, &u.x)];
     switch (e.kind) {
         case Entry::Kind::Punctual:
             s = samplePunctual(scene_.lights[e.index], p);

@@ -11,11 +11,11 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "sampling/distribution.h"
-#include "render/environment.h"
-#include "shading/material.h"
-#include "scene/scene.h"
 #include "geometry/surface.h"
+#include "render/environment.h"
+#include "sampling/distribution.h"
+#include "scene/scene.h"
+#include "shading/material.h"
 
 namespace gabortrace {
 
@@ -38,7 +38,9 @@ public:
     bool empty() const { return entries_.empty(); }
     std::size_t size() const { return entries_.size(); }
 
-    LightSample sample(const glm::vec3& p, float uSelect, glm::vec2 u) const;
+    // One light chosen by u.x (which is then rescaled within the chosen light's share of
+    // [0, 1), so the pair stays stratified) and a point or direction on it from the pair.
+    LightSample sample(const glm::vec3& p, glm::vec2 u) const;
 
     // Density with which sample() would have produced direction `direction` from `p` toward
     // the emissive triangle hit at `hitPoint`, or toward the environment.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -30,13 +31,19 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
         for (int x = x0; x < x1; ++x, ++n) {
             PixelSampler& sampler = block.samplers[n];
             sampler = PixelSampler(static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y),
-                                   static_cast<std::uint32_t>(sampleIndex), seed);
+                                   static_cast<std::uint32_t>(sampleIndex), seed, ctx.sampler);
             sampler.setDimension(PixelSampler::kFilmDimension);
             const glm::vec2 offset =
                 squareToGaussian(sampler.next2D()) * (kPixelFilterSigma * jitterScale);
             block.x[n] = x;
             block.y[n] = y;
             block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});
+            block.rays[n].pixelOffset = offset;
+            if (ctx.centreTextureLookups) {
+                const CameraRay centre = ctx.camera.generateRay({x + 0.5f, y + 0.5f});
+                block.rays[n].centreOrigin = centre.origin;
+                block.rays[n].centreDirection = centre.direction;
+            }
             // The alpha key the path integrator draws for its camera ray (vertex 0).
             PixelSampler probe = sampler;
             probe.startVertex(0);
@@ -55,17 +62,61 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
     }
 }
 
+std::string_view toString(FootprintMode mode) {
+    switch (mode) {
+        case FootprintMode::PixelCentre:
+            return "centre";
+        case FootprintMode::Scaled:
+            return "scaled";
+        case FootprintMode::Split:
+            return "split";
+    }
+    return "centre";
+}
+
+std::optional<FootprintMode> parseFootprintMode(std::string_view name) {
+    if (name == "centre") return FootprintMode::PixelCentre;
+    if (name == "scaled") return FootprintMode::Scaled;
+    if (name == "split") return FootprintMode::Split;
+    return std::nullopt;
+}
+
 float jitterScale(const RenderSettings& settings) {
-    if (!settings.splitPixelFilter) return 1.0f;
+    if (settings.footprint != FootprintMode::Split) return 1.0f;
     const float s = differentialScaleForSamples(settings.spp);
     return std::sqrt(std::max(0.0f, 1.0f - s * s));
+}
+
+std::string describePixelFilter(const RenderSettings& settings) {
+    switch (settings.footprint) {
+        case FootprintMode::PixelCentre:
+            return "gaussian sigma 0.5 px (samples jittered by it; filtered textures read with "
+                   "the whole pixel footprint at the pixel centre)";
+        case FootprintMode::Scaled:
+            return "gaussian sigma 0.5 px";
+        case FootprintMode::Split: {
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "gaussian sigma 0.5 px (sample jitter sigma %.3f px, the rest in the "
+                          "textures' analytic footprint)",
+                          kPixelFilterSigma * jitterScale(settings));
+            return text;
+        }
+    }
+    return "gaussian sigma 0.5 px";
 }
 
 Film renderImage(const RenderContext& context, const RenderSettings& settings,
                  const ProgressCallback& progress, const std::atomic<bool>* cancel,
                  RenderStats* stats) {
     RenderContext ctx = context;
-    ctx.differentialScale = differentialScaleForSamples(settings.spp);
+    // At the pixel centre the textures integrate the whole pixel filter themselves; point-
+    // sampled (unfiltered) noise must stay at each sample's own hit instead.
+    const bool centre = settings.footprint == FootprintMode::PixelCentre &&
+                        ctx.materials.options().textureFilter == TextureFilter::Analytic;
+    ctx.differentialScale = centre ? 1.0f : differentialScaleForSamples(settings.spp);
+    ctx.centreTextureLookups = centre;
+    ctx.sampler = settings.sampler;
     const float jitter = jitterScale(settings);
     if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 ||
         settings.tileSize <= 0) {

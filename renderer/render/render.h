@@ -8,11 +8,32 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
 
 #include "render/film.h"
 #include "render/integrator.h"
 
 namespace gabortrace {
+
+// How texture lookups and the samples' jitter share the pixel filter (a Gaussian of sigma_p).
+enum class FootprintMode {
+    // Every sample jitters by the full filter and reads its textures with the full pixel
+    // footprint, moved back to the pixel centre to first order (uv - J delta, p - dp/dxy delta,
+    // delta the sample's offset from the centre). On a smooth surface every sample then reads
+    // the same, exactly pixel-filtered value, at any spp; silhouettes and lighting still get
+    // the jittered samples they need.
+    PixelCentre,
+    // Each sample reads its own hit, with the differentials scaled by s = max(1/8, 1/sqrt(spp))
+    // (unfiltered noise; the footprint still picks image textures' MIP levels).
+    Scaled,
+    // The former split, kept for experiments: jitter sigma_p sqrt(1 - s^2) and footprint
+    // s sigma_p, so that the two add up to the pixel filter in variance.
+    Split,
+};
+std::string_view toString(FootprintMode mode);
+std::optional<FootprintMode> parseFootprintMode(std::string_view name);
 
 struct RenderSettings {
     int width = 0, height = 0;  // full image
@@ -23,14 +44,10 @@ struct RenderSettings {
     IntegratorKind integrator = IntegratorKind::Path;
     int threads = 0;  // 0 = TBB's default (all cores)
     int tileSize = 16;
-    // Analytically filtered textures already integrate a Gaussian of sigma s * sigma_p around
-    // each sample (s = differentialScaleForSamples(spp), ray_differentials.h). With this set,
-    // the samples' own jitter is narrowed to sigma_p sqrt(1 - s^2), so jitter and footprint
-    // together make exactly the pixel filter (Gaussians add in variance) and the filtered
-    // texture estimates the same pixel value as supersampling: at 1 spp the sample goes
-    // through the pixel centre (DESIGN 4). Silhouettes and lighting see the narrower jitter,
-    // which only matters at a few samples per pixel.
-    bool splitPixelFilter = false;
+    SamplerKind sampler = SamplerKind::Sobol;
+    // How analytically filtered textures and the samples' jitter share the pixel filter
+    // (docs/sampling.md): by default every sample reads its textures at the pixel centre.
+    FootprintMode footprint = FootprintMode::PixelCentre;
 };
 
 struct RenderProgress {
@@ -66,8 +83,11 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
                        std::uint64_t seed, PrimaryBlock& block, float jitterScale = 1.0f);
 
 // The factor renderImage applies to the Gaussian filter offsets: sqrt(1 - s^2) with
-// splitPixelFilter, s = differentialScaleForSamples(spp); 1 without.
+// FootprintMode::Split, s = differentialScaleForSamples(spp); 1 otherwise.
 float jitterScale(const RenderSettings& settings);
+
+// What the EXR header records of the pixel filter and how the samples share it.
+std::string describePixelFilter(const RenderSettings& settings);
 
 Film renderImage(const RenderContext& ctx, const RenderSettings& settings,
                  const ProgressCallback& progress = nullptr,

@@ -225,6 +225,15 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
     return o;
 }
 
+BsdfSample GltfBsdf::sample(const glm::vec3& wo, glm::vec2 u) const {
+    if (wo.z <= 0.0f) return {};
+    const float ps = outgoing(wo.z).specularProbability;
+    const bool specular = u.x < ps;
+    u.x = specular ? u.x / ps : (u.x - ps) / (1.0f - ps);
+    u.x = std::min(u.x, 0x1.fffffep-1f);  // rounding must not reach 1
+    return sample(wo, specular ? 0.0f : 1.0f, u);
+}
+
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     const float ps = outgoing(wo.z).specularProbability;

@@ -50,6 +50,10 @@ public:
     glm::vec3 eval(const glm::vec3& wo, const glm::vec3& wi) const;  // f, without the cosine
     float pdf(const glm::vec3& wo, const glm::vec3& wi) const;
     BsdfSample sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const;
+    // The same from one 2D sample: u.x picks the lobe and is rescaled to the chosen lobe's
+    // share of [0, 1), so the pair's stratification serves the lobe choice and the direction
+    // together (a separate 1D lobe number leaves their joint distribution unstratified).
+    BsdfSample sample(const glm::vec3& wo, glm::vec2 u) const;
 
     const glm::vec3& baseColor() const { return baseColor_; }
     float roughness() const { return roughness_; }

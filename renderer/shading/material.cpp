@@ -28,7 +28,7 @@ NoiseGeometry noiseGeometry(const SurfacePoint& sp, NoiseCoordinates coordinates
     const glm::vec3 n = sp.frontFacing ? sp.shadingNormal : -sp.shadingNormal;
     NoiseGeometry g;
     if (coordinates == NoiseCoordinates::World) {
-        g.p = sp.position;
+        g.p = sp.position + sp.textureShift;
         g.normal = n;
         g.tangent = glm::vec3(sp.tangent);
         g.dpdx = sp.dpdx;
@@ -36,7 +36,7 @@ NoiseGeometry noiseGeometry(const SurfacePoint& sp, NoiseCoordinates coordinates
         return g;
     }
     const glm::mat3& w = sp.worldToObject;
-    g.p = sp.objectPosition;
+    g.p = sp.objectPosition + w * sp.textureShift;
     g.tangent = w * glm::vec3(sp.tangent);
     g.dpdx = w * sp.dpdx;
     g.dpdy = w * sp.dpdy;

@@ -10,8 +10,8 @@
 #include <glm/mat2x2.hpp>
 #include <glm/vec3.hpp>
 
-#include "scene/scene.h"
 #include "geometry/surface.h"
+#include "scene/scene.h"
 #include "shading/textures.h"
 
 namespace gabortrace {
@@ -55,6 +55,7 @@ public:
                   float u, float v) const;
 
     const Material& material(int index) const;  // -1 (or out of range) = glTF default
+    const MaterialOptions& options() const { return options_; }
     bool emissive(int index) const;
     // The emitted radiance of a material without its texture (light selection weights).
     glm::vec3 emissiveFactor(int index) const;

@@ -1,6 +1,6 @@
 // The experiments' masks on synthetic films: the noise interior leaves out borders, partial
-// hits, pixels without noise and creases; footprint classes split at their thresholds after the
-// ray-differential scale is undone; band masks; and the mask EXR as the report reads it.
+// hits, pixels without noise and creases within the pixel filter's reach; footprint classes
+// split at their thresholds; band masks; and the mask EXR as the report reads it.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -16,7 +16,8 @@
 namespace gabortrace {
 namespace {
 
-constexpr int kW = 8, kH = 6;
+constexpr int kW = 12, kH = 10;
+constexpr int kR = kNoiseInteriorReach;
 
 std::size_t at(int x, int y) {
     return static_cast<std::size_t>(y) * kW + x;
@@ -34,31 +35,33 @@ CompareImage flatGroundTruth() {
 }
 
 TEST(ExperimentMasks, NoiseInteriorIsTheInsideOfFullyHitNoiseSurfaces) {
+    ASSERT_EQ(kR, 2);
     CompareImage gt = flatGroundTruth();
     PixelMask mask = noiseInteriorMask(gt, kW, kH);
     for (int y = 0; y < kH; ++y) {
         for (int x = 0; x < kW; ++x) {
-            const bool border = x == 0 || y == 0 || x == kW - 1 || y == kH - 1;
+            const bool border = x < kR || y < kR || x >= kW - kR || y >= kH - kR;
             EXPECT_EQ(mask[at(x, y)], border ? 0 : 1) << x << "," << y;
         }
     }
-    EXPECT_EQ(countPixels(mask), static_cast<std::size_t>((kW - 2) * (kH - 2)));
+    EXPECT_EQ(countPixels(mask), static_cast<std::size_t>((kW - 2 * kR) * (kH - 2 * kR)));
 
-    gt.alpha[at(2, 2)] = 0.99f;  // a partial hit: it and its 8 neighbours go
+    gt.alpha[at(5, 5)] = 0.99f;  // a partial hit: it and every pixel within 2 of it go
     mask = noiseInteriorMask(gt, kW, kH);
-    for (int y = 1; y <= 3; ++y) {
-        for (int x = 1; x <= 3; ++x)
+    for (int y = 3; y <= 7; ++y) {
+        for (int x = 3; x <= 7; ++x)
             EXPECT_EQ(mask[at(x, y)], 0) << x << "," << y;
     }
-    EXPECT_EQ(mask[at(4, 2)], 1);
-    EXPECT_EQ(hitMask(gt)[at(2, 2)], 1);  // most samples hit it all the same
+    EXPECT_EQ(mask[at(8, 5)], 1);
+    EXPECT_EQ(mask[at(5, 2)], 1);
+    EXPECT_EQ(hitMask(gt)[at(5, 5)], 1);  // most samples hit it all the same
 
     gt = flatGroundTruth();
-    gt.radii[at(5, 3)] = 0.0f;  // no noise read there
-    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(4, 3)], 0);
-    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(3, 3)], 1);
+    gt.radii[at(7, 4)] = 0.0f;  // no noise read there
+    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(5, 4)], 0);
+    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(4, 4)], 1);
     gt.radii.clear();  // no footprint layer: every hit counts as noise
-    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(4, 3)], 1);
+    EXPECT_EQ(noiseInteriorMask(gt, kW, kH)[at(5, 4)], 1);
 
     gt = flatGroundTruth();
     // A crease: the right half tilted by 30 degrees (cos 30 = 0.87 < 0.9), 20 degrees is kept.
@@ -67,16 +70,18 @@ TEST(ExperimentMasks, NoiseInteriorIsTheInsideOfFullyHitNoiseSurfaces) {
         const float s = std::sin(degrees * 3.14159265f / 180.0f);
         const float c = std::cos(degrees * 3.14159265f / 180.0f);
         for (int y = 0; y < kH; ++y) {
-            for (int x = 4; x < kW; ++x) {
+            for (int x = 6; x < kW; ++x) {
                 gt.normal[3 * at(x, y)] = s;
                 gt.normal[3 * at(x, y) + 2] = c;
             }
         }
         mask = noiseInteriorMask(gt, kW, kH);
-        EXPECT_EQ(mask[at(3, 2)], pass == 0 ? 0 : 1);
-        EXPECT_EQ(mask[at(4, 2)], pass == 0 ? 0 : 1);
-        EXPECT_EQ(mask[at(2, 2)], 1);
-        EXPECT_EQ(mask[at(5, 2)], 1);
+        EXPECT_EQ(mask[at(4, 4)], pass == 0 ? 0 : 1);
+        EXPECT_EQ(mask[at(5, 4)], pass == 0 ? 0 : 1);
+        EXPECT_EQ(mask[at(6, 4)], pass == 0 ? 0 : 1);
+        EXPECT_EQ(mask[at(7, 4)], pass == 0 ? 0 : 1);
+        EXPECT_EQ(mask[at(3, 4)], 1);
+        EXPECT_EQ(mask[at(8, 4)], 1);
     }
 }
 
@@ -87,11 +92,10 @@ TEST(ExperimentMasks, NoiseInteriorRefusesLayersOfAnotherSize) {
 }
 
 TEST(ExperimentMasks, FootprintClassesSplitAtTheirThresholdsWithinTheValidMask) {
-    const std::vector<float> radii = {0.0f, 0.01f, 0.024f, 0.026f, 0.099f, 0.1f, 0.5f, 0.5f};
+    const std::vector<float> radii = {0.0f, 0.02f, 0.048f, 0.052f, 0.198f, 0.2f, 1.0f, 1.0f};
     PixelMask valid(radii.size(), 1);
     valid[7] = 0;
-    // unscale 2: the radii stand for 0, 0.02, 0.048, 0.052, 0.198, 0.2, 1.0.
-    const std::vector<NamedMask> masks = footprintMasks(radii, valid, 2.0);
+    const std::vector<NamedMask> masks = footprintMasks(radii, valid);
     ASSERT_EQ(masks.size(), 3u);
     EXPECT_EQ(masks[0].name, "small");
     EXPECT_EQ(masks[1].name, "medium");
@@ -100,7 +104,7 @@ TEST(ExperimentMasks, FootprintClassesSplitAtTheirThresholdsWithinTheValidMask) 
     EXPECT_EQ(masks[1].pixels, (PixelMask{0, 0, 0, 1, 1, 0, 0, 0}));
     EXPECT_EQ(masks[2].pixels, (PixelMask{0, 0, 0, 0, 0, 1, 1, 0}));
     EXPECT_EQ(masks[1].meaning, "noise footprint 0.05 to 0.2 kernel radii");
-    EXPECT_THROW(footprintMasks(radii, PixelMask(3, 1), 1.0), std::invalid_argument);
+    EXPECT_THROW(footprintMasks(radii, PixelMask(3, 1)), std::invalid_argument);
 }
 
 TEST(ExperimentMasks, FootprintsComeFromTheImageWithFewestSamples) {

@@ -39,7 +39,17 @@ void storeGroundTruth(const std::filesystem::path& dir, const std::string& key,
 }
 
 GroundTruthInputs inputs(const std::filesystem::path& dir) {
-    return {dir / "scene.gltf", dir / "overlay.json", "none", "cam", 64, 48, 256, 7, "albedo", 8};
+    return {dir / "scene.gltf",
+            dir / "overlay.json",
+            "none",
+            "cam",
+            64,
+            48,
+            256,
+            7,
+            "albedo",
+            8,
+            "sobol"};
 }
 
 TEST(GroundTruthCache, KeyFollowsEveryInput) {
@@ -62,6 +72,9 @@ TEST(GroundTruthCache, KeyFollowsEveryInput) {
 
     GroundTruthInputs other = inputs(dir);
     other.spp = 512;
+    EXPECT_NE(groundTruthKey(other), key);
+    other = inputs(dir);
+    other.sampler = "independent";
     EXPECT_NE(groundTruthKey(other), key);
     other = inputs(dir);
     other.overlay.clear();

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "geometry/camera.h"
-#include "scene/gltf_loader.h"
 #include "render_test_scenes.h"
+#include "scene/gltf_loader.h"
 
 namespace gabortrace {
 namespace {
@@ -35,9 +35,9 @@ Scene defaultGround() {
 }
 
 testing::TestRender renderGround(const Scene& scene, TextureFilter filter, int spp,
-                                 bool split = false) {
+                                 FootprintMode footprint = FootprintMode::PixelCentre) {
     RenderSettings s;
-    s.splitPixelFilter = split;
+    s.footprint = footprint;
     s.width = kWidth;
     s.height = kHeight;
     s.spp = spp;
@@ -82,9 +82,10 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     const testing::TestRender filtered1 = renderGround(scene, TextureFilter::Analytic, 1);
     const testing::TestRender unfiltered1 = renderGround(scene, TextureFilter::None, 1);
     const testing::TestRender unfiltered16 = renderGround(scene, TextureFilter::None, 16);
-    // The one filtered sample through the pixel centre (RenderSettings::splitPixelFilter at
-    // 1 spp): the footprint alone then stands for the pixel filter, as DESIGN section 4 has it.
-    const testing::TestRender centred1 = renderGround(scene, TextureFilter::Analytic, 1, true);
+    // The one filtered sample through the pixel centre (FootprintMode::Split at 1 spp: no
+    // jitter): the footprint alone then stands for the pixel filter, as DESIGN section 4 has it.
+    const testing::TestRender centred1 =
+        renderGround(scene, TextureFilter::Analytic, 1, FootprintMode::Split);
     const double F0 = scene.noises[0].definition().params.F0;
     // All of the ground, and the part toward the horizon where the pixel filter's sigma spans
     // at least half a stripe period (two pixel-filter sigmas, one pixel, a whole period: the
@@ -124,6 +125,55 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     EXPECT_LT(farCentred1, 0.5 * farUnfiltered16);
     // The texture has contrast to alias with: unfiltered single samples are far off.
     EXPECT_GT(farUnfiltered1, 0.05);
+}
+
+TEST(RenderAliasing, FilteredSamplesReadThePixelCentreAtAnySampleCount) {
+    // With FootprintMode::PixelCentre every sample reads the filtered texture where the ray
+    // through the pixel centre meets its hit's tangent plane, with that ray's footprint: on the
+    // planar ground that is exactly the pixel centre's lookup, so 16 jittered samples read what
+    // one reads, up to float rounding (and the first-order fallback for the rare sample whose
+    // centre ray misses the plane).
+    const Scene scene = defaultGround();
+    const testing::TestRender truth = renderGround(scene, TextureFilter::None, 256);
+    const testing::TestRender f1 = renderGround(scene, TextureFilter::Analytic, 1);
+    const testing::TestRender f4 = renderGround(scene, TextureFilter::Analytic, 4);
+    const testing::TestRender f16 = renderGround(scene, TextureFilter::Analytic, 16);
+    // The former split of the pixel filter, whose error grew with the sample count.
+    const testing::TestRender s16 =
+        renderGround(scene, TextureFilter::Analytic, 16, FootprintMode::Split);
+    double worst = 0.0, sum = 0.0;
+    int n = 0;
+    for (int j = 0; j < kHeight; ++j) {
+        for (int i = 0; i < kWidth; ++i) {
+            if (truth.at(i, j, kAlpha) < 1.0f) continue;
+            const double d = std::abs(f16.at(i, j, kAlbedoR) - f1.at(i, j, kAlbedoR));
+            worst = std::max(worst, d);
+            sum += d * d;
+            ++n;
+        }
+    }
+    const double rms = std::sqrt(sum / std::max(n, 1));
+    const double F0 = scene.noises[0].definition().params.F0;
+    int count = 0;
+    const double e1 = rmse(f1, truth, f1, F0, 0.0, &count);
+    const double e4 = rmse(f4, truth, f1, F0, 0.0, &count);
+    const double e16 = rmse(f16, truth, f1, F0, 0.0, &count);
+    const double split16 = rmse(s16, truth, f1, F0, 0.0, &count);
+    std::printf(
+        "[ aliasing ] filtered 16 spp vs 1 spp per pixel (%d px): RMS %.5f, worst %.5f\n"
+        "[ aliasing ] filtered RMSE vs truth: 1 spp %.5f, 4 spp %.5f, 16 spp %.5f "
+        "(split 16 spp %.5f)\n",
+        n, rms, worst, e1, e4, e16, split16);
+    EXPECT_GT(n, kWidth * kHeight / 3);
+    // The stripes span 0.08 to 1 in albedo (measured: RMS 1.4e-4, worst 1.5e-3 on this scene;
+    // the first-order move alone gave 2.0e-3 and 2.5e-2).
+    EXPECT_LT(rms, 1e-3);
+    EXPECT_LT(worst, 1e-2);
+    // More samples never make the filtered texture worse (the ground truth's own noise, about
+    // 0.003 here, is the floor all three sit on).
+    EXPECT_LE(e4, e1 * 1.02);
+    EXPECT_LE(e16, e1 * 1.02);
+    EXPECT_LT(e16, split16);
 }
 
 }  // namespace

@@ -15,8 +15,8 @@
 #include "aliasing/plane_camera.h"
 #include "geometry/ray_differentials.h"
 #include "output/render_output.h"
-#include "sampling/sampling.h"
 #include "render_test_scenes.h"
+#include "sampling/sampling.h"
 
 namespace gabortrace {
 namespace {
@@ -121,8 +121,8 @@ TEST(RenderAov, PlaneUvAndFootprintMatchTheClosedForm) {
     const PlaneCamera closed(ps.view);
     constexpr int kSpp = 64;
     const testing::TestRender img = ps.render(kSpp);
-    // The differentials, and so the footprint the texture sees, shrink with the sample count.
-    const float scale = differentialScaleForSamples(kSpp);
+    // The layer holds the whole pixel's footprint whatever the sample count (with the default
+    // pixel-centre lookups the textures read it unscaled, too).
     const float radius = static_cast<float>(ps.scene.noises[0].noise().radius());
     const int cu = channelOf("uv.U"), cv = channelOf("uv.V"), cf = channelOf("footprint.noise"),
               cr = channelOf("footprint.radii"), ca = channelOf("A");
@@ -160,7 +160,7 @@ TEST(RenderAov, PlaneUvAndFootprintMatchTheClosedForm) {
             EXPECT_NEAR(uv.y, noiseAtCentre.y, 0.35f * major + 1e-4f * std::abs(uv.y))
                 << i << "," << j;
             const float expected =
-                footprintMajorAxis(PlaneScene::kUvToNoise * scale * J, kPixelFilterSigma);
+                footprintMajorAxis(PlaneScene::kUvToNoise * J, kPixelFilterSigma);
             const float got = img.at(i, j, cf);
             const double rel = std::abs(got - expected) / expected;
             worstFootprint = std::max(worstFootprint, rel);
@@ -228,7 +228,10 @@ TEST(RenderAov, ExrCarriesTheLayers) {
             ASSERT_GE(c, 0) << name;
             double maxErr = 0.0, maxVal = 0.0;
             for (std::size_t p = 0; p < pixels.size() / nc; ++p) {
-                const float want = expected[p * nc + channelOf(name)];
+                // Half saturates at 65504 (footprints of pixels at the grazing horizon).
+                const float raw = expected[p * nc + channelOf(name)];
+                const float want = half ? std::clamp(raw, -65504.0f, 65504.0f) : raw;
+                ASSERT_TRUE(std::isfinite(pixels[p * nc + c])) << name << " at " << p;
                 maxErr = std::max(maxErr, static_cast<double>(std::abs(pixels[p * nc + c] - want)));
                 maxVal = std::max(maxVal, static_cast<double>(std::abs(want)));
             }

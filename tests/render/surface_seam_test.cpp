@@ -11,9 +11,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "texture/noise_texture.h"
 #include "noise_test_scenes.h"
 #include "render_test_scenes.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace {
 namespace {
@@ -61,8 +61,9 @@ struct AlbedoImage {
     int width = 0, height = 0;
 };
 
-AlbedoImage renderAlbedo(const Scene& scene, const Camera& camera, TextureFilter filter) {
-    const testing::TestRender r = test::renderAlbedo(scene, camera, 48, 48, 4, filter);
+AlbedoImage renderAlbedo(const Scene& scene, const Camera& camera, TextureFilter filter,
+                         int spp = 4) {
+    const testing::TestRender r = test::renderAlbedo(scene, camera, 48, 48, spp, filter);
     AlbedoImage out;
     out.width = r.width;
     out.height = r.height;
@@ -158,7 +159,7 @@ double largestColumnStep(const AlbedoImage& im, int skip, int y0, int y1) {
 }
 
 // A unit sphere with its north pole turned toward the camera on +Z, seen from 1.3 away.
-AlbedoImage spherePole(NoiseDefinition noise, bool keepUv, TextureFilter filter) {
+AlbedoImage spherePole(NoiseDefinition noise, bool keepUv, TextureFilter filter, int spp = 4) {
     Scene scene;
     scene.noises.emplace_back(noise);
     Material m;
@@ -172,7 +173,7 @@ AlbedoImage spherePole(NoiseDefinition noise, bool keepUv, TextureFilter filter)
     testing::computeBounds(scene);
     // From 5 units away with a narrow view, so the view's 0.7 units of surface are seen nearly
     // head-on everywhere (at most 21 degrees of slant): the image varies alike all over.
-    return renderAlbedo(scene, testing::lookAt({0, 0, 6.0f}, {0, 0, 0}, 0.14f), filter);
+    return renderAlbedo(scene, testing::lookAt({0, 0, 6.0f}, {0, 0, 0}, 0.14f), filter, spp);
 }
 
 TEST(SurfaceNoiseSeams, NoPinchAtASpherePole) {
@@ -206,11 +207,16 @@ TEST(SurfaceNoiseSeams, NoLineThroughASpherePole) {
         const double down = columnStep(im, 23, 2, 46);
         EXPECT_LE(down, largestColumnStep(im, 23, 2, 46)) << "a line through the pole";
     }
-    // The same measure finds the seam of uv-mapped noise on a uv sphere, so it can fail.
+    // The same measure finds the seam of uv-mapped noise on a uv sphere, so it can fail. The
+    // seam's step is the difference of two unrelated noise values, whatever the noise's scale,
+    // while the pattern's own steps shrink with a coarser noise: at half the surface noise's
+    // frequency (56 pixels per cycle) the seam stands clear of them, and 16 samples keep the
+    // rows' sampling noise (unfiltered uv noise aliases where u crowds at the pole) below it.
+    const float uvScale = 0.5f * scale;
     NoiseDefinition uv = isotropicNoise(NoiseSpace::Uv, 1.0f);
-    uv.uvToNoise[0][0] = scale * 2.0f * kPi;  // u spans the equator's 2 pi
-    uv.uvToNoise[1][1] = scale * kPi;         // v the meridian's pi
-    const AlbedoImage mapped = spherePole(uv, true, TextureFilter::None);
+    uv.uvToNoise[0][0] = uvScale * 2.0f * kPi;  // u spans the equator's 2 pi
+    uv.uvToNoise[1][1] = uvScale * kPi;         // v the meridian's pi
+    const AlbedoImage mapped = spherePole(uv, true, TextureFilter::None, 16);
     EXPECT_GT(rowStep(mapped, 23, 26, 46), largestRowStep(mapped, 23, 26, 46))
         << "the uv seam went unnoticed";
 }
