@@ -224,22 +224,19 @@ HWY_INLINE VF ExponentLowerBound(const PointState& s, VF angle, VF freq) {
 HWY_INLINE void CullCells(const PointState& s, LiveCells& live, hn::Vec<DI> ix, hn::Vec<DI> iy,
                           VF ox, VF oy, MF valid) {
     const DF df;
-    const DI di;
     const Coefficients& c = s.c;
     const VF r = hn::Set(df, s.k.r);
     const VF invQxx = hn::Set(df, 1.0f / c.qxx), invQyy = hn::Set(df, 1.0f / c.qyy);
-    const MF keep =
-        hn::And(valid, hn::Lt(CellMinimum(c, ox, oy, r, invQxx, invQyy), hn::Set(df, s.uLimit)));
-    const auto keepI = hn::RebindMask(di, keep);
+    const dn::KeptLanes kept(
+        hn::And(valid, hn::Lt(CellMinimum(c, ox, oy, r, invQxx, invQyy), hn::Set(df, s.uLimit))));
     // The seeds now, in parallel with the culling, rather than after it on the critical path.
     const dn::DU du;
-    const auto seeds = dn::CellSeedsV(s.k, hn::BitCast(du, ix), hn::BitCast(du, iy));
-    hn::StoreU(hn::Compress(seeds, hn::RebindMask(du, keep)), du, live.seeds + live.n);
-    hn::StoreU(hn::Compress(ix, keepI), di, live.ix + live.n);
-    hn::StoreU(hn::Compress(iy, keepI), di, live.iy + live.n);
-    hn::StoreU(hn::Compress(ox, keep), df, live.ox + live.n);
-    hn::StoreU(hn::Compress(oy, keep), df, live.oy + live.n);
-    live.n += hn::CountTrue(df, keep);
+    kept.append(dn::CellSeedsV(s.k, hn::BitCast(du, ix), hn::BitCast(du, iy)), live.seeds + live.n);
+    kept.append(ix, live.ix + live.n);
+    kept.append(iy, live.iy + live.n);
+    kept.append(ox, live.ox + live.n);
+    kept.append(oy, live.oy + live.n);
+    live.n += kept.count();
 }
 
 // Isotropic and band-limited impulses that passed the envelope's pre-cut on their position
@@ -290,14 +287,13 @@ HWY_NOINLINE void DrainStaged(PointState& s, StagedImpulses& st) {
             keep =
                 hn::And(keep, hn::Lt(hn::Add(Envelope(s.c, dx, dy), low), hn::Set(df, s.cutLoose)));
         }
-        dn::AppendSelected(dx, keep, s.imp.dx() + s.n);
-        dn::AppendSelected(dy, keep, s.imp.dy() + s.n);
-        dn::AppendSelected(weight, keep, s.imp.weight() + s.n);
-        dn::AppendSelected(angle, keep, s.imp.fx() + s.n);
-        if constexpr (kType == NoiseType::BandLimited) {
-            dn::AppendSelected(freq, keep, s.imp.fy() + s.n);
-        }
-        s.n += hn::CountTrue(df, keep);
+        const dn::KeptLanes kept(keep);
+        kept.append(dx, s.imp.dx() + s.n);
+        kept.append(dy, s.imp.dy() + s.n);
+        kept.append(weight, s.imp.weight() + s.n);
+        kept.append(angle, s.imp.fx() + s.n);
+        if constexpr (kType == NoiseType::BandLimited) kept.append(freq, s.imp.fy() + s.n);
+        s.n += kept.count();
     }
     st.n = 0;
 }
@@ -349,21 +345,20 @@ HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
                 const VF u = Envelope(c, ddx, ddy);
                 if constexpr (kType == NoiseType::Anisotropic) {
                     const VF t = hn::Add(u, hn::Set(df, c.exponent));
-                    const MF keep =
-                        hn::And(b.valid, hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
+                    const dn::KeptLanes kept(
+                        hn::And(b.valid, hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute))));
                     const VF phase =
                         hn::MulAdd(hn::Set(df, c.phaseX), ddx, hn::Mul(hn::Set(df, c.phaseY), ddy));
-                    dn::AppendSelected(b.weight, keep, s.imp.weight() + s.n);
-                    dn::AppendSelected(t, keep, s.imp.dx() + s.n);
-                    dn::AppendSelected(phase, keep, s.imp.dy() + s.n);
-                    s.n += hn::CountTrue(df, keep);
+                    kept.append(b.weight, s.imp.weight() + s.n);
+                    kept.append(t, s.imp.dx() + s.n);
+                    kept.append(phase, s.imp.dy() + s.n);
+                    s.n += kept.count();
                 } else {
-                    const MF keep = hn::And(b.valid, hn::Lt(u, limit));
-                    dn::AppendSelected(ddx, keep, staged.dx + staged.n);
-                    dn::AppendSelected(ddy, keep, staged.dy + staged.n);
-                    hn::StoreU(hn::Compress(b.state, hn::RebindMask(dn::DU(), keep)), dn::DU(),
-                               staged.state + staged.n);
-                    staged.n += hn::CountTrue(df, keep);
+                    const dn::KeptLanes kept(hn::And(b.valid, hn::Lt(u, limit)));
+                    kept.append(ddx, staged.dx + staged.n);
+                    kept.append(ddy, staged.dy + staged.n);
+                    kept.append(b.state, staged.state + staged.n);
+                    staged.n += kept.count();
                 }
             });
     }
@@ -595,11 +590,12 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const VF weight = hn::Load(df, w + i);
         const Terms terms = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
-        const MF keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, terms));
-        hn::StoreU(hn::Compress(weight, keep), df, w + n);
-        hn::StoreU(hn::Compress(terms.t, keep), df, t + n);
-        hn::StoreU(hn::Compress(terms.phase, keep), df, phase + n);
-        n += hn::CountTrue(df, keep);
+        const dn::KeptLanes inside(
+            hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, terms)));
+        inside.append(weight, w + n);
+        inside.append(terms.t, t + n);
+        inside.append(terms.phase, phase + n);
+        n += inside.count();
     }
     if (kept) *kept = static_cast<int>(n);
     return SumKept(w, t, phase, n);

@@ -259,10 +259,70 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
     }
 }
 
-// Appends the lanes of v selected by m at dst (which must have a vector of slack past it).
-HWY_INLINE void AppendSelected(VF v, MF m, float* HWY_RESTRICT dst) {
-    hn::StoreU(hn::Compress(v, m), DF(), dst);
-}
+// The lanes a mask keeps (an impulse block's cut, a cell culling), packed to the front of
+// vectors in lane order for appending to structure-of-arrays buffers; the lanes past count()
+// are unspecified, so a buffer needs a vector of slack past its end. The permutation is worked
+// out once per mask and applied to every array the mask packs. Highway's Compress is used only
+// on targets with an instruction for it (AVX-512) and on one lane: on AVX2 and SSE4, Highway
+// 1.0.3 reads its permutation from a function-local constexpr table that GCC 12 copies onto the
+// stack at every call (1 KiB on AVX2, a `rep movsq`), measured with perf as three quarters of
+// evaluate()'s time on AVX2. The tables here are namespace-scope constants (noise_simd.h).
+class KeptLanes {
+public:
+    static constexpr std::size_t kLanes = hn::MaxLanes(DF());
+
+    // (Templates, so that the branches of other lane counts are not instantiated.)
+    template <class M, class D = DF>
+    explicit KeptLanes(M keep) {
+        if constexpr (kLanes == 8 || kLanes == 4) {
+            std::uint8_t bits[1];  // StoreMaskBits writes whole bytes: one for up to 8 lanes
+            hn::StoreMaskBits(DF(), keep, bits);
+            count_ = hwy::PopCount(bits[0]);
+            const DU du;
+            if constexpr (kLanes == 8) {
+                const VU nibbles = hn::Set(du, kKeptNibbles[bits[0]]);
+                permutation_ =
+                    hn::And(hn::Shr(nibbles, hn::Load(du, kNibbleShifts.shift)), hn::Set(du, 7u));
+            } else {
+                const hn::Repartition<std::uint8_t, D> db;
+                permutation_ = hn::BitCast(du, hn::Load(db, kKeptBytes4.index[bits[0]]));
+            }
+        } else {
+            mask_ = keep;
+            count_ = hn::CountTrue(DF(), keep);
+        }
+    }
+
+    std::size_t count() const { return count_; }
+
+    // v's kept lanes first (v: float, int32 or uint32 lanes).
+    template <class V>
+    HWY_INLINE V operator()(V v) const {
+        const hn::DFromV<V> d;
+        const DF df;
+        if constexpr (kLanes == 8) {
+            return hn::BitCast(
+                d, hn::TableLookupLanes(hn::BitCast(df, v), hn::IndicesFromVec(df, permutation_)));
+        } else if constexpr (kLanes == 4) {
+            const hn::Repartition<std::uint8_t, hn::DFromV<V>> db;
+            return hn::BitCast(
+                d, hn::TableLookupBytes(hn::BitCast(db, v), hn::BitCast(db, permutation_)));
+        } else {
+            return hn::Compress(v, hn::RebindMask(d, mask_));
+        }
+    }
+
+    // Stores v's kept lanes at dst, and a vector's width of unspecified values past them.
+    template <class V, typename T>
+    HWY_INLINE void append(V v, T* HWY_RESTRICT dst) const {
+        hn::StoreU((*this)(v), hn::DFromV<V>(), dst);
+    }
+
+private:
+    std::size_t count_ = 0;
+    VU permutation_;  // 8 lanes: each lane's source lane; 4 lanes: each byte's source byte
+    MF mask_;         // other lane counts: the mask itself
+};
 
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
@@ -403,12 +463,11 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const VF ex = hn::Max(zero, hn::Max(hn::Sub(oiF, fx), hn::Sub(fx, hn::Add(oiF, one))));
         const VF ey = hn::Max(zero, hn::Max(hn::Sub(ojF, fy), hn::Sub(fy, hn::Add(ojF, one))));
         const VF near2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey));
-        const auto keep = hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2)));
-        hn::StoreU(hn::Compress(seed, hn::RebindMask(du, keep)), du, seeds + liveCells);
-        hn::StoreU(
-            hn::Compress(hn::Iota(di, static_cast<std::int32_t>(i)), hn::RebindMask(di, keep)), di,
-            live + liveCells);
-        liveCells += hn::CountTrue(df, keep);
+        const KeptLanes kept(
+            hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2))));
+        kept.append(seed, seeds + liveCells);
+        kept.append(hn::Iota(di, static_cast<std::int32_t>(i)), live + liveCells);
+        liveCells += kept.count();
     }
     for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
         hn::StoreU(hn::Zero(du), du, seeds + i);
@@ -437,12 +496,13 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             if constexpr (!std::is_same_v<Refine, NoRefine>) {
                 keep = hn::And(keep, refine(d2, b));
             }
-            AppendSelected(ddx, keep, dx + n);
-            AppendSelected(ddy, keep, dy + n);
-            AppendSelected(b.weight, keep, weight + n);
-            if constexpr (kType != NoiseType::Anisotropic) AppendSelected(b.angle, keep, angle + n);
-            if constexpr (kType == NoiseType::BandLimited) AppendSelected(b.freq, keep, freq + n);
-            n += hn::CountTrue(df, keep);
+            const KeptLanes kept(keep);
+            kept.append(ddx, dx + n);
+            kept.append(ddy, dy + n);
+            kept.append(b.weight, weight + n);
+            if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, angle + n);
+            if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, freq + n);
+            n += kept.count();
         });
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
@@ -642,16 +702,13 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                 const VF oy = hn::Set(df, fracY - static_cast<float>(dj));
                 DrawCellImpulses<kType>(k, states[cell], counts[cell], [&](const ImpulseBlock& b) {
                     const VF ddy = OffsetTimesR(oy, b.v32, vr);
-                    const MF keep = hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2));
-                    AppendSelected(hn::Mul(b.u32, hn::Set(df, 0x1p-32f)), keep, impU + m);
-                    AppendSelected(ddy, keep, impDy + m);
-                    AppendSelected(b.weight, keep, impW + m);
-                    if constexpr (kType != NoiseType::Anisotropic) {
-                        AppendSelected(b.angle, keep, impFx + m);
-                    }
-                    if constexpr (kType == NoiseType::BandLimited)
-                        AppendSelected(b.freq, keep, impFy + m);
-                    m += hn::CountTrue(df, keep);
+                    const KeptLanes kept(hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2)));
+                    kept.append(hn::Mul(b.u32, hn::Set(df, 0x1p-32f)), impU + m);
+                    kept.append(ddy, impDy + m);
+                    kept.append(b.weight, impW + m);
+                    if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, impFx + m);
+                    if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, impFy + m);
+                    m += kept.count();
                 });
             }
             if (m == 0) continue;

@@ -220,15 +220,16 @@ HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, 
                 q3 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
                 keep = hn::And(b.valid, hn::Lt(q3, r2));
             }
-            AppendSelected(q0, keep, g.a[0] + n);
-            AppendSelected(q1, keep, g.a[1] + n);
-            AppendSelected(q2, keep, g.a[2] + n);
-            AppendSelected(q3, keep, g.a[3] + n);
-            AppendSelected(b.weight, keep, g.weight + n);
-            if constexpr (kMag) AppendSelected(b.magnitude, keep, g.magnitude + n);
-            if constexpr (kO != ImpulseOrientation::Fixed) AppendSelected(b.o0, keep, g.o0 + n);
-            if constexpr (kO == ImpulseOrientation::Sphere) AppendSelected(b.o1, keep, g.o1 + n);
-            n += hn::CountTrue(df, keep);
+            const KeptLanes kept(keep);
+            kept.append(q0, g.a[0] + n);
+            kept.append(q1, g.a[1] + n);
+            kept.append(q2, g.a[2] + n);
+            kept.append(q3, g.a[3] + n);
+            kept.append(b.weight, g.weight + n);
+            if constexpr (kMag) kept.append(b.magnitude, g.magnitude + n);
+            if constexpr (kO != ImpulseOrientation::Fixed) kept.append(b.o0, g.o0 + n);
+            if constexpr (kO == ImpulseOrientation::Sphere) kept.append(b.o1, g.o1 + n);
+            n += kept.count();
         });
     }
     g.count = n;
