@@ -3,8 +3,10 @@
 // standard deviation sigma = sigma_p |J| from 0.01 r to 100 r (r = kernel radius), plus a
 // 10:1 footprint of the same major axis. Every filtered evaluation includes its per-point
 // set-up (FootprintFilter), as a renderer pays it per pixel. Unfiltered evaluate() and the
-// scalar filtered walk run in the same binary, so the ratios come from one run. Filtered runs
-// also report, per point, the cells and impulses the SIMD path drew and the kernels it kept.
+// scalar filtered walk run in the same binary, the SIMD paths on every Highway target of the CPU
+// (name suffix /AVX2 ...), so the ratios come from one run (printed at the end, per target).
+// Filtered runs also report, per point, the cells and impulses the SIMD path drew and the
+// kernels it kept.
 // Figures and the command line: docs/performance.md ("Filtered noise").
 #include <cmath>
 #include <cstdio>
@@ -22,6 +24,7 @@
 namespace {
 
 using gabor::bench::benchParams;
+using gabor::bench::SimdTarget;
 
 using gabor::GaborNoise;
 using gabor::GaborParams;
@@ -44,8 +47,9 @@ std::vector<glm::vec2> points() {
 enum class Method { Unfiltered, Filtered, FilteredScalar, SetUp };
 
 // One iteration evaluates kPoints scattered points.
-void run(benchmark::State& state, NoiseType type, Method method, double sizeInRadii,
-         double aspect) {
+void run(benchmark::State& state, NoiseType type, Method method, double sizeInRadii, double aspect,
+         const SimdTarget& target) {
+    if (method == Method::Unfiltered || method == Method::Filtered) gabor::bench::useTarget(target);
     const GaborNoise noise(benchParams(type));
     const std::vector<glm::vec2> xs = points();
     const double s = sizeInRadii * noise.radius() / kSigmaP;
@@ -102,27 +106,41 @@ void run(benchmark::State& state, NoiseType type, Method method, double sizeInRa
 }  // namespace
 
 int main(int argc, char** argv) {
-    for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
-        const std::string mode(gabor::toString(type));
-        benchmark::RegisterBenchmark(("unfiltered/" + mode).c_str(), run, type, Method::Unfiltered,
-                                     0.0, 1.0);
-        for (double size : kSizes) {
-            for (double aspect : {1.0, 0.1}) {
-                char name[96];
-                std::snprintf(name, sizeof name, "filtered/%s/sigma=%gr/aspect=%g", mode.c_str(),
-                              size, 1.0 / aspect);
-                benchmark::RegisterBenchmark(name, run, type, Method::Filtered, size, aspect);
-            }
-            char name[96];
-            std::snprintf(name, sizeof name, "filtered_scalar/%s/sigma=%gr", mode.c_str(), size);
-            benchmark::RegisterBenchmark(name, run, type, Method::FilteredScalar, size, 1.0);
-            std::snprintf(name, sizeof name, "setup/%s/sigma=%gr", mode.c_str(), size);
-            benchmark::RegisterBenchmark(name, run, type, Method::SetUp, size, 1.0);
-        }
-    }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
+    const std::vector<SimdTarget> targets = gabor::bench::simdTargets();
+    gabor::bench::RatioReporter ratios;
+    for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+        const std::string mode(gabor::toString(type));
+        for (const SimdTarget& target : targets) {
+            benchmark::RegisterBenchmark(("unfiltered/" + mode + "/" + target.name).c_str(), run,
+                                         type, Method::Unfiltered, 0.0, 1.0, target);
+        }
+        for (double size : kSizes) {
+            char name[96];
+            for (double aspect : {1.0, 0.1}) {
+                for (const SimdTarget& target : targets) {
+                    std::snprintf(name, sizeof name, "filtered/%s/sigma=%gr/aspect=%g/%s",
+                                  mode.c_str(), size, 1.0 / aspect, target.name.c_str());
+                    benchmark::RegisterBenchmark(name, run, type, Method::Filtered, size, aspect,
+                                                 target);
+                    char row[96];
+                    std::snprintf(row, sizeof row, "%s filtered cost / unfiltered, %g r, %g:1",
+                                  mode.c_str(), size, 1.0 / aspect);
+                    // A cost ratio: the unfiltered rate over the filtered one.
+                    ratios.addRatio(row, target.name, "unfiltered/" + mode + "/" + target.name,
+                                    name);
+                }
+            }
+            std::snprintf(name, sizeof name, "filtered_scalar/%s/sigma=%gr", mode.c_str(), size);
+            benchmark::RegisterBenchmark(name, run, type, Method::FilteredScalar, size, 1.0,
+                                         SimdTarget{});
+            std::snprintf(name, sizeof name, "setup/%s/sigma=%gr", mode.c_str(), size);
+            benchmark::RegisterBenchmark(name, run, type, Method::SetUp, size, 1.0, SimdTarget{});
+        }
+    }
+    gabor::bench::addMachineContext(targets);
+    benchmark::RunSpecifiedBenchmarks(&ratios);
     benchmark::Shutdown();
     return 0;
 }

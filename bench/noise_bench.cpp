@@ -1,7 +1,8 @@
 // Evaluations per second of the 2D Gabor noise, single-threaded, for each mode at 1, 4, 16
 // and 64 impulses per kernel: the plain scalar reference (evaluateScalar), the SIMD per-point
-// path (evaluate) and the SIMD row path (evaluateRow over 512-pixel rows), all in one binary
-// so that their ratios come from one run. The points are a 512 x 512 image at scale 1 (pixel
+// path (evaluate) and the SIMD row path (evaluateRow over 512-pixel rows), the SIMD paths on
+// every Highway target of the CPU (name suffix /AVX2 ...), all in one binary so that their
+// ratios come from one run (printed at the end). The points are a 512 x 512 image at scale 1 (pixel
 // centres at (i + 0.5, j + 0.5)) with the default a = 0.05, cycled row by row.
 // Figures and the command line: docs/performance.md.
 #include <cstdio>
@@ -13,11 +14,11 @@
 
 #include "bench_params.h"
 #include "gabor/noise.h"
-#include "noise_simd.h"
 
 namespace {
 
 using gabor::bench::benchParams;
+using gabor::bench::SimdTarget;
 
 using gabor::GaborNoise;
 using gabor::GaborParams;
@@ -28,7 +29,9 @@ constexpr int kImageSize = 512;
 enum class Method { Scalar, Evaluate, Row };
 
 // One iteration evaluates one image row of kImageSize pixels; rows cycle through the image.
-void runRow(benchmark::State& state, NoiseType type, int impulses, Method method) {
+void runRow(benchmark::State& state, NoiseType type, int impulses, Method method,
+            const SimdTarget& target) {
+    if (method != Method::Scalar) gabor::bench::useTarget(target);
     const GaborNoise noise(benchParams(type, impulses));
     std::vector<float> row(kImageSize);
     int y = 0;
@@ -72,20 +75,34 @@ const char* methodName(Method m) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    const std::vector<SimdTarget> targets = gabor::bench::simdTargets();
+    gabor::bench::RatioReporter ratios;
     for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
         for (int impulses : {1, 4, 16, 64}) {
-            for (Method method : {Method::Scalar, Method::Evaluate, Method::Row}) {
-                const std::string name = std::string(gabor::toString(type)) + "/" +
-                                         methodName(method) + "/" + std::to_string(impulses);
-                benchmark::RegisterBenchmark(name.c_str(), runRow, type, impulses, method)
-                    ->Unit(benchmark::kMicrosecond);
+            const std::string mode(gabor::toString(type));
+            const std::string count = std::to_string(impulses);
+            const std::string scalar = mode + "/scalar/" + count;
+            benchmark::RegisterBenchmark(scalar.c_str(), runRow, type, impulses, Method::Scalar,
+                                         SimdTarget{})
+                ->Unit(benchmark::kMicrosecond);
+            for (const SimdTarget& target : targets) {
+                for (Method method : {Method::Evaluate, Method::Row}) {
+                    const std::string name =
+                        mode + "/" + methodName(method) + "/" + count + "/" + target.name;
+                    benchmark::RegisterBenchmark(name.c_str(), runRow, type, impulses, method,
+                                                 target)
+                        ->Unit(benchmark::kMicrosecond);
+                    ratios.addRatio(
+                        mode + " " + methodName(method) + " / scalar, " + count + " impulses",
+                        target.name, name, scalar);
+                }
             }
         }
     }
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::AddCustomContext("highway_target", gabor::detail::simdTargetName());
-    benchmark::RunSpecifiedBenchmarks();
+    gabor::bench::addMachineContext(targets);
+    benchmark::RunSpecifiedBenchmarks(&ratios);
     benchmark::Shutdown();
     return 0;
 }

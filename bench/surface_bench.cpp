@@ -1,9 +1,11 @@
 // Evaluations per second, single-threaded, of surface noise, sliced solid noise and solid noise
 // beside 2D noise in the same binary, so that their ratios come from one run. Unfiltered and
 // filtered (a footprint of 0.25 r x 0.1 r in the tangent plane, a typical mid-distance pixel),
-// at 16 and 64 impulses per kernel, isotropic and anisotropic. Surface points cycle over 4096
-// points of a sphere of radius 8 r (so the normals cover every direction); 2D points over a
-// 64 x 64 grid of spacing 1. Figures and the command line: docs/performance.md.
+// at 16 and 64 impulses per kernel, isotropic and anisotropic, each SIMD path on every Highway
+// target of the CPU (name suffix /AVX2 ...) beside its scalar reference; the ratios are printed
+// at the end, per target. Surface points cycle over 4096 points of a sphere of radius 8 r (so the
+// normals cover every direction); 2D points over a 64 x 64 grid of spacing 1. Figures and the
+// command line: docs/performance.md.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -11,15 +13,16 @@
 #include <benchmark/benchmark.h>
 #include <glm/glm.hpp>
 
+#include "bench_params.h"
 #include "gabor/filter.h"
 #include "gabor/noise.h"
 #include "gabor/solid_noise.h"
 #include "gabor/surface_noise.h"
-#include "noise_simd.h"
 
 namespace {
 
 using namespace gabor;
+using bench::SimdTarget;
 
 constexpr int kPoints = 4096;
 
@@ -58,31 +61,68 @@ enum class Kind {
     Plane2D,
     Plane2DScalar,
     Plane2DFiltered,
+    Plane2DFilteredScalar,
     Surface,
     SurfaceScalar,
     SurfaceFiltered,
+    SurfaceFilteredScalar,
     Solid,
     SolidScalar,
     SlicedFiltered,
+    SlicedFilteredScalar,
 };
+
+bool isScalar(Kind k) {
+    return k == Kind::Plane2DScalar || k == Kind::Plane2DFilteredScalar ||
+           k == Kind::SurfaceScalar || k == Kind::SurfaceFilteredScalar || k == Kind::SolidScalar ||
+           k == Kind::SlicedFilteredScalar;
+}
+
+// The scalar reference of a SIMD kind.
+Kind referenceOf(Kind k) {
+    switch (k) {
+        case Kind::Plane2D:
+            return Kind::Plane2DScalar;
+        case Kind::Plane2DFiltered:
+            return Kind::Plane2DFilteredScalar;
+        case Kind::Surface:
+            return Kind::SurfaceScalar;
+        case Kind::SurfaceFiltered:
+            return Kind::SurfaceFilteredScalar;
+        case Kind::Solid:
+            return Kind::SolidScalar;
+        case Kind::SlicedFiltered:
+            return Kind::SlicedFilteredScalar;
+        default:
+            return k;
+    }
+}
 
 const char* kindName(Kind k) {
     switch (k) {
         case Kind::Plane2D: return "2d/evaluate";
         case Kind::Plane2DScalar: return "2d/scalar";
         case Kind::Plane2DFiltered: return "2d/filtered";
+        case Kind::Plane2DFilteredScalar:
+            return "2d/filtered_scalar";
         case Kind::Surface: return "surface/evaluate";
         case Kind::SurfaceScalar: return "surface/scalar";
         case Kind::SurfaceFiltered: return "surface/filtered";
+        case Kind::SurfaceFilteredScalar:
+            return "surface/filtered_scalar";
         case Kind::Solid: return "solid/evaluate";
         case Kind::SolidScalar: return "solid/scalar";
         case Kind::SlicedFiltered: return "sliced/filtered";
+        case Kind::SlicedFilteredScalar:
+            return "sliced/filtered_scalar";
     }
     return "";
 }
 
 // One iteration evaluates 64 points.
-void run(benchmark::State& state, Kind kind, NoiseType type, int impulses) {
+void run(benchmark::State& state, Kind kind, NoiseType type, int impulses,
+         const SimdTarget& target) {
+    if (!isScalar(kind)) bench::useTarget(target);
     const GaborParams p = benchParams(type, impulses);
     const GaborNoise plane(p);
     const SurfaceNoise surface(p);
@@ -103,14 +143,25 @@ void run(benchmark::State& state, Kind kind, NoiseType type, int impulses) {
                 case Kind::Plane2D: acc += plane.evaluate(x); break;
                 case Kind::Plane2DScalar: acc += plane.evaluateScalar(x); break;
                 case Kind::Plane2DFiltered: acc += evaluateFiltered(plane, x, J2D); break;
+                case Kind::Plane2DFilteredScalar:
+                    // The set-up as evaluateFiltered pays it, then the scalar walk.
+                    acc += evaluateFilteredScalar(
+                        plane, x, FootprintFilter(plane, glm::dmat2(J2D), FilterOptions{}));
+                    break;
                 case Kind::Surface: acc += surface.evaluate(q.s); break;
                 case Kind::SurfaceScalar: acc += surface.evaluateScalar(q.s); break;
                 case Kind::SurfaceFiltered:
                     acc += surface.evaluateFiltered(q.s, q.dpdx, q.dpdy);
                     break;
+                case Kind::SurfaceFilteredScalar:
+                    acc += surface.evaluateFilteredScalar(q.s, q.dpdx, q.dpdy);
+                    break;
                 case Kind::Solid: acc += solid.evaluate(q.s.p); break;
                 case Kind::SolidScalar: acc += solid.evaluateScalar(q.s.p); break;
                 case Kind::SlicedFiltered: acc += solid.evaluateSliced(q.s, q.dpdx, q.dpdy); break;
+                case Kind::SlicedFilteredScalar:
+                    acc += solid.evaluateSlicedScalar(q.s, q.dpdx, q.dpdy);
+                    break;
             }
         }
         benchmark::DoNotOptimize(acc);
@@ -121,22 +172,35 @@ void run(benchmark::State& state, Kind kind, NoiseType type, int impulses) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    const std::vector<SimdTarget> targets = bench::simdTargets();
+    bench::RatioReporter ratios;
     for (NoiseType type : {NoiseType::Isotropic, NoiseType::Anisotropic}) {
         for (int impulses : {16, 64}) {
-            for (Kind kind : {Kind::Plane2D, Kind::Plane2DScalar, Kind::Plane2DFiltered,
-                              Kind::Surface, Kind::SurfaceScalar, Kind::SurfaceFiltered,
-                              Kind::Solid, Kind::SolidScalar, Kind::SlicedFiltered}) {
-                const std::string name = std::string(toString(type)) + "/" + kindName(kind) + "/" +
-                                         std::to_string(impulses);
-                benchmark::RegisterBenchmark(name.c_str(), run, kind, type, impulses)
+            auto nameOf = [&](Kind kind, const std::string& target) {
+                return std::string(toString(type)) + "/" + kindName(kind) + "/" +
+                       std::to_string(impulses) + (target.empty() ? "" : "/" + target);
+            };
+            for (Kind kind : {Kind::Plane2D, Kind::Plane2DFiltered, Kind::Surface,
+                              Kind::SurfaceFiltered, Kind::Solid, Kind::SlicedFiltered}) {
+                const Kind reference = referenceOf(kind);
+                benchmark::RegisterBenchmark(nameOf(reference, "").c_str(), run, reference, type,
+                                             impulses, SimdTarget{})
                     ->Unit(benchmark::kMicrosecond);
+                for (const SimdTarget& target : targets) {
+                    benchmark::RegisterBenchmark(nameOf(kind, target.name).c_str(), run, kind, type,
+                                                 impulses, target)
+                        ->Unit(benchmark::kMicrosecond);
+                    ratios.addRatio(std::string(toString(type)) + " " + kindName(kind) +
+                                        " / scalar, " + std::to_string(impulses) + " impulses",
+                                    target.name, nameOf(kind, target.name), nameOf(reference, ""));
+                }
             }
         }
     }
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::AddCustomContext("highway_target", detail::simdTargetName());
-    benchmark::RunSpecifiedBenchmarks();
+    bench::addMachineContext(targets);
+    benchmark::RunSpecifiedBenchmarks(&ratios);
     benchmark::Shutdown();
     return 0;
 }

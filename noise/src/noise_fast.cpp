@@ -150,6 +150,10 @@ NeighbourhoodImpulses& threadNeighbourhood() {
 
 const char* simdTargetName() { return HWY_DYNAMIC_DISPATCH(ChosenTargetName)(); }
 
+std::vector<std::int64_t> supportedSimdTargets() {
+    return hwy::SupportedAndGeneratedTargets();
+}
+
 namespace {
 
 float evaluatePoint(const GaborNoise& noise, glm::vec2 x) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <hwy/aligned_allocator.h>
 
@@ -143,5 +144,10 @@ struct RowScratch {
 
 // Name of the Highway target the dispatcher chose on this CPU (e.g. "AVX3").
 const char* simdTargetName();
+
+// The Highway targets (hwy::HWY_AVX2, ...) this CPU supports and the library has code for, best
+// first: those hwy::SetSupportedTargetsForTest may make the dispatcher choose (tests and
+// benchmarks run each). From the library's own list, whatever the caller was compiled for.
+std::vector<std::int64_t> supportedSimdTargets();
 
 }  // namespace gabor::detail
