@@ -267,62 +267,84 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
 // 1.0.3 reads its permutation from a function-local constexpr table that GCC 12 copies onto the
 // stack at every call (1 KiB on AVX2, a `rep movsq`), measured with perf as three quarters of
 // evaluate()'s time on AVX2. The tables here are namespace-scope constants (noise_simd.h).
-class KeptLanes {
-public:
-    static constexpr std::size_t kLanes = hn::MaxLanes(DF());
+// The byte shuffles of the two 4-lane halves of an 8-lane vector (see KeptLanes).
+template <class D>
+struct HalfShuffles {
+    using DB = hn::Repartition<std::uint8_t, hn::Half<D>>;
+    hn::Vec<DB> lower, upper;
+    std::size_t lowerCount;
+};
 
-    // (Templates, so that the branches of other lane counts are not instantiated.)
-    template <class M, class D = DF>
-    explicit KeptLanes(M keep) {
+// The byte shuffle of a 4-lane vector (see KeptLanes).
+template <class D>
+struct ByteShuffle {
+    hn::Vec<hn::Repartition<std::uint8_t, D>> bytes;
+};
+
+// (A template, so that the branches of other lane counts are not instantiated.)
+template <class D>
+class KeptLanesOf {
+public:
+    static constexpr std::size_t kLanes = hn::MaxLanes(D());
+
+    explicit KeptLanesOf(hn::Mask<D> keep) {
         if constexpr (kLanes == 8 || kLanes == 4) {
             std::uint8_t bits[1];  // StoreMaskBits writes whole bytes: one for up to 8 lanes
-            hn::StoreMaskBits(DF(), keep, bits);
+            hn::StoreMaskBits(D(), keep, bits);
             count_ = hwy::PopCount(bits[0]);
-            const DU du;
             if constexpr (kLanes == 8) {
-                const VU nibbles = hn::Set(du, kKeptNibbles[bits[0]]);
-                permutation_ =
-                    hn::And(hn::Shr(nibbles, hn::Load(du, kNibbleShifts.shift)), hn::Set(du, 7u));
+                const typename HalfShuffles<D>::DB db;
+                const unsigned lower = bits[0] & 15u, upper = bits[0] >> 4;
+                shuffle_.lower = hn::Load(db, kKeptBytes4.index[lower]);
+                shuffle_.upper = hn::Load(db, kKeptBytes4.index[upper]);
+                shuffle_.lowerCount = hwy::PopCount(lower);
             } else {
                 const hn::Repartition<std::uint8_t, D> db;
-                permutation_ = hn::BitCast(du, hn::Load(db, kKeptBytes4.index[bits[0]]));
+                shuffle_.bytes = hn::Load(db, kKeptBytes4.index[bits[0]]);
             }
         } else {
-            mask_ = keep;
-            count_ = hn::CountTrue(DF(), keep);
+            shuffle_ = keep;
+            count_ = hn::CountTrue(D(), keep);
         }
     }
 
     std::size_t count() const { return count_; }
 
-    // v's kept lanes first (v: float, int32 or uint32 lanes).
-    template <class V>
-    HWY_INLINE V operator()(V v) const {
-        const hn::DFromV<V> d;
-        const DF df;
-        if constexpr (kLanes == 8) {
-            return hn::BitCast(
-                d, hn::TableLookupLanes(hn::BitCast(df, v), hn::IndicesFromVec(df, permutation_)));
-        } else if constexpr (kLanes == 4) {
-            const hn::Repartition<std::uint8_t, hn::DFromV<V>> db;
-            return hn::BitCast(
-                d, hn::TableLookupBytes(hn::BitCast(db, v), hn::BitCast(db, permutation_)));
-        } else {
-            return hn::Compress(v, hn::RebindMask(d, mask_));
-        }
-    }
-
-    // Stores v's kept lanes at dst, and a vector's width of unspecified values past them.
+    // Stores v's kept lanes (float, int32 or uint32) at dst, and unspecified values up to a
+    // vector's width past them.
     template <class V, typename T>
     HWY_INLINE void append(V v, T* HWY_RESTRICT dst) const {
-        hn::StoreU((*this)(v), hn::DFromV<V>(), dst);
+        const hn::DFromV<V> d;
+        if constexpr (kLanes == 8) {
+            // Each half by a byte shuffle, the upper one stored over the lower one's unused
+            // lanes: on CPUs that split 256-bit operations (AMD Zen 1), a lane-crossing
+            // permutation of the whole vector costs more than two in-lane shuffles.
+            const hn::Half<decltype(d)> dh;
+            const typename HalfShuffles<D>::DB db;
+            const auto lower = hn::BitCast(db, hn::LowerHalf(dh, v));
+            // (Unqualified: the name exists only on targets with 8 lanes, found by ADL.)
+            const auto upper = hn::BitCast(db, UpperHalf(dh, v));
+            hn::StoreU(hn::BitCast(dh, hn::TableLookupBytes(lower, shuffle_.lower)), dh, dst);
+            hn::StoreU(hn::BitCast(dh, hn::TableLookupBytes(upper, shuffle_.upper)), dh,
+                       dst + shuffle_.lowerCount);
+        } else if constexpr (kLanes == 4) {
+            const hn::Repartition<std::uint8_t, decltype(d)> db;
+            hn::StoreU(hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(db, v), shuffle_.bytes)), d,
+                       dst);
+        } else {
+            hn::StoreU(hn::Compress(v, hn::RebindMask(d, shuffle_)), d, dst);
+        }
     }
 
 private:
     std::size_t count_ = 0;
-    VU permutation_;  // 8 lanes: each lane's source lane; 4 lanes: each byte's source byte
-    MF mask_;         // other lane counts: the mask itself
+    // 8 lanes: a byte shuffle per half; 4 lanes: one byte shuffle; else the mask itself.
+    std::conditional_t<kLanes == 8, HalfShuffles<D>,
+                       std::conditional_t<kLanes == 4, ByteShuffle<D>, hn::Mask<D>>>
+        shuffle_;
 };
+
+using KeptLanes = KeptLanesOf<DF>;
 
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
