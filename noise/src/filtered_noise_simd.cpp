@@ -23,12 +23,7 @@
 #include "filtered_noise_internal.h"
 #include "gabor/filter.h"
 #include "neighbourhood.h"
-#include "noise_simd-inl.h"
-
-// Lambdas in the hot loops must inline like the HWY_INLINE functions around them.
-#ifndef GABOR_ALWAYS_INLINE
-#define GABOR_ALWAYS_INLINE __attribute__((always_inline))
-#endif
+#include "noise_simd-inl.h"  // also GABOR_ALWAYS_INLINE
 
 HWY_BEFORE_NAMESPACE();
 namespace gabor::filtered::HWY_NAMESPACE {

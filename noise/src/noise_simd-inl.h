@@ -32,6 +32,11 @@
 #include "neighbourhood.h"
 #include "noise_simd.h"
 
+// Lambdas in the hot loops must inline like the HWY_INLINE functions around them.
+#ifndef GABOR_ALWAYS_INLINE
+#define GABOR_ALWAYS_INLINE __attribute__((always_inline))
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace gabor::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -121,43 +126,51 @@ HWY_INLINE hn::Vec<DD> UnitDouble(hn::Vec<DDU> s) {
 
 // Knuth's Poisson draw (Lcg::poisson) in every lane: `while (t > e && k < cap) { ++k;
 // t *= uniform(); }`, with the products multiplied in the scalar loop's order so that the
-// counts are identical. Lanes that have finished keep multiplying by values in [0, 1), so
-// their t stays <= e. Draws a group of one or two vectors of cells; stores the counts.
-template <bool kTwoVectors>
+// counts are identical. As t only decreases, the count is the number of products t_1, t_2, ...
+// (up to cap) above e, so each step subtracts its comparison's mask from the count, with no
+// blend; lanes that have finished keep multiplying by values in [0, 1) and stay <= e. Draws a
+// group of 1 to 4 vectors of cells (the more vectors in one loop, the fewer loops run to the
+// longest stream of a group, and the more independent products per step); stores the counts.
+template <int kVectors>
 HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
-                             double* HWY_RESTRICT countLanes) {
+                             std::int64_t* HWY_RESTRICT countLanes) {
+    static_assert(kVectors >= 1 && kVectors <= 4);
     const DD dd;
     const DDU du;
+    const hn::RebindToSigned<DD> di;
     const std::size_t lanes = hn::Lanes(dd);
     const auto threshold = hn::Set(dd, k.expMinusMean);
-    const auto one = hn::Set(dd, 1.0);
-    const auto seedA = hn::LoadU(du, seeds);
-    const auto seedB = kTwoVectors ? hn::LoadU(du, seeds + lanes) : hn::Zero(du);
+    // One stream per vector: seed, running product t and count (a negated sum of masks).
+    struct Streams {
+        hn::Vec<DDU> seed;
+        hn::Vec<DD> t;
+        hn::Vec<decltype(di)> count;
+    };
     std::uint32_t power = kLcgMultiplier;  // a^j for draw j
-    auto tA = UnitDouble(hn::Mul(seedA, hn::Set(du, power)));
-    auto tB = UnitDouble(hn::Mul(seedB, hn::Set(du, power)));
-    auto activeA = hn::Gt(tA, threshold);
-    auto activeB = hn::Gt(tB, threshold);
-    auto kA = hn::Zero(dd);
-    auto kB = hn::Zero(dd);
-    auto step = [&] {
+    auto start = [&](int v) GABOR_ALWAYS_INLINE {
+        const auto seed = v < kVectors ? hn::LoadU(du, seeds + v * lanes) : hn::Zero(du);
+        return Streams{seed, UnitDouble(hn::Mul(seed, hn::Set(du, power))), hn::Zero(di)};
+    };
+    Streams s0 = start(0), s1 = start(1), s2 = start(2), s3 = start(3);
+    // Whether the last step counted a product above e in some lane (so a later one may be).
+    auto any = hn::MaskFromVec(hn::Set(dd, -1.0));
+    // Counts the product of this step, then multiplies in the next draw.
+    auto step = [&]() GABOR_ALWAYS_INLINE {
         power *= kLcgMultiplier;
         const auto next = hn::Set(du, power);
-        kA = hn::IfThenElse(activeA, hn::Add(kA, one), kA);
-        tA = hn::Mul(tA, UnitDouble(hn::Mul(seedA, next)));
-        activeA = hn::Gt(tA, threshold);
-        if constexpr (kTwoVectors) {
-            kB = hn::IfThenElse(activeB, hn::Add(kB, one), kB);
-            tB = hn::Mul(tB, UnitDouble(hn::Mul(seedB, next)));
-            activeB = hn::Gt(tB, threshold);
-        }
+        auto advance = [&](Streams& st) GABOR_ALWAYS_INLINE {
+            const auto above = hn::Gt(st.t, threshold);
+            st.count = hn::Sub(st.count, hn::BitCast(di, hn::VecFromMask(dd, above)));
+            st.t = hn::Mul(st.t, UnitDouble(hn::Mul(st.seed, next)));
+            return above;
+        };
+        any = advance(s0);
+        if constexpr (kVectors > 1) any = hn::Or(any, advance(s1));
+        if constexpr (kVectors > 2) any = hn::Or(any, advance(s2));
+        if constexpr (kVectors > 3) any = hn::Or(any, advance(s3));
     };
-    auto anyActive = [&] {
-        if constexpr (kTwoVectors) return !hn::AllFalse(dd, hn::Or(activeA, activeB));
-        return !hn::AllFalse(dd, activeA);
-    };
-    int steps = 0;
-    while (anyActive()) {
+    int steps = 0;  // products counted
+    while (!hn::AllFalse(dd, any)) {
         if (steps + 2 <= k.cap) {
             step();
             step();
@@ -168,8 +181,10 @@ HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_R
             break;
         }
     }
-    hn::Store(kA, dd, countLanes);
-    if constexpr (kTwoVectors) hn::Store(kB, dd, countLanes + lanes);
+    hn::Store(s0.count, di, countLanes);
+    if constexpr (kVectors > 1) hn::Store(s1.count, di, countLanes + lanes);
+    if constexpr (kVectors > 2) hn::Store(s2.count, di, countLanes + 2 * lanes);
+    if constexpr (kVectors > 3) hn::Store(s3.count, di, countLanes + 3 * lanes);
 }
 
 // Poisson counts of n cells, a cell per double lane: counts[i], and the LCG state after the
@@ -179,14 +194,23 @@ HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_
                               std::size_t n, std::int32_t* HWY_RESTRICT counts,
                               std::uint32_t* HWY_RESTRICT states) {
     const std::size_t lanes = hn::Lanes(DD());
-    HWY_ALIGN double countLanes[2 * kMaxLanes];
-    for (std::size_t c0 = 0; c0 < n; c0 += 2 * lanes) {
-        if (n - c0 <= lanes) {
-            PoissonGroup<false>(k, seeds + c0, countLanes);
-        } else {
-            PoissonGroup<true>(k, seeds + c0, countLanes);
+    HWY_ALIGN std::int64_t countLanes[4 * kMaxLanes];
+    for (std::size_t c0 = 0; c0 < n; c0 += 4 * lanes) {
+        switch ((n - c0 + lanes - 1) / lanes) {
+            case 1:
+                PoissonGroup<1>(k, seeds + c0, countLanes);
+                break;
+            case 2:
+                PoissonGroup<2>(k, seeds + c0, countLanes);
+                break;
+            case 3:
+                PoissonGroup<3>(k, seeds + c0, countLanes);
+                break;
+            default:
+                PoissonGroup<4>(k, seeds + c0, countLanes);
+                break;
         }
-        const std::size_t end = std::min(n - c0, 2 * lanes);
+        const std::size_t end = std::min(n - c0, 4 * lanes);
         for (std::size_t i = 0; i < end; ++i) {
             const auto count = static_cast<std::int32_t>(countLanes[i]);
             counts[c0 + i] = count;
