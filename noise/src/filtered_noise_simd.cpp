@@ -99,12 +99,7 @@ HWY_INLINE VF Phase(const Coefficients& c, VF fx, VF fy, VF dx, VF dy) {
     return hn::MulAdd(px, dx, hn::Mul(py, dy));
 }
 
-// w exp(-t) cos(phase); t is clamped so that dropped lanes cannot overflow anything.
-HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
-    const DF df;
-    return hn::Mul(hn::Mul(w, hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f))))),
-                   hn::Cos(df, phase));
-}
+using dn::KernelValue;
 
 // Sum of w exp(-t) cos(phase) over [0, n) of compacted arrays (read up to the next vector).
 HWY_INLINE float SumKept(const float* HWY_RESTRICT w, const float* HWY_RESTRICT t,

@@ -400,6 +400,57 @@ HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     cosine = hn::Xor(hn::IfThenElse(odd, sinT, cosT), cosSign);
 }
 
+// e^x for x <= 0, the kernels' envelopes (unfiltered -pi a^2 |d|^2 > -3, filtered exponents
+// down to -80), x clamped at -87 (where e^x is still a normal float): x = n ln 2 + f with
+// |f| <= ln 2 / 2 (ln 2 split in two, the first part short enough that n times it is exact), the
+// Taylor polynomial of degree 7 in f (truncation below 6e-9 relative), and 2^n as an exponent
+// field. About half the operations of Highway's Exp, which covers the whole float range.
+HWY_INLINE VF ExpNonPositive(VF x) {
+    const DF df;
+    const DI di;
+    x = hn::Max(x, hn::Set(df, -87.0f));
+    const VF n = hn::Round(hn::Mul(x, hn::Set(df, 1.44269504088896341f)));
+    VF f = hn::MulAdd(n, hn::Set(df, -0.693145751953125f), x);
+    f = hn::MulAdd(n, hn::Set(df, -1.428606820309417e-6f), f);
+    VF p = hn::MulAdd(hn::Set(df, 1.0f / 5040.0f), f, hn::Set(df, 1.0f / 720.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 120.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 24.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 6.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+    const auto scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    return hn::Mul(p, hn::BitCast(df, scale));
+}
+
+// cos(2 pi c), c in turns (|c| < 2^22): y = c - round(c) in [-1/2, 1/2] exactly, and
+// cos(2 pi y) = sin(2 pi v) with v = 1/4 - |y| in [-1/4, 1/4], by the Taylor polynomial of
+// degree 13 of sin on [-pi/2, pi/2] (truncation below 7e-10). The kernels' phases are F . d in
+// turns, so this needs no multiplication by 2 pi and no quadrant logic: about half the
+// operations of Highway's Cos.
+HWY_INLINE VF CosTurns(VF c) {
+    const DF df;
+    const VF y = hn::Sub(c, hn::Round(c));
+    const VF u = hn::Mul(hn::Sub(hn::Set(df, 0.25f), hn::Abs(y)), hn::Set(df, kTwoPi));
+    const VF z = hn::Mul(u, u);
+    VF p = hn::MulAdd(hn::Set(df, -1.0f / 1307674368000.0f), z, hn::Set(df, 1.0f / 6227020800.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 39916800.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 362880.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 5040.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 120.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 6.0f));
+    return hn::MulAdd(hn::Mul(p, z), u, u);
+}
+
+// A filtered kernel's w exp(-t) cos(phase), phase in radians; t is clamped so that dropped lanes
+// cannot overflow anything.
+HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
+    const DF df;
+    const VF turns = hn::Mul(phase, hn::Set(df, 0.159154943091895336f));  // 1 / (2 pi)
+    return hn::Mul(hn::Mul(w, ExpNonPositive(hn::Neg(hn::Min(t, hn::Set(df, 80.0f))))),
+                   CosTurns(turns));
+}
+
 // The frequency vector F0 (cos w0, sin w0) of impulses with draws (angle, freq).
 template <NoiseType kType>
 HWY_INLINE void FrequencyOf(const NoiseConstants& k, VF angle, VF freq, VF& fx, VF& fy) {
@@ -607,9 +658,9 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
     VF fx, fy;
     FrequencyOf<kType>(k, hn::Load(df, imp.fx() + j), hn::Load(df, imp.fy() + j), fx, fy);
     const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
-    const VF phase = hn::Mul(hn::Set(df, kTwoPi), hn::Add(hn::Mul(fx, x), hn::Mul(fy, y)));
-    const VF envelope = hn::Exp(df, hn::Mul(hn::Set(df, -k.piA2), d2));
-    return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), hn::Cos(df, phase));
+    const VF turns = hn::MulAdd(fx, x, hn::Mul(fy, y));
+    const VF envelope = ExpNonPositive(hn::Mul(hn::Set(df, -k.piA2), d2));
+    return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), CosTurns(turns));
 }
 
 // K sum_i w_i exp(-pi a^2 |d_i|^2) cos(2 pi F_i . d_i) over impulses from GatherRaw (cut
@@ -716,7 +767,6 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
 
     const VF vr2 = hn::Set(df, k.r2);
     const VF minusPiA2 = hn::Set(df, -k.piA2);
-    const VF twoPi = hn::Set(df, kTwoPi);
     std::size_t lo = 0, hi = 0;  // pixels whose cell column is within 1 of column c
     for (std::int32_t chunk = cellMin - 1; chunk <= cellMax + 1; chunk += kRowChunkColumns) {
         const int columns = std::min(kRowChunkColumns, cellMax + 2 - chunk);
@@ -786,9 +836,9 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                         hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
                     const VF d2 = hn::Add(hn::Mul(dx, dx), dy2);
                     const MF inside = hn::And(hn::Lt(d2, vr2), hn::FirstN(df, j1 - j));
-                    const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
-                    const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fxv, dx), fydy));
-                    const VF value = hn::Mul(hn::Mul(w, envelope), hn::Cos(df, phase));
+                    const VF envelope = ExpNonPositive(hn::Mul(minusPiA2, d2));
+                    const VF value =
+                        hn::Mul(hn::Mul(w, envelope), CosTurns(hn::MulAdd(fxv, dx, fydy)));
                     const VF sum =
                         hn::Add(hn::LoadU(df, acc + j), hn::IfThenElseZero(inside, value));
                     hn::StoreU(sum, df, acc + j);

@@ -321,8 +321,8 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
         const VF o1 = kO == ImpulseOrientation::Sphere ? hn::Load(df, g.o1 + i) : hn::Zero(df);
         if constexpr (kKind == Job3DKind::SurfaceUnfiltered) {
             // (a0, a1, a2, a3) = (dx, dy, dz, |d|^2).
-            const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
-            VF amp, phase;
+            const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
+            VF amp, turns;  // the phase in turns (cycles)
             MF ok;
             if constexpr (kO == ImpulseOrientation::Sphere) {
                 // Frame-free, as evaluateScalar: v_t . d_t = v.d - (v.n)(d.n) and
@@ -336,7 +336,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
                 const VF along = hn::Sub(Dot(v, a0, a1, a2), hn::Mul(vn, dn));
                 // Where v is parallel to n the phase is meaningless (maybe not even finite): the
                 // lane is selected away after the product, so no NaN can reach the sum.
-                phase = hn::Div(hn::Mul(hn::Mul(twoPi, m), along), sv);
+                turns = hn::Div(hn::Mul(m, along), sv);
                 ok = hn::Gt(s2, hn::Zero(df));
                 amp = hn::Mul(w, sv);
             } else {
@@ -344,16 +344,15 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
                 const VF db = hn::Add(hn::Add(hn::Mul(a0, bx), hn::Mul(a1, by)), hn::Mul(a2, bz));
                 VF fx, fy;
                 SurfaceFrequency<kO>(job, w, mag, o0, o1, fx, fy, amp, ok);
-                phase = hn::Mul(twoPi, hn::Add(hn::Mul(fx, dt), hn::Mul(fy, db)));
+                turns = hn::MulAdd(fx, dt, hn::Mul(fy, db));
             }
-            const VF value = hn::Mul(hn::Mul(amp, env), hn::Cos(df, phase));
+            const VF value = hn::Mul(hn::Mul(amp, env), CosTurns(turns));
             sum = hn::Add(sum, hn::IfThenElseZero(ok, value));
         } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
-            const VF env = hn::Exp(df, hn::Mul(hn::Set(df, -job.piA2), a3));
-            const VF m = mag;
+            const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
             const Dir3 v = SolidDir<kO>(job, o0, o1);
-            const VF phase = hn::Mul(hn::Mul(twoPi, m), Dot(v, a0, a1, a2));
-            sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), hn::Cos(df, phase)));
+            const VF turns = hn::Mul(mag, Dot(v, a0, a1, a2));
+            sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), CosTurns(turns)));
         } else {
             // (a0, a1, a2, a3) = (x, y, h, u): frame coordinates and the envelope exponent.
             VF fx, fy, amp, extraPhase = hn::Zero(df);
@@ -382,9 +381,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             const VF px = hn::Add(hn::Mul(gxx, fx), hn::Mul(gxy, fy));
             const VF py = hn::Add(hn::Mul(gxy, fx), hn::Mul(gyy, fy));
             const VF phase = hn::Add(hn::Add(hn::Mul(px, a0), hn::Mul(py, a1)), extraPhase);
-            const VF value =
-                hn::Mul(hn::Exp(df, hn::Neg(hn::Min(t, hn::Set(df, 80.0f)))), hn::Cos(df, phase));
-            sum = hn::Add(sum, hn::IfThenElseZero(keep, hn::Mul(amp, value)));
+            sum = hn::Add(sum, hn::IfThenElseZero(keep, KernelValue(amp, t, phase)));
         }
     }
     kept += keptCount;
