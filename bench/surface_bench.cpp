@@ -72,13 +72,7 @@ enum class Kind {
     SlicedFilteredScalar,
 };
 
-bool isScalar(Kind k) {
-    return k == Kind::Plane2DScalar || k == Kind::Plane2DFilteredScalar ||
-           k == Kind::SurfaceScalar || k == Kind::SurfaceFilteredScalar || k == Kind::SolidScalar ||
-           k == Kind::SlicedFilteredScalar;
-}
-
-// The scalar reference of a SIMD kind.
+// The scalar reference of a SIMD kind (a scalar kind is its own).
 Kind referenceOf(Kind k) {
     switch (k) {
         case Kind::Plane2D:
@@ -97,6 +91,8 @@ Kind referenceOf(Kind k) {
             return k;
     }
 }
+
+bool isScalar(Kind k) { return referenceOf(k) == k; }
 
 const char* kindName(Kind k) {
     switch (k) {
