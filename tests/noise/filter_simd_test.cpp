@@ -1,14 +1,18 @@
 // The SIMD filtered evaluator (round supports within 9 x 9 cells: one gather of the support's
 // disc; others: the cells the ellipse meets, from a box of up to 9 x 9 cells culled in lanes,
 // or row by row beyond) against the scalar walk: same kernels kept, same sum to float rounding,
-// over round, long and rank-1 footprints, in every mode, with both cut sets.
+// over round, long and rank-1 footprints, in every mode, with both cut sets, on every Highway
+// target compiled in (another machine will run another one).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include <glm/glm.hpp>
+#include <hwy/targets.h>
 
 #include "filter_test_util.h"
 #include "gabor/filter.h"
@@ -17,7 +21,8 @@
 namespace gabor {
 namespace {
 
-TEST(FilterSimd, MatchesTheScalarWalk) {
+// One target's check; `target` names it in the messages.
+void expectMatchesTheScalarWalk(const char* target) {
     std::mt19937 rng(31);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (NoiseType mode : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
@@ -56,14 +61,24 @@ TEST(FilterSimd, MatchesTheScalarWalk) {
         }
         // A kernel on the edge of the amplitude cut can flip between the two (their F differ
         // by a rounding of cos and sin); it weighs at most minAmplitude K there.
-        EXPECT_LE(keptDiffers, n / 100) << toString(mode);
-        EXPECT_GT(walked, 0) << toString(mode);  // both SIMD routes, and the row-by-row walk
-        EXPECT_GT(gathered, n / 10) << toString(mode);
-        EXPECT_GT(ellipse, n / 10) << toString(mode);
-        EXPECT_LT(walked, n / 2) << toString(mode);
-        EXPECT_LT(std::sqrt(sum2 / n), 1e-4 * sigma) << toString(mode);
-        EXPECT_LT(maxDiff, 0.011 * p.K) << toString(mode);
+        EXPECT_LE(keptDiffers, n / 100) << target << " " << toString(mode);
+        EXPECT_GT(walked, 0) << target << " " << toString(mode);  // both SIMD routes, and the row-by-row walk
+        EXPECT_GT(gathered, n / 10) << target << " " << toString(mode);
+        EXPECT_GT(ellipse, n / 10) << target << " " << toString(mode);
+        EXPECT_LT(walked, n / 2) << target << " " << toString(mode);
+        EXPECT_LT(std::sqrt(sum2 / n), 1e-4 * sigma) << target << " " << toString(mode);
+        EXPECT_LT(maxDiff, 0.011 * p.K) << target << " " << toString(mode);
     }
+}
+
+TEST(FilterSimd, MatchesTheScalarWalk) {
+    const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
+    ASSERT_FALSE(targets.empty());
+    for (std::int64_t target : targets) {
+        hwy::SetSupportedTargetsForTest(target);
+        expectMatchesTheScalarWalk(hwy::TargetName(target));
+    }
+    hwy::SetSupportedTargetsForTest(0);
 }
 
 }  // namespace
