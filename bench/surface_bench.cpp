@@ -8,6 +8,7 @@
 // command line: docs/performance.md.
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -72,24 +73,22 @@ enum class Kind {
     SlicedFilteredScalar,
 };
 
+// Each SIMD kind and its scalar reference.
+constexpr std::pair<Kind, Kind> kReferences[] = {
+    {Kind::Plane2D, Kind::Plane2DScalar},
+    {Kind::Plane2DFiltered, Kind::Plane2DFilteredScalar},
+    {Kind::Surface, Kind::SurfaceScalar},
+    {Kind::SurfaceFiltered, Kind::SurfaceFilteredScalar},
+    {Kind::Solid, Kind::SolidScalar},
+    {Kind::SlicedFiltered, Kind::SlicedFilteredScalar},
+};
+
 // The scalar reference of a SIMD kind (a scalar kind is its own).
 Kind referenceOf(Kind k) {
-    switch (k) {
-        case Kind::Plane2D:
-            return Kind::Plane2DScalar;
-        case Kind::Plane2DFiltered:
-            return Kind::Plane2DFilteredScalar;
-        case Kind::Surface:
-            return Kind::SurfaceScalar;
-        case Kind::SurfaceFiltered:
-            return Kind::SurfaceFilteredScalar;
-        case Kind::Solid:
-            return Kind::SolidScalar;
-        case Kind::SlicedFiltered:
-            return Kind::SlicedFilteredScalar;
-        default:
-            return k;
+    for (const auto& [simd, scalar] : kReferences) {
+        if (simd == k) return scalar;
     }
+    return k;
 }
 
 bool isScalar(Kind k) { return referenceOf(k) == k; }
