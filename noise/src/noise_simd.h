@@ -72,24 +72,12 @@ inline std::uint32_t lcgPowerFast(std::size_t n) {
     return n < kPowerTableSize ? kLcgPowers[n] : lcgPower(n);
 }
 
-// Tables for packing the lanes a mask keeps to the front of a vector (KeptLanes in
-// noise_simd-inl.h), as namespace-scope constants: Highway 1.0.3's own Compress keeps its table
+// The table for packing the lanes a mask keeps to the front of a vector (KeptLanes in
+// noise_simd-inl.h), a namespace-scope constant: Highway 1.0.3's own Compress keeps its table
 // in a function-local constexpr array, which GCC 12 copies onto the stack at every call.
 //
-// kKeptNibbles[m], for an 8-lane mask m: the lane numbers of m's set bits in ascending order,
-// 4 bits each, the first in the lowest nibble (nibbles past the last set bit are 0).
-inline constexpr auto kKeptNibbles = [] {
-    std::array<std::uint32_t, 256> table{};
-    for (std::uint32_t mask = 0; mask < 256; ++mask) {
-        int slot = 0;
-        for (std::uint32_t lane = 0; lane < 8; ++lane) {
-            if ((mask >> lane) & 1u) table[mask] |= lane << (4 * slot++);
-        }
-    }
-    return table;
-}();
-
-// For a 4-lane mask m: the byte shuffle that moves the kept 32-bit lanes to the front.
+// For a 4-lane mask m: the byte shuffle that moves the kept 32-bit lanes to the front (8-lane
+// vectors use it on each 128-bit half).
 struct KeptBytesTable {
     alignas(16) std::uint8_t index[16][16];
 };
@@ -108,12 +96,6 @@ inline constexpr KeptBytesTable kKeptBytes4 = [] {
     }
     return table;
 }();
-
-// The shift that brings nibble l of a kKeptNibbles entry to the bottom of lane l.
-struct NibbleShifts {
-    alignas(32) std::uint32_t shift[8];
-};
-inline constexpr NibbleShifts kNibbleShifts = {{0, 4, 8, 12, 16, 20, 24, 28}};
 
 // A 64-byte aligned array that only grows. Contents are not kept across growth.
 template <typename T>
