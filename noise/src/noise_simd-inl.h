@@ -283,14 +283,6 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
     }
 }
 
-// The lanes a mask keeps (an impulse block's cut, a cell culling), packed to the front of
-// vectors in lane order for appending to structure-of-arrays buffers; the lanes past count()
-// are unspecified, so a buffer needs a vector of slack past its end. The permutation is worked
-// out once per mask and applied to every array the mask packs. Highway's Compress is used only
-// on targets with an instruction for it (AVX-512) and on one lane: on AVX2 and SSE4, Highway
-// 1.0.3 reads its permutation from a function-local constexpr table that GCC 12 copies onto the
-// stack at every call (1 KiB on AVX2, a `rep movsq`), measured with perf as three quarters of
-// evaluate()'s time on AVX2. The tables here are namespace-scope constants (noise_simd.h).
 // The byte shuffles of the two 4-lane halves of an 8-lane vector (see KeptLanes).
 template <class D>
 struct HalfShuffles {
@@ -305,6 +297,14 @@ struct ByteShuffle {
     hn::Vec<hn::Repartition<std::uint8_t, D>> bytes;
 };
 
+// The lanes a mask keeps (an impulse block's cut, a cell culling), packed to the front of
+// vectors in lane order for appending to structure-of-arrays buffers; the lanes past count()
+// are unspecified, so a buffer needs a vector of slack past its end. The permutation is worked
+// out once per mask and applied to every array the mask packs. Highway's Compress is used only
+// on targets with an instruction for it (AVX-512) and on one lane: on AVX2 and SSE4, Highway
+// 1.0.3 reads its permutation from a function-local constexpr table that GCC 12 copies onto the
+// stack at every call (1 KiB on AVX2, a `rep movsq`), measured with perf as three quarters of
+// evaluate()'s time on AVX2. The table here is a namespace-scope constant (noise_simd.h).
 // (A template, so that the branches of other lane counts are not instantiated.)
 template <class D>
 class KeptLanesOf {
