@@ -32,6 +32,11 @@
 #include "neighbourhood.h"
 #include "noise_simd.h"
 
+// Lambdas in the hot loops must inline like the HWY_INLINE functions around them.
+#ifndef GABOR_ALWAYS_INLINE
+#define GABOR_ALWAYS_INLINE __attribute__((always_inline))
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace gabor::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -121,43 +126,51 @@ HWY_INLINE hn::Vec<DD> UnitDouble(hn::Vec<DDU> s) {
 
 // Knuth's Poisson draw (Lcg::poisson) in every lane: `while (t > e && k < cap) { ++k;
 // t *= uniform(); }`, with the products multiplied in the scalar loop's order so that the
-// counts are identical. Lanes that have finished keep multiplying by values in [0, 1), so
-// their t stays <= e. Draws a group of one or two vectors of cells; stores the counts.
-template <bool kTwoVectors>
+// counts are identical. As t only decreases, the count is the number of products t_1, t_2, ...
+// (up to cap) above e, so each step subtracts its comparison's mask from the count, with no
+// blend; lanes that have finished keep multiplying by values in [0, 1) and stay <= e. Draws a
+// group of 1 to 4 vectors of cells (the more vectors in one loop, the fewer loops run to the
+// longest stream of a group, and the more independent products per step); stores the counts.
+template <int kVectors>
 HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_RESTRICT seeds,
-                             double* HWY_RESTRICT countLanes) {
+                             std::int64_t* HWY_RESTRICT countLanes) {
+    static_assert(kVectors >= 1 && kVectors <= 4);
     const DD dd;
     const DDU du;
+    const hn::RebindToSigned<DD> di;
     const std::size_t lanes = hn::Lanes(dd);
     const auto threshold = hn::Set(dd, k.expMinusMean);
-    const auto one = hn::Set(dd, 1.0);
-    const auto seedA = hn::LoadU(du, seeds);
-    const auto seedB = kTwoVectors ? hn::LoadU(du, seeds + lanes) : hn::Zero(du);
+    // One stream per vector: seed, running product t and count (a negated sum of masks).
+    struct Streams {
+        hn::Vec<DDU> seed;
+        hn::Vec<DD> t;
+        hn::Vec<decltype(di)> count;
+    };
     std::uint32_t power = kLcgMultiplier;  // a^j for draw j
-    auto tA = UnitDouble(hn::Mul(seedA, hn::Set(du, power)));
-    auto tB = UnitDouble(hn::Mul(seedB, hn::Set(du, power)));
-    auto activeA = hn::Gt(tA, threshold);
-    auto activeB = hn::Gt(tB, threshold);
-    auto kA = hn::Zero(dd);
-    auto kB = hn::Zero(dd);
-    auto step = [&] {
+    auto start = [&](int v) GABOR_ALWAYS_INLINE {
+        const auto seed = v < kVectors ? hn::LoadU(du, seeds + v * lanes) : hn::Zero(du);
+        return Streams{seed, UnitDouble(hn::Mul(seed, hn::Set(du, power))), hn::Zero(di)};
+    };
+    Streams s0 = start(0), s1 = start(1), s2 = start(2), s3 = start(3);
+    // Whether the last step counted a product above e in some lane (so a later one may be).
+    auto any = hn::MaskFromVec(hn::Set(dd, -1.0));
+    // Counts the product of this step, then multiplies in the next draw.
+    auto step = [&]() GABOR_ALWAYS_INLINE {
         power *= kLcgMultiplier;
         const auto next = hn::Set(du, power);
-        kA = hn::IfThenElse(activeA, hn::Add(kA, one), kA);
-        tA = hn::Mul(tA, UnitDouble(hn::Mul(seedA, next)));
-        activeA = hn::Gt(tA, threshold);
-        if constexpr (kTwoVectors) {
-            kB = hn::IfThenElse(activeB, hn::Add(kB, one), kB);
-            tB = hn::Mul(tB, UnitDouble(hn::Mul(seedB, next)));
-            activeB = hn::Gt(tB, threshold);
-        }
+        auto advance = [&](Streams& st) GABOR_ALWAYS_INLINE {
+            const auto above = hn::Gt(st.t, threshold);
+            st.count = hn::Sub(st.count, hn::BitCast(di, hn::VecFromMask(dd, above)));
+            st.t = hn::Mul(st.t, UnitDouble(hn::Mul(st.seed, next)));
+            return above;
+        };
+        any = advance(s0);
+        if constexpr (kVectors > 1) any = hn::Or(any, advance(s1));
+        if constexpr (kVectors > 2) any = hn::Or(any, advance(s2));
+        if constexpr (kVectors > 3) any = hn::Or(any, advance(s3));
     };
-    auto anyActive = [&] {
-        if constexpr (kTwoVectors) return !hn::AllFalse(dd, hn::Or(activeA, activeB));
-        return !hn::AllFalse(dd, activeA);
-    };
-    int steps = 0;
-    while (anyActive()) {
+    int steps = 0;  // products counted
+    while (!hn::AllFalse(dd, any)) {
         if (steps + 2 <= k.cap) {
             step();
             step();
@@ -168,8 +181,10 @@ HWY_INLINE void PoissonGroup(const NoiseConstants& k, const std::uint32_t* HWY_R
             break;
         }
     }
-    hn::Store(kA, dd, countLanes);
-    if constexpr (kTwoVectors) hn::Store(kB, dd, countLanes + lanes);
+    hn::Store(s0.count, di, countLanes);
+    if constexpr (kVectors > 1) hn::Store(s1.count, di, countLanes + lanes);
+    if constexpr (kVectors > 2) hn::Store(s2.count, di, countLanes + 2 * lanes);
+    if constexpr (kVectors > 3) hn::Store(s3.count, di, countLanes + 3 * lanes);
 }
 
 // Poisson counts of n cells, a cell per double lane: counts[i], and the LCG state after the
@@ -179,14 +194,23 @@ HWY_INLINE void PoissonCounts(const NoiseConstants& k, const std::uint32_t* HWY_
                               std::size_t n, std::int32_t* HWY_RESTRICT counts,
                               std::uint32_t* HWY_RESTRICT states) {
     const std::size_t lanes = hn::Lanes(DD());
-    HWY_ALIGN double countLanes[2 * kMaxLanes];
-    for (std::size_t c0 = 0; c0 < n; c0 += 2 * lanes) {
-        if (n - c0 <= lanes) {
-            PoissonGroup<false>(k, seeds + c0, countLanes);
-        } else {
-            PoissonGroup<true>(k, seeds + c0, countLanes);
+    HWY_ALIGN std::int64_t countLanes[4 * kMaxLanes];
+    for (std::size_t c0 = 0; c0 < n; c0 += 4 * lanes) {
+        switch ((n - c0 + lanes - 1) / lanes) {
+            case 1:
+                PoissonGroup<1>(k, seeds + c0, countLanes);
+                break;
+            case 2:
+                PoissonGroup<2>(k, seeds + c0, countLanes);
+                break;
+            case 3:
+                PoissonGroup<3>(k, seeds + c0, countLanes);
+                break;
+            default:
+                PoissonGroup<4>(k, seeds + c0, countLanes);
+                break;
         }
-        const std::size_t end = std::min(n - c0, 2 * lanes);
+        const std::size_t end = std::min(n - c0, 4 * lanes);
         for (std::size_t i = 0; i < end; ++i) {
             const auto count = static_cast<std::int32_t>(countLanes[i]);
             counts[c0 + i] = count;
@@ -259,10 +283,92 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
     }
 }
 
-// Appends the lanes of v selected by m at dst (which must have a vector of slack past it).
-HWY_INLINE void AppendSelected(VF v, MF m, float* HWY_RESTRICT dst) {
-    hn::StoreU(hn::Compress(v, m), DF(), dst);
-}
+// The byte shuffles of the two 4-lane halves of an 8-lane vector (see KeptLanes).
+template <class D>
+struct HalfShuffles {
+    using DB = hn::Repartition<std::uint8_t, hn::Half<D>>;
+    hn::Vec<DB> lower, upper;
+    std::size_t lowerCount;
+};
+
+// The byte shuffle of a 4-lane vector (see KeptLanes).
+template <class D>
+struct ByteShuffle {
+    hn::Vec<hn::Repartition<std::uint8_t, D>> bytes;
+};
+
+// The lanes a mask keeps (an impulse block's cut, a cell culling), packed to the front of
+// vectors in lane order for appending to structure-of-arrays buffers; the lanes past count()
+// are unspecified, so a buffer needs a vector of slack past its end. The permutation is worked
+// out once per mask and applied to every array the mask packs. Highway's Compress is used only
+// on targets with an instruction for it (AVX-512) and on one lane: on AVX2 and SSE4, Highway
+// 1.0.3 reads its permutation from a function-local constexpr table that GCC 12 copies onto the
+// stack at every call (1 KiB on AVX2, a `rep movsq`), measured with perf as three quarters of
+// evaluate()'s time on AVX2. The table here is a namespace-scope constant (noise_simd.h).
+// (A template, so that the branches of other lane counts are not instantiated.)
+template <class D>
+class KeptLanesOf {
+public:
+    static constexpr std::size_t kLanes = hn::MaxLanes(D());
+
+    explicit KeptLanesOf(hn::Mask<D> keep) {
+        if constexpr (kLanes == 8 || kLanes == 4) {
+            std::uint8_t bits[1];  // StoreMaskBits writes whole bytes: one for up to 8 lanes
+            hn::StoreMaskBits(D(), keep, bits);
+            count_ = hwy::PopCount(bits[0]);
+            if constexpr (kLanes == 8) {
+                const typename HalfShuffles<D>::DB db;
+                const unsigned lower = bits[0] & 15u, upper = bits[0] >> 4;
+                shuffle_.lower = hn::Load(db, kKeptBytes4.index[lower]);
+                shuffle_.upper = hn::Load(db, kKeptBytes4.index[upper]);
+                shuffle_.lowerCount = hwy::PopCount(lower);
+            } else {
+                const hn::Repartition<std::uint8_t, D> db;
+                shuffle_.bytes = hn::Load(db, kKeptBytes4.index[bits[0]]);
+            }
+        } else {
+            shuffle_ = keep;
+            count_ = hn::CountTrue(D(), keep);
+        }
+    }
+
+    std::size_t count() const { return count_; }
+
+    // Stores v's kept lanes (float, int32 or uint32) at dst, and unspecified values up to a
+    // vector's width past them.
+    template <class V, typename T>
+    HWY_INLINE void append(V v, T* HWY_RESTRICT dst) const {
+        const hn::DFromV<V> d;
+        if constexpr (kLanes == 8) {
+            // Each half by a byte shuffle, the upper one stored over the lower one's unused
+            // lanes: on CPUs that split 256-bit operations (AMD Zen 1), a lane-crossing
+            // permutation of the whole vector costs more than two in-lane shuffles.
+            const hn::Half<decltype(d)> dh;
+            const typename HalfShuffles<D>::DB db;
+            const auto lower = hn::BitCast(db, hn::LowerHalf(dh, v));
+            // (Unqualified: the name exists only on targets with 8 lanes, found by ADL.)
+            const auto upper = hn::BitCast(db, UpperHalf(dh, v));
+            hn::StoreU(hn::BitCast(dh, hn::TableLookupBytes(lower, shuffle_.lower)), dh, dst);
+            hn::StoreU(hn::BitCast(dh, hn::TableLookupBytes(upper, shuffle_.upper)), dh,
+                       dst + shuffle_.lowerCount);
+        } else if constexpr (kLanes == 4) {
+            const hn::Repartition<std::uint8_t, decltype(d)> db;
+            hn::StoreU(hn::BitCast(d, hn::TableLookupBytes(hn::BitCast(db, v), shuffle_.bytes)), d,
+                       dst);
+        } else {
+            hn::StoreU(hn::Compress(v, hn::RebindMask(d, shuffle_)), d, dst);
+        }
+    }
+
+private:
+    std::size_t count_ = 0;
+    // 8 lanes: a byte shuffle per half; 4 lanes: one byte shuffle; else the mask itself.
+    std::conditional_t<kLanes == 8, HalfShuffles<D>,
+                       std::conditional_t<kLanes == 4, ByteShuffle<D>, hn::Mask<D>>>
+        shuffle_;
+};
+
+using KeptLanes = KeptLanesOf<DF>;
 
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
@@ -292,6 +398,57 @@ HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
         hn::BitCast(df, hn::And(hn::ShiftLeft<30>(hn::Add(qi, hn::Set(di, 1))), signMask));
     sine = hn::Xor(hn::IfThenElse(odd, cosT, sinT), sinSign);
     cosine = hn::Xor(hn::IfThenElse(odd, sinT, cosT), cosSign);
+}
+
+// e^x for x <= 0, the kernels' envelopes (unfiltered -pi a^2 |d|^2 > -3, filtered exponents
+// down to -80), x clamped at -87 (where e^x is still a normal float): x = n ln 2 + f with
+// |f| <= ln 2 / 2 (ln 2 split in two, the first part short enough that n times it is exact), the
+// Taylor polynomial of degree 7 in f (truncation below 6e-9 relative), and 2^n as an exponent
+// field. About half the operations of Highway's Exp, which covers the whole float range.
+HWY_INLINE VF ExpNonPositive(VF x) {
+    const DF df;
+    const DI di;
+    x = hn::Max(x, hn::Set(df, -87.0f));
+    const VF n = hn::Round(hn::Mul(x, hn::Set(df, 1.44269504088896341f)));
+    VF f = hn::MulAdd(n, hn::Set(df, -0.693145751953125f), x);
+    f = hn::MulAdd(n, hn::Set(df, -1.428606820309417e-6f), f);
+    VF p = hn::MulAdd(hn::Set(df, 1.0f / 5040.0f), f, hn::Set(df, 1.0f / 720.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 120.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 24.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 6.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+    const auto scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    return hn::Mul(p, hn::BitCast(df, scale));
+}
+
+// cos(2 pi c), c in turns (|c| < 2^22): y = c - round(c) in [-1/2, 1/2] exactly, and
+// cos(2 pi y) = sin(2 pi v) with v = 1/4 - |y| in [-1/4, 1/4], by the Taylor polynomial of
+// degree 13 of sin on [-pi/2, pi/2] (truncation below 7e-10). The kernels' phases are F . d in
+// turns, so this needs no multiplication by 2 pi and no quadrant logic: about half the
+// operations of Highway's Cos.
+HWY_INLINE VF CosTurns(VF c) {
+    const DF df;
+    const VF y = hn::Sub(c, hn::Round(c));
+    const VF u = hn::Mul(hn::Sub(hn::Set(df, 0.25f), hn::Abs(y)), hn::Set(df, kTwoPi));
+    const VF z = hn::Mul(u, u);
+    VF p = hn::MulAdd(hn::Set(df, -1.0f / 1307674368000.0f), z, hn::Set(df, 1.0f / 6227020800.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 39916800.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 362880.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 5040.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 120.0f));
+    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 6.0f));
+    return hn::MulAdd(hn::Mul(p, z), u, u);
+}
+
+// A filtered kernel's w exp(-t) cos(phase), phase in radians; t is clamped so that dropped lanes
+// cannot overflow anything.
+HWY_INLINE VF KernelValue(VF w, VF t, VF phase) {
+    const DF df;
+    const VF turns = hn::Mul(phase, hn::Set(df, 0.159154943091895336f));  // 1 / (2 pi)
+    return hn::Mul(hn::Mul(w, ExpNonPositive(hn::Neg(hn::Min(t, hn::Set(df, 80.0f))))),
+                   CosTurns(turns));
 }
 
 // The frequency vector F0 (cos w0, sin w0) of impulses with draws (angle, freq).
@@ -403,12 +560,11 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const VF ex = hn::Max(zero, hn::Max(hn::Sub(oiF, fx), hn::Sub(fx, hn::Add(oiF, one))));
         const VF ey = hn::Max(zero, hn::Max(hn::Sub(ojF, fy), hn::Sub(fy, hn::Add(ojF, one))));
         const VF near2 = hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey));
-        const auto keep = hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2)));
-        hn::StoreU(hn::Compress(seed, hn::RebindMask(du, keep)), du, seeds + liveCells);
-        hn::StoreU(
-            hn::Compress(hn::Iota(di, static_cast<std::int32_t>(i)), hn::RebindMask(di, keep)), di,
-            live + liveCells);
-        liveCells += hn::CountTrue(df, keep);
+        const KeptLanes kept(
+            hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2))));
+        kept.append(seed, seeds + liveCells);
+        kept.append(hn::Iota(di, static_cast<std::int32_t>(i)), live + liveCells);
+        liveCells += kept.count();
     }
     for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
         hn::StoreU(hn::Zero(du), du, seeds + i);
@@ -437,12 +593,13 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             if constexpr (!std::is_same_v<Refine, NoRefine>) {
                 keep = hn::And(keep, refine(d2, b));
             }
-            AppendSelected(ddx, keep, dx + n);
-            AppendSelected(ddy, keep, dy + n);
-            AppendSelected(b.weight, keep, weight + n);
-            if constexpr (kType != NoiseType::Anisotropic) AppendSelected(b.angle, keep, angle + n);
-            if constexpr (kType == NoiseType::BandLimited) AppendSelected(b.freq, keep, freq + n);
-            n += hn::CountTrue(df, keep);
+            const KeptLanes kept(keep);
+            kept.append(ddx, dx + n);
+            kept.append(ddy, dy + n);
+            kept.append(b.weight, weight + n);
+            if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, angle + n);
+            if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, freq + n);
+            n += kept.count();
         });
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
@@ -501,9 +658,9 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
     VF fx, fy;
     FrequencyOf<kType>(k, hn::Load(df, imp.fx() + j), hn::Load(df, imp.fy() + j), fx, fy);
     const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
-    const VF phase = hn::Mul(hn::Set(df, kTwoPi), hn::Add(hn::Mul(fx, x), hn::Mul(fy, y)));
-    const VF envelope = hn::Exp(df, hn::Mul(hn::Set(df, -k.piA2), d2));
-    return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), hn::Cos(df, phase));
+    const VF turns = hn::MulAdd(fx, x, hn::Mul(fy, y));
+    const VF envelope = ExpNonPositive(hn::Mul(hn::Set(df, -k.piA2), d2));
+    return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), CosTurns(turns));
 }
 
 // K sum_i w_i exp(-pi a^2 |d_i|^2) cos(2 pi F_i . d_i) over impulses from GatherRaw (cut
@@ -610,7 +767,6 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
 
     const VF vr2 = hn::Set(df, k.r2);
     const VF minusPiA2 = hn::Set(df, -k.piA2);
-    const VF twoPi = hn::Set(df, kTwoPi);
     std::size_t lo = 0, hi = 0;  // pixels whose cell column is within 1 of column c
     for (std::int32_t chunk = cellMin - 1; chunk <= cellMax + 1; chunk += kRowChunkColumns) {
         const int columns = std::min(kRowChunkColumns, cellMax + 2 - chunk);
@@ -642,16 +798,13 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                 const VF oy = hn::Set(df, fracY - static_cast<float>(dj));
                 DrawCellImpulses<kType>(k, states[cell], counts[cell], [&](const ImpulseBlock& b) {
                     const VF ddy = OffsetTimesR(oy, b.v32, vr);
-                    const MF keep = hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2));
-                    AppendSelected(hn::Mul(b.u32, hn::Set(df, 0x1p-32f)), keep, impU + m);
-                    AppendSelected(ddy, keep, impDy + m);
-                    AppendSelected(b.weight, keep, impW + m);
-                    if constexpr (kType != NoiseType::Anisotropic) {
-                        AppendSelected(b.angle, keep, impFx + m);
-                    }
-                    if constexpr (kType == NoiseType::BandLimited)
-                        AppendSelected(b.freq, keep, impFy + m);
-                    m += hn::CountTrue(df, keep);
+                    const KeptLanes kept(hn::And(b.valid, hn::Lt(hn::Mul(ddy, ddy), vr2)));
+                    kept.append(hn::Mul(b.u32, hn::Set(df, 0x1p-32f)), impU + m);
+                    kept.append(ddy, impDy + m);
+                    kept.append(b.weight, impW + m);
+                    if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, impFx + m);
+                    if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, impFy + m);
+                    m += kept.count();
                 });
             }
             if (m == 0) continue;
@@ -683,9 +836,9 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                         hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
                     const VF d2 = hn::Add(hn::Mul(dx, dx), dy2);
                     const MF inside = hn::And(hn::Lt(d2, vr2), hn::FirstN(df, j1 - j));
-                    const VF envelope = hn::Exp(df, hn::Mul(minusPiA2, d2));
-                    const VF phase = hn::Mul(twoPi, hn::Add(hn::Mul(fxv, dx), fydy));
-                    const VF value = hn::Mul(hn::Mul(w, envelope), hn::Cos(df, phase));
+                    const VF envelope = ExpNonPositive(hn::Mul(minusPiA2, d2));
+                    const VF value =
+                        hn::Mul(hn::Mul(w, envelope), CosTurns(hn::MulAdd(fxv, dx, fydy)));
                     const VF sum =
                         hn::Add(hn::LoadU(df, acc + j), hn::IfThenElseZero(inside, value));
                     hn::StoreU(sum, df, acc + j);

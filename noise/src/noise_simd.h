@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <hwy/aligned_allocator.h>
 
@@ -71,6 +72,31 @@ inline std::uint32_t lcgPowerFast(std::size_t n) {
     return n < kPowerTableSize ? kLcgPowers[n] : lcgPower(n);
 }
 
+// The table for packing the lanes a mask keeps to the front of a vector (KeptLanes in
+// noise_simd-inl.h), a namespace-scope constant: Highway 1.0.3's own Compress keeps its table
+// in a function-local constexpr array, which GCC 12 copies onto the stack at every call.
+//
+// For a 4-lane mask m: the byte shuffle that moves the kept 32-bit lanes to the front (8-lane
+// vectors use it on each 128-bit half).
+struct KeptBytesTable {
+    alignas(16) std::uint8_t index[16][16];
+};
+
+inline constexpr KeptBytesTable kKeptBytes4 = [] {
+    KeptBytesTable table{};
+    for (std::uint32_t mask = 0; mask < 16; ++mask) {
+        std::uint32_t slot = 0;
+        for (std::uint32_t lane = 0; lane < 4; ++lane) {
+            if (!((mask >> lane) & 1u)) continue;
+            for (std::uint32_t byte = 0; byte < 4; ++byte) {
+                table.index[mask][4 * slot + byte] = static_cast<std::uint8_t>(4 * lane + byte);
+            }
+            ++slot;
+        }
+    }
+    return table;
+}();
+
 // A 64-byte aligned array that only grows. Contents are not kept across growth.
 template <typename T>
 class AlignedBuffer {
@@ -100,5 +126,10 @@ struct RowScratch {
 
 // Name of the Highway target the dispatcher chose on this CPU (e.g. "AVX3").
 const char* simdTargetName();
+
+// The Highway targets (hwy::HWY_AVX2, ...) this CPU supports and the library has code for, best
+// first: those hwy::SetSupportedTargetsForTest may make the dispatcher choose (tests and
+// benchmarks run each). From the library's own list, whatever the caller was compiled for.
+std::vector<std::int64_t> supportedSimdTargets();
 
 }  // namespace gabor::detail
