@@ -50,6 +50,10 @@ endif()
 find_package(TinyGLTF CONFIG QUIET)
 gabortrace_require(TinyGLTF_FOUND libtinygltf-dev "tinygltf")
 
+# stb_image (which tinygltf decodes with): its header, to read an image's size before decoding.
+pkg_check_modules(STB QUIET IMPORTED_TARGET GLOBAL stb)
+gabortrace_require(STB_FOUND libstb-dev "stb")
+
 find_package(nlohmann_json CONFIG QUIET)
 gabortrace_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 

@@ -37,8 +37,9 @@ endfunction()
 # Bottom to top.
 gabortrace_module(sampling)
 gabortrace_module(texture  USES gabor INCLUDES fmt PRIVATE_LIBS fmt::fmt)
-gabortrace_module(scene    USES texture gabor INCLUDES tiny_gltf.h nlohmann fmt
-                           PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt)
+gabortrace_module(scene    USES texture gabor INCLUDES tiny_gltf.h nlohmann fmt stb_image.h
+                           PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt
+                                        PkgConfig::STB)
 gabortrace_module(geometry USES scene texture sampling gabor INCLUDES embree3 PUBLIC_LIBS embree)
 gabortrace_module(shading  USES geometry scene texture sampling gabor INCLUDES OpenImageIO
                            PRIVATE_LIBS OpenImageIO::OpenImageIO)

@@ -359,7 +359,8 @@ int runCompare(const CompareOptions& o) {
         };
 
         // --- the scene --------------------------------------------------------------------
-        SceneSetupOptions so{scenePath, o.overlay, o.camera, o.res, o.quiet, kCompareDefaultHeight};
+        SceneSetupOptions so{scenePath, o.overlay,         o.camera,
+                             o.res,     /*warnings=*/true, kCompareDefaultHeight};
         SceneSetup setup = setUpScene(so, std::move(environment), environmentName);
         const int w = setup.width, h = setup.height;
         const std::string sceneAbs = fs::absolute(scenePath).lexically_normal().string();

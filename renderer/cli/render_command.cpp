@@ -52,8 +52,13 @@ struct RenderOptions {
     std::string env;
     std::string overlay;
     std::string textureFilter = "analytic";
-    bool half = false, quiet = false;
+    bool half = false, quiet = false, noWarnings = false;
+    // The loader's image limits (GltfLoadOptions), as flags.
+    int maxImageSide = GltfLoadOptions{}.maxImageSide;
+    int maxImageMib = static_cast<int>(GltfLoadOptions{}.maxImageBytes >> 20);
 };
+
+constexpr int kMaxImageMib = 1 << 20;  // 1 TiB: beyond it the flag is surely a typo
 
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(),
@@ -69,19 +74,22 @@ void checkCrop(const std::vector<int>& c, int width, int height) {
     }
 }
 
-// The film and its output copies take about this much memory per pixel; a resolution the
-// machine cannot hold is refused up front rather than failing with bad_alloc mid-way.
-constexpr double kBytesPerPixel = sizeof(double) * 10 + 12 + 4 * (12 + 3) * 2;
+// The film and its output copies take about this much memory per pixel (the film's doubles,
+// two resolved float copies, and the EXR encoded in memory before it is written; 212 bytes
+// before the last matched the 14.2 GB measured at 8192 x 8192). A resolution that needs more
+// than half the machine is refused up front rather than swapping or failing with bad_alloc
+// mid-way, after minutes of work.
+constexpr double kBytesPerPixel = sizeof(double) * 10 + 12 + 4 * (12 + 3) * 2 + 4 * 16;
 
 void checkMemory(const PixelRect& window, int width, int height) {
     const double need = kBytesPerPixel * window.width() * window.height();
     const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
     if (pages <= 0 || pageSize <= 0) return;
     const double have = static_cast<double>(pages) * static_cast<double>(pageSize);
-    if (need > 0.8 * have) {
+    if (need > 0.5 * have) {
         fail(
-            fmt::format("--res {} {}: the film needs about {:.1f} GB, more than this machine's "
-                        "{:.1f} GB allow (render a --crop at a time)",
+            fmt::format("--res {} {}: the film and its outputs need about {:.1f} GB, more than "
+                        "half of this machine's {:.1f} GB (render a --crop at a time)",
                         width, height, need / 1e9, have / 1e9));
     }
 }
@@ -98,6 +106,10 @@ int runRender(const RenderOptions& o) {
     checkResolutionFlag(o.res);
     checkThreadsFlag(o.threads);
     checkMaxDepthFlag(o.maxDepth);
+    if (o.maxImageSide < 1 || o.maxImageSide > (1 << 24))
+        fail(fmt::format("--max-image-side = {}: must lie in [1, {}]", o.maxImageSide, 1 << 24));
+    if (o.maxImageMib < 1 || o.maxImageMib > kMaxImageMib)
+        fail(fmt::format("--max-image-mib = {}: must lie in [1, {}]", o.maxImageMib, kMaxImageMib));
     if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
     // With --res given the crop can be checked now; otherwise once the camera sets the size.
     if (!o.crop.empty() && !o.res.empty()) checkCrop(o.crop, o.res[0], o.res[1]);
@@ -109,8 +121,7 @@ int runRender(const RenderOptions& o) {
     }
     if (!parseTextureFilter(o.textureFilter))
         fail("--texture-filter " + o.textureFilter + ": expected none or analytic");
-    if (!o.overlay.empty() && !fs::is_regular_file(o.overlay))
-        fail("--overlay " + o.overlay + ": no such file");
+    if (!o.overlay.empty()) requireRegularFile("--overlay", o.overlay);
     const fs::path exrPath = o.output;
     if (lower(exrPath.extension().string()) != ".exr") {
         fail("-o " + o.output +
@@ -147,8 +158,10 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
                    const fs::path& exrPath, const fs::path& pngPath,
                    std::optional<Environment> environment, std::string environmentName) {
     // --- the scene ------------------------------------------------------------------------
-    SceneSetup setup = setUpScene({scenePath, o.overlay, o.camera, o.res, o.quiet},
-                                  std::move(environment), std::move(environmentName));
+    SceneSetupOptions setupOptions{scenePath, o.overlay, o.camera, o.res, !o.noWarnings};
+    setupOptions.load.maxImageSide = o.maxImageSide;
+    setupOptions.load.maxImageBytes = static_cast<std::uint64_t>(o.maxImageMib) << 20;
+    SceneSetup setup = setUpScene(setupOptions, std::move(environment), std::move(environmentName));
     const Scene& scene = setup.scene;
     const int width = setup.width, height = setup.height;
     const Camera& camera = setup.camera;
@@ -228,19 +241,12 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         md.set("gabortrace:overlay", fs::absolute(o.overlay).lexically_normal().string());
     md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
     md.set("gabortrace:partial", stats.cancelled ? 1 : 0);
-    writeRenderExr(exrPath, film, o.half, md);
-    try {
-        writePreviewPng(pngPath, film);
-    } catch (...) {
-        std::error_code ec;
-        fs::remove(exrPath, ec);  // both outputs or neither
-        throw;
-    }
+    writeRenderPair(exrPath, pngPath, film, o.half, md);
     if (!o.quiet) {
         fmt::print(stderr, "gabortrace: wrote {} and {}{}\n", exrPath.string(), pngPath.string(),
                    stats.cancelled ? " (interrupted: partial render)" : "");
     }
-    return stats.cancelled ? 130 : 0;
+    return stats.cancelled ? InterruptScope::exitStatus() : 0;  // 130 SIGINT, 143 SIGTERM
 }
 
 }  // namespace
@@ -274,8 +280,16 @@ Runner registerRenderCommand(CLI::App& app) {
                     "JSON putting Gabor noise on the scene's materials (docs/gltf-extension.md)");
     sub->add_option("--texture-filter", o->textureFilter, "noise textures: none | analytic")
         ->capture_default_str();
+    sub->add_option("--max-image-side", o->maxImageSide,
+                    "refuse a scene image wider or taller than this, in pixels")
+        ->capture_default_str();
+    sub->add_option("--max-image-mib", o->maxImageMib,
+                    "refuse a scene image that decodes to more than this, in MiB")
+        ->capture_default_str();
     sub->add_flag("--half", o->half, "half-float EXR layers (sampleCount stays float)");
-    sub->add_flag("-q,--quiet", o->quiet, "no progress bar or summary on stderr");
+    sub->add_flag("-q,--quiet", o->quiet,
+                  "no progress bar or summary on stderr (warnings and errors still show)");
+    sub->add_flag("--no-warnings", o->noWarnings, "no warnings on stderr (errors still show)");
     return [o] { return runRender(*o); };
 }
 

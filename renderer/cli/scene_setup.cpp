@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "render/prepared_scene.h"
 #include "scene/gltf_loader.h"
 #include "scene/overlay.h"
 #include "scene/resources.h"
@@ -54,13 +55,21 @@ fs::path resolveScenePath(const std::string& scene) {
              (defaultScene ? " (the default scene; set $GABORTRACE_SCENES to the scenes folder)"
                            : ""));
     }
-    if (!fs::is_regular_file(path)) fail(path.string() + ": not a file");
+    if (!fs::is_regular_file(path)) fail(path.string() + ": not a regular file");
     return path;
+}
+
+void requireRegularFile(const std::string& flag, const fs::path& path) {
+    std::error_code ec;
+    const auto status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) fail(flag + " " + path.string() + ": no such file");
+    // A folder or a device (/dev/zero, which never ends) is not something to read whole.
+    if (!fs::is_regular_file(status)) fail(flag + " " + path.string() + ": not a regular file");
 }
 
 std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name) {
     if (env.empty()) return std::nullopt;
-    if (!fs::is_regular_file(env)) fail("--env " + env + ": no such file");
+    requireRegularFile("--env", env);
     try {
         std::optional<Environment> e = Environment::fromFile(env);
         name = env;
@@ -98,12 +107,9 @@ SceneSetup setUpScene(const SceneSetupOptions& o, std::optional<Environment> env
     std::optional<NoiseOverlay> overlay;
     if (!o.overlay.empty()) overlay = NoiseOverlay::load(o.overlay);
     SceneSetup s;
-    s.scene = loadGltf(o.scenePath);
+    s.scene = loadGltf(o.scenePath, o.load);
     if (overlay) overlay->apply(s.scene);
-    if (!o.quiet) {
-        for (const std::string& w : s.scene.warnings)
-            fmt::print(stderr, "gabortrace: warning: {}\n", w);
-    }
+
     if (!environment) {
         if (const auto hint = environmentHint(o.scenePath)) {
             try {
@@ -113,6 +119,23 @@ SceneSetup setUpScene(const SceneSetupOptions& o, std::optional<Environment> env
             }
             environmentName = hint->string();
         }
+    }
+    // Scenes lit only by what glows (DamagedHelmet, WaterBottle, ...) get no default sky, by
+    // the rule that a scene with lights of its own is lit by them: say so, or the render is
+    // black without a word.
+    if (!environment && !sceneHasPunctualLights(s.scene) && sceneHasEmissiveSurfaces(s.scene))
+        s.scene.warnings.push_back(
+            o.scenePath.string() +
+            ": the scene's only lights are emissive surfaces and it names no environment, so "
+            "it gets no default sky and renders dark but for what glows; add one with --env "
+            "FILE.hdr (or extras.gabortrace.environment in the file)");
+    if (s.scene.instances.empty())
+        s.scene.warnings.push_back(o.scenePath.string() +
+                                   ": the scene has no geometry; the image shows only the "
+                                   "environment");
+    if (o.warnings) {
+        for (const std::string& w : s.scene.warnings)
+            fmt::print(stderr, "gabortrace: warning: {}\n", w);
     }
     s.environment = std::move(environment);
     s.environmentName = std::move(environmentName);

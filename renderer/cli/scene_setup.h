@@ -10,6 +10,7 @@
 
 #include "geometry/camera.h"
 #include "render/environment.h"
+#include "scene/gltf_loader.h"
 #include "scene/scene.h"
 
 namespace gabortrace::cli {
@@ -29,6 +30,9 @@ void checkMaxDepthFlag(int maxDepth);
 // The scene file: `scene`, or scenes/default.gltf when empty. Throws when it does not exist.
 std::filesystem::path resolveScenePath(const std::string& scene);
 
+// Throws "<flag> <path>: no such file" or "...: not a regular file" (a folder, a device).
+void requireRegularFile(const std::string& flag, const std::filesystem::path& path);
+
 // --env, read now (before the slow part); `name` receives what the EXR header records.
 std::optional<Environment> loadEnvironmentFlag(const std::string& env, std::string& name);
 
@@ -41,8 +45,9 @@ struct SceneSetupOptions {
     std::string overlay;   // empty = none
     std::string camera;    // index or name; empty = the file's first, else the default camera
     std::vector<int> res;  // W H, or empty for defaultHeight at the camera's aspect
-    bool quiet = false;    // when false, the loader's warnings go to stderr
+    bool warnings = true;  // the loader's and the set-up's warnings go to stderr
     int defaultHeight = kDefaultHeight;
+    GltfLoadOptions load;  // the loader's image limits
 };
 
 // A loaded scene with everything a PreparedScene needs besides the material options.

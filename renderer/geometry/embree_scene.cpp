@@ -7,6 +7,7 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
 
 #include "sampling/sampler.h"
 
@@ -38,6 +39,24 @@ void filterFunction(const RTCFilterFunctionNArguments* args) {
     }
 }
 
+// The context filter of camera-ray queries: drops hits on the back of single-sided
+// materials (glTF's doubleSided false, its default), as the specification requires for what
+// the camera sees.
+void cullBackFaces(const RTCFilterFunctionNArguments* args) {
+    const auto* ctx = reinterpret_cast<const EmbreeScene::Context*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const std::uint32_t inst = RTCHitN_instID(args->hit, args->N, i, 0);
+        const std::uint32_t instance =
+            inst != RTC_INVALID_GEOMETRY_ID ? inst : RTCHitN_geomID(args->hit, args->N, i);
+        const float facing =
+            RTCHitN_Ng_x(args->hit, args->N, i) * RTCRayN_dir_x(args->ray, args->N, i) +
+            RTCHitN_Ng_y(args->hit, args->N, i) * RTCRayN_dir_y(args->ray, args->N, i) +
+            RTCHitN_Ng_z(args->hit, args->N, i) * RTCRayN_dir_z(args->ray, args->N, i);
+        if (ctx->owner->isBackFace(instance, facing)) args->valid[i] = 0;
+    }
+}
+
 RTCGeometry makeTriangles(RTCDevice device, const Mesh& mesh, const glm::mat4* toWorld) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree allocates these with the padding it reads past the last element.
@@ -65,10 +84,14 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options, Opaci
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw std::runtime_error("Embree: cannot create a device");
     scene_ = rtcNewScene(device_);
+    // Lets camera-ray queries carry the back-face filter in their context; other queries
+    // carry none and pay nothing.
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
 
     const std::size_t nInst = scene.instances.size();
     alphaMode_.assign(nInst, static_cast<std::uint8_t>(AlphaMode::Opaque));
     alphaCutoff_.assign(nInst, 0.5f);
+    faceSign_.assign(nInst, 0);
     std::vector<int> uses(scene.meshes.size(), 0);
     for (const Instance& inst : scene.instances) {
         if (inst.mesh >= 0 && static_cast<std::size_t>(inst.mesh) < scene.meshes.size()) {
@@ -115,6 +138,16 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options, Opaci
             alphaMode_[i] = static_cast<std::uint8_t>(mat->alphaMode);
             alphaCutoff_[i] = mat->alphaCutoff;
         }
+        // glTF's default material is single-sided too. Embree's Ng follows the vertex order
+        // in the space it traces the triangle in: world space for baked instances, where a
+        // transform with a negative determinant reverses the order (glTF: the winding is
+        // then clockwise), object space for Embree instances, where it does not.
+        const bool instanced = meshIsInstanced(inst.mesh);
+        if (!mat || !mat->doubleSided) {
+            const bool mirrored = glm::determinant(glm::mat3(inst.objectToWorld)) < 0.0f;
+            faceSign_[i] = !instanced && mirrored ? -1 : 1;
+            singleSided_ = true;
+        }
         auto attachFilter = [&](RTCGeometry g) {
             if (!cutout) return;
             rtcSetGeometryIntersectFilterFunction(g, filterFunction);
@@ -122,10 +155,11 @@ EmbreeScene::EmbreeScene(const Scene& scene, const EmbreeOptions& options, Opaci
         };
 
         RTCGeometry geom;
-        if (meshIsInstanced(inst.mesh)) {
+        if (instanced) {
             RTCScene& ms = meshScenes_[inst.mesh];
             if (!ms) {
                 ms = rtcNewScene(device_);
+                rtcSetSceneFlags(ms, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
                 rtcSetSceneBuildQuality(ms, RTC_BUILD_QUALITY_HIGH);
                 RTCGeometry tri = makeTriangles(device_, mesh, nullptr);
                 rtcSetGeometryUserData(tri, reinterpret_cast<void*>(std::uintptr_t{0}));
@@ -177,10 +211,30 @@ bool EmbreeScene::acceptHit(std::uint64_t key, std::uint32_t instance, std::uint
     return PixelSampler::toUnit(h) < alpha;
 }
 
+bool traceableRay(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax) {
+    // Embree's own bound (FLT_LARGE in its common/math/constants.h).
+    constexpr float kLarge = 1.844e18f;
+    for (int k = 0; k < 3; ++k)
+        if (!(std::abs(origin[k]) <= kLarge) || !(std::abs(direction[k]) <= kLarge)) return false;
+    if (direction.x == 0.0f && direction.y == 0.0f && direction.z == 0.0f) return false;
+    return tMin >= 0.0f && tMin <= tMax;  // false for NaN; tMax may be +inf
+}
+
+bool EmbreeScene::isBackFace(std::uint32_t instance, float ngDotDirection) const {
+    // Embree's Ng is the counter-clockwise normal (v1 - v0) x (v2 - v0) (checked by
+    // DoubleSided.SingleSidedBackFacesAreCulledForCameraRays): a ray along it sees the back.
+    return instance < faceSign_.size() && faceSign_[instance] * ngDotDirection > 0.0f;
+}
+
 bool EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tMin,
-                            float tMax, std::uint64_t key, RayHit& hit) const {
+                            float tMax, std::uint64_t key, RayHit& hit, RayKind kind) const {
+    if (!traceableRay(origin, direction, tMin, tMax)) {
+        rejectedRays_.fetch_add(1, std::memory_order_relaxed);
+        return false;
+    }
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
+    if (kind == RayKind::Camera && singleSided_) ctx.rtc.filter = cullBackFaces;
     ctx.keys = &key;
     ctx.owner = this;
     RTCRayHit rh;
@@ -197,6 +251,10 @@ bool EmbreeScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
 
 bool EmbreeScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tMin,
                            float tMax, std::uint64_t key) const {
+    if (!traceableRay(origin, direction, tMin, tMax)) {
+        rejectedRays_.fetch_add(1, std::memory_order_relaxed);
+        return true;
+    }
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
     ctx.keys = &key;
@@ -214,20 +272,25 @@ void EmbreeScene::intersect16(const bool active[kPacketSize], const glm::vec3 or
     Context ctx;
     rtcInitIntersectContext(&ctx.rtc);
     ctx.rtc.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    if (singleSided_) ctx.rtc.filter = cullBackFaces;
     ctx.keys = keys;
     ctx.owner = this;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[kPacketSize];
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    bool traced[kPacketSize];
     for (int k = 0; k < kPacketSize; ++k) {
-        valid[k] = active[k] ? -1 : 0;
-        const glm::vec3& o = active[k] ? origins[k] : origins[0];
-        const glm::vec3& d = active[k] ? directions[k] : glm::vec3(0.0f, 0.0f, 1.0f);
-        setRtcRayHit16(rh, k, o, d, active[k] ? tMin[k] : 0.0f,
-                       std::numeric_limits<float>::infinity(), static_cast<unsigned>(k));
+        traced[k] = active[k] && traceableRay(origins[k], directions[k], tMin[k], kInf);
+        if (active[k] && !traced[k]) rejectedRays_.fetch_add(1, std::memory_order_relaxed);
+        valid[k] = traced[k] ? -1 : 0;
+        // Inactive lanes still hold a well-formed ray: Embree may read them.
+        const glm::vec3 o = traced[k] ? origins[k] : glm::vec3(0.0f);
+        const glm::vec3 d = traced[k] ? directions[k] : glm::vec3(0.0f, 0.0f, 1.0f);
+        setRtcRayHit16(rh, k, o, d, traced[k] ? tMin[k] : 0.0f, kInf, static_cast<unsigned>(k));
     }
     rtcIntersect16(valid, scene_, &ctx.rtc, &rh);
     for (int k = 0; k < kPacketSize; ++k) {
-        hit[k] = active[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        hit[k] = traced[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
         if (!hit[k]) continue;
         hits[k].t = rh.ray.tfar[k];
         hits[k].instance =

@@ -5,6 +5,7 @@
 // needs to find the surface again: instance, triangle and barycentrics.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -83,6 +84,13 @@ inline void setRtcRayHit16(RTCRayHit16& rh, int k, const glm::vec3& origin,
     rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Whether Embree may be given this ray. Embree asserts (in debug builds) or misbehaves on
+// rays whose origin or direction components exceed FLT_LARGE (1.8e18) or are not finite, or
+// whose tnear is NaN; a zero direction or tMin > tMax means nothing. The loader keeps scenes
+// within kMaxWorldCoordinate so this holds by construction; EmbreeScene checks it anyway, as
+// the last line before Embree, and callers use it to drop (and count) such a sample.
+bool traceableRay(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax);
+
 class EmbreeScene {
 public:
     // `scene` must outlive this object. `opacity` is needed only when some material is
@@ -93,15 +101,22 @@ public:
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-    // Closest hit in (tMin, tMax). `key` seeds the stochastic coverage of BLEND materials,
+    // What a query is for. Camera rays do not see the back faces of single-sided materials
+    // (glTF's doubleSided false), as the glTF specification requires; secondary rays
+    // (bounces, shadow rays) see both sides, so that light cannot leak through a single-
+    // sided wall seen from behind and a mirror shows what the camera would.
+    enum class RayKind { Camera, Secondary };
+
+    // Closest hit in (tMin, tMax); an untraceable ray (traceableRay) misses and is counted.
+    // `key` seeds the stochastic coverage of BLEND materials,
     // so a ray's decisions depend only on the ray's sample, not on the thread.
     bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
-                   std::uint64_t key, RayHit& hit) const;
-    // Any hit in (tMin, tMax).
+                   std::uint64_t key, RayHit& hit, RayKind kind = RayKind::Secondary) const;
+    // Any hit in (tMin, tMax); an untraceable ray counts as occluded (it carries no light).
     bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tMin, float tMax,
                   std::uint64_t key) const;
 
-    // Closest hits of up to 16 coherent rays (camera rays of a 4x4 pixel block) in one
+    // Closest hits of up to 16 coherent camera rays (of a 4x4 pixel block, RayKind::Camera) in one
     // Embree packet query, which is several times faster than 16 single queries for such
     // rays. Rays with active[k] false are ignored; hit[k] says whether ray k hit.
     static constexpr int kPacketSize = 16;
@@ -109,6 +124,9 @@ public:
                      const glm::vec3 directions[kPacketSize], const float tMin[kPacketSize],
                      const std::uint64_t keys[kPacketSize], RayHit hits[kPacketSize],
                      bool hit[kPacketSize]) const;
+
+    // Rays refused by the queries above because traceableRay failed, since construction.
+    std::uint64_t rejectedRays() const { return rejectedRays_.load(std::memory_order_relaxed); }
 
     RTCScene handle() const { return scene_; }
     RTCDevice device() const { return device_; }
@@ -123,16 +141,23 @@ public:
     // Whether a candidate hit is kept (public for the filter callbacks only).
     bool acceptHit(std::uint64_t key, std::uint32_t instance, std::uint32_t primitive, float u,
                    float v) const;
+    // Whether a camera ray whose direction has this dot product with Embree's geometric
+    // normal sees the back of a single-sided surface (public for the filter callbacks only).
+    bool isBackFace(std::uint32_t instance, float ngDotDirection) const;
 
 private:
     const Scene& source_;
     OpacityFunction opacity_;
     std::vector<std::uint8_t> alphaMode_;  // per instance, AlphaMode
     std::vector<float> alphaCutoff_;       // per instance
+    // Per instance: 0 double-sided, else the sign turning Embree's Ng into the front normal.
+    std::vector<std::int8_t> faceSign_;
+    bool singleSided_ = false;  // some instance is single-sided
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
     std::vector<RTCScene> meshScenes_;  // per mesh, for instanced meshes (else null)
     std::size_t instancedMeshes_ = 0;
+    mutable std::atomic<std::uint64_t> rejectedRays_{0};
 };
 
 }  // namespace gabortrace

@@ -1,7 +1,9 @@
 #include "output/image_output.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,13 +30,58 @@ void Metadata::set(std::string name, double value) {
 namespace {
 
 // A temporary name beside the target, unique per process and call, keeping the extension so
-// OIIO picks the right writer.
+// OIIO picks the right writer: ".<stem>.tmp<pid>_<n><ext>" (removeStaleTemporaries reads it).
+std::string temporaryPrefix(const fs::path& target) {
+    return "." + target.stem().string() + ".tmp";
+}
+
 fs::path temporaryPathFor(const fs::path& target) {
     static std::atomic<unsigned> counter{0};
     fs::path tmp = target;
-    tmp.replace_filename("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                         "_" + std::to_string(counter++) + target.extension().string());
+    tmp.replace_filename(temporaryPrefix(target) + std::to_string(::getpid()) + "_" +
+                         std::to_string(counter++) + target.extension().string());
     return tmp;
+}
+
+[[noreturn]] void throwErrno(const fs::path& path, const std::string& what, int error) {
+    throw std::runtime_error(path.string() + ": " + what + ": " + std::strerror(error));
+}
+
+// Writes `bytes` to a new file `tmp` and flushes it to disk, checking every call: on a full
+// disk write(2) or, for data the kernel had buffered, fsync(2) or close(2) fails. On failure
+// the temporary is removed and the message names `target`.
+void writeFileDurably(const fs::path& target, const fs::path& tmp,
+                      std::span<const unsigned char> bytes) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd < 0) throwErrno(target, "cannot create a temporary file", errno);
+    const auto failed = [&](const char* what, int error) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        throwErrno(target, what, error);
+    };
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) failed("cannot write", n < 0 ? errno : ENOSPC);
+        done += static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0) failed("cannot write (flushing to disk)", errno);
+    if (::close(fd) != 0) {
+        const int error = errno;
+        ::unlink(tmp.c_str());
+        throwErrno(target, "cannot write (closing)", error);
+    }
+}
+
+// After a rename, the folder's entry must reach the disk too, or a crash may lose it.
+void syncFolder(const fs::path& file) {
+    fs::path dir = file.parent_path();
+    if (dir.empty()) dir = ".";
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0) return;  // nothing to flush through; the rename itself succeeded
+    ::fsync(fd);
+    ::close(fd);
 }
 
 OIIO::TypeDesc toOiio(PixelType t) {
@@ -77,7 +124,55 @@ void checkOutputWritable(const fs::path& path) {
     }
 }
 
-void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
+StagedFile::~StagedFile() {
+    if (temporary_.empty()) return;
+    std::error_code ec;
+    fs::remove(temporary_, ec);
+}
+
+void StagedFile::commit() {
+    if (temporary_.empty()) throw std::logic_error(target_.string() + ": committed twice");
+    std::error_code ec;
+    fs::rename(temporary_, target_, ec);
+    if (ec) {
+        fs::remove(temporary_, ec);
+        temporary_.clear();
+        throw std::runtime_error(target_.string() + ": cannot move temporary file into place (" +
+                                 ec.message() + ")");
+    }
+    temporary_.clear();
+    syncFolder(target_);
+}
+
+int removeStaleTemporaries(const fs::path& target) {
+    fs::path dir = target.parent_path();
+    if (dir.empty()) dir = ".";
+    const std::string prefix = temporaryPrefix(target), ext = target.extension().string();
+    int removed = 0;
+    std::error_code ec;
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator();
+         it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!name.starts_with(prefix) || !name.ends_with(ext)) continue;
+        // ".<stem>.tmp<pid>_<n><ext>": the pid, then '_' and the counter.
+        const std::string rest =
+            name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+        const auto underscore = rest.find('_');
+        if (underscore == 0 || underscore == std::string::npos ||
+            rest.find_first_not_of("0123456789_") != std::string::npos)
+            continue;
+        const long pid = std::stol(rest.substr(0, underscore));
+        // kill(pid, 0) fails with ESRCH only when no such process exists; a live writer
+        // (or one we may not signal, EPERM) keeps its temporary.
+        if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)
+            continue;
+        std::error_code rm;
+        if (fs::remove(it->path(), rm)) ++removed;
+    }
+    return removed;
+}
+
+StagedFile stageImage(const fs::path& path, const ImageSpecOut& spec,
                       std::span<const float> pixels) {
     const std::size_t nc = spec.channels.size();
     if (spec.width <= 0 || spec.height <= 0 || nc == 0 ||
@@ -85,6 +180,7 @@ void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
         throw std::runtime_error(path.string() + ": internal error, pixel buffer size mismatch");
     }
     checkOutputWritable(path);
+    removeStaleTemporaries(path);
     const fs::path tmp = temporaryPathFor(path);
     auto out = OIIO::ImageOutput::create(path.string());
     if (!out) throw std::runtime_error(path.string() + ": " + OIIO::geterror());
@@ -126,13 +222,19 @@ void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
         s.attribute("compression", "zip");
     }
 
-    auto fail = [&](const std::string& what) {
+    // Encoded in memory: OIIO's writers do not all report a failed fwrite (a full disk left a
+    // truncated PNG and exit 0), while our own write(2) loop checks every call.
+    // A writer without that (none of EXR, PNG, HDR, TIFF) writes the temporary itself, which
+    // is then flushed and checked as far as the file system lets us.
+    OIIO::Filesystem::IOVecOutput encoded;
+    const bool inMemory = out->supports("ioproxy") && out->set_ioproxy(&encoded);
+    const auto fail = [&](const std::string& what) {
         std::error_code ec;
-        fs::remove(tmp, ec);
+        if (!inMemory) fs::remove(tmp, ec);
         throw std::runtime_error(path.string() + ": " + what);
     };
-    // OIIO chooses the writer from the temporary's extension; open with the real format.
-    if (!out->open(tmp.string(), s)) fail(out->geterror());
+    // OIIO chooses the writer from the target's extension; open with the real format.
+    if (!out->open(inMemory ? path.string() : tmp.string(), s)) fail(out->geterror());
     bool ok;
     if (spec.type == PixelType::UInt8) {
         std::vector<unsigned char> q(pixels.size());
@@ -146,9 +248,21 @@ void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
     }
     if (!ok) fail(out->geterror());
     if (!out->close()) fail(out->geterror());
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) fail("cannot move temporary file into place (" + ec.message() + ")");
+    if (inMemory) {
+        writeFileDurably(path, tmp, encoded.buffer());
+    } else {
+        const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+        const bool synced = fd >= 0 && ::fsync(fd) == 0;
+        const int error = errno;
+        if (fd >= 0) ::close(fd);
+        if (!synced) fail(std::string("cannot write (flushing to disk): ") + std::strerror(error));
+    }
+    return StagedFile(path, tmp);
+}
+
+void writeImageAtomic(const fs::path& path, const ImageSpecOut& spec,
+                      std::span<const float> pixels) {
+    stageImage(path, spec, pixels).commit();
 }
 
 float linearToSrgb(float v) {

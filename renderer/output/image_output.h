@@ -42,11 +42,44 @@ struct ImageSpecOut {
     int fullWidth = 0, fullHeight = 0;    // display window; 0 = width, height
 };
 
+// A file written in full to a temporary beside its target and flushed to disk (fsync), not
+// yet in place: commit() renames it over the target, so files staged together can be put in
+// place together once all of them are safely written. Destroyed uncommitted (a failure
+// elsewhere), it removes the temporary.
+class StagedFile {
+public:
+    StagedFile(std::filesystem::path target, std::filesystem::path temporary)
+        : target_(std::move(target)), temporary_(std::move(temporary)) {}
+    StagedFile(StagedFile&& other) noexcept
+        : target_(std::move(other.target_)), temporary_(std::exchange(other.temporary_, {})) {}
+    StagedFile& operator=(StagedFile&&) = delete;
+    StagedFile(const StagedFile&) = delete;
+    ~StagedFile();
+
+    const std::filesystem::path& target() const { return target_; }
+    // Renames the temporary over the target and flushes the folder. Throws naming the target.
+    void commit();
+
+private:
+    std::filesystem::path target_, temporary_;  // temporary_ empty once committed
+};
+
 // Writes `pixels` (row-major, channel-interleaved, row 0 at the top, linear floats; for
-// UInt8 output values in [0, 1] are quantised as they are, with no transfer function)
-// atomically. Throws std::runtime_error naming the file on any failure.
+// UInt8 output values in [0, 1] are quantised as they are, with no transfer function) to a
+// staged temporary. The image is encoded in memory and written with checked write(2),
+// fsync(2) and close(2), so a full disk or an I/O error throws std::runtime_error
+// "<path>: cannot write ...: No space left on device" and leaves no temporary behind.
+// Temporaries that a killed process left beside `path` are removed first.
+StagedFile stageImage(const std::filesystem::path& path, const ImageSpecOut& spec,
+                      std::span<const float> pixels);
+
+// stageImage, then commit: a failed write leaves the previous file at `path` as it was.
 void writeImageAtomic(const std::filesystem::path& path, const ImageSpecOut& spec,
                       std::span<const float> pixels);
+
+// Removes the temporaries of writes to `target` whose process no longer runs (it was killed
+// mid-write): ".<stem>.tmp<pid>_<n><ext>" beside it. Returns how many were removed.
+int removeStaleTemporaries(const std::filesystem::path& target);
 
 // Checks, before any work is done, that an output can be written at `path` (its folder
 // exists or can be created, and is writable). Throws std::runtime_error naming the path.

@@ -2,7 +2,11 @@
 
 #include <OpenColorIO/OpenColorIO.h>
 
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -12,8 +16,8 @@ namespace OCIO = OCIO_NAMESPACE;
 
 namespace gabortrace {
 
-void writeRenderExr(const std::filesystem::path& path, const Film& film, bool half,
-                    const Metadata& metadata) {
+StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, bool half,
+                          const Metadata& metadata) {
     ImageSpecOut spec;
     spec.width = film.window().width();
     spec.height = film.window().height();
@@ -32,7 +36,37 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
     }
     spec.metadata = metadata;
     spec.metadata.set("oiio:ColorSpace", "lin_rec709");
-    writeImageAtomic(path, spec, film.resolve());
+    return stageImage(path, spec, film.resolve());
+}
+
+void writeRenderExr(const std::filesystem::path& path, const Film& film, bool half,
+                    const Metadata& metadata) {
+    stageRenderExr(path, film, half, metadata).commit();
+}
+
+std::string newRenderId() {
+    std::random_device device;
+    std::uint64_t bits[2];
+    for (std::uint64_t& b : bits)
+        b = (static_cast<std::uint64_t>(device()) << 32) ^ device() ^
+            static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+    char text[33];
+    std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(bits[0]),
+                  static_cast<unsigned long long>(bits[1]));
+    return text;
+}
+
+std::string writeRenderPair(const std::filesystem::path& exr, const std::filesystem::path& png,
+                            const Film& film, bool half, Metadata metadata) {
+    const std::string id = newRenderId();
+    metadata.set("gabortrace:renderId", id);
+    Metadata previewMetadata;
+    previewMetadata.set("gabortrace:renderId", id);
+    StagedFile exrFile = stageRenderExr(exr, film, half, metadata);
+    StagedFile pngFile = stagePreviewPng(png, film, previewMetadata);
+    exrFile.commit();
+    pngFile.commit();
+    return id;
 }
 
 std::filesystem::path defaultOcioConfigPath() {
@@ -46,8 +80,11 @@ std::filesystem::path previewPathFor(const std::filesystem::path& exr) {
     return p;
 }
 
-std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
-                            const std::filesystem::path& ocioConfig) {
+namespace {
+
+// The OCIO display transform of the film's beauty; `description` says which.
+std::vector<float> previewPixels(const Film& film, const std::filesystem::path& ocioConfig,
+                                 std::string& description) {
     const std::filesystem::path configPath =
         ocioConfig.empty() ? defaultOcioConfigPath() : ocioConfig;
     const int w = film.window().width(), h = film.window().height();
@@ -58,7 +95,6 @@ std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
         for (int c = 0; c < 3; ++c)
             rgb[3 * i + c] = layers[i * nc + c];
     }
-    std::string description;
     try {
         OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(configPath.c_str());
         const char* display = config->getDefaultDisplay();
@@ -75,12 +111,36 @@ std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
     } catch (const OCIO::Exception& e) {
         throw std::runtime_error(configPath.string() + ": OpenColorIO: " + e.what());
     }
+    return rgb;
+}
+
+StagedFile stagePreview(const std::filesystem::path& path, const Film& film,
+                        const std::filesystem::path& ocioConfig, const Metadata& metadata,
+                        std::string* description) {
+    std::string what;
+    const std::vector<float> rgb = previewPixels(film, ocioConfig, what);
     ImageSpecOut spec;
-    spec.width = w;
-    spec.height = h;
+    spec.width = film.window().width();
+    spec.height = film.window().height();
     spec.channels = {"R", "G", "B"};
     spec.type = PixelType::UInt8;
-    writeImageAtomic(path, spec, rgb);
+    spec.metadata = metadata;
+    StagedFile staged = stageImage(path, spec, rgb);
+    if (description) *description = what;
+    return staged;
+}
+
+}  // namespace
+
+StagedFile stagePreviewPng(const std::filesystem::path& path, const Film& film,
+                           const Metadata& metadata, std::string* description) {
+    return stagePreview(path, film, {}, metadata, description);
+}
+
+std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
+                            const std::filesystem::path& ocioConfig) {
+    std::string description;
+    stagePreview(path, film, ocioConfig, {}, &description).commit();
     return description;
 }
 

@@ -23,6 +23,23 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
 std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
                             const std::filesystem::path& ocioConfig = {});
 
+// The same, staged (image_output.h): written in full and flushed, not yet in place.
+StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, bool half,
+                          const Metadata& metadata);
+// `metadata` goes into the PNG's text chunks; `description` receives writePreviewPng's result.
+StagedFile stagePreviewPng(const std::filesystem::path& path, const Film& film,
+                           const Metadata& metadata = {}, std::string* description = nullptr);
+
+// The EXR and its PNG preview as a pair: both staged before either is renamed into place, the
+// EXR first, and both carrying one fresh gabortrace:renderId, so that a kill between the two
+// renames leaves a pair whose ids differ instead of one nobody can tell apart, and a failed
+// write of either leaves both previous files as they were. Returns the id.
+std::string writeRenderPair(const std::filesystem::path& exr, const std::filesystem::path& png,
+                            const Film& film, bool half, Metadata metadata);
+
+// A new id for a render: 128 random bits in hex.
+std::string newRenderId();
+
 // out.exr -> out.png
 std::filesystem::path previewPathFor(const std::filesystem::path& exr);
 

@@ -16,11 +16,27 @@ Film::Film(int fullWidth, int fullHeight, PixelRect window)
     pixels_.resize(static_cast<std::size_t>(window.width()) * window.height());
 }
 
+namespace {
+
+bool finite(const glm::vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Every value a sample writes into a layer: one NaN (a texture coordinate of 3.4e38 makes
+// the albedo's texel lookup NaN) would otherwise poison its pixel in that layer.
+bool usable(const SampleResult& s) {
+    if (!s.valid || !finite(s.radiance)) return false;
+    return !s.hit || (finite(s.albedo) && finite(s.normal) && std::isfinite(s.depth) &&
+                      std::isfinite(s.uv.x) && std::isfinite(s.uv.y) &&
+                      std::isfinite(s.footprint) && std::isfinite(s.footprintRadii));
+}
+
+}  // namespace
+
 void Film::add(int x, int y, const SampleResult& s) {
     Pixel& p = at(x, y);
     ++p.count;
-    if (!std::isfinite(s.radiance.r) || !std::isfinite(s.radiance.g) ||
-        !std::isfinite(s.radiance.b)) {
+    if (!usable(s)) {
         ++p.invalid;
         return;
     }

@@ -31,8 +31,9 @@ public:
     int fullHeight() const { return fullHeight_; }
     const PixelRect& window() const { return window_; }
 
-    // Adds one sample to absolute pixel (x, y), which must lie in the window. Non-finite
-    // radiance is not accumulated; it is counted (invalidSamples).
+    // Adds one sample to absolute pixel (x, y), which must lie in the window. A sample with a
+    // non-finite value in any layer, or one whose path held an untraceable ray
+    // (SampleResult::valid), is not accumulated; it is counted (invalidSamples).
     void add(int x, int y, const SampleResult& s);
 
     // Channel names and interleaved values (the window only, row 0 at the top) of every

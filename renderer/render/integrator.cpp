@@ -53,7 +53,8 @@ bool cameraHit(const RenderContext& ctx, const CameraRay& ray, PixelSampler& sam
         hit = primary->rayHit;
         return primary->hit;
     }
-    return ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, key, hit);
+    return ctx.embree.intersect(ray.origin, ray.direction, ray.tMin, kInf, key, hit,
+                                EmbreeScene::RayKind::Camera);
 }
 
 // The camera ray's differentials, scaled for the sample count.
@@ -89,6 +90,7 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     sampler.startVertex(0);
     RayHit hit;
     r.rays = 1;
+    r.valid = traceableRay(ray.origin, ray.direction, ray.tMin, kInf);
     if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
     SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
     attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
@@ -137,6 +139,10 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         const std::uint32_t vertexBase = sampler.dimension();
         RayHit hit;
         ++r.rays;
+        if (!traceableRay(origin, dir, tMin, kInf)) {
+            r.valid = false;
+            break;
+        }
         const bool found =
             depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
                        : ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit);

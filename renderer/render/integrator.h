@@ -48,6 +48,9 @@ struct SampleResult {
     float footprint = 0.0f;
     float footprintRadii = 0.0f;
     std::uint64_t rays = 0;  // rays traced, shadow rays included
+    // False when a ray of the path could not be traced (traceableRay): the film drops the
+    // sample and counts it, like one with non-finite values.
+    bool valid = true;
 };
 
 // The camera ray's closest hit, when the caller has traced it already (in a packet).

@@ -2,12 +2,20 @@
 
 namespace gabortrace {
 
-bool sceneHasLights(const Scene& scene) {
+bool sceneHasPunctualLights(const Scene& scene) {
     for (const Light& l : scene.lights) {
         if (l.intensity > 0.0f && (l.color.r > 0.0f || l.color.g > 0.0f || l.color.b > 0.0f)) {
             return true;
         }
     }
+    return false;
+}
+
+bool sceneHasLights(const Scene& scene) {
+    return sceneHasPunctualLights(scene) || sceneHasEmissiveSurfaces(scene);
+}
+
+bool sceneHasEmissiveSurfaces(const Scene& scene) {
     for (const Instance& inst : scene.instances) {
         if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size()) continue;
         const int m = scene.meshes[inst.mesh].material;

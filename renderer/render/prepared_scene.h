@@ -20,6 +20,10 @@ namespace gabortrace {
 
 // Whether the scene lights itself: a punctual light or an emissive material in use.
 bool sceneHasLights(const Scene& scene);
+// The two halves of that: a punctual light of non-zero power; an emissive material on a
+// drawn mesh.
+bool sceneHasPunctualLights(const Scene& scene);
+bool sceneHasEmissiveSurfaces(const Scene& scene);
 
 class PreparedScene {
 public:

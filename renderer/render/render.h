@@ -45,7 +45,7 @@ struct RenderStats {
     double seconds = 0.0;
     std::uint64_t rays = 0;
     std::uint64_t samples = 0;
-    std::uint64_t invalidSamples = 0;  // non-finite radiance, dropped
+    std::uint64_t invalidSamples = 0;  // non-finite values or untraceable rays, dropped
     bool cancelled = false;
 };
 

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "gltf_internal.h"
+#include "scene/json_text.h"
 
 namespace gabortrace::gltf {
 namespace {
@@ -88,6 +89,8 @@ FileContents readGltfFile(const Context& ctx, const std::filesystem::path& path)
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) ctx.fail("", "no such file");
     if (std::filesystem::is_directory(status)) ctx.fail("", "is a directory, not a glTF file");
+    // A device or pipe (/dev/zero) has no size and may never end.
+    if (!std::filesystem::is_regular_file(status)) ctx.fail("", "not a regular file");
 
     FileContents out;
     std::ifstream in(path, std::ios::binary);
@@ -120,17 +123,11 @@ FileContents readGltfFile(const Context& ctx, const std::filesystem::path& path)
 }
 
 nlohmann::json parseGltfJson(const Context& ctx, const FileContents& contents) {
-    const auto* begin = contents.bytes.data() + contents.jsonOffset;
-    try {
-        return nlohmann::json::parse(begin, begin + contents.jsonLength);
-    } catch (const nlohmann::json::exception& e) {
-        // Drop nlohmann's "[json.exception.parse_error.101] " prefix: the rest says where.
-        std::string what = e.what();
-        if (const auto pos = what.find("] "); what.rfind("[json.exception", 0) == 0 &&
-                                               pos != std::string::npos)
-            what.erase(0, pos + 2);
-        ctx.fail("", fmt::format("invalid JSON: {}", what));
-    }
+    const auto* begin = reinterpret_cast<const char*>(contents.bytes.data()) + contents.jsonOffset;
+    std::string problem;
+    auto doc = jsontext::parse(std::string_view(begin, contents.jsonLength), problem);
+    if (!doc) ctx.fail("", problem);
+    return std::move(*doc);
 }
 
 }  // namespace gabortrace::gltf

@@ -113,6 +113,7 @@ inline constexpr std::size_t kMaxElementsWithoutBufferView = std::size_t{1} << 2
 // ---- gltf_materials.cpp ----
 
 // The image decoder handed to tinygltf: its stb_image decoder, with errors naming the image.
+// It reads `limits` (which must outlive the parse) as its user data.
 tinygltf::LoadImageDataFunction imageDecoder();
 
 void loadImages(Context& ctx, tinygltf::Model& model, Scene& scene);

@@ -11,26 +11,20 @@
 #include <fmt/format.h>
 
 #include "gltf_internal.h"
+#include "noise_json.h"
 
 namespace gabortrace::gltf {
 namespace {
 
 using Json = nlohmann::json;
 
-std::string member(const std::string& path, std::string_view key) {
-    return path.empty() ? std::string(key) : fmt::format("{}.{}", path, key);
-}
+using noisejson::describe;
+using noisejson::element;
+using noisejson::member;
 
-std::string element(const std::string& path, std::size_t i) {
-    return fmt::format("{}[{}]", path, i);
-}
-
-// A value shortened for a message.
-std::string describe(const Json& v) {
-    std::string s = v.dump();
-    if (s.size() > 40) s = s.substr(0, 37) + "...";
-    return s;
-}
+// Entries of one top-level array (nodes, accessors, images, ...): far beyond real scenes, and
+// a bound on what tinygltf allocates per entry for a file of millions of "{}".
+constexpr std::size_t kMaxEntries = std::size_t{1} << 20;
 
 // The data URI forms tinygltf decodes: base64 with one of these media types, exactly.
 constexpr std::array<std::string_view, 7> kDataUriPrefixes = {
@@ -129,6 +123,18 @@ private:
         return v;
     }
 
+    // tinygltf reads a field of the wrong type as absent (its default): "metallicFactor": "x"
+    // would render as metal without a word.
+    void numberField(const Json& obj, std::string_view key, const std::string& path) const {
+        if (const Json* v = find(obj, key); v && !v->is_number())
+            ctx_.fail(member(path, key), fmt::format("expected a number, got {}", describe(*v)));
+    }
+    void boolField(const Json& obj, std::string_view key, const std::string& path) const {
+        if (const Json* v = find(obj, key); v && !v->is_boolean())
+            ctx_.fail(member(path, key),
+                      fmt::format("expected true or false, got {}", describe(*v)));
+    }
+
     std::optional<std::uint64_t> unsignedField(const Json& obj, std::string_view key,
                                                const std::string& path, bool required = false,
                                                std::uint64_t minimum = 0,
@@ -197,6 +203,9 @@ private:
     void topArray(const char* name) const {
         const Json* v = arrayField(doc_, name, "");
         if (!v) return;
+        if (v->size() > kMaxEntries)
+            ctx_.fail(name, fmt::format("has {} entries, more than the {} this loader accepts",
+                                        v->size(), kMaxEntries));
         for (std::size_t i = 0; i < v->size(); ++i)
             if (!(*v)[i].is_object())
                 ctx_.fail(element(name, i),
@@ -451,7 +460,11 @@ private:
             textureInfo(*pbr, "baseColorTexture", pp);
             textureInfo(*pbr, "metallicRoughnessTexture", pp);
             numberArrayField(*pbr, "baseColorFactor", pp, 4);
+            numberField(*pbr, "metallicFactor", pp);
+            numberField(*pbr, "roughnessFactor", pp);
         }
+        numberField(o, "alphaCutoff", p);
+        boolField(o, "doubleSided", p);
         textureInfo(o, "normalTexture", p);
         textureInfo(o, "occlusionTexture", p);
         textureInfo(o, "emissiveTexture", p);

@@ -41,9 +41,10 @@ std::string firstLine(const std::string& text) {
     return "unknown error";
 }
 
-tinygltf::Model parseWithTinygltf(Context& ctx, const FileContents& contents) {
+tinygltf::Model parseWithTinygltf(Context& ctx, const FileContents& contents,
+                                  const GltfLoadOptions& options) {
     tinygltf::TinyGLTF parser;
-    parser.SetImageLoader(imageDecoder(), nullptr);
+    parser.SetImageLoader(imageDecoder(), const_cast<GltfLoadOptions*>(&options));
     tinygltf::Model model;
     std::string err, warn;
     const std::string baseDir = ctx.baseDir().string();
@@ -65,7 +66,7 @@ tinygltf::Model parseWithTinygltf(Context& ctx, const FileContents& contents) {
 }  // namespace
 }  // namespace gltf
 
-Scene loadGltf(const std::filesystem::path& file) {
+Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options) {
     Scene scene;
     scene.source = file;
     std::filesystem::path baseDir = file.parent_path();
@@ -79,7 +80,7 @@ Scene loadGltf(const std::filesystem::path& file) {
         gltf::checkGltfJson(ctx, doc, contents);
         noise = gltf::readNoiseExtension(ctx, doc);
     }
-    tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents);
+    tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents, options);
 
     gltf::loadImages(ctx, model, scene);
     gltf::loadTextures(ctx, model, scene);

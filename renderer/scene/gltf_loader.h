@@ -3,6 +3,7 @@
 // with one line naming the file and the field, and never crashes or half-fills a Scene.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,16 @@ namespace gabortrace {
 class SceneError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+};
+
+// Limits on what a file may make the loader allocate.
+struct GltfLoadOptions {
+    // An image is refused from its header, before a pixel is decoded, when a side exceeds
+    // maxImageSide or its decoded size (4 channels of 8 or 16 bits) exceeds maxImageBytes: a
+    // 140 KB PNG can claim 20000 x 20000 pixels. 16384 x 16384 at 8 bits is exactly 1 GiB.
+    // (`gabortrace render --max-image-side / --max-image-mib` change them.)
+    int maxImageSide = 16384;
+    std::uint64_t maxImageBytes = std::uint64_t{1} << 30;
 };
 
 // Loads the default scene of a glTF file (its `scene`, else scenes[0], else every root
@@ -41,7 +52,7 @@ public:
 //    (then node order), so a file whose cameras each sit on one node keeps their indices.
 //  - warnings (unsupported extensions, once per name; skipped primitives, once) go to
 //    Scene::warnings.
-Scene loadGltf(const std::filesystem::path& file);
+Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options = {});
 
 // The glTF extensions this loader understands. A file that lists any other extension in
 // extensionsRequired is refused; one it merely uses gets a warning and is loaded without.

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <stb_image.h>
 
 #include "gltf_internal.h"
 
@@ -97,7 +98,22 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
 
 // tinygltf's image callback, wrapping its stb_image decoder so a failure names the image.
 bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
-                 int width, int height, const unsigned char* bytes, int size, void*) {
+                 int width, int height, const unsigned char* bytes, int size, void* user) {
+    const auto& limits = *static_cast<const GltfLoadOptions*>(user);
+    int w = 0, h = 0, channels = 0;
+    if (stbi_info_from_memory(bytes, size, &w, &h, &channels)) {
+        const std::uint64_t bytesPerChannel = stbi_is_16_bit_from_memory(bytes, size) ? 2 : 1;
+        const std::uint64_t decoded = std::uint64_t(w) * std::uint64_t(h) * 4 * bytesPerChannel;
+        if (w > limits.maxImageSide || h > limits.maxImageSide || decoded > limits.maxImageBytes) {
+            if (err)
+                *err += fmt::format(
+                    "images[{}]: {}x{} pixels would decode to {:.0f} MiB, beyond the limit of "
+                    "{} pixels a side and {} MiB (--max-image-side, --max-image-mib)\n",
+                    index, w, h, static_cast<double>(decoded) / (1 << 20), limits.maxImageSide,
+                    limits.maxImageBytes >> 20);
+            return false;
+        }
+    }
     std::string inner;
     if (tinygltf::LoadImageData(image, index, &inner, warn, width, height, bytes, size, nullptr))
         return true;

@@ -3,6 +3,7 @@
 // (KHR camera nodes) and KHR_lights_punctual lights their world transforms.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -23,9 +24,45 @@ bool finite(const glm::mat4& m) {
     return true;
 }
 
+// Within the range rays can be traced in (kMaxWorldCoordinate).
+bool inWorldRange(const glm::vec3& p) {
+    for (int k = 0; k < 3; ++k)
+        if (!(std::abs(p[k]) <= kMaxWorldCoordinate)) return false;
+    return true;
+}
+
+void checkWorldPosition(const Context& ctx, const glm::vec3& p, const std::string& field,
+                        std::string_view what) {
+    if (!inWorldRange(p))
+        ctx.fail(field, fmt::format("{} lies at ({:g}, {:g}, {:g}), beyond the +-{:g} a scene may "
+                                    "span",
+                                    what, p.x, p.y, p.z, kMaxWorldCoordinate));
+}
+
+// Finite vertices under a finite transform can still land out of range (1e30 x 1e30).
+void extendWorldBounds(const Context& ctx, const std::vector<glm::vec3>& positions,
+                       const glm::mat4& world, const std::string& field, Bounds& bounds) {
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+        const glm::vec3 p(world * glm::vec4(positions[v], 1.0f));
+        if (!inWorldRange(p))
+            ctx.fail(field, fmt::format("vertex {} of its mesh lands at ({:g}, {:g}, {:g}) in the "
+                                        "world, beyond the +-{:g} a scene may span",
+                                        v, p.x, p.y, p.z, kMaxWorldCoordinate));
+        bounds.extend(p);
+    }
+}
+
 double finiteValue(const Context& ctx, double v, const std::string& field) {
     if (!std::isfinite(v)) ctx.fail(field, "is not a finite number");
     return v;
+}
+
+// A number stored as float: a double beyond float's range would convert to infinity (and is
+// undefined behaviour to convert at all).
+float floatValue(const Context& ctx, double v, const std::string& field) {
+    if (!(std::abs(finiteValue(ctx, v, field)) <= std::numeric_limits<float>::max()))
+        ctx.fail(field, fmt::format("{:g} overflows a float", v));
+    return static_cast<float>(v);
 }
 
 glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const std::string& p) {
@@ -34,8 +71,8 @@ glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const s
         if (node.matrix.size() != 16) ctx.fail(p + ".matrix", "expected 16 numbers");
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r)
-                m[c][r] = static_cast<float>(node.matrix[static_cast<std::size_t>(4 * c + r)]);
-        if (!finite(m)) ctx.fail(p + ".matrix", "has non-finite elements");
+                m[c][r] = floatValue(ctx, node.matrix[static_cast<std::size_t>(4 * c + r)],
+                                     p + ".matrix");
         return m;
     }
     glm::vec3 t(0.0f), s(1.0f);
@@ -43,14 +80,12 @@ glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const s
     if (!node.translation.empty()) {
         if (node.translation.size() != 3) ctx.fail(p + ".translation", "expected 3 numbers");
         for (int k = 0; k < 3; ++k)
-            t[k] = static_cast<float>(finiteValue(ctx, node.translation[static_cast<size_t>(k)],
-                                                  p + ".translation"));
+            t[k] = floatValue(ctx, node.translation[static_cast<size_t>(k)], p + ".translation");
     }
     if (!node.scale.empty()) {
         if (node.scale.size() != 3) ctx.fail(p + ".scale", "expected 3 numbers");
         for (int k = 0; k < 3; ++k)
-            s[k] = static_cast<float>(
-                finiteValue(ctx, node.scale[static_cast<size_t>(k)], p + ".scale"));
+            s[k] = floatValue(ctx, node.scale[static_cast<size_t>(k)], p + ".scale");
     }
     if (!node.rotation.empty()) {
         if (node.rotation.size() != 4) ctx.fail(p + ".rotation", "expected 4 numbers");
@@ -167,7 +202,17 @@ std::vector<int> sceneRoots(const Context& ctx, const tinygltf::Model& model,
     return roots;
 }
 
-Camera makeCamera(const Context& ctx, const tinygltf::Model& model, int index, int node,
+// zfar is not used (rays go to infinity), but one at or before znear says the file meant
+// something else, and a render that shows nothing nearer than znear may come out blank.
+void warnIfZfarBeforeZnear(Context& ctx, const std::string& field, double zfar, double znear) {
+    if (zfar <= znear)
+        ctx.warnOnce("zfar:" + field,
+                     fmt::format("{}: zfar {} is not beyond znear {}; gabortrace ignores zfar and "
+                                 "shows everything beyond znear",
+                                 field, zfar, znear));
+}
+
+Camera makeCamera(Context& ctx, const tinygltf::Model& model, int index, int node,
                   const glm::mat4& world) {
     const tinygltf::Camera& c = model.cameras[static_cast<std::size_t>(index)];
     const std::string field = fmt::format("cameras[{}]", index);
@@ -180,10 +225,11 @@ Camera makeCamera(const Context& ctx, const tinygltf::Model& model, int index, i
         const double yfov = finiteValue(ctx, p.yfov, pf + ".yfov");
         if (!(yfov > 0.0 && yfov < std::numbers::pi))
             ctx.fail(pf + ".yfov", fmt::format("{} is outside (0, pi)", yfov));
-        const double aspect = finiteValue(ctx, p.aspectRatio, pf + ".aspectRatio");
+        const double aspect = floatValue(ctx, p.aspectRatio, pf + ".aspectRatio");
         if (aspect < 0.0) ctx.fail(pf + ".aspectRatio", "is negative");
-        const double znear = finiteValue(ctx, p.znear, pf + ".znear");
+        const double znear = floatValue(ctx, p.znear, pf + ".znear");
         if (!(znear > 0.0)) ctx.fail(pf + ".znear", fmt::format("{} is not positive", znear));
+        if (p.zfar > 0.0) warnIfZfarBeforeZnear(ctx, pf, p.zfar, znear);  // 0: infinite
         out.yfov = static_cast<float>(yfov);
         out.aspectRatio = static_cast<float>(aspect);
         out.znear = static_cast<float>(znear);
@@ -191,12 +237,13 @@ Camera makeCamera(const Context& ctx, const tinygltf::Model& model, int index, i
         const auto& o = c.orthographic;
         const std::string of = field + ".orthographic";
         out.type = Camera::Type::Orthographic;
-        const double xmag = finiteValue(ctx, o.xmag, of + ".xmag");
-        const double ymag = finiteValue(ctx, o.ymag, of + ".ymag");
+        const double xmag = floatValue(ctx, o.xmag, of + ".xmag");
+        const double ymag = floatValue(ctx, o.ymag, of + ".ymag");
         if (xmag == 0.0) ctx.fail(of + ".xmag", "is zero");
         if (ymag == 0.0) ctx.fail(of + ".ymag", "is zero");
-        const double znear = finiteValue(ctx, o.znear, of + ".znear");
+        const double znear = floatValue(ctx, o.znear, of + ".znear");
         if (znear < 0.0) ctx.fail(of + ".znear", "is negative");
+        warnIfZfarBeforeZnear(ctx, of, o.zfar, znear);
         out.xmag = static_cast<float>(std::abs(xmag));
         out.ymag = static_cast<float>(std::abs(ymag));
         out.znear = static_cast<float>(znear);
@@ -229,15 +276,15 @@ Light makeLight(const Context& ctx, const tinygltf::Model& model, int index, int
     if (!l.color.empty()) {
         if (l.color.size() != 3) ctx.fail(field + ".color", "expected 3 numbers");
         for (int k = 0; k < 3; ++k) {
-            const double v = finiteValue(ctx, l.color[static_cast<size_t>(k)], field + ".color");
+            const double v = floatValue(ctx, l.color[static_cast<size_t>(k)], field + ".color");
             if (v < 0.0) ctx.fail(field + ".color", "has a negative component");
             out.color[k] = static_cast<float>(v);
         }
     }
-    const double intensity = finiteValue(ctx, l.intensity, field + ".intensity");
+    const double intensity = floatValue(ctx, l.intensity, field + ".intensity");
     if (intensity < 0.0) ctx.fail(field + ".intensity", "is negative");
     out.intensity = static_cast<float>(intensity);
-    const double range = finiteValue(ctx, l.range, field + ".range");
+    const double range = floatValue(ctx, l.range, field + ".range");
     if (range < 0.0) ctx.fail(field + ".range", "is negative");
     out.range = static_cast<float>(range);
     if (out.type == Light::Type::Spot) {
@@ -296,13 +343,17 @@ void placeNodes(Context& ctx, const tinygltf::Model& model,
                                                       node.mesh, meshPrimitives.size()));
             // A zero scale is glTF's way of hiding a subtree: such instances have no area.
             if (glm::determinant(glm::mat3(world)) != 0.0f)
-                for (int m : meshPrimitives[static_cast<std::size_t>(node.mesh)])
+                for (int m : meshPrimitives[static_cast<std::size_t>(node.mesh)]) {
                     scene.instances.push_back(Instance{m, world, nodeName(model, i)});
+                    extendWorldBounds(ctx, scene.meshes[static_cast<std::size_t>(m)].positions,
+                                      world, field, scene.worldBounds);
+                }
         }
         if (node.camera >= 0) {
             if (static_cast<std::size_t>(node.camera) >= model.cameras.size())
                 ctx.fail(field + ".camera", fmt::format("index {} out of range ({} cameras)",
                                                         node.camera, model.cameras.size()));
+            checkWorldPosition(ctx, glm::vec3(world[3]), field, "the camera");
             cameras.push_back({node.camera, makeCamera(ctx, model, node.camera, i, world)});
         }
         if (const auto ext = node.extensions.find("KHR_lights_punctual");
@@ -314,6 +365,7 @@ void placeNodes(Context& ctx, const tinygltf::Model& model,
             if (light < 0 || static_cast<std::size_t>(light) >= model.lights.size())
                 ctx.fail(lf, fmt::format("index {} out of range ({} lights)", light,
                                          model.lights.size()));
+            checkWorldPosition(ctx, glm::vec3(world[3]), field, "the light");
             scene.lights.push_back(makeLight(ctx, model, light, i, world));
         }
         for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
@@ -324,11 +376,8 @@ void placeNodes(Context& ctx, const tinygltf::Model& model,
         return x.camera < y.camera;
     };
     std::stable_sort(cameras.begin(), cameras.end(), byIndex);
-    for (auto& c : cameras) scene.cameras.push_back(std::move(c.value));
-
-    for (const Instance& inst : scene.instances)
-        for (const glm::vec3& p : scene.meshes[static_cast<std::size_t>(inst.mesh)].positions)
-            scene.worldBounds.extend(glm::vec3(inst.objectToWorld * glm::vec4(p, 1.0f)));
+    for (auto& c : cameras)
+        scene.cameras.push_back(std::move(c.value));
 }
 
 }  // namespace gabortrace::gltf

@@ -1,12 +1,14 @@
 #include "noise_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
+#include <glm/geometric.hpp>
 
 #include "scene/gltf_loader.h"
 
@@ -162,6 +164,15 @@ private:
         if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0) r_.fail(path, "must not be zero");
         d.directionSource = NoiseDirection::Constant;
         d.direction = glm::vec3(n[0], n[1], n[2]);
+        // A vector whose float length underflows ([1e-30, 0, 0]) or overflows ([1e300, 0, 0])
+        // still names a direction: normalised (in double, after scaling by its largest
+        // component). Others are kept as written.
+        const float len = glm::length(d.direction);
+        if (!std::isfinite(len) || !(len > 0.0f)) {
+            const double m = std::max({std::abs(n[0]), std::abs(n[1]), std::abs(n[2])});
+            const glm::dvec3 scaled(n[0] / m, n[1] / m, n[2] / m);
+            d.direction = glm::vec3(scaled / std::sqrt(glm::dot(scaled, scaled)));
+        }
     }
 
     void usedOnlyInUv(std::string_view key) const {
@@ -322,8 +333,38 @@ private:
 
 }  // namespace
 
+namespace {
+
+// dump() recurses once per level and writes everything: containers are written here at
+// most three levels deep and only until the message has enough, so a value nested 100,000
+// deep costs no more than a short one.
+void describeInto(const nlohmann::json& value, int levels, std::string& out) {
+    constexpr std::size_t kEnough = 41;
+    if (!value.is_structured()) {
+        out += value.dump();
+        return;
+    }
+    const bool object = value.is_object();
+    out += object ? '{' : '[';
+    if (levels == 0) {
+        if (!value.empty()) out += "...";
+    } else {
+        bool first = true;
+        for (auto it = value.begin(); it != value.end() && out.size() < kEnough; ++it) {
+            if (!first) out += ',';
+            first = false;
+            if (object) out += nlohmann::json(it.key()).dump() + ':';
+            describeInto(*it, levels - 1, out);
+        }
+    }
+    out += object ? '}' : ']';
+}
+
+}  // namespace
+
 std::string describe(const nlohmann::json& value) {
-    std::string s = value.dump();
+    std::string s;
+    describeInto(value, 3, s);
     if (s.size() > 40) s = s.substr(0, 37) + "...";
     return s;
 }

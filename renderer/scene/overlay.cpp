@@ -7,8 +7,9 @@
 
 #include <fmt/format.h>
 
-#include "scene/gltf_loader.h"
 #include "noise_json.h"
+#include "scene/gltf_loader.h"
+#include "scene/json_text.h"
 
 namespace gabortrace {
 namespace {
@@ -25,23 +26,20 @@ const Json* find(const Json& object, std::string_view key) {
 
 Json readJson(const noisejson::Reader& r, const std::filesystem::path& file) {
     std::error_code ec;
-    if (std::filesystem::is_directory(file, ec)) r.fail("", "is a directory, not a JSON file");
-    if (!std::filesystem::exists(file, ec)) r.fail("", "no such file");
+    const auto status = std::filesystem::status(file, ec);
+    if (ec || !std::filesystem::exists(status)) r.fail("", "no such file");
+    if (std::filesystem::is_directory(status)) r.fail("", "is a directory, not a JSON file");
+    // A device or pipe (/dev/zero) may never end.
+    if (!std::filesystem::is_regular_file(status)) r.fail("", "not a regular file");
     std::ifstream in(file, std::ios::binary);
     if (!in) r.fail("", "cannot be read");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) r.fail("", "cannot be read");
     if (text.empty()) r.fail("", "file is empty");
-    try {
-        return Json::parse(text);
-    } catch (const Json::parse_error& e) {
-        // nlohmann's message starts with "[json.exception.parse_error.101] ": drop that tag.
-        std::string what = e.what();
-        if (const auto close = what.find("] ");
-            what.rfind("[json.", 0) == 0 && close != std::string::npos)
-            what = what.substr(close + 2);
-        r.fail("", "invalid JSON: " + what);
-    }
+    std::string problem;
+    auto doc = jsontext::parse(text, problem);
+    if (!doc) r.fail("", problem);
+    return std::move(*doc);
 }
 
 float unitNumber(const noisejson::Reader& r, const Json& v, const std::string& path) {

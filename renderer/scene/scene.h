@@ -120,6 +120,12 @@ struct Light {
     glm::vec3 direction{0.0f, 0.0f, -1.0f};  // world direction the light points along
 };
 
+// The largest world coordinate a scene may have (vertices after their node transforms,
+// cameras, lights). Embree asserts on rays whose origin or direction exceeds 1.8e18
+// (FLT_LARGE); the default camera stands about 4.4 scene radii from the centre, so 1e16
+// leaves a wide margin, and float still resolves such a scene relative to its size.
+inline constexpr float kMaxWorldCoordinate = 1e16f;
+
 struct Bounds {
     glm::vec3 lo{1e30f}, hi{-1e30f};
     bool empty() const { return lo.x > hi.x; }

@@ -2,7 +2,7 @@
 # executable, which finds the binary through GABORTRACE_BINARY_DIR.
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 if(cli_tests)
-    gabortrace_add_gtest(cli_tests SOURCES ${cli_tests} LIBS gabortrace_renderer LABELS cli)
+    gabortrace_add_gtest(cli_tests SOURCES ${cli_tests} LIBS gabortrace_renderer gabortrace_test_support LABELS cli)
     add_dependencies(cli_tests gabortrace)
     target_compile_definitions(cli_tests PRIVATE
         GABORTRACE_EXE="$<TARGET_FILE:gabortrace>"

@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
@@ -112,6 +114,34 @@ inline RunResult runProgram(const std::string& exe, const std::vector<std::strin
 
 inline RunResult runGabortrace(const std::vector<std::string>& args, const fs::path& cwd) {
     return runProgram(GABORTRACE_EXE, args, cwd);
+}
+
+// Starts `gabortrace args...` in `cwd` without waiting, its stderr to `errPath` (stdout to
+// /dev/null), and returns once its progress bar shows (the render has started) or after a
+// minute. For tests that signal a running render.
+inline pid_t startRender(const std::vector<std::string>& args, const fs::path& cwd,
+                         const fs::path& errPath) {
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+        const int errFd = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        const int nullFd = ::open("/dev/null", O_WRONLY);
+        if (errFd < 0 || nullFd < 0 || ::chdir(cwd.c_str()) != 0) ::_exit(127);
+        ::dup2(nullFd, STDOUT_FILENO);
+        ::dup2(errFd, STDERR_FILENO);
+        std::vector<char*> argv{const_cast<char*>(GABORTRACE_EXE)};
+        for (const std::string& a : args)
+            argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(GABORTRACE_EXE, argv.data());
+        ::_exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (readWhole(errPath).find('%') == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return pid;
 }
 
 // An image read back through OIIO: float samples (8-bit files scaled to [0, 1]) and its spec.

@@ -79,6 +79,12 @@ TEST(RenderCli, BadInputIsRefusedWithOneLineAndNoOutput) {
     if (static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * ::sysconf(_SC_PAGE_SIZE) < 60e9) {
         all.push_back({{"--res", "16384", "16384"}, "--res"});
     }
+    // 8192^2 needs about 18.5 GB with the encoded EXR: more than half of a 24 GB machine.
+    if (static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * ::sysconf(_SC_PAGE_SIZE) < 36e9) {
+        all.push_back({{"--res", "8192", "8192"}, "--res"});
+    }
+    all.push_back({{"--max-image-mib", "0"}, "--max-image-mib"});
+    all.push_back({{"--max-image-side", "0"}, "--max-image-side"});
     for (const BadCase& c : all) {
         ScratchFolder dir("render_bad");
         // Write into a folder that does not exist yet: a refused run must not create it.
@@ -256,34 +262,20 @@ TEST(RenderCli, PreviewFollowsTheOcioConfig) {
     EXPECT_NEAR(srgbPng.at(12, 15, 0), encoded, 1.0f / 255.0f);
 }
 
-TEST(RenderCli, InterruptWritesAPartialRender) {
+// Starts a long render, sends `sig` once the progress bar shows, and checks what a signal
+// that interrupts must leave: a partial render, marked so, and exit status 128 + sig.
+void expectPartialRenderOn(int sig) {
     ScratchFolder dir("render_sigint");
     ScratchFolder io("render_sigint_io");
     const fs::path errPath = io / "stderr";
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-        const int errFd = ::open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        const int nullFd = ::open("/dev/null", O_WRONLY);
-        if (errFd < 0 || nullFd < 0 || ::chdir(dir.path().c_str()) != 0) ::_exit(127);
-        ::dup2(nullFd, STDOUT_FILENO);
-        ::dup2(errFd, STDERR_FILENO);
-        const char* argv[] = {GABORTRACE_EXE, "render",  "--res", "64",    "36",
-                              "--spp",        "1000000", "-o",    "p.exr", nullptr};
-        ::execv(GABORTRACE_EXE, const_cast<char* const*>(argv));
-        ::_exit(127);
-    }
-    // Wait for the progress bar (the render has started), then press Ctrl-C.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (readWhole(errPath).find('%') == std::string::npos &&
-           std::chrono::steady_clock::now() < deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    ::kill(pid, SIGINT);
+    // Press Ctrl-C (or send `sig`) once the render has started.
+    const pid_t pid = startRender(
+        {"render", "--res", "64", "36", "--spp", "1000000", "-o", "p.exr"}, dir.path(), errPath);
+    ::kill(pid, sig);
     int status = 0;
     ::waitpid(pid, &status, 0);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_EQ(WEXITSTATUS(status), 128 + sig);
     EXPECT_NE(readWhole(errPath).find("interrupted"), std::string::npos);
     const ReadImage img = readImage(dir / "p.exr");
     EXPECT_EQ(img.spec.get_int_attribute("gabortrace:partial"), 1);
@@ -297,6 +289,15 @@ TEST(RenderCli, InterruptWritesAPartialRender) {
             EXPECT_LT(img.at(x, y, n), 1000000.0f);
         }
     }
+}
+
+TEST(RenderCli, InterruptWritesAPartialRender) {
+    expectPartialRenderOn(SIGINT);
+}
+
+// What `timeout`, systemd and render farms send.
+TEST(RenderCli, TerminateWritesAPartialRender) {
+    expectPartialRenderOn(SIGTERM);
 }
 
 }  // namespace

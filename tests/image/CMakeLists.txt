@@ -61,7 +61,8 @@ if(GABORTRACE_NODE)
                 ${PROJECT_SOURCE_DIR}/scenes/default.gltf
                 ${PROJECT_SOURCE_DIR}/scenes/noise-example.gltf
                 ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf
-                ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf)
+                ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf)
     set_tests_properties(GltfValidatorProjectScenes PROPERTIES SKIP_RETURN_CODE 77
                          LABELS "renderer")
 endif()
