@@ -52,6 +52,13 @@ testing::TestRender renderGround(const Scene& scene, TextureFilter filter, int s
 
 constexpr int kAlbedoR = 4, kAlpha = 3, kFootprint = 14;
 
+// The ground truth both tests measure against, rendered once (its 256 spp are most of their
+// time).
+const testing::TestRender& groundTruth(const Scene& scene) {
+    static const testing::TestRender truth = renderGround(scene, TextureFilter::None, 256);
+    return truth;
+}
+
 // RMSE of the albedo over the pixels the ground covers entirely in the ground truth and
 // where the pixel filter (footprint, from the filtered render's layer) spans at least
 // `minPeriods` periods of the stripes.
@@ -78,7 +85,7 @@ TEST(RenderAliasing, FilteredOneSampleBeatsUnfilteredSixteenOnTheDefaultGround) 
     ASSERT_FALSE(scene.noises.empty());
     ASSERT_EQ(
         scene.materials[scene.meshes[scene.instances[0].mesh].material].baseColorTexture.noise, 0);
-    const testing::TestRender truth = renderGround(scene, TextureFilter::None, 256);
+    const testing::TestRender& truth = groundTruth(scene);
     const testing::TestRender filtered1 = renderGround(scene, TextureFilter::Analytic, 1);
     const testing::TestRender unfiltered1 = renderGround(scene, TextureFilter::None, 1);
     const testing::TestRender unfiltered16 = renderGround(scene, TextureFilter::None, 16);
@@ -134,7 +141,7 @@ TEST(RenderAliasing, FilteredSamplesReadThePixelCentreAtAnySampleCount) {
     // one reads, up to float rounding (and the first-order fallback for the rare sample whose
     // centre ray misses the plane).
     const Scene scene = defaultGround();
-    const testing::TestRender truth = renderGround(scene, TextureFilter::None, 256);
+    const testing::TestRender& truth = groundTruth(scene);
     const testing::TestRender f1 = renderGround(scene, TextureFilter::Analytic, 1);
     const testing::TestRender f4 = renderGround(scene, TextureFilter::Analytic, 4);
     const testing::TestRender f16 = renderGround(scene, TextureFilter::Analytic, 16);
