@@ -112,13 +112,15 @@ const AlbedoTables& tables() {
     return t;
 }
 
-float lerpTable(const std::array<float, kMuBins * kRoughBins>& t, float mu, float roughness) {
-    const float x = std::clamp(mu * kMuBins - 0.5f, 0.0f, kMuBins - 1.0f);
-    const float y = std::clamp(roughness, 0.0f, 1.0f) * (kRoughBins - 1);
-    const int x0 = std::min(static_cast<int>(x), kMuBins - 2);
-    const int y0 = std::min(static_cast<int>(y), kRoughBins - 2);
+// Bilinear in cos(theta_o) (bin centres) and roughness (bin edges) of a row-major table.
+template <int MuBins, int RoughBins>
+float lerpTable(const std::array<float, MuBins * RoughBins>& t, float mu, float roughness) {
+    const float x = std::clamp(mu * MuBins - 0.5f, 0.0f, MuBins - 1.0f);
+    const float y = std::clamp(roughness, 0.0f, 1.0f) * (RoughBins - 1);
+    const int x0 = std::min(static_cast<int>(x), MuBins - 2);
+    const int y0 = std::min(static_cast<int>(y), RoughBins - 2);
     const float fx = x - x0, fy = y - y0;
-    auto at = [&](int i, int j) { return t[i * kRoughBins + j]; };
+    auto at = [&](int i, int j) { return t[i * RoughBins + j]; };
     return (1 - fx) * ((1 - fy) * at(x0, y0) + fy * at(x0, y0 + 1)) +
            fx * ((1 - fy) * at(x0 + 1, y0) + fy * at(x0 + 1, y0 + 1));
 }
@@ -134,8 +136,8 @@ float lerpAverage(const std::array<float, kRoughBins>& t, float roughness) {
 
 float directionalAlbedo(float cosThetaO, float roughness, float f0) {
     const AlbedoTables& t = tables();
-    const float a = lerpTable(t.a, cosThetaO, roughness);
-    const float b = lerpTable(t.b, cosThetaO, roughness);
+    const float a = lerpTable<kMuBins, kRoughBins>(t.a, cosThetaO, roughness);
+    const float b = lerpTable<kMuBins, kRoughBins>(t.b, cosThetaO, roughness);
     return f0 * (a - b) + b;
 }
 
@@ -144,6 +146,91 @@ float averageAlbedo(float roughness, float f0) {
     const float a = lerpAverage(t.aAvg, roughness);
     const float b = lerpAverage(t.bAvg, roughness);
     return f0 * (a - b) + b;
+}
+
+namespace {
+
+// The specular lobes' mixture weights, of a white metal (single scattering with Schlick's
+// Fresnel of f0 = 1, plus the compensation lobe) or of the dielectric layer (f0 = 0.04, single
+// scattering: its diffuse base is sampled by the cosine lobe anyway). For each entry, stratified
+// directions from an even mixture m = (p_vndf + p_cos) / 2 estimate the second moment of every
+// candidate mixture q at once, M(q) = E_m[g^2 / (p_q m)] with g = f cos and p_q = q p_vndf + (1 -
+// q) p_cos; the table keeps the q of least M (the variance is M minus the albedo squared, the same
+// for all q).
+constexpr int kShareMuBins = 16;
+constexpr int kShareRoughBins = 16;
+constexpr int kShareStrata = 32;
+constexpr int kShareCandidates = 21;
+
+double shareCandidate(int k) {
+    return static_cast<double>(k) / (kShareCandidates - 1);
+}
+
+struct ShareTable {
+    std::array<float, kShareMuBins * kShareRoughBins> q{};
+
+    explicit ShareTable(bool metal) {
+        const float f0 = metal ? 1.0f : 0.04f;
+        for (int j = 0; j < kShareRoughBins; ++j) {
+            const float roughness = static_cast<float>(j) / (kShareRoughBins - 1);
+            const float alpha = alphaFromRoughness(roughness);
+            const float eAvg = averageAlbedo(roughness, 1.0f);
+            const float msScale = 1.0f / (kPi * std::max(1.0f - eAvg, 1e-6f));
+            for (int i = 0; i < kShareMuBins; ++i) {
+                const float mu = (static_cast<float>(i) + 0.5f) / kShareMuBins;
+                const glm::vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+                const float eo = directionalAlbedo(mu, roughness, 1.0f);
+                const float lo = lambda(mu, alpha);
+                std::array<double, kShareCandidates> moment{};
+                const int n = kShareStrata * kShareStrata;
+                for (int s = 0; s < n; ++s) {
+                    const std::uint64_t bits = mixBits(0x3c6ef3ull * (i * kShareRoughBins + j) + s);
+                    const glm::vec2 u(
+                        (s % kShareStrata + PixelSampler::toUnit(bits)) / kShareStrata,
+                        (s / kShareStrata + PixelSampler::toUnit(mixBits(bits))) / kShareStrata);
+                    glm::vec3 wi;
+                    if (s % 2 == 0) {
+                        const glm::vec3 h = sampleVisibleNormal(wo, alpha, u);
+                        wi = 2.0f * glm::dot(wo, h) * h - wo;
+                    } else {
+                        wi = squareToCosineHemisphere(u);
+                    }
+                    if (wi.z <= 0.0f) continue;
+                    const glm::vec3 h = glm::normalize(wo + wi);
+                    const float g2 = 1.0f / (1.0f + lo + lambda(wi.z, alpha));
+                    const float fresnel =
+                        f0 + (1.0f - f0) * std::pow(1.0f - std::max(0.0f, glm::dot(wo, h)), 5.0f);
+                    const float single = fresnel * ndf(h.z, alpha) * g2 / (4.0f * mu);
+                    const float multiple =
+                        metal
+                            ? msScale * std::max(0.0f, 1.0f - eo) *
+                                  std::max(0.0f, 1.0f - directionalAlbedo(wi.z, roughness, 1.0f)) *
+                                  wi.z
+                            : 0.0f;
+                    const double g = single + multiple;
+                    const double pv = reflectionPdf(wo, wi, alpha), pc = cosineHemispherePdf(wi.z);
+                    const double m = 0.5 * (pv + pc);
+                    for (int k = 0; k < kShareCandidates; ++k) {
+                        const double qk = shareCandidate(k);
+                        moment[k] += g * g / ((qk * pv + (1.0 - qk) * pc) * m);
+                    }
+                }
+                int best = kShareCandidates - 1;
+                for (int k = 0; k < kShareCandidates; ++k) {
+                    if (moment[k] < moment[best]) best = k;
+                }
+                q[i * kShareRoughBins + j] = static_cast<float>(shareCandidate(best));
+            }
+        }
+    }
+};
+
+}  // namespace
+
+float visibleNormalShare(float cosThetaO, float roughness, bool metal) {
+    static const ShareTable metalTable(true), dielectricTable(false);
+    return lerpTable<kShareMuBins, kShareRoughBins>(metal ? metalTable.q : dielectricTable.q,
+                                                    cosThetaO, roughness);
 }
 
 }  // namespace ggx
@@ -203,24 +290,29 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
     o.cosTheta = cosThetaO;
     o.dielectric = specularWeight_ * ggx::directionalAlbedo(cosThetaO, roughness_, kDielectricF0);
     o.metal = ggx::directionalAlbedo(cosThetaO, roughness_, 1.0f);
-    // Expected energy of the two sampled shapes (visible normals vs. cosine).
-    float spec = (1.0f - metallic_) * o.dielectric;
-    float diffuse = (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
+    // Energy of the specular lobes (dielectric layer, metal with its multiple scattering) and
+    // of the diffuse base; each specular lobe sends visibleNormalShare of its energy to the
+    // visible normals and the rest, with the base, to the cosine lobe.
+    float spec = (1.0f - metallic_) * o.dielectric *
+                 ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/false);
+    float total = spec + (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
     if (metallic_ > 0.0f) {
         const glm::vec3 metalSs(ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.r),
                                 ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.g),
                                 ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.b));
-        spec += metallic_ * luminance(metalSs);
-        diffuse += metallic_ * luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
-                   std::max(1.0f - metalAvg_, 1e-6f);
+        const float metal = luminance(metalSs) + luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
+                                                     std::max(1.0f - metalAvg_, 1e-6f);
+        spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);
+        total += metallic_ * metal;
     }
-    const float total = spec + diffuse;
     if (!(total > 0.0f)) {
         o.specularProbability = 0.5f;
     } else if (spec <= 0.0f) {
-        o.specularProbability = 0.0f;  // pure Lambert: every sample from the cosine lobe
+        o.specularProbability = 0.0f;  // every sample from the cosine lobe
     } else {
-        o.specularProbability = std::clamp(spec / total, 0.02f, 0.98f);
+        // At least 2% to the visible normals wherever a specular lobe wants any: a mostly
+        // diffuse material's highlight must not rest on the cosine lobe's density alone.
+        o.specularProbability = std::clamp(spec / total, 0.02f, 1.0f);
     }
     return o;
 }

@@ -30,6 +30,12 @@ float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha);    /
 // (tabulated once, bilinear in cos(theta_o) and roughness), and its cosine-weighted mean.
 float directionalAlbedo(float cosThetaO, float roughness, float f0);
 float averageAlbedo(float roughness, float f0);
+// The share of a specular lobe's samples best drawn from the visible normals (the rest from
+// the cosine lobe): the mixture weight that minimises the variance of f cos / pdf, tabulated
+// in cos(theta_o) and roughness for a white metal (with its compensation lobe) and for the
+// dielectric layer. Near 1 for smooth lobes; near 0 at high roughness, where f cos is close
+// to a cosine and visible normals waste samples below the horizon.
+float visibleNormalShare(float cosThetaO, float roughness, bool metal);
 }  // namespace ggx
 
 struct BsdfSample {

@@ -7,9 +7,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "shading/bsdf.h"
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
+#include "shading/bsdf.h"
 
 namespace gabortrace {
 namespace {
@@ -98,6 +98,81 @@ TEST(RenderBsdf, SampledWeightsMatchEvalOverPdf) {
         EXPECT_NEAR(bs.pdf, bsdf.pdf(wo, bs.wi), 1e-4f * bs.pdf);
         const glm::vec3 expected = bsdf.eval(wo, bs.wi) * bs.wi.z / bs.pdf;
         EXPECT_NEAR(bs.weight.r, expected.r, 1e-4f * (1.0f + expected.r));
+    }
+}
+
+// Relative standard deviation of the luminance of f cos / pdf over n independent samples.
+template <typename Sample>
+double relativeSpread(Sample&& sample, int n) {
+    double m = 0.0, m2 = 0.0;
+    for (int s = 0; s < n; ++s) {
+        PixelSampler rng(5, 8, static_cast<std::uint32_t>(s), 21);
+        const BsdfSample bs = sample(rng.next2D());
+        const double w = bs.valid ? luminance(bs.weight) : 0.0;
+        m += w;
+        m2 += w * w;
+    }
+    m /= n;
+    m2 /= n;
+    return std::sqrt(std::max(0.0, m2 - m * m)) / m;
+}
+
+TEST(RenderBsdf, LobeChoiceIsNearTheLeastVarianceMixture) {
+    // The BSDF's own sampling against every fixed mixture q visible normals + (1 - q) cosine,
+    // weighted by the same eval: its spread must be near the best of them. An energy-only
+    // lobe choice fails at high roughness, where rough metal's f cos is close to a cosine and
+    // visible normals lose samples below the horizon (10-20x the best spread at roughness 1).
+    // Metals are tabulated for exactly this, so they must come within 15%; a layered
+    // material's shares are per lobe, so its mixture is only near the best.
+    struct Material {
+        glm::vec3 color;
+        float metallic, roughness;
+        double slack;  // allowed excess spread: own <= (1 + slack) best + slack / 4
+    };
+    const Material materials[] = {{glm::vec3(0.8f, 0.0f, 0.0f), 1.0f, 1.0f, 0.15},
+                                  {glm::vec3(0.9f), 1.0f, 0.8f, 0.15},
+                                  {glm::vec3(0.9f, 0.6f, 0.3f), 1.0f, 0.5f, 0.15},
+                                  {glm::vec3(0.9f), 1.0f, 0.2f, 0.15},
+                                  {glm::vec3(0.8f, 0.0f, 0.0f), 0.4f, 1.0f, 0.3},
+                                  {glm::vec3(0.0f, 0.8f, 0.8f), 0.4f, 0.2f, 0.3},
+                                  {glm::vec3(0.34f, 0.68f, 1.0f), 0.0f, 0.5f, 0.3},
+                                  {glm::vec3(0.34f, 0.68f, 1.0f), 0.0f, 1.0f, 0.3}};
+    const int n = 1 << 14;
+    for (const Material& mat : materials) {
+        const GltfBsdf bsdf(mat.color, mat.metallic, mat.roughness);
+        const float alpha = ggx::alphaFromRoughness(mat.roughness);
+        for (float cosO : {0.9f, 0.5f, 0.25f}) {
+            const glm::vec3 wo = direction(cosO, 0.7f);
+            const double own = relativeSpread([&](glm::vec2 u) { return bsdf.sample(wo, u); }, n);
+            double best = 1e30;
+            for (int k = 0; k <= 10; ++k) {
+                const float q = 0.1f * static_cast<float>(k);
+                const double spread = relativeSpread(
+                    [&](glm::vec2 u) {
+                        BsdfSample bs;
+                        const bool specular = u.x < q;
+                        u.x = specular ? u.x / q : (u.x - q) / (1.0f - q);
+                        u.x = std::min(u.x, 0x1.fffffep-1f);
+                        if (specular) {
+                            const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha, u);
+                            bs.wi = 2.0f * glm::dot(wo, h) * h - wo;
+                        } else {
+                            bs.wi = squareToCosineHemisphere(u);
+                        }
+                        if (bs.wi.z <= 0.0f) return bs;
+                        bs.pdf = q * ggx::reflectionPdf(wo, bs.wi, alpha) +
+                                 (1.0f - q) * cosineHemispherePdf(bs.wi.z);
+                        bs.weight = bsdf.eval(wo, bs.wi) * (bs.wi.z / bs.pdf);
+                        bs.valid = bs.pdf > 0.0f;
+                        return bs;
+                    },
+                    n);
+                best = std::min(best, spread);
+            }
+            EXPECT_LE(own, (1.0 + mat.slack) * best + mat.slack / 4.0)
+                << "colour " << mat.color.r << " metallic " << mat.metallic << " roughness "
+                << mat.roughness << " cos " << cosO;
+        }
     }
 }
 
