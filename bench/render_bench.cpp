@@ -24,13 +24,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "geometry/camera.h"
-#include "scene/gltf_loader.h"
-#include "render/prepared_scene.h"
 #include "geometry/ray_differentials.h"
+#include "render/prepared_scene.h"
 #include "render/render.h"
-#include "scene/resources.h"
+#include "sampling/normal_quantile.h"
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
+#include "scene/gltf_loader.h"
+#include "scene/resources.h"
 
 namespace {
 
@@ -59,7 +60,7 @@ struct DefaultScene {
     CameraRay cameraRay(int x, int y, int s) const {
         PixelSampler sampler(x, y, s, 0);
         sampler.setDimension(PixelSampler::kFilmDimension);
-        const glm::vec2 o = squareToGaussian(sampler.next2D()) * 0.5f;
+        const glm::vec2 o = squareToSeparableGaussian(sampler.next2D()) * 0.5f;
         return prepared->camera().generateRay({x + 0.5f + o.x, y + 0.5f + o.y});
     }
 };

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "gabor/random.h"
+#include "sampling/normal_quantile.h"
 
 namespace gabortrace {
 namespace {
@@ -21,30 +22,11 @@ double radicalInverse2(std::uint32_t k) {
 }
 
 // Uniform in [0, 1) from 32 hashed bits.
-double unit(std::uint32_t h) { return static_cast<double>(h) * 0x1p-32; }
+double unit(std::uint32_t h) {
+    return static_cast<double>(h) * 0x1p-32;
+}
 
 }  // namespace
-
-double inverseNormalCdf(double p) {
-    if (!(p >= 0.0 && p <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
-    if (p == 0.0) return -std::numeric_limits<double>::infinity();
-    if (p == 1.0) return std::numeric_limits<double>::infinity();
-    // Solve on the lower tail q = min(p, 1 - p), where Phi(x) = erfc(-x / sqrt 2) / 2 has no
-    // cancellation, then mirror.
-    const double q = std::min(p, 1.0 - p);
-    // Abramowitz & Stegun 26.2.23 (error below 4.5e-4) as the start.
-    const double t = std::sqrt(-2.0 * std::log(q));
-    double x = -(t - (2.515517 + t * (0.802853 + t * 0.010328)) /
-                         (1.0 + t * (1.432788 + t * (0.189269 + t * 0.001308))));
-    // Halley's method on f(x) = Phi(x) - q: x -= e / (1 + x e / 2), e = f / phi(x). Cubic
-    // convergence takes the start's 1e-4 to double precision in two steps; a third is cheap.
-    for (int k = 0; k < 3; ++k) {
-        const double f = 0.5 * std::erfc(-x / std::numbers::sqrt2) - q;
-        const double e = f * std::sqrt(2.0 * std::numbers::pi) * std::exp(0.5 * x * x);
-        x -= e / (1.0 + 0.5 * x * e);
-    }
-    return p < 0.5 ? x : -x;
-}
 
 std::vector<glm::dvec2> pixelFilterOffsets(int n, std::uint32_t seed, double sigma) {
     std::vector<glm::dvec2> out(static_cast<std::size_t>(std::max(n, 0)));

@@ -10,11 +10,9 @@
 
 #include <glm/vec2.hpp>
 
-namespace gabortrace {
+#include "sampling/normal_quantile.h"  // inverseNormalCdf, which the offsets map through
 
-// Phi^-1(p), the standard normal quantile, for p in (0, 1), to about 1e-14 (a rational start
-// refined by Halley steps on erfc); -inf / +inf at 0 / 1, NaN outside [0, 1].
-double inverseNormalCdf(double p);
+namespace gabortrace {
 
 // The n sample offsets (pixels) from a pixel's centre: the Hammersley set ((k + 1/2) / n,
 // radical inverse of k in base 2) shifted modulo 1 by a random vector drawn from the seed (a

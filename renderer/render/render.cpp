@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "geometry/ray_differentials.h"
-#include "sampling/sampling.h"
+#include "sampling/normal_quantile.h"
 
 namespace gabortrace {
 
@@ -34,7 +34,7 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
                                    static_cast<std::uint32_t>(sampleIndex), seed, ctx.sampler);
             sampler.setDimension(PixelSampler::kFilmDimension);
             const glm::vec2 offset =
-                squareToGaussian(sampler.next2D()) * (kPixelFilterSigma * jitterScale);
+                squareToSeparableGaussian(sampler.next2D()) * (kPixelFilterSigma * jitterScale);
             block.x[n] = x;
             block.y[n] = y;
             block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});

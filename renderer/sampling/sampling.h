@@ -76,13 +76,6 @@ inline glm::vec2 squareToTriangle(glm::vec2 u) {
     return u;
 }
 
-// A standard normal pair by the Box-Muller transform; u.x must be in [0, 1).
-inline glm::vec2 squareToGaussian(glm::vec2 u) {
-    const float r = std::sqrt(-2.0f * std::log(1.0f - u.x));
-    const float phi = 2.0f * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi)};
-}
-
 // Veach's power heuristic (beta = 2) for one sample from each of two strategies.
 inline float powerHeuristic(float pdfA, float pdfB) {
     const float a = pdfA * pdfA, b = pdfB * pdfB;

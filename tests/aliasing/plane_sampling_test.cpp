@@ -1,5 +1,5 @@
-// Samples of the Gaussian pixel filter: the normal quantile against erfc, and the point sets'
-// moments, evenness and determinism.
+// Samples of the Gaussian pixel filter of `gabortrace plane`: the point sets' moments, evenness
+// and determinism (the normal quantile they map through: tests/sampling/normal_quantile_test.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,23 +12,6 @@
 
 namespace gabortrace {
 namespace {
-
-double normalCdf(double x) { return 0.5 * std::erfc(-x / std::numbers::sqrt2); }
-
-TEST(PlaneSampling, InverseNormalCdfInvertsTheCdf) {
-    for (double e = -15.0; e <= -0.31; e += 0.05) {
-        const double p = std::pow(10.0, e);
-        // Lower tail: relative accuracy in p; upper tail: in 1 - p.
-        EXPECT_NEAR(normalCdf(inverseNormalCdf(p)) / p, 1.0, 1e-12) << p;
-        // Symmetry, with the complement taken exactly (1 - p itself rounds).
-        const double upper = 1.0 - p, lower = 1.0 - upper;
-        EXPECT_NEAR(inverseNormalCdf(upper), -inverseNormalCdf(lower), 1e-12) << p;
-    }
-    EXPECT_NEAR(inverseNormalCdf(0.5), 0.0, 1e-15);
-    EXPECT_NEAR(inverseNormalCdf(0.975), 1.959963984540054, 1e-13);
-    EXPECT_TRUE(std::isinf(inverseNormalCdf(0.0)) && inverseNormalCdf(0.0) < 0.0);
-    EXPECT_TRUE(std::isnan(inverseNormalCdf(1.5)));
-}
 
 // Over many seeds, the sample mean, variance and x-y correlation of n offsets scatter far
 // less than for n independent draws (for which each normalised figure below is 1): the set is
