@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/core.h>
@@ -55,6 +56,7 @@ struct RenderOptions {
     std::string sampler = "sobol";
     std::string footprint;  // empty: centre with the analytic filter, scaled without
     bool half = false, quiet = false, noWarnings = false;
+    float clampDirect = 0.0f, clampIndirect = 0.0f;
     // The loader's image limits (GltfLoadOptions), as flags.
     int maxImageSide = GltfLoadOptions{}.maxImageSide;
     int maxImageMib = static_cast<int>(GltfLoadOptions{}.maxImageBytes >> 20);
@@ -121,6 +123,11 @@ int runRender(const RenderOptions& o) {
     checkResolutionFlag(o.res);
     checkThreadsFlag(o.threads);
     checkMaxDepthFlag(o.maxDepth);
+    for (const auto& [flag, value] : {std::pair{"--clamp-direct", o.clampDirect},
+                                      std::pair{"--clamp-indirect", o.clampIndirect}}) {
+        if (!(std::isfinite(value) && value >= 0.0f))
+            fail(fmt::format("{} = {}: must be finite and >= 0 (0 = no clamp)", flag, value));
+    }
     if (o.maxImageSide < 1 || o.maxImageSide > (1 << 24))
         fail(fmt::format("--max-image-side = {}: must lie in [1, {}]", o.maxImageSide, 1 << 24));
     if (o.maxImageMib < 1 || o.maxImageMib > kMaxImageMib)
@@ -209,6 +216,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     settings.threads = o.threads;
     settings.sampler = checkSamplerFlag(o.sampler);
     settings.footprint = footprintMode(o, materialOptions.textureFilter);
+    settings.clampDirect = o.clampDirect;
+    settings.clampIndirect = o.clampIndirect;
 
     ProgressBar bar(!o.quiet);
     RenderStats stats;
@@ -236,6 +245,8 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:rays", static_cast<long long>(stats.rays));
     md.set("gabortrace:integrator", integratorName(integrator));
     md.set("gabortrace:maxDepth", o.maxDepth);
+    md.set("gabortrace:clampDirect", o.clampDirect);
+    md.set("gabortrace:clampIndirect", o.clampIndirect);
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
     md.set("gabortrace:pixelFilter", describePixelFilter(settings));
@@ -286,6 +297,13 @@ Runner registerRenderCommand(CLI::App& app) {
         ->expected(4)
         ->type_name("X0 Y0 X1 Y1");
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
+    sub->add_option("--clamp-direct", o->clampDirect,
+                    "largest RGB component of a sample's direct light, 0 = no clamp (biased)")
+        ->capture_default_str();
+    sub->add_option("--clamp-indirect", o->clampIndirect,
+                    "largest RGB component of a sample's indirect light, 0 = no clamp (biased; "
+                    "Cycles' default is 10)")
+        ->capture_default_str();
     sub->add_option("--integrator", o->integrator, "path | albedo | normal | depth")
         ->capture_default_str();
     addEnvironmentOptions(*sub, o->env);

@@ -162,6 +162,13 @@ bool finite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// Scales `light` down so that its largest component is at most `limit` (0 = no limit),
+// keeping its colour.
+glm::vec3 clampLight(const glm::vec3& light, float limit) {
+    const float m = maxComponent(light);
+    return limit > 0.0f && m > limit ? light * (limit / m) : light;
+}
+
 }  // namespace
 
 SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxDepth,
@@ -171,7 +178,10 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
 
     SampleResult r;
     const Environment* env = ctx.lights.environment();
-    glm::vec3 L(0.0f), beta(1.0f);
+    // Light by the bounce that brings it: [0] emission the camera sees, [1] direct (NEE at the
+    // first hit and what its BSDF ray finds), [2] indirect (the rest), for the clamps.
+    glm::vec3 light[3] = {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+    glm::vec3 beta(1.0f);
     glm::vec3 origin = cameraRay.origin, dir = cameraRay.direction;
     float tMin = cameraRay.tMin;
     float prevPdf = 0.0f;
@@ -205,7 +215,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                         ? 1.0f
                         : powerHeuristic(prevPdf,
                                          ctx.lights.environmentSelectionProbability() * envPdf);
-                L += beta * le * w;
+                light[std::min(depth, 2)] += beta * le * w;
             }
             break;
         }
@@ -219,7 +229,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             const float w = depth == 0
                                 ? 1.0f
                                 : powerHeuristic(prevPdf, ctx.lights.trianglePdf(prevPosition, sp));
-            L += beta * sh.emission * w;
+            light[std::min(depth, 2)] += beta * sh.emission * w;
         }
         if (depth >= maxDepth) break;
 
@@ -253,7 +263,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                         if (!ctx.embree.occluded(o, ls.direction, 0.0f, tMax, sampler.nextBits())) {
                             const float w =
                                 ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
-                            L += beta * f * (wi.z * w / ls.pdf) * ls.radiance;
+                            light[std::min(depth + 1, 2)] +=
+                                beta * f * (wi.z * w / ls.pdf) * ls.radiance;
                         }
                     }
                 }
@@ -297,7 +308,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             }
         }
     }
-    r.radiance = L;
+    r.radiance =
+        light[0] + clampLight(light[1], ctx.clampDirect) + clampLight(light[2], ctx.clampIndirect);
     return r;
 }
 

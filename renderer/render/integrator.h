@@ -39,6 +39,13 @@ struct RenderContext {
     // path's differentials are exact: the camera ray's hit and mirror reflections of it.
     bool centreTextureLookups = false;
     SamplerKind sampler = SamplerKind::Sobol;
+    // Sample clamping (Cycles' "clamp direct / indirect"): a path's direct light (next-event
+    // estimation at the first hit, and what the first hit's BSDF ray finds) and its indirect
+    // light (everything later) are each scaled down so that no RGB component exceeds the
+    // value; 0 leaves it alone. Emission the camera sees directly is never clamped. Biased:
+    // it trades the rare bright paths (a diffuse bounce into a glossy highlight of the sun)
+    // for energy, so ground truths and furnace tests leave it off.
+    float clampDirect = 0.0f, clampIndirect = 0.0f;
 };
 
 struct SampleResult {

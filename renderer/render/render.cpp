@@ -117,6 +117,8 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
     ctx.differentialScale = centre ? 1.0f : differentialScaleForSamples(settings.spp);
     ctx.centreTextureLookups = centre;
     ctx.sampler = settings.sampler;
+    ctx.clampDirect = settings.clampDirect;
+    ctx.clampIndirect = settings.clampIndirect;
     const float jitter = jitterScale(settings);
     if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 ||
         settings.tileSize <= 0) {

@@ -48,6 +48,9 @@ struct RenderSettings {
     // How analytically filtered textures and the samples' jitter share the pixel filter
     // (docs/sampling.md): by default every sample reads its textures at the pixel centre.
     FootprintMode footprint = FootprintMode::PixelCentre;
+    // Largest RGB component a sample's direct / indirect light may have (0 = no clamp); see
+    // RenderContext. Biased, off by default; Cycles' defaults are 0 and 10.
+    float clampDirect = 0.0f, clampIndirect = 0.0f;
 };
 
 struct RenderProgress {

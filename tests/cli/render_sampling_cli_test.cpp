@@ -1,6 +1,6 @@
 // The sampling flags of `gabortrace render` and `compare` as a user meets them: --sampler,
-// --env-constant and --texture-footprint are checked before any work with one line naming the
-// flag, and what they chose is recorded in the EXR header.
+// --env-constant, --texture-footprint and the clamps are checked before any work with one line
+// naming the flag, and what they chose is recorded in the EXR header.
 #include <string>
 #include <vector>
 
@@ -27,6 +27,9 @@ TEST(RenderSamplingCli, BadSamplingFlagsAreOneLineAndWriteNothing) {
                                 {{"--texture-footprint", "wide"}, "--texture-footprint"},
                                 {{"--texture-filter", "none", "--texture-footprint", "centre"},
                                  "--texture-footprint"},
+                                {{"--clamp-direct", "-1"}, "--clamp-direct"},
+                                {{"--clamp-indirect", "inf"}, "--clamp-indirect"},
+                                {{"--clamp-indirect", "x"}, "--clamp-indirect"},
                             });
     expectEachRefused({"compare", "--res", "8", "8", "--out", "made"},
                       {{{"--sampler", "halton"}, "--sampler"},
@@ -57,7 +60,16 @@ TEST(RenderSamplingCli, TheHeaderRecordsSamplerFootprintAndEnvironment) {
         EXPECT_EQ(img.spec.get_string_attribute("gabortrace:sampler"), c.sampler);
         EXPECT_EQ(img.spec.get_string_attribute("gabortrace:textureFootprint"), c.footprint);
         EXPECT_EQ(img.spec.get_string_attribute("gabortrace:environment"), c.environment);
+        EXPECT_EQ(img.spec.get_float_attribute("gabortrace:clampIndirect", -1.0f), 0.0f);
     }
+    const RunResult r =
+        runGabortrace({"render", scene, "--res", "8", "8", "--spp", "1", "--clamp-direct", "2.5",
+                       "--clamp-indirect", "10", "-q", "-o", "clamped.exr"},
+                      dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const ReadImage clamped = readImage(dir.path() / "clamped.exr");
+    EXPECT_EQ(clamped.spec.get_float_attribute("gabortrace:clampDirect"), 2.5f);
+    EXPECT_EQ(clamped.spec.get_float_attribute("gabortrace:clampIndirect"), 10.0f);
 }
 
 TEST(RenderSamplingCli, SamplersGiveDifferentImagesOfTheSameScene) {
