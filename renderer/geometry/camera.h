@@ -20,10 +20,10 @@ struct CameraRay {
     // Change of origin and direction per pixel in x and y (ray_differentials.h).
     glm::vec3 dOdx{0.0f}, dOdy{0.0f}, dDdx{0.0f}, dDdy{0.0f};
     // The film position's offset from its pixel's centre, in pixels (the pixel filter's
-    // jitter), and the ray through that centre, set by the render loop when texture lookups
-    // are moved back to the pixel centre (FootprintMode::PixelCentre).
+    // jitter), set by the render loop: texture lookups moved back to the pixel centre
+    // (FootprintMode::PixelCentre) trace the ray through filmPosition - pixelOffset.
     glm::vec2 pixelOffset{0.0f};
-    glm::vec3 centreOrigin{0.0f}, centreDirection{0.0f};
+    glm::vec2 filmPosition{0.0f};
 };
 
 class RenderCamera {

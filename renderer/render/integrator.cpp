@@ -80,13 +80,13 @@ TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferenti
 // the first-order move, -pixelOffset through the hit's own differentials, stands in.
 void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, SurfacePoint& sp) {
     const glm::vec3& n = sp.geometricNormal;
-    const float dn = glm::dot(ray.centreDirection, n);
-    const float t = std::abs(dn) > 1e-7f ? glm::dot(sp.position - ray.centreOrigin, n) / dn : -1.0f;
+    const CameraRay c = ctx.camera.generateRay(ray.filmPosition - ray.pixelOffset);
+    const float dn = glm::dot(c.direction, n);
+    const float t = std::abs(dn) > 1e-7f ? glm::dot(sp.position - c.origin, n) / dn : -1.0f;
     if (t > 0.0f && std::isfinite(t)) {
         SurfacePoint centre = sp;
-        centre.position = ray.centreOrigin + t * ray.centreDirection;
-        const RayDifferential rd{
-            ray.centreOrigin, ray.centreDirection, ray.dOdx, ray.dOdy, ray.dDdx, ray.dDdy};
+        centre.position = c.origin + t * c.direction;
+        const RayDifferential rd{c.origin, c.direction, ray.dOdx, ray.dOdy, ray.dDdx, ray.dDdy};
         const TextureContext tc = textureContext(ctx.scene, centre, rd);
         // s = a dp/dx + b dp/dy by least squares (s lies in their plane).
         const glm::vec3 s = centre.position - sp.position;
@@ -110,7 +110,8 @@ void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, Surfa
 // differentials are exact: the camera ray's hit, and mirror reflections of it (to first order).
 void centreTextureLookups(const RenderContext& ctx, const CameraRay& ray, bool exact, int depth,
                           SurfacePoint& sp) {
-    if (!ctx.centreTextureLookups || !exact) return;
+    // Untextured materials read nothing that depends on where.
+    if (!ctx.centreTextureLookups || !exact || !ctx.materials.readsTextures(sp.material)) return;
     if (depth == 0) {
         centreFirstHitLookups(ctx, ray, sp);
     } else {
@@ -119,13 +120,15 @@ void centreTextureLookups(const RenderContext& ctx, const CameraRay& ray, bool e
 }
 
 // The first-hit layers every integrator fills (albedo, normal, depth, uv, footprint).
-void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, const ShadingInputs& sh,
-                    SampleResult& r) {
+// `hitUv` is the sample's own TEXCOORD_0, before any lookup moved to the pixel centre: the AOV
+// must not depend on whether the material is textured.
+void recordFirstHit(const RenderContext& ctx, const SurfacePoint& sp, glm::vec2 hitUv,
+                    const ShadingInputs& sh, SampleResult& r) {
     r.hit = true;
     r.albedo = sh.baseColor;
     r.normal = sh.normal;
     r.depth = ctx.camera.viewDepth(sp.position);
-    r.uv = sp.uv[0];
+    r.uv = hitUv;
     // The whole pixel's footprint, whatever the scale the lookups used.
     r.footprint = sh.noiseFootprint / ctx.differentialScale;
     r.footprintRadii = sh.noiseFootprintRadii / ctx.differentialScale;
@@ -141,9 +144,10 @@ SampleResult firstHitView(const RenderContext& ctx, IntegratorKind kind, const C
     if (!cameraHit(ctx, ray, sampler, primary, hit)) return r;
     SurfacePoint sp = ctx.geometry.at(hit, ray.direction);
     const TextureContext tc = attachDifferentials(ctx, cameraDifferential(ctx, ray), sp);
+    const glm::vec2 hitUv = sp.uv[0];
     centreTextureLookups(ctx, ray, tc.hasDifferentials, 0, sp);
     const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/true);
-    recordFirstHit(ctx, sp, sh, r);
+    recordFirstHit(ctx, sp, hitUv, sh, r);
     switch (kind) {
         case IntegratorKind::Albedo:
             r.radiance = r.albedo;
@@ -222,9 +226,10 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         SurfacePoint sp = ctx.geometry.at(hit, dir);
         TextureContext tc;
         if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
+        const glm::vec2 hitUv = sp.uv[0];
         centreTextureLookups(ctx, cameraRay, exactDifferentials && tc.hasDifferentials, depth, sp);
         const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
-        if (depth == 0) recordFirstHit(ctx, sp, sh, r);
+        if (depth == 0) recordFirstHit(ctx, sp, hitUv, sh, r);
         if (sh.emission != glm::vec3(0.0f)) {
             const float w = depth == 0
                                 ? 1.0f

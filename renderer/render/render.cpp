@@ -39,11 +39,7 @@ void tracePrimaryBlock(const RenderContext& ctx, int x0, int y0, int x1, int y1,
             block.y[n] = y;
             block.rays[n] = ctx.camera.generateRay({x + 0.5f + offset.x, y + 0.5f + offset.y});
             block.rays[n].pixelOffset = offset;
-            if (ctx.centreTextureLookups) {
-                const CameraRay centre = ctx.camera.generateRay({x + 0.5f, y + 0.5f});
-                block.rays[n].centreOrigin = centre.origin;
-                block.rays[n].centreDirection = centre.direction;
-            }
+            block.rays[n].filmPosition = {x + 0.5f + offset.x, y + 0.5f + offset.y};
             // The alpha key the path integrator draws for its camera ray (vertex 0).
             PixelSampler probe = sampler;
             probe.startVertex(0);

@@ -28,13 +28,42 @@ double inverseNormalCdf(double p) {
     return p < 0.5 ? x : -x;
 }
 
+float fastInverseNormalCdf(float u) {
+    // erfinv(x) = x p(w), x = 2u - 1, w = -log(1 - x^2); 1 - x^2 = 4u(1 - u) without the
+    // cancellation near the tails.
+    const float x = 2.0f * u - 1.0f;
+    float w = -std::log(4.0f * u * (1.0f - u));
+    float p;
+    if (w < 5.0f) {
+        w -= 2.5f;
+        p = 2.81022636e-08f;
+        p = 3.43273939e-07f + p * w;
+        p = -3.5233877e-06f + p * w;
+        p = -4.39150654e-06f + p * w;
+        p = 0.00021858087f + p * w;
+        p = -0.00125372503f + p * w;
+        p = -0.00417768164f + p * w;
+        p = 0.246640727f + p * w;
+        p = 1.50140941f + p * w;
+    } else {
+        w = std::sqrt(w) - 3.0f;
+        p = -0.000200214257f;
+        p = 0.000100950558f + p * w;
+        p = 0.00134934322f + p * w;
+        p = -0.00367342844f + p * w;
+        p = 0.00573950773f + p * w;
+        p = -0.0076224613f + p * w;
+        p = 0.00943887047f + p * w;
+        p = 1.00167406f + p * w;
+        p = 2.83297682f + p * w;
+    }
+    return std::numbers::sqrt2_v<float> * p * x;
+}
+
 glm::vec2 squareToSeparableGaussian(glm::vec2 u) {
-    // The smallest positive float keeps Phi^-1 finite (about -14.6 sigma at 2^-149; a sampler
-    // that returns exact zeros does so once per 2^32 draws at most).
-    const auto quantile = [](float x) {
-        return static_cast<float>(
-            inverseNormalCdf(std::max(x, std::numeric_limits<float>::denorm_min())));
-    };
+    // Sobol' and hashed samplers return [0, 1) with 24 bits: 0 is the only value without a
+    // finite quantile, and it stands for its cell [0, 2^-24).
+    const auto quantile = [](float v) { return fastInverseNormalCdf(std::max(v, 0x1p-25f)); };
     return {quantile(u.x), quantile(u.y)};
 }
 

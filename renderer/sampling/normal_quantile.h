@@ -11,8 +11,14 @@ namespace gabortrace {
 // erfc); -inf / +inf at 0 / 1, NaN outside [0, 1].
 double inverseNormalCdf(double p);
 
-// (Phi^-1(u.x), Phi^-1(u.y)): a standard normal 2D point, monotone in each coordinate. u in
-// [0, 1)^2; u = 0 is moved to the first representable float above it.
+// Phi^-1(u) in single precision for the camera's hot path: sqrt(2) erfinv(2u - 1) by Giles's
+// polynomials in w = -log(4u(1 - u)) ("Approximating the erfinv function", GPU Computing Gems,
+// 2011), one log and nine multiply-adds (the double version's erfc dominated a render's CPU
+// time on simple scenes). Within 3e-7 |x| + 1e-6 of inverseNormalCdf for u in [2^-24, 1 - 2^-24].
+float fastInverseNormalCdf(float u);
+
+// (Phi^-1(u.x), Phi^-1(u.y)) by fastInverseNormalCdf: a standard normal 2D point, monotone in
+// each coordinate. u in [0, 1)^2; u = 0 is moved to 2^-25 (about -5.5 sigma).
 glm::vec2 squareToSeparableGaussian(glm::vec2 u);
 
 }  // namespace gabortrace

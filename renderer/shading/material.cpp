@@ -125,6 +125,15 @@ float MaterialSystem::opacity(const SurfaceGeometry& geometry, std::uint32_t ins
     return std::clamp(a, 0.0f, 1.0f);
 }
 
+bool MaterialSystem::readsTextures(int index) const {
+    const Material& m = material(index);
+    for (const TextureRef* ref :
+         {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture}) {
+        if (ref->present() || ref->noise >= 0) return true;
+    }
+    return false;
+}
+
 ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprint) const {
     const Material& m = material(sp.material);
     ShadingInputs s;

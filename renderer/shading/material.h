@@ -57,6 +57,9 @@ public:
     const Material& material(int index) const;  // -1 (or out of range) = glTF default
     const MaterialOptions& options() const { return options_; }
     bool emissive(int index) const;
+    // Whether shading a point of the material reads any image or noise texture (so moving its
+    // lookups can change anything).
+    bool readsTextures(int index) const;
     // The emitted radiance of a material without its texture (light selection weights).
     glm::vec3 emissiveFactor(int index) const;
 

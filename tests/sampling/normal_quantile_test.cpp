@@ -32,6 +32,27 @@ TEST(NormalQuantile, InvertsTheCdf) {
     EXPECT_TRUE(std::isnan(inverseNormalCdf(1.5)));
 }
 
+TEST(NormalQuantile, FastVersionMatchesTheDoubleOne) {
+    for (int e = 1; e <= 24; ++e) {
+        for (int k = 1; k < 64; ++k) {
+            // Points spread over [2^-e, 2^-(e-1)) and their mirror images in the upper tail.
+            const float u = std::ldexp(1.0f + static_cast<float>(k) / 64.0f, -e);
+            for (float v : {u, 1.0f - u}) {
+                const double exact = inverseNormalCdf(v);
+                EXPECT_NEAR(fastInverseNormalCdf(v), exact, 3e-7 * std::abs(exact) + 1e-6) << v;
+            }
+        }
+    }
+    EXPECT_EQ(fastInverseNormalCdf(0.5f), 0.0f);
+    // Monotone through the switch between its two polynomials (w = 5, u near 0.0033).
+    float previous = fastInverseNormalCdf(0.003f);
+    for (float u = 0.003f; u < 0.004f; u += 1e-6f) {
+        const float x = fastInverseNormalCdf(u);
+        EXPECT_GE(x, previous) << u;
+        previous = x;
+    }
+}
+
 TEST(NormalQuantile, SeparableGaussianKeepsTheSobolStrataOfEachAxis) {
     // 16 Sobol' samples of one pixel's film dimensions: each coordinate's 16 values lie one per
     // interval [k/16, (k+1)/16), so after the warp Phi(x) and Phi(y) do too: the pixel filter
