@@ -50,6 +50,13 @@ endif()
 find_package(TinyGLTF CONFIG QUIET)
 gabortrace_require(TinyGLTF_FOUND libtinygltf-dev "tinygltf")
 
+# Compressed meshes (KHR_draco_mesh_compression, EXT_meshopt_compression) are decoded by the
+# loader itself: Debian's tinygltf is built without its Draco option.
+find_package(draco CONFIG QUIET)
+gabortrace_require(draco_FOUND libdraco-dev "Draco")
+find_package(meshoptimizer CONFIG QUIET)
+gabortrace_require(meshoptimizer_FOUND libmeshoptimizer-dev "meshoptimizer")
+
 # stb_image (which tinygltf decodes with): its header, to read an image's size before decoding.
 pkg_check_modules(STB QUIET IMPORTED_TARGET GLOBAL stb)
 gabortrace_require(STB_FOUND libstb-dev "stb")

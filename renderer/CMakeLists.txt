@@ -37,9 +37,11 @@ endfunction()
 # Bottom to top.
 gabortrace_module(sampling)
 gabortrace_module(texture  USES gabor INCLUDES fmt PRIVATE_LIBS fmt::fmt)
-gabortrace_module(scene    USES texture gabor INCLUDES tiny_gltf.h nlohmann fmt stb_image.h
+gabortrace_module(scene    USES texture gabor
+                           INCLUDES tiny_gltf.h nlohmann fmt stb_image.h draco meshoptimizer.h
                            PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt
-                                        PkgConfig::STB)
+                                        PkgConfig::STB draco::draco
+                                        meshoptimizer::meshoptimizer)
 gabortrace_module(geometry USES scene texture sampling gabor INCLUDES embree3 PUBLIC_LIBS embree)
 gabortrace_module(shading  USES geometry scene texture sampling gabor INCLUDES OpenImageIO
                            PRIVATE_LIBS OpenImageIO::OpenImageIO)

@@ -14,5 +14,6 @@ Runner registerNoiseCommand(CLI::App& app);
 Runner registerRenderCommand(CLI::App& app);
 Runner registerPlaneCommand(CLI::App& app);
 Runner registerCompareCommand(CLI::App& app);
+Runner registerInfoCommand(CLI::App& app);
 
 }  // namespace gabortrace::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     add(gabortrace::cli::registerRenderCommand(app));
     add(gabortrace::cli::registerPlaneCommand(app));
     add(gabortrace::cli::registerCompareCommand(app));
+    add(gabortrace::cli::registerInfoCommand(app));
 
     try {
         app.parse(argc, argv);

@@ -58,6 +58,10 @@ struct RenderOptions {
     // The loader's image limits (GltfLoadOptions), as flags.
     int maxImageSide = GltfLoadOptions{}.maxImageSide;
     int maxImageMib = static_cast<int>(GltfLoadOptions{}.maxImageBytes >> 20);
+    // The pose and the material variant (GltfLoadOptions).
+    std::string animation;
+    double time = 0.0;
+    std::string variant;
 };
 
 constexpr int kMaxImageMib = 1 << 20;  // 1 TiB: beyond it the flag is surely a typo
@@ -178,6 +182,9 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     SceneSetupOptions setupOptions{scenePath, o.overlay, o.camera, o.res, !o.noWarnings};
     setupOptions.load.maxImageSide = o.maxImageSide;
     setupOptions.load.maxImageBytes = static_cast<std::uint64_t>(o.maxImageMib) << 20;
+    setupOptions.load.animation = o.animation;
+    setupOptions.load.time = o.time;
+    setupOptions.load.variant = o.variant;
     SceneSetup setup = setUpScene(setupOptions, std::move(environment), std::move(environmentName));
     const Scene& scene = setup.scene;
     const int width = setup.width, height = setup.height;
@@ -303,6 +310,14 @@ Runner registerRenderCommand(CLI::App& app) {
     sub->add_option("--max-image-mib", o->maxImageMib,
                     "refuse a scene image that decodes to more than this, in MiB")
         ->capture_default_str();
+    auto* animation = sub->add_option("--animation", o->animation,
+                                      "pose the scene by this animation (name or index); "
+                                      "`gabortrace info SCENE` lists them");
+    sub->add_option("--time", o->time, "seconds into --animation (clamped to its keys)")
+        ->needs(animation)
+        ->capture_default_str();
+    sub->add_option("--variant", o->variant,
+                    "KHR_materials_variants: the variant's materials (default: the file's)");
     sub->add_flag("--half", o->half, "half-float EXR layers (sampleCount stays float)");
     sub->add_flag("-q,--quiet", o->quiet,
                   "no progress bar or summary on stderr (warnings and errors still show)");

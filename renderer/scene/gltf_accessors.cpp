@@ -41,13 +41,16 @@ const char* componentName(int componentType) {
     }
 }
 
-// Components of a non-matrix type; 0 for matrices (no attribute this loader reads is one).
+// Components of a type; 0 for MAT2 and MAT3, whose columns are padded for small component
+// types (no accessor this loader reads is one). MAT4 (inverse bind matrices) is read as
+// FLOAT only, which has no padding.
 int componentCount(int type) {
     switch (type) {
         case TINYGLTF_TYPE_SCALAR: return 1;
         case TINYGLTF_TYPE_VEC2: return 2;
         case TINYGLTF_TYPE_VEC3: return 3;
         case TINYGLTF_TYPE_VEC4: return 4;
+        case TINYGLTF_TYPE_MAT4: return 16;
         default: return 0;
     }
 }
@@ -67,7 +70,15 @@ const char* typeName(int type) {
 
 unsigned encodingOf(int componentType, bool normalized) {
     if (componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return normalized ? 0u : unsigned{kFloat};
-    if (!normalized) return 0;
+    if (!normalized) {
+        switch (componentType) {
+            case TINYGLTF_COMPONENT_TYPE_BYTE: return kInt8;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return kUint8;
+            case TINYGLTF_COMPONENT_TYPE_SHORT: return kInt16;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return kUint16;
+            default: return 0;
+        }
+    }
     switch (componentType) {
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return kUnorm8;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return kUnorm16;
@@ -89,16 +100,20 @@ std::string encodingList(unsigned encodings) {
     add(kUnorm16, "normalized UNSIGNED_SHORT");
     add(kSnorm8, "normalized BYTE");
     add(kSnorm16, "normalized SHORT");
+    add(kInt8, "BYTE");
+    add(kUint8, "UNSIGNED_BYTE");
+    add(kInt16, "SHORT");
+    add(kUint16, "UNSIGNED_SHORT");
     return out;
 }
 
 std::string countList(unsigned counts) {
     std::string out;
     static const char* kNames[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
-    for (int n = 1; n <= 4; ++n) {
+    for (int n = 1; n <= 16; ++n) {
         if (!(counts & (1u << n))) continue;
         if (!out.empty()) out += " or ";
-        out += kNames[n];
+        out += n == 16 ? "MAT4" : n <= 4 ? kNames[n] : "?";
     }
     return out;
 }

@@ -9,7 +9,11 @@ namespace gabortrace {
 
 const std::vector<std::string_view>& supportedGltfExtensions() {
     static const std::vector<std::string_view> kSupported = {
+        "KHR_draco_mesh_compression",       // gltf_draco.cpp (decoded at load)
         "KHR_lights_punctual",              // gltf_nodes.cpp (lights placed by nodes)
+        "KHR_materials_variants",           // gltf_variants.cpp (--variant)
+        "KHR_mesh_quantization",            // gltf_meshes.cpp (integer attribute storages)
+        "EXT_meshopt_compression",          // gltf_meshopt.cpp (decoded at load)
         "KHR_materials_emissive_strength",  // gltf_materials.cpp
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
         "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)

@@ -130,4 +130,39 @@ nlohmann::json parseGltfJson(const Context& ctx, const FileContents& contents) {
     return std::move(*doc);
 }
 
+FileContents withJson(const FileContents& contents, const std::string& json) {
+    FileContents out;
+    out.binary = contents.binary;
+    if (!contents.binary) {
+        out.bytes.assign(json.begin(), json.end());
+        out.jsonLength = out.bytes.size();
+        return out;
+    }
+    const auto put32 = [&out](std::uint32_t v) {
+        for (int k = 0; k < 4; ++k) out.bytes.push_back(static_cast<unsigned char>(v >> (8 * k)));
+    };
+    std::string padded = json;
+    while (padded.size() % 4) padded += ' ';  // the JSON chunk is padded with spaces
+    const std::size_t binChunk = contents.hasBin ? kChunkHeaderSize + contents.binLength : 0;
+    const std::size_t total = kGlbHeaderSize + kChunkHeaderSize + padded.size() + binChunk;
+    put32(kGlbMagic);
+    put32(2);
+    put32(static_cast<std::uint32_t>(total));
+    put32(static_cast<std::uint32_t>(padded.size()));
+    put32(kChunkJson);
+    out.jsonOffset = out.bytes.size();
+    out.jsonLength = padded.size();
+    out.bytes.insert(out.bytes.end(), padded.begin(), padded.end());
+    if (contents.hasBin) {
+        put32(static_cast<std::uint32_t>(contents.binLength));
+        put32(kChunkBin);
+        out.hasBin = true;
+        out.binOffset = out.bytes.size();
+        out.binLength = contents.binLength;
+        const auto* bin = contents.bytes.data() + contents.binOffset;
+        out.bytes.insert(out.bytes.end(), bin, bin + contents.binLength);
+    }
+    return out;
+}
+
 }  // namespace gabortrace::gltf

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
@@ -32,6 +34,16 @@ public:
     const std::string& file() const { return file_; }
     const std::filesystem::path& baseDir() const { return baseDir_; }
 
+    // The names in the file's extensionsUsed (set by checkGltfJson): some extensions, such
+    // as KHR_mesh_quantization, widen what plain fields may hold.
+    void setExtensionsUsed(std::vector<std::string> names) { extensionsUsed_ = std::move(names); }
+    const std::vector<std::string>& extensionsUsed() const { return extensionsUsed_; }
+    bool uses(std::string_view extension) const {
+        for (const auto& name : extensionsUsed_)
+            if (name == extension) return true;
+        return false;
+    }
+
     // Throws SceneError "<file>: <field>: <problem>" (or "<file>: <problem>" if field is empty).
     [[noreturn]] void fail(std::string_view field, std::string_view problem) const;
     void warn(std::string_view message);
@@ -42,6 +54,7 @@ private:
     std::string file_;
     std::filesystem::path baseDir_;
     std::vector<std::string>* warnings_;
+    std::vector<std::string> extensionsUsed_;
     std::set<std::string, std::less<>> warnedKeys_;
 };
 
@@ -59,6 +72,8 @@ struct FileContents {
 // Reads the file and, for .glb, validates its header and chunk table.
 FileContents readGltfFile(const Context& ctx, const std::filesystem::path& path);
 nlohmann::json parseGltfJson(const Context& ctx, const FileContents& contents);
+// The same container with its JSON replaced by `json` (a .glb keeps its BIN chunk).
+FileContents withJson(const FileContents& contents, const std::string& json);
 
 // ---- gltf_json_checks.cpp: pass 1 on the raw JSON ----
 
@@ -84,10 +99,15 @@ enum Encoding : unsigned {
     kUnorm16 = 1u << 2,  // normalized UNSIGNED_SHORT
     kSnorm8 = 1u << 3,   // normalized BYTE
     kSnorm16 = 1u << 4,  // normalized SHORT
+    // Integer values read as they are (KHR_mesh_quantization's positions and texcoords).
+    kInt8 = 1u << 5,    // BYTE
+    kUint8 = 1u << 6,   // UNSIGNED_BYTE
+    kInt16 = 1u << 7,   // SHORT
+    kUint16 = 1u << 8,  // UNSIGNED_SHORT
 };
 
 struct AccessorRule {
-    unsigned componentCounts;  // bit n set: n components allowed (SCALAR 1 .. VEC4 4)
+    unsigned componentCounts;  // bit n set: n components allowed (SCALAR 1 .. VEC4 4, MAT4 16)
     unsigned encodings;        // Encoding bits
 };
 
@@ -120,17 +140,127 @@ void loadImages(Context& ctx, tinygltf::Model& model, Scene& scene);
 void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene);
 void loadMaterials(Context& ctx, const tinygltf::Model& model, Scene& scene);
 
+// ---- gltf_meshopt.cpp, gltf_draco.cpp: compressed data, decoded before anything reads it ----
+// Both leave plain buffers behind, so that the accessor checks below see decoded data like
+// any other; corrupt data fails naming the JSON path of what holds it.
+
+// EXT_meshopt_compression: buffers marked as its fallback (no uri of their own) cannot be
+// given to tinygltf, which refuses a buffer without data. `doc` gets them replaced by a
+// one-byte placeholder; returns their indices and declared lengths, for restoreFallbacks.
+std::vector<std::pair<int, std::uint64_t>> stubMeshoptFallbacks(nlohmann::json& doc);
+// A buffer the extension marks as its fallback (pass 1 lets it go without a uri).
+bool isMeshoptFallbackBuffer(const nlohmann::json& buffer);
+// Gives each stubbed buffer its declared length in zeros, before decoding fills it.
+void restoreMeshoptFallbacks(const Context& ctx,
+                             const std::vector<std::pair<int, std::uint64_t>>& fallbacks,
+                             tinygltf::Model& model);
+// Decodes every EXT_meshopt_compression bufferView into the bytes its plain fields name.
+void decodeMeshoptViews(const Context& ctx, tinygltf::Model& model);
+
+// Decodes every KHR_draco_mesh_compression primitive into a new buffer and points its
+// accessors (attributes and indices) at it.
+void decodeDracoPrimitives(const Context& ctx, tinygltf::Model& model);
+
 // ---- gltf_meshes.cpp ----
 
-// Converts every triangle primitive; returns, per glTF mesh, the Scene mesh indices of its
-// primitives (skipped primitives have none).
-std::vector<std::vector<int>> loadMeshes(Context& ctx, const tinygltf::Model& model, Scene& scene);
+// One morph target's deltas per vertex (empty: the target does not move that attribute).
+struct MorphTarget {
+    std::vector<glm::vec3> positions, normals, tangents;
+};
+
+// What posing a primitive needs beyond its Scene mesh: the vertices as the file gives them
+// (before flat normals un-share them), its morph targets, joints and weights.
+struct DeformablePrimitive {
+    int sceneMesh = -1;  // the Scene mesh made from it
+    std::string field;   // "meshes[m].primitives[p]", for messages
+    Mesh base;           // normals empty when the file has none (flat ones follow posing)
+    int tangentUvSet = -1;  // tangents generated after posing from this uv set; -1: none
+    std::vector<MorphTarget> targets;
+    // Up to two sets of four influences (JOINTS_0/WEIGHTS_0, JOINTS_1/WEIGHTS_1).
+    std::vector<glm::vec4> joints[2], weights[2];
+    int influenceSets = 0;
+};
+
+struct LoadedMeshes {
+    // Per glTF mesh: the Scene mesh indices of its primitives (skipped primitives have none).
+    std::vector<std::vector<int>> primitives;
+    // Per glTF mesh: its primitives that have morph targets or skin attributes.
+    std::vector<std::vector<DeformablePrimitive>> deformable;
+    // Per glTF mesh: its default morph weights (mesh.weights, else zeros).
+    std::vector<std::vector<float>> defaultWeights;
+};
+
+// Flat normals when the mesh has none, tangents from uv set tangentUvSet (>= 0) when it has
+// none: the last step of converting a primitive, and of posing one.
+void completeGeometry(Mesh& mesh, int tangentUvSet);
+
+// Converts every triangle primitive, with the material `materialOf` chooses for it
+// (KHR_materials_variants).
+LoadedMeshes loadMeshes(Context& ctx, const tinygltf::Model& model, Scene& scene,
+                        const std::function<int(int mesh, int primitive)>& materialOf);
+
+// ---- gltf_skin.cpp ----
+
+// Applies morph weights, then (when jointMatrices is not empty) linear blend skinning to a
+// copy of the primitive's vertices; normals and tangents follow, flat normals and generated
+// tangents are made afterwards. Fails naming `nodeField` when a joint index is out of range.
+Mesh poseMesh(const Context& ctx, const DeformablePrimitive& prim, const std::vector<float>& weights,
+              const std::vector<glm::mat4>& jointMatrices, const std::string& nodeField);
+
+// The joint matrices of skins[skin] for the nodes' world transforms: world(joint) times its
+// inverse bind matrix.
+std::vector<glm::mat4> jointMatrices(const Context& ctx, const tinygltf::Model& model, int skin,
+                                     const std::vector<glm::mat4>& nodeWorld);
+
+// ---- gltf_animation.cpp ----
+
+// A node's local transform as TRS (or its matrix, which animations cannot target) and its
+// morph weights (empty: the mesh's defaults).
+struct NodePose {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 scale{1.0f};
+    bool hasMatrix = false;
+    glm::mat4 matrix{1.0f};
+    std::vector<float> weights;
+
+    glm::mat4 local() const;
+};
+
+// The index of the animation `selector` names (its name, else a decimal index); fails
+// listing the file's animations when none matches.
+int findAnimation(const Context& ctx, const tinygltf::Model& model, const std::string& selector);
+
+// Overrides the poses of the nodes animations[animation] targets with its samplers' values
+// at `time` seconds (clamped to each sampler's keys).
+void applyAnimation(const Context& ctx, const tinygltf::Model& model, int animation, double time,
+                    const LoadedMeshes& meshes, std::vector<NodePose>& poses);
+
+// ---- gltf_catalogue.cpp ----
+
+// Fills what `gabortrace info` lists: animations, variants, extensions.
+void describeFile(const Context& ctx, const tinygltf::Model& model, SceneCatalogue& out);
+
+// ---- gltf_variants.cpp ----
+
+// The names of extensions.KHR_materials_variants.variants (empty without the extension).
+std::vector<std::string> materialVariants(const Context& ctx, const tinygltf::Model& model);
+
+// The material of each primitive (mesh, primitive index) under the variant named `variant`,
+// or the file's own materials when it is empty; fails listing the variants when none has that
+// name, and on malformed mappings.
+std::function<int(int, int)> variantMaterials(const Context& ctx, const tinygltf::Model& model,
+                                              const std::string& variant);
 
 // ---- gltf_nodes.cpp ----
 
-// Walks the chosen scene's node forest, creating instances, cameras and lights, and fills
-// Scene::worldBounds. Refuses node graphs that are not a forest.
-void placeNodes(Context& ctx, const tinygltf::Model& model,
-                const std::vector<std::vector<int>>& meshPrimitives, Scene& scene);
+// Every node's rest pose (its own fields, checked).
+std::vector<NodePose> restPoses(const Context& ctx, const tinygltf::Model& model);
+
+// Walks the chosen scene's node forest, creating instances (posing skinned and morphed
+// meshes), cameras and lights, and fills Scene::worldBounds. Refuses node graphs that are
+// not a forest.
+void placeNodes(Context& ctx, const tinygltf::Model& model, LoadedMeshes& meshes,
+                const std::vector<NodePose>& poses, Scene& scene);
 
 }  // namespace gabortrace::gltf

@@ -253,6 +253,7 @@ private:
     }
 
     void checkExtensions() const {
+        ctx_.setExtensionsUsed(stringList("extensionsUsed"));
         for (const std::string& name : stringList("extensionsRequired"))
             if (!isSupportedExtension(name))
                 ctx_.fail("extensionsRequired",
@@ -290,6 +291,8 @@ private:
     void checkBuffer(const Json& o, const std::string& p, std::size_t index) const {
         const std::uint64_t length = *unsignedField(o, "byteLength", p, true, 1);
         const Json* uriValue = stringField(o, "uri", p);
+        // EXT_meshopt_compression's fallback buffers hold nothing: decoding fills them.
+        if (!uriValue && isMeshoptFallbackBuffer(o)) return;
         if (!uriValue) {
             if (!contents_.binary || index != 0)
                 ctx_.fail(p, "has no uri (only the first buffer of a .glb may use its BIN chunk)");

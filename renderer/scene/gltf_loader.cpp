@@ -2,6 +2,8 @@
 // (images, textures, materials, meshes, nodes) into a Scene.
 #include "scene/gltf_loader.h"
 
+#include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -75,18 +77,34 @@ Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options
 
     const gltf::FileContents contents = gltf::readGltfFile(ctx, file);
     gltf::NoiseExtension noise;
+    std::vector<std::pair<int, std::uint64_t>> fallbacks;
+    std::optional<gltf::FileContents> rewritten;
     {
-        const nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
+        nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
         gltf::checkGltfJson(ctx, doc, contents);
         noise = gltf::readNoiseExtension(ctx, doc);
+        fallbacks = gltf::stubMeshoptFallbacks(doc);
+        if (!fallbacks.empty()) rewritten = gltf::withJson(contents, doc.dump());
     }
-    tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents, options);
+    tinygltf::Model model = gltf::parseWithTinygltf(ctx, rewritten ? *rewritten : contents, options);
+    rewritten.reset();
 
+    gltf::restoreMeshoptFallbacks(ctx, fallbacks, model);
+    gltf::decodeMeshoptViews(ctx, model);
+    gltf::decodeDracoPrimitives(ctx, model);
+    gltf::describeFile(ctx, model, scene.catalogue);
     gltf::loadImages(ctx, model, scene);
     gltf::loadTextures(ctx, model, scene);
     gltf::loadMaterials(ctx, model, scene);
-    const auto meshPrimitives = gltf::loadMeshes(ctx, model, scene);
-    gltf::placeNodes(ctx, model, meshPrimitives, scene);
+    gltf::LoadedMeshes meshes =
+        gltf::loadMeshes(ctx, model, scene, gltf::variantMaterials(ctx, model, options.variant));
+    std::vector<gltf::NodePose> poses = gltf::restPoses(ctx, model);
+    if (!options.animation.empty()) {
+        if (!std::isfinite(options.time)) ctx.fail("", "the animation time is not finite");
+        gltf::applyAnimation(ctx, model, gltf::findAnimation(ctx, model, options.animation),
+                             options.time, meshes, poses);
+    }
+    gltf::placeNodes(ctx, model, meshes, poses, scene);
     gltf::applyNoiseExtension(ctx, std::move(noise), scene);
     return scene;
 }

@@ -31,6 +31,14 @@ struct GltfLoadOptions {
     // (`gabortrace render --max-image-side / --max-image-mib` change them.)
     int maxImageSide = 16384;
     std::uint64_t maxImageBytes = std::uint64_t{1} << 30;
+
+    // The pose: animations[animation] (its name, or its index in decimal) at `time` seconds,
+    // clamped to its keys. Empty: the file's static pose (node TRS, skins and morph weights).
+    std::string animation;
+    double time = 0.0;
+    // KHR_materials_variants: the variant whose materials the primitives use; empty: the
+    // file's default materials.
+    std::string variant;
 };
 
 // Loads the default scene of a glTF file (its `scene`, else scenes[0], else every root
@@ -50,6 +58,12 @@ struct GltfLoadOptions {
 //    glTF default material.
 //  - cameras and lights are those placed by nodes, cameras ordered by their glTF index
 //    (then node order), so a file whose cameras each sit on one node keeps their indices.
+//  - skinned and morphed meshes are posed at load (options.animation and time, else the
+//    static pose): an instance of a skinned mesh holds world-space vertices and an identity
+//    transform; a posed mesh shown by one node replaces its glTF mesh, one shown by several
+//    nodes gets a copy per node, appended after the glTF meshes.
+//  - KHR_draco_mesh_compression and EXT_meshopt_compression data is decoded first and then
+//    checked like plain accessors; KHR_mesh_quantization's storages are read as floats.
 //  - warnings (unsupported extensions, once per name; skipped primitives, once) go to
 //    Scene::warnings.
 Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options = {});

@@ -65,27 +65,26 @@ float floatValue(const Context& ctx, double v, const std::string& field) {
     return static_cast<float>(v);
 }
 
-glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const std::string& p) {
-    glm::mat4 m(1.0f);
+NodePose restPose(const Context& ctx, const tinygltf::Node& node, const std::string& p) {
+    NodePose pose;
     if (!node.matrix.empty()) {
         if (node.matrix.size() != 16) ctx.fail(p + ".matrix", "expected 16 numbers");
         for (int c = 0; c < 4; ++c)
             for (int r = 0; r < 4; ++r)
-                m[c][r] = floatValue(ctx, node.matrix[static_cast<std::size_t>(4 * c + r)],
-                                     p + ".matrix");
-        return m;
+                pose.matrix[c][r] = floatValue(
+                    ctx, node.matrix[static_cast<std::size_t>(4 * c + r)], p + ".matrix");
+        pose.hasMatrix = true;
     }
-    glm::vec3 t(0.0f), s(1.0f);
-    glm::quat q(1.0f, 0.0f, 0.0f, 0.0f);
     if (!node.translation.empty()) {
         if (node.translation.size() != 3) ctx.fail(p + ".translation", "expected 3 numbers");
         for (int k = 0; k < 3; ++k)
-            t[k] = floatValue(ctx, node.translation[static_cast<size_t>(k)], p + ".translation");
+            pose.translation[k] =
+                floatValue(ctx, node.translation[static_cast<size_t>(k)], p + ".translation");
     }
     if (!node.scale.empty()) {
         if (node.scale.size() != 3) ctx.fail(p + ".scale", "expected 3 numbers");
         for (int k = 0; k < 3; ++k)
-            s[k] = floatValue(ctx, node.scale[static_cast<size_t>(k)], p + ".scale");
+            pose.scale[k] = floatValue(ctx, node.scale[static_cast<size_t>(k)], p + ".scale");
     }
     if (!node.rotation.empty()) {
         if (node.rotation.size() != 4) ctx.fail(p + ".rotation", "expected 4 numbers");
@@ -97,15 +96,11 @@ glm::mat4 localTransform(const Context& ctx, const tinygltf::Node& node, const s
             ctx.fail(p + ".rotation", "is not a unit quaternion (its length is 0)");
         // glTF stores (x, y, z, w); glm's constructor takes w first. Exporters write
         // quaternions rounded to float, so renormalise.
-        q = glm::quat(static_cast<float>(r[3] / len), static_cast<float>(r[0] / len),
-                      static_cast<float>(r[1] / len), static_cast<float>(r[2] / len));
+        pose.rotation = glm::quat(static_cast<float>(r[3] / len), static_cast<float>(r[0] / len),
+                                  static_cast<float>(r[1] / len), static_cast<float>(r[2] / len));
     }
-    glm::mat4 trs = glm::mat4_cast(q);
-    trs[0] *= s.x;
-    trs[1] *= s.y;
-    trs[2] *= s.z;
-    trs[3] = glm::vec4(t, 1.0f);
-    return trs;
+    for (double w : node.weights) pose.weights.push_back(floatValue(ctx, w, p + ".weights"));
+    return pose;
 }
 
 std::string nodeName(const tinygltf::Model& model, int i) {
@@ -311,11 +306,60 @@ Light makeLight(const Context& ctx, const tinygltf::Model& model, int index, int
 
 }  // namespace
 
-void placeNodes(Context& ctx, const tinygltf::Model& model,
-                const std::vector<std::vector<int>>& meshPrimitives, Scene& scene) {
+std::vector<NodePose> restPoses(const Context& ctx, const tinygltf::Model& model) {
+    std::vector<NodePose> poses;
+    poses.reserve(model.nodes.size());
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+        poses.push_back(restPose(ctx, model.nodes[i], fmt::format("nodes[{}]", i)));
+    return poses;
+}
+
+void placeNodes(Context& ctx, const tinygltf::Model& model, LoadedMeshes& meshes,
+                const std::vector<NodePose>& poses, Scene& scene) {
     const std::vector<int> parent = parents(ctx, model);
     checkAcyclic(ctx, model, parent);
     const std::vector<int> roots = sceneRoots(ctx, model, parent);
+    const auto& meshPrimitives = meshes.primitives;
+
+    // World transforms of every node, parents first: skin joints may lie outside the
+    // chosen scene. Non-finite ones fail only where they are used.
+    std::vector<glm::mat4> world(model.nodes.size(), glm::mat4(1.0f));
+    {
+        std::vector<int> stack;
+        for (std::size_t i = 0; i < parent.size(); ++i)
+            if (parent[i] == -1) stack.push_back(static_cast<int>(i));
+        while (!stack.empty()) {
+            const int i = stack.back();
+            stack.pop_back();
+            const int p = parent[static_cast<std::size_t>(i)];
+            const glm::mat4 parentWorld = p < 0 ? glm::mat4(1.0f) : world[static_cast<size_t>(p)];
+            world[static_cast<std::size_t>(i)] = parentWorld * poses[static_cast<size_t>(i)].local();
+            for (int c : model.nodes[static_cast<std::size_t>(i)].children) stack.push_back(c);
+        }
+    }
+
+    // The chosen scene's nodes, depth-first in file order: children pushed in reverse so
+    // they pop in order.
+    std::vector<int> order;
+    {
+        std::vector<int> stack(roots.rbegin(), roots.rend());
+        while (!stack.empty()) {
+            const int i = stack.back();
+            stack.pop_back();
+            order.push_back(i);
+            const auto& children = model.nodes[static_cast<std::size_t>(i)].children;
+            for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(*c);
+        }
+    }
+    // A deformed mesh that only one node shows is posed in place; otherwise each node gets
+    // its own posed copy and the file's mesh stays as it is.
+    std::vector<int> uses(model.meshes.size(), 0);
+    for (int i : order)
+        if (const int m = model.nodes[static_cast<std::size_t>(i)].mesh;
+            m >= 0 && static_cast<std::size_t>(m) < uses.size())
+            ++uses[static_cast<std::size_t>(m)];
+    std::vector<std::vector<glm::mat4>> skinJoints(model.skins.size());
+    std::vector<std::uint8_t> skinDone(model.skins.size(), 0);
 
     struct PlacedCamera {
         int camera;
@@ -323,38 +367,71 @@ void placeNodes(Context& ctx, const tinygltf::Model& model,
     };
     std::vector<PlacedCamera> cameras;
 
-    // Depth-first in file order: children pushed in reverse so they pop in order.
-    std::vector<std::pair<int, glm::mat4>> stack;
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
-        stack.emplace_back(*it, glm::mat4(1.0f));
-    while (!stack.empty()) {
-        const auto [i, parentWorld] = stack.back();
-        stack.pop_back();
+    for (const int i : order) {
         const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(i)];
         const std::string field = fmt::format("nodes[{}]", i);
-        const glm::mat4 world = parentWorld * localTransform(ctx, node, field);
-        if (!finite(world)) ctx.fail(field, "world transform overflows to non-finite values");
+        const glm::mat4& nodeWorld = world[static_cast<std::size_t>(i)];
+        if (!finite(nodeWorld)) ctx.fail(field, "world transform overflows to non-finite values");
 
-        if (node.skin >= 0)
-            ctx.warnOnce("skins", "skins are not supported; skinned meshes are rendered unskinned");
         if (node.mesh >= 0) {
             if (static_cast<std::size_t>(node.mesh) >= meshPrimitives.size())
                 ctx.fail(field + ".mesh", fmt::format("index {} out of range ({} meshes)",
                                                       node.mesh, meshPrimitives.size()));
-            // A zero scale is glTF's way of hiding a subtree: such instances have no area.
-            if (glm::determinant(glm::mat3(world)) != 0.0f)
-                for (int m : meshPrimitives[static_cast<std::size_t>(node.mesh)]) {
-                    scene.instances.push_back(Instance{m, world, nodeName(model, i)});
-                    extendWorldBounds(ctx, scene.meshes[static_cast<std::size_t>(m)].positions,
-                                      world, field, scene.worldBounds);
+            const auto mesh = static_cast<std::size_t>(node.mesh);
+            const NodePose& pose = poses[static_cast<std::size_t>(i)];
+            const std::vector<float>& defaults = meshes.defaultWeights[mesh];
+            if (!pose.weights.empty() && pose.weights.size() != defaults.size())
+                ctx.fail(field + ".weights",
+                         fmt::format("has {} weights for the {} morph targets of meshes[{}]",
+                                     pose.weights.size(), defaults.size(), node.mesh));
+            const std::vector<float>& weights = pose.weights.empty() ? defaults : pose.weights;
+            const bool morphed = std::any_of(weights.begin(), weights.end(),
+                                             [](float w) { return w != 0.0f; });
+            const bool skinned = node.skin >= 0;
+            if (skinned && !skinDone[static_cast<std::size_t>(node.skin)]) {
+                if (static_cast<std::size_t>(node.skin) >= model.skins.size())
+                    ctx.fail(field + ".skin", fmt::format("index {} out of range ({} skins)",
+                                                          node.skin, model.skins.size()));
+                skinJoints[static_cast<std::size_t>(node.skin)] =
+                    jointMatrices(ctx, model, node.skin, world);
+                skinDone[static_cast<std::size_t>(node.skin)] = 1;
+            }
+            static const std::vector<glm::mat4> kNoJoints;
+            const auto& joints = skinned ? skinJoints[static_cast<std::size_t>(node.skin)]
+                                         : kNoJoints;
+            for (int m : meshPrimitives[mesh]) {
+                const auto& deformable = meshes.deformable[mesh];
+                const auto d = std::find_if(deformable.begin(), deformable.end(),
+                                            [&](const DeformablePrimitive& p) {
+                                                return p.sceneMesh == m;
+                                            });
+                const bool skinThis = skinned && d != deformable.end() && d->influenceSets > 0;
+                int shown = m;
+                if (d != deformable.end() && (morphed || skinThis)) {
+                    Mesh posed = poseMesh(ctx, *d, weights, skinThis ? joints : kNoJoints, field);
+                    if (uses[mesh] == 1) {
+                        scene.meshes[static_cast<std::size_t>(m)] = std::move(posed);
+                    } else {
+                        scene.meshes.push_back(std::move(posed));
+                        shown = static_cast<int>(scene.meshes.size() - 1);
+                    }
                 }
+                // A skinned mesh's vertices are placed by its joints alone: the glTF
+                // specification has the node's own transform ignored.
+                const glm::mat4 objectToWorld = skinThis ? glm::mat4(1.0f) : nodeWorld;
+                // A zero scale is glTF's way of hiding a subtree: such instances have no area.
+                if (glm::determinant(glm::mat3(objectToWorld)) == 0.0f) continue;
+                scene.instances.push_back(Instance{shown, objectToWorld, nodeName(model, i)});
+                extendWorldBounds(ctx, scene.meshes[static_cast<std::size_t>(shown)].positions,
+                                  objectToWorld, field, scene.worldBounds);
+            }
         }
         if (node.camera >= 0) {
             if (static_cast<std::size_t>(node.camera) >= model.cameras.size())
                 ctx.fail(field + ".camera", fmt::format("index {} out of range ({} cameras)",
                                                         node.camera, model.cameras.size()));
-            checkWorldPosition(ctx, glm::vec3(world[3]), field, "the camera");
-            cameras.push_back({node.camera, makeCamera(ctx, model, node.camera, i, world)});
+            checkWorldPosition(ctx, glm::vec3(nodeWorld[3]), field, "the camera");
+            cameras.push_back({node.camera, makeCamera(ctx, model, node.camera, i, nodeWorld)});
         }
         if (const auto ext = node.extensions.find("KHR_lights_punctual");
             ext != node.extensions.end()) {
@@ -365,11 +442,9 @@ void placeNodes(Context& ctx, const tinygltf::Model& model,
             if (light < 0 || static_cast<std::size_t>(light) >= model.lights.size())
                 ctx.fail(lf, fmt::format("index {} out of range ({} lights)", light,
                                          model.lights.size()));
-            checkWorldPosition(ctx, glm::vec3(world[3]), field, "the light");
-            scene.lights.push_back(makeLight(ctx, model, light, i, world));
+            checkWorldPosition(ctx, glm::vec3(nodeWorld[3]), field, "the light");
+            scene.lights.push_back(makeLight(ctx, model, light, i, nodeWorld));
         }
-        for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
-            stack.emplace_back(*c, world);
     }
 
     const auto byIndex = [](const PlacedCamera& x, const PlacedCamera& y) {

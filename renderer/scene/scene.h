@@ -135,6 +135,20 @@ struct Bounds {
     glm::vec3 diagonal() const { return hi - lo; }         // meaningless when empty()
 };
 
+// What a file offers beyond the pose and variant that were loaded (`gabortrace info`).
+struct AnimationInfo {
+    std::string name;
+    float duration = 0.0f;  // the latest key time of its samplers (their inputs' max)
+    std::size_t channels = 0;
+};
+
+struct SceneCatalogue {
+    std::vector<AnimationInfo> animations;
+    std::vector<std::string> variants;        // KHR_materials_variants names
+    std::vector<std::string> extensionsUsed;  // as the file lists them
+    std::vector<std::string> extensionsRequired;
+};
+
 struct Scene {
     std::filesystem::path source;  // the file it came from
     std::vector<Mesh> meshes;
@@ -147,6 +161,7 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<std::string> warnings;  // one line each, already naming the file
     Bounds worldBounds;                 // of every instance's triangles
+    SceneCatalogue catalogue;
 };
 
 }  // namespace gabortrace
