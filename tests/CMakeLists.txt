@@ -36,7 +36,8 @@ add_subdirectory(noise)
 # One folder (and executable) per renderer module, bottom to top. A test links the module it
 # tests; those whose test scenes render (support/render_test_scenes.h) link render too.
 gabortrace_add_module_tests(sampling)
-gabortrace_add_module_tests(scene)
+# The compression tests encode their data with Draco's and meshoptimizer's encoders.
+gabortrace_add_module_tests(scene LIBS draco::draco meshoptimizer::meshoptimizer)
 gabortrace_add_module_tests(geometry LIBS gabortrace_render gabortrace_aliasing)
 gabortrace_add_module_tests(shading LIBS gabortrace_render)
 gabortrace_add_module_tests(render LIBS gabortrace_output gabortrace_aliasing)
@@ -45,4 +46,5 @@ gabortrace_add_module_tests(aliasing)
 add_subdirectory(architecture)
 add_subdirectory(image)
 add_subdirectory(cli)
+add_subdirectory(assets)
 add_subdirectory(experiments)

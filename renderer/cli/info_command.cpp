@@ -19,7 +19,9 @@ struct InfoOptions {
     std::string scene;
 };
 
-std::string quoted(const std::string& name) { return "'" + name + "'"; }
+std::string quoted(const std::string& name) {
+    return "'" + name + "'";
+}
 
 int runInfo(const InfoOptions& o) {
     const auto path = resolveScenePath(o.scene);
@@ -29,10 +31,11 @@ int runInfo(const InfoOptions& o) {
     for (const Instance& i : scene.instances)
         triangles += scene.meshes[static_cast<std::size_t>(i.mesh)].triangleCount();
     fmt::print("{}\n", path.string());
-    fmt::print("  geometry: {} meshes, {} instances, {} triangles placed, {} materials, {} "
-               "textures, {} lights\n",
-               scene.meshes.size(), scene.instances.size(), triangles, scene.materials.size(),
-               scene.textures.size(), scene.lights.size());
+    fmt::print(
+        "  geometry: {} meshes, {} instances, {} triangles placed, {} materials, {} "
+        "textures, {} lights\n",
+        scene.meshes.size(), scene.instances.size(), triangles, scene.materials.size(),
+        scene.textures.size(), scene.lights.size());
     fmt::print("  cameras ({}):{}\n", scene.cameras.size(), scene.cameras.empty() ? " none" : "");
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
         const Camera& cam = scene.cameras[i];
@@ -48,20 +51,26 @@ int runInfo(const InfoOptions& o) {
     fmt::print("  variants ({}):{}\n", c.variants.size(), c.variants.empty() ? " none" : "");
     for (std::size_t i = 0; i < c.variants.size(); ++i)
         fmt::print("    {} {}\n", i, quoted(c.variants[i]));
-    std::string used, unsupported;
+    std::string used, unsupported, fallback;
     const auto& supported = supportedGltfExtensions();
+    const auto& fallbacks = gltfExtensionsReadThroughFallbacks();
     for (const std::string& e : c.extensionsUsed) {
         used += (used.empty() ? "" : ", ") + e;
         const bool required = std::find(c.extensionsRequired.begin(), c.extensionsRequired.end(),
-                                         e) != c.extensionsRequired.end();
+                                        e) != c.extensionsRequired.end();
         if (required) used += " (required)";
-        if (std::find(supported.begin(), supported.end(), e) == supported.end())
+        if (std::find(fallbacks.begin(), fallbacks.end(), e) != fallbacks.end())
+            fallback += (fallback.empty() ? "" : ", ") + e;
+        else if (std::find(supported.begin(), supported.end(), e) == supported.end())
             unsupported += (unsupported.empty() ? "" : ", ") + e;
     }
     fmt::print("  extensions used: {}\n", used.empty() ? "none" : used);
+    if (!fallback.empty()) fmt::print("  read through their fallback: {}\n", fallback);
     fmt::print("  unsupported (ignored): {}\n", unsupported.empty() ? "none" : unsupported);
-    fmt::print("  warnings ({}):{}\n", scene.warnings.size(), scene.warnings.empty() ? " none" : "");
-    for (const std::string& w : scene.warnings) fmt::print("    {}\n", w);
+    fmt::print("  warnings ({}):{}\n", scene.warnings.size(),
+               scene.warnings.empty() ? " none" : "");
+    for (const std::string& w : scene.warnings)
+        fmt::print("    {}\n", w);
     return 0;
 }
 
@@ -70,8 +79,9 @@ int runInfo(const InfoOptions& o) {
 Runner registerInfoCommand(CLI::App& app) {
     auto o = std::make_shared<InfoOptions>();
     CLI::App* sub = app.add_subcommand(
-        "info", "list a glTF file's cameras, animations, material variants and extensions "
-                "(and which are unsupported)");
+        "info",
+        "list a glTF file's cameras, animations, material variants and extensions "
+        "(and which are unsupported)");
     sub->add_option("scene", o->scene, "a .gltf or .glb file (default: scenes/default.gltf)");
     return [o] { return runInfo(*o); };
 }

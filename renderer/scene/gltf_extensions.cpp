@@ -21,7 +21,21 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
     return kSupported;
 }
 
+const std::vector<std::string_view>& gltfExtensionsReadThroughFallbacks() {
+    // KHR_texture_basisu, EXT_texture_webp: their KTX2 and WebP images are not decoded;
+    // textures use their PNG or JPEG `source` (gltf_materials.cpp). A file that requires one
+    // has no such fallback.
+    static const std::vector<std::string_view> kFallback = {"KHR_texture_basisu",
+                                                            "EXT_texture_webp"};
+    return kFallback;
+}
+
 namespace gltf {
+
+bool isFallbackExtension(std::string_view name) {
+    const auto& list = gltfExtensionsReadThroughFallbacks();
+    return std::find(list.begin(), list.end(), name) != list.end();
+}
 
 bool isSupportedExtension(std::string_view name) {
     const auto& list = supportedGltfExtensions();

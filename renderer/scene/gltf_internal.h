@@ -89,6 +89,8 @@ bool isDataUri(std::string_view uri);
 // ---- gltf_extensions.cpp ----
 
 bool isSupportedExtension(std::string_view name);
+// Extensions whose data is not read but whose files carry a plain fallback that is.
+bool isFallbackExtension(std::string_view name);
 
 // ---- gltf_accessors.cpp: pass 2, accessor decoding ----
 

@@ -257,9 +257,14 @@ private:
         for (const std::string& name : stringList("extensionsRequired"))
             if (!isSupportedExtension(name))
                 ctx_.fail("extensionsRequired",
-                          fmt::format("extension {} is required but not supported", name));
+                          isFallbackExtension(name)
+                              ? fmt::format("extension {} is required but not supported (no "
+                                            "decoder for its images, and a required extension "
+                                            "leaves no PNG/JPEG fallback)",
+                                            name)
+                              : fmt::format("extension {} is required but not supported", name));
         for (const std::string& name : stringList("extensionsUsed"))
-            if (!isSupportedExtension(name))
+            if (!isSupportedExtension(name) && !isFallbackExtension(name))
                 ctx_.warnOnce("extension:" + name,
                               fmt::format("extension {} is not supported; ignored", name));
     }

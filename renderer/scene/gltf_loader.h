@@ -72,6 +72,10 @@ Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options
 // extensionsRequired is refused; one it merely uses gets a warning and is loaded without.
 const std::vector<std::string_view>& supportedGltfExtensions();
 
+// Extensions a file may use without a warning because the loader reads their fallback
+// (KHR_texture_basisu: the PNG/JPEG texture source); a file that requires one is refused.
+const std::vector<std::string_view>& gltfExtensionsReadThroughFallbacks();
+
 // KHR_texture_transform's uv matrix, T * R * S as the extension defines it (rotation in
 // radians, counter-clockwise in uv space), for column vectors (u, v, 1): what
 // TextureRef::uvTransform holds.

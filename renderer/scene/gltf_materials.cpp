@@ -3,6 +3,7 @@
 // as a uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
 #include <fmt/format.h>
@@ -96,10 +97,28 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
     return ref;
 }
 
+bool isUndecodedImage(const tinygltf::Image& image) {
+    return (image.mimeType == "image/ktx2" || image.mimeType == "image/webp") && image.width == 0;
+}
+
 // tinygltf's image callback, wrapping its stb_image decoder so a failure names the image.
 bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
                  int width, int height, const unsigned char* bytes, int size, void* user) {
     const auto& limits = *static_cast<const GltfLoadOptions*>(user);
+    // KTX2 (KHR_texture_basisu) and WebP (EXT_texture_webp) have no decoder here: such an
+    // image is left empty, and a texture that has only it is ignored (loadTextures); one with
+    // a PNG or JPEG fallback source uses that.
+    static constexpr unsigned char kKtx2Magic[12] = {0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32,
+                                                     0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A};
+    const bool ktx2 = size >= 12 && std::equal(kKtx2Magic, kKtx2Magic + 12, bytes);
+    const bool webp = size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 &&
+                      std::memcmp(bytes + 8, "WEBP", 4) == 0;
+    if (ktx2 || webp) {
+        image->mimeType = ktx2 ? "image/ktx2" : "image/webp";
+        image->image.clear();
+        image->width = image->height = image->component = image->bits = 0;
+        return true;
+    }
     int w = 0, h = 0, channels = 0;
     if (stbi_info_from_memory(bytes, size, &w, &h, &channels)) {
         const std::uint64_t bytesPerChannel = stbi_is_16_bit_from_memory(bytes, size) ? 2 : 1;
@@ -151,6 +170,16 @@ void loadImages(Context& ctx, tinygltf::Model& model, Scene& scene) {
         tinygltf::Image& im = model.images[i];
         const std::string field = fmt::format("images[{}]", i);
         const bool external = !im.uri.empty() && !isDataUri(im.uri);
+        if (isUndecodedImage(im)) {
+            // A stand-in keeps the glTF indices; no texture refers to it (loadTextures).
+            Image placeholder;
+            placeholder.name = (external ? im.uri : fmt::format("image[{}]", i)) + " (not decoded)";
+            placeholder.width = placeholder.height = 1;
+            placeholder.channels = 4;
+            placeholder.data = {255, 255, 255, 255};
+            scene.images.push_back(std::move(placeholder));
+            continue;
+        }
         if (im.image.empty()) {
             if (external)
                 ctx.fail(field + ".uri", fmt::format("could not read '{}' ({})", im.uri,
@@ -189,6 +218,18 @@ void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene) {
                      fmt::format("index {} out of range ({} images)", tex.source,
                                  scene.images.size()));
         out.image = tex.source;
+        if (tex.source >= 0 && isUndecodedImage(model.images[static_cast<std::size_t>(tex.source)])) {
+            ctx.warnOnce(fmt::format("ktx2:{}", i),
+                         fmt::format("textures[{}]: images[{}] is {}, which gabortrace cannot "
+                                     "decode, and the texture has no PNG or JPEG fallback; it "
+                                     "is ignored",
+                                     i, tex.source,
+                                     model.images[static_cast<std::size_t>(tex.source)].mimeType ==
+                                             "image/ktx2"
+                                         ? "KTX2 (KHR_texture_basisu)"
+                                         : "WebP (EXT_texture_webp)"));
+            out.image = -1;
+        }
         if (tex.sampler >= 0) {
             if (static_cast<std::size_t>(tex.sampler) >= model.samplers.size())
                 ctx.fail(fmt::format("textures[{}].sampler", i),
