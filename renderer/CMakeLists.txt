@@ -40,8 +40,12 @@ gabortrace_module(texture  USES gabor INCLUDES fmt PRIVATE_LIBS fmt::fmt)
 gabortrace_module(scene    USES texture gabor
                            INCLUDES tiny_gltf.h nlohmann fmt stb_image.h draco meshoptimizer.h
                            PRIVATE_LIBS TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt
-                                        PkgConfig::STB draco::draco
+                                        PkgConfig::STB draco::draco_static
                                         meshoptimizer::meshoptimizer)
+# Debian's libdraco.so exports a tinygltf of its own (its glTF reader), whose symbols would
+# interpose on libtinygltf's in any program that lists libdraco first. The static archive keeps
+# those in members nothing here pulls in, as long as TinyGLTF precedes it on the link line, as
+# above.
 gabortrace_module(geometry USES scene texture sampling gabor INCLUDES embree3 PUBLIC_LIBS embree)
 gabortrace_module(shading  USES geometry scene texture sampling gabor INCLUDES OpenImageIO
                            PRIVATE_LIBS OpenImageIO::OpenImageIO)

@@ -36,8 +36,9 @@ add_subdirectory(noise)
 # One folder (and executable) per renderer module, bottom to top. A test links the module it
 # tests; those whose test scenes render (support/render_test_scenes.h) link render too.
 gabortrace_add_module_tests(sampling)
-# The compression tests encode their data with Draco's and meshoptimizer's encoders.
-gabortrace_add_module_tests(scene LIBS draco::draco meshoptimizer::meshoptimizer)
+# The compression tests encode their data with Draco's and meshoptimizer's encoders; Draco's
+# static archive comes with gabortrace_scene (renderer/CMakeLists.txt says why not libdraco.so).
+gabortrace_add_module_tests(scene LIBS meshoptimizer::meshoptimizer)
 gabortrace_add_module_tests(geometry LIBS gabortrace_render gabortrace_aliasing)
 gabortrace_add_module_tests(shading LIBS gabortrace_render)
 gabortrace_add_module_tests(render LIBS gabortrace_output gabortrace_aliasing)

@@ -36,6 +36,11 @@ int runInfo(const InfoOptions& o) {
         "textures, {} lights\n",
         scene.meshes.size(), scene.instances.size(), triangles, scene.materials.size(),
         scene.textures.size(), scene.lights.size());
+    if (!scene.worldBounds.empty()) {
+        const glm::vec3 lo = scene.worldBounds.lo, hi = scene.worldBounds.hi;
+        fmt::print("  world bounds: ({:.4g}, {:.4g}, {:.4g}) to ({:.4g}, {:.4g}, {:.4g})\n", lo.x,
+                   lo.y, lo.z, hi.x, hi.y, hi.z);
+    }
     fmt::print("  cameras ({}):{}\n", scene.cameras.size(), scene.cameras.empty() ? " none" : "");
     for (std::size_t i = 0; i < scene.cameras.size(); ++i) {
         const Camera& cam = scene.cameras[i];

@@ -240,6 +240,34 @@ private:
 
 }  // namespace
 
+std::vector<int> stubDracoIndexViews(nlohmann::json& doc) {
+    std::vector<int> stubbed;
+    const auto meshes = doc.find("meshes");
+    const auto accessors = doc.find("accessors");
+    const auto views = doc.find("bufferViews");
+    if (meshes == doc.end() || accessors == doc.end() || views == doc.end() || views->empty())
+        return stubbed;
+    // Pass 1 has checked the shapes of these arrays and the range of every index.
+    for (const auto& mesh : *meshes)
+        for (const auto& prim : mesh.value("primitives", nlohmann::json::array())) {
+            const auto ext = prim.find("extensions");
+            if (ext == prim.end() || !ext->is_object() || !ext->contains(kExtension)) continue;
+            const auto indices = prim.find("indices");
+            if (indices == prim.end()) continue;
+            auto& acc = (*accessors)[indices->get<std::size_t>()];
+            if (acc.contains("bufferView")) continue;
+            acc["bufferView"] = 0;
+            stubbed.push_back(indices->get<int>());
+        }
+    return stubbed;
+}
+
+void restoreDracoIndexViews(const std::vector<int>& stubbed, tinygltf::Model& model) {
+    for (const int a : stubbed)
+        if (a >= 0 && static_cast<std::size_t>(a) < model.accessors.size())
+            model.accessors[static_cast<std::size_t>(a)].bufferView = -1;
+}
+
 void decodeDracoPrimitives(const Context& ctx, tinygltf::Model& model) {
     DracoDecoder decoder(ctx, model);
     for (std::size_t m = 0; m < model.meshes.size(); ++m)

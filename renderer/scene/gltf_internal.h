@@ -159,6 +159,12 @@ void restoreMeshoptFallbacks(const Context& ctx,
 // Decodes every EXT_meshopt_compression bufferView into the bytes its plain fields name.
 void decodeMeshoptViews(const Context& ctx, tinygltf::Model& model);
 
+// tinygltf refuses an indices accessor without a bufferView, which is how Draco primitives
+// have them: `doc` gets them pointed at bufferViews[0] for the parse; returns which, for
+// restoreDracoIndexViews to undo on the parsed model.
+std::vector<int> stubDracoIndexViews(nlohmann::json& doc);
+void restoreDracoIndexViews(const std::vector<int>& stubbed, tinygltf::Model& model);
+
 // Decodes every KHR_draco_mesh_compression primitive into a new buffer and points its
 // accessors (attributes and indices) at it.
 void decodeDracoPrimitives(const Context& ctx, tinygltf::Model& model);

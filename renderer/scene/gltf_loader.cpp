@@ -78,17 +78,23 @@ Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options
     const gltf::FileContents contents = gltf::readGltfFile(ctx, file);
     gltf::NoiseExtension noise;
     std::vector<std::pair<int, std::uint64_t>> fallbacks;
+    std::vector<int> dracoIndices;
     std::optional<gltf::FileContents> rewritten;
     {
         nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
         gltf::checkGltfJson(ctx, doc, contents);
         noise = gltf::readNoiseExtension(ctx, doc);
+        // What tinygltf would refuse in compressed files is changed in the JSON it parses
+        // (the checks above saw the file as it is) and restored on its model.
         fallbacks = gltf::stubMeshoptFallbacks(doc);
-        if (!fallbacks.empty()) rewritten = gltf::withJson(contents, doc.dump());
+        dracoIndices = gltf::stubDracoIndexViews(doc);
+        if (!fallbacks.empty() || !dracoIndices.empty())
+            rewritten = gltf::withJson(contents, doc.dump());
     }
     tinygltf::Model model = gltf::parseWithTinygltf(ctx, rewritten ? *rewritten : contents, options);
     rewritten.reset();
 
+    gltf::restoreDracoIndexViews(dracoIndices, model);
     gltf::restoreMeshoptFallbacks(ctx, fallbacks, model);
     gltf::decodeMeshoptViews(ctx, model);
     gltf::decodeDracoPrimitives(ctx, model);

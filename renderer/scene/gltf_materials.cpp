@@ -218,18 +218,21 @@ void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene) {
                      fmt::format("index {} out of range ({} images)", tex.source,
                                  scene.images.size()));
         out.image = tex.source;
-        if (tex.source >= 0 && isUndecodedImage(model.images[static_cast<std::size_t>(tex.source)])) {
-            ctx.warnOnce(fmt::format("ktx2:{}", i),
-                         fmt::format("textures[{}]: images[{}] is {}, which gabortrace cannot "
-                                     "decode, and the texture has no PNG or JPEG fallback; it "
-                                     "is ignored",
-                                     i, tex.source,
-                                     model.images[static_cast<std::size_t>(tex.source)].mimeType ==
-                                             "image/ktx2"
-                                         ? "KTX2 (KHR_texture_basisu)"
-                                         : "WebP (EXT_texture_webp)"));
-            out.image = -1;
-        }
+        // A KTX2 or WebP image (KHR_texture_basisu, EXT_texture_webp) cannot be decoded: the
+        // texture has nothing to show unless its `source` is a PNG or JPEG fallback.
+        const bool undecodable =
+            tex.source >= 0 && isUndecodedImage(model.images[static_cast<std::size_t>(tex.source)]);
+        if (tex.source < 0 || undecodable)
+            for (const char* ext : {"KHR_texture_basisu", "EXT_texture_webp"})
+                if (tex.extensions.count(ext))
+                    ctx.warnOnce(fmt::format("undecodable:{}", i),
+                                 fmt::format("textures[{}] has only a {} image ({}), which "
+                                             "gabortrace cannot decode, and no PNG or JPEG "
+                                             "fallback source; it is ignored",
+                                             i, std::string_view(ext) == "EXT_texture_webp"
+                                                    ? "WebP" : "KTX2",
+                                             ext));
+        if (undecodable) out.image = -1;
         if (tex.sampler >= 0) {
             if (static_cast<std::size_t>(tex.sampler) >= model.samplers.size())
                 ctx.fail(fmt::format("textures[{}].sampler", i),

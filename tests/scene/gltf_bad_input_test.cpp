@@ -318,10 +318,10 @@ TEST(GltfLoaderBadInput, SparseIndices) {
 TEST(GltfLoaderBadInput, RequiredUnsupportedExtension) {
     expectError(broken("draco",
                        [](GltfBuilder& b) {
-                           b.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-                           b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+                           b.doc["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+                           b.doc["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
                        }),
-                {"extensionsRequired", "KHR_draco_mesh_compression", "not supported"});
+                {"extensionsRequired", "EXT_mesh_gpu_instancing", "not supported"});
 }
 
 TEST(GltfLoaderBadInput, NodeGraphsThatAreNotForests) {

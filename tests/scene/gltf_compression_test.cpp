@@ -353,7 +353,8 @@ TEST(GltfMeshopt, DecodedMeshEqualsThePlainOne) {
         EXPECT_EQ(s.meshes[1].positions, s.meshes[0].positions);
         EXPECT_EQ(s.meshes[1].normals, s.meshes[0].normals);
         EXPECT_EQ(s.meshes[1].texcoords[0], s.meshes[0].texcoords[0]);
-        EXPECT_EQ(s.meshes[1].indices, s.meshes[0].indices);
+        // The index codec may start a triangle at another corner (keeping its winding).
+        EXPECT_EQ(triangles(s.meshes[1]), triangles(s.meshes[0]));
     }
 }
 

@@ -64,7 +64,10 @@ TEST(GltfTextureFallback, PngSourceIsUsedAndTheUndecodableImageSkipped) {
         // Texture 1 has no fallback (and material 1 then no texture); the extension itself
         // is not warned about.
         ASSERT_FALSE(s.warnings.empty());
-        EXPECT_NE(s.warnings[0].find("textures[1]: images[1] is"), std::string::npos)
+        EXPECT_NE(s.warnings[0].find(std::string("textures[1] has only a ") +
+                                     (mime == std::string("image/ktx2") ? "KTX2" : "WebP") +
+                                     " image (" + ext + ")"),
+                  std::string::npos)
             << s.warnings[0];
         EXPECT_NE(s.warnings[0].find("no PNG or JPEG fallback"), std::string::npos);
         for (const std::string& w : s.warnings)

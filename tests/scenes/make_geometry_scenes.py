@@ -273,7 +273,7 @@ def variants():
 
     materials = [colour("red", [0.8, 0.1, 0.1]), colour("blue", [0.1, 0.1, 0.8]),
                  colour("green", [0.1, 0.8, 0.1])]
-    return document(b, "KHR_materials_variants test: see tests/scene/gltf_variants_test.cpp",
+    return document(b, "KHR_materials_variants test: see GltfVariants in tests/scene/gltf_quantization_test.cpp",
                     extensionsUsed=["KHR_materials_variants"],
                     extensions={"KHR_materials_variants": {"variants": [{"name": "Blue"},
                                                                         {"name": "Green"}]}},
