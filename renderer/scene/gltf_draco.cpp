@@ -151,6 +151,13 @@ public:
                 ctx_.fail(af, fmt::format("accessors[{}].count {} differs from the {} points "
                                           "Draco decoded",
                                           it->second, acc.count, mesh->num_points()));
+            // Draco reads values through this mapping without a bounds check of its own.
+            for (draco::PointIndex i(0); i < mesh->num_points(); ++i)
+                if (att->mapped_index(i).value() >= att->size())
+                    ctx_.fail(af, fmt::format("corrupt Draco data in bufferViews[{}]: point {} "
+                                              "maps to value {} of {}",
+                                              viewIndex, i.value(), att->mapped_index(i).value(),
+                                              att->size()));
             std::vector<unsigned char> bytes;
             if (!convert(*mesh, *att, acc.componentType, components, bytes))
                 ctx_.fail(af, fmt::format("Draco values do not fit accessors[{}]'s component "

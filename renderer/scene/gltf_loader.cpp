@@ -3,6 +3,7 @@
 #include "scene/gltf_loader.h"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -88,8 +89,12 @@ Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options
         // (the checks above saw the file as it is) and restored on its model.
         fallbacks = gltf::stubMeshoptFallbacks(doc);
         dracoIndices = gltf::stubDracoIndexViews(doc);
-        if (!fallbacks.empty() || !dracoIndices.empty())
+        if (!fallbacks.empty() || !dracoIndices.empty()) {
             rewritten = gltf::withJson(contents, doc.dump());
+            if (rewritten->bytes.size() > std::numeric_limits<std::uint32_t>::max())
+                ctx.fail("", "the file grows beyond the 4 GiB tinygltf reads when its compressed "
+                             "data is prepared for parsing");
+        }
     }
     tinygltf::Model model = gltf::parseWithTinygltf(ctx, rewritten ? *rewritten : contents, options);
     rewritten.reset();

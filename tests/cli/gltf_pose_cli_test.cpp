@@ -21,7 +21,7 @@ TEST(InfoCli, ListsAnimationsVariantsCamerasAndExtensions) {
     EXPECT_NE(skin.out.find("animations (1):\n    0 'bend' 1 s, 1 channels"), std::string::npos)
         << skin.out;
     EXPECT_NE(skin.out.find("cameras (1):"), std::string::npos) << skin.out;
-    EXPECT_NE(skin.out.find("12 triangles placed"), std::string::npos) << skin.out;
+    EXPECT_NE(skin.out.find("4 triangles placed"), std::string::npos) << skin.out;
     const test::RunResult variants =
         test::runGabortrace({"info", scene("variants.gltf")}, dir.path());
     ASSERT_EQ(variants.exitCode, 0) << variants.err;

@@ -62,7 +62,12 @@ if(GABORTRACE_NODE)
                 ${PROJECT_SOURCE_DIR}/scenes/noise-example.gltf
                 ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf
-                ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf)
+                ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/skinned_bar.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/morph_quad.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/animated_nodes.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/quantized_quad.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/variants.gltf)
     set_tests_properties(GltfValidatorProjectScenes PROPERTIES SKIP_RETURN_CODE 77
                          LABELS "renderer")
 endif()
