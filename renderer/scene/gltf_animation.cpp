@@ -25,7 +25,9 @@ constexpr AccessorRule kWeightsRule{kScalar, kFloat | kNormalizedInts};
 enum class Interpolation { Step, Linear, CubicSpline };
 
 // glTF quaternions are (x, y, z, w); glm's constructor takes w first.
-glm::quat quatAt(const float* v) { return glm::quat(v[3], v[0], v[1], v[2]); }
+glm::quat quatAt(const float* v) {
+    return glm::quat(v[3], v[0], v[1], v[2]);
+}
 
 glm::quat slerp(glm::quat a, glm::quat b, float t) {
     float d = glm::dot(a, b);
@@ -45,9 +47,8 @@ public:
     SamplerEvaluator(const Context& ctx, const tinygltf::Model& model, int animation, int sampler,
                      const AccessorRule& rule, std::size_t width)
         : width_(width) {
-        const tinygltf::AnimationSampler& s =
-            model.animations[static_cast<std::size_t>(animation)]
-                .samplers[static_cast<std::size_t>(sampler)];
+        const tinygltf::AnimationSampler& s = model.animations[static_cast<std::size_t>(animation)]
+                                                  .samplers[static_cast<std::size_t>(sampler)];
         field_ = fmt::format("animations[{}].samplers[{}]", animation, sampler);
         if (s.interpolation == "STEP")
             mode_ = Interpolation::Step;
@@ -65,8 +66,7 @@ public:
                 ctx.fail(fmt::format("accessors[{}]", s.input),
                          fmt::format("key times are not strictly increasing ({} after {}; {})",
                                      times_[k], times_[k - 1], field_ + ".input"));
-        const FloatArray out =
-            readFloatAccessor(ctx, model, s.output, field_ + ".output", rule);
+        const FloatArray out = readFloatAccessor(ctx, model, s.output, field_ + ".output", rule);
         values_ = out.values;
         const std::size_t perKey = width_ * (mode_ == Interpolation::CubicSpline ? 3 : 1);
         if (values_.size() != times_.size() * perKey)
@@ -115,7 +115,8 @@ public:
         const float* a = value(k);
         const float* b = value(k + 1);
         if (mode_ == Interpolation::Linear) {
-            for (std::size_t c = 0; c < width_; ++c) out[c] = a[c] + u * (b[c] - a[c]);
+            for (std::size_t c = 0; c < width_; ++c)
+                out[c] = a[c] + u * (b[c] - a[c]);
             return out;
         }
         // Hermite spline with tangents scaled by the segment's duration.
@@ -171,17 +172,18 @@ int findAnimation(const Context& ctx, const tinygltf::Model& model, const std::s
     for (std::size_t i = 0; i < model.animations.size(); ++i)
         if (model.animations[i].name == selector) return static_cast<int>(i);
     std::size_t index = 0;
-    const auto [end, ec] = std::from_chars(selector.data(), selector.data() + selector.size(), index);
+    const auto [end, ec] =
+        std::from_chars(selector.data(), selector.data() + selector.size(), index);
     if (ec == std::errc() && end == selector.data() + selector.size() &&
         index < model.animations.size())
         return static_cast<int>(index);
     std::string names;
     for (std::size_t i = 0; i < model.animations.size(); ++i)
         names += fmt::format("{}{} '{}'", i ? ", " : "", i, model.animations[i].name);
-    ctx.fail("animations", model.animations.empty()
-                               ? fmt::format("no animation '{}': the file has none", selector)
-                               : fmt::format("no animation '{}' (the file has {})", selector,
-                                             names));
+    ctx.fail("animations",
+             model.animations.empty()
+                 ? fmt::format("no animation '{}': the file has none", selector)
+                 : fmt::format("no animation '{}' (the file has {})", selector, names));
 }
 
 void applyAnimation(const Context& ctx, const tinygltf::Model& model, int animation, double time,
@@ -234,9 +236,9 @@ void applyAnimation(const Context& ctx, const tinygltf::Model& model, int animat
             pose.weights = s.evaluate(time);
             if (!finiteVec(pose.weights)) nonFinite(s);
         } else {
-            ctx.fail(field + ".target.path",
-                     fmt::format("'{}' is not translation, rotation, scale or weights",
-                                 ch.target_path));
+            ctx.fail(
+                field + ".target.path",
+                fmt::format("'{}' is not translation, rotation, scale or weights", ch.target_path));
         }
     }
 }

@@ -19,11 +19,16 @@ constexpr const char* kExtension = "KHR_draco_mesh_compression";
 
 int componentCountOf(int type) {
     switch (type) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        default: return 0;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        default:
+            return 0;
     }
 }
 
@@ -40,7 +45,8 @@ int intMember(const Context& ctx, const tinygltf::Value& obj, const char* key,
 // Appends bytes as a bufferView of buffer `buffer`; returns the view's index.
 int appendView(tinygltf::Model& model, int buffer, const std::vector<unsigned char>& bytes) {
     auto& data = model.buffers[static_cast<std::size_t>(buffer)].data;
-    while (data.size() % 4) data.push_back(0);
+    while (data.size() % 4)
+        data.push_back(0);
     tinygltf::BufferView view;
     view.buffer = buffer;
     view.byteOffset = data.size();
@@ -66,7 +72,8 @@ bool convertAttribute(const draco::Mesh& mesh, const draco::PointAttribute& att,
     for (draco::PointIndex i(0); i < mesh.num_points(); ++i) {
         if (!att.ConvertValue<T>(att.mapped_index(i), static_cast<int8_t>(components), value))
             return false;
-        for (int c = 0; c < components; ++c) append(out, value[c]);
+        for (int c = 0; c < components; ++c)
+            append(out, value[c]);
     }
     return true;
 }
@@ -86,7 +93,8 @@ bool convert(const draco::Mesh& mesh, const draco::PointAttribute& att, int comp
             return convertAttribute<std::uint16_t>(mesh, att, components, out);
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
             return convertAttribute<std::uint32_t>(mesh, att, components, out);
-        default: return false;
+        default:
+            return false;
     }
 }
 
@@ -122,8 +130,8 @@ public:
                                          decoded.status().error_msg_string()));
         const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
         if (!mesh || mesh->num_faces() == 0)
-            ctx_.fail(field, fmt::format("the Draco mesh in bufferViews[{}] has no triangles",
-                                         viewIndex));
+            ctx_.fail(field,
+                      fmt::format("the Draco mesh in bufferViews[{}] has no triangles", viewIndex));
 
         model_.buffers.emplace_back();
         const int target = static_cast<int>(model_.buffers.size() - 1);
@@ -137,10 +145,9 @@ public:
             const auto it = prim.attributes.find(name);
             if (it == prim.attributes.end())
                 ctx_.fail(af, fmt::format("the primitive has no {} accessor to decode into", name));
-            const draco::PointAttribute* att = mesh->GetAttributeByUniqueId(
-                static_cast<std::uint32_t>(id));
-            if (!att)
-                ctx_.fail(af, fmt::format("the Draco data has no attribute with id {}", id));
+            const draco::PointAttribute* att =
+                mesh->GetAttributeByUniqueId(static_cast<std::uint32_t>(id));
+            if (!att) ctx_.fail(af, fmt::format("the Draco data has no attribute with id {}", id));
             tinygltf::Accessor& acc = accessor(it->second, af);
             const int components = componentCountOf(acc.type);
             if (components == 0 || components > att->num_components())
@@ -177,9 +184,15 @@ public:
                                        prim.indices, acc.count, indexCount, mesh->num_faces()));
         std::uint64_t maximum = 0;
         switch (acc.componentType) {
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: maximum = 0xFF; break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: maximum = 0xFFFF; break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: maximum = 0xFFFFFFFF; break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                maximum = 0xFF;
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                maximum = 0xFFFF;
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                maximum = 0xFFFFFFFF;
+                break;
             default:
                 ctx_.fail(inf, fmt::format("accessors[{}] is not UNSIGNED_BYTE, UNSIGNED_SHORT or "
                                            "UNSIGNED_INT",
@@ -278,7 +291,8 @@ void restoreDracoIndexViews(const std::vector<int>& stubbed, tinygltf::Model& mo
 void decodeDracoPrimitives(const Context& ctx, tinygltf::Model& model) {
     DracoDecoder decoder(ctx, model);
     for (std::size_t m = 0; m < model.meshes.size(); ++m)
-        for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p) decoder.decode(m, p);
+        for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
+            decoder.decode(m, p);
 }
 
 }  // namespace gabortrace::gltf

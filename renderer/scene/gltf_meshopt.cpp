@@ -70,7 +70,9 @@ std::vector<std::pair<int, std::uint64_t>> stubMeshoptFallbacks(nlohmann::json& 
     return stubs;
 }
 
-bool isMeshoptFallbackBuffer(const nlohmann::json& buffer) { return isFallback(buffer); }
+bool isMeshoptFallbackBuffer(const nlohmann::json& buffer) {
+    return isFallback(buffer);
+}
 
 void restoreMeshoptFallbacks(const Context& ctx,
                              const std::vector<std::pair<int, std::uint64_t>>& fallbacks,
@@ -80,8 +82,8 @@ void restoreMeshoptFallbacks(const Context& ctx,
             ctx.fail(fmt::format("buffers[{}].byteLength", index),
                      fmt::format("{} bytes for an {} fallback exceed the loader's limit of {}",
                                  length, kExtension, kMaxFallbackBytes));
-        model.buffers[static_cast<std::size_t>(index)].data.assign(
-            static_cast<std::size_t>(length), 0);
+        model.buffers[static_cast<std::size_t>(index)].data.assign(static_cast<std::size_t>(length),
+                                                                   0);
         model.buffers[static_cast<std::size_t>(index)].uri.clear();
     }
 }
@@ -116,8 +118,7 @@ void decodeMeshoptViews(const Context& ctx, tinygltf::Model& model) {
                          fmt::format("{} is not a multiple of 4 in [4, 256] (ATTRIBUTES)", stride));
         } else if (mode == "TRIANGLES" || mode == "INDICES") {
             if (stride != 2 && stride != 4)
-                ctx.fail(field + ".byteStride",
-                         fmt::format("{} is not 2 or 4 ({})", stride, mode));
+                ctx.fail(field + ".byteStride", fmt::format("{} is not 2 or 4 ({})", stride, mode));
             if (mode == "TRIANGLES" && count % 3 != 0)
                 ctx.fail(field + ".count",
                          fmt::format("{} is not a multiple of 3 (TRIANGLES)", count));

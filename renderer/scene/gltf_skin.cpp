@@ -20,8 +20,10 @@ void applyMorph(const DeformablePrimitive& prim, const std::vector<float>& weigh
         const float w = weights[k];
         if (w == 0.0f) continue;
         const MorphTarget& t = prim.targets[k];
-        for (std::size_t v = 0; v < t.positions.size(); ++v) mesh.positions[v] += w * t.positions[v];
-        for (std::size_t v = 0; v < t.normals.size(); ++v) mesh.normals[v] += w * t.normals[v];
+        for (std::size_t v = 0; v < t.positions.size(); ++v)
+            mesh.positions[v] += w * t.positions[v];
+        for (std::size_t v = 0; v < t.normals.size(); ++v)
+            mesh.normals[v] += w * t.normals[v];
         for (std::size_t v = 0; v < t.tangents.size(); ++v)
             mesh.tangents[v] += glm::vec4(w * t.tangents[v], 0.0f);
     }
@@ -71,11 +73,13 @@ void applySkin(const Context& ctx, const DeformablePrimitive& prim,
 
 }  // namespace
 
-Mesh poseMesh(const Context& ctx, const DeformablePrimitive& prim, const std::vector<float>& weights,
-              const std::vector<glm::mat4>& jointMatrices, const std::string& nodeField) {
+Mesh poseMesh(const Context& ctx, const DeformablePrimitive& prim,
+              const std::vector<float>& weights, const std::vector<glm::mat4>& jointMatrices,
+              const std::string& nodeField) {
     Mesh mesh = prim.base;
     applyMorph(prim, weights, mesh);
-    for (auto& n : mesh.normals) n = normalizedOr(n, glm::vec3(0.0f, 0.0f, 1.0f));
+    for (auto& n : mesh.normals)
+        n = normalizedOr(n, glm::vec3(0.0f, 0.0f, 1.0f));
     for (auto& t : mesh.tangents)
         t = glm::vec4(normalizedOr(glm::vec3(t), glm::vec3(1.0f, 0.0f, 0.0f)), t.w);
     if (!jointMatrices.empty()) applySkin(ctx, prim, jointMatrices, nodeField, mesh);

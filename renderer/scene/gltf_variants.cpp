@@ -44,7 +44,8 @@ std::vector<std::string> materialVariants(const Context& ctx, const tinygltf::Mo
 std::function<int(int, int)> variantMaterials(const Context& ctx, const tinygltf::Model& model,
                                               const std::string& variant) {
     const auto defaults = [&model](int m, int p) {
-        return model.meshes[static_cast<std::size_t>(m)].primitives[static_cast<std::size_t>(p)]
+        return model.meshes[static_cast<std::size_t>(m)]
+            .primitives[static_cast<std::size_t>(p)]
             .material;
     };
     const std::vector<std::string> names = materialVariants(ctx, model);
@@ -54,11 +55,12 @@ std::function<int(int, int)> variantMaterials(const Context& ctx, const tinygltf
         if (names[i] == variant) chosen = static_cast<int>(i);
     if (chosen < 0) {
         std::string list;
-        for (const auto& n : names) list += (list.empty() ? "'" : ", '") + n + "'";
+        for (const auto& n : names)
+            list += (list.empty() ? "'" : ", '") + n + "'";
         ctx.fail(fmt::format("extensions.{}", kExtension),
-                 names.empty() ? fmt::format("no variant '{}': the file defines no variants",
-                                             variant)
-                               : fmt::format("no variant '{}' (the file has {})", variant, list));
+                 names.empty()
+                     ? fmt::format("no variant '{}': the file defines no variants", variant)
+                     : fmt::format("no variant '{}' (the file has {})", variant, list));
     }
     // The material of every primitive under the chosen variant, checked once.
     std::vector<std::vector<int>> materials(model.meshes.size());
@@ -67,8 +69,8 @@ std::function<int(int, int)> variantMaterials(const Context& ctx, const tinygltf
         for (std::size_t p = 0; p < prims.size(); ++p) {
             int material = prims[p].material;
             if (const tinygltf::Value* ext = extensionOf(prims[p].extensions)) {
-                const std::string field = fmt::format("meshes[{}].primitives[{}].extensions.{}",
-                                                      m, p, kExtension);
+                const std::string field =
+                    fmt::format("meshes[{}].primitives[{}].extensions.{}", m, p, kExtension);
                 const tinygltf::Value& mappings = ext->Get("mappings");
                 if (!ext->IsObject() || !mappings.IsArray())
                     ctx.fail(field + ".mappings", "expected an array");

@@ -380,5 +380,37 @@ TEST(GltfMeshopt, CorruptDataAndBadParametersAreRefused) {
                           {"buffers[1].byteLength", "exceed the loader's limit"});
 }
 
+TEST(GltfMeshopt, TruncatedAndBitFlippedDataNeverCrash) {
+    const Grid g = makeGrid(7);
+    const auto dir = test::freshTestDir();
+    std::mt19937 rng(11);
+    int refused = 0;
+    for (int trial = 0; trial < 120; ++trial) {
+        MeshoptFile f = meshoptFile(g);
+        auto& ext =
+            f.builder
+                .doc["bufferViews"][trial % 2 ? 5 : 4]["extensions"]["EXT_meshopt_compression"];
+        const std::size_t offset = ext["byteOffset"].get<std::size_t>();
+        const std::size_t length = ext["byteLength"].get<std::size_t>();
+        if (trial < 40) {
+            ext["byteLength"] = length * static_cast<std::size_t>(trial / 2) / 20;
+        } else {
+            for (int k = 0; k < 1 + trial % 3; ++k)
+                f.builder.bin[offset + rng() % length] ^=
+                    static_cast<unsigned char>(1u << (rng() % 8));
+        }
+        const auto file = writeMeshopt(f, dir, "bad", trial % 4 == 3);
+        try {
+            loadGltf(file);
+        } catch (const SceneError& e) {
+            const std::string what = e.what();
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+            EXPECT_EQ(what.rfind(file.string() + ": ", 0), 0u) << what;
+            ++refused;
+        }
+    }
+    EXPECT_GE(refused, 30);  // nearly every truncation
+}
+
 }  // namespace
 }  // namespace gabortrace
