@@ -9,7 +9,11 @@ namespace gabortrace {
 
 const std::vector<std::string_view>& supportedGltfExtensions() {
     static const std::vector<std::string_view> kSupported = {
+        "KHR_draco_mesh_compression",       // gltf_draco.cpp (decoded at load)
         "KHR_lights_punctual",              // gltf_nodes.cpp (lights placed by nodes)
+        "KHR_materials_variants",           // gltf_variants.cpp (--variant)
+        "KHR_mesh_quantization",            // gltf_meshes.cpp (integer attribute storages)
+        "EXT_meshopt_compression",          // gltf_meshopt.cpp (decoded at load)
         "KHR_materials_emissive_strength",  // gltf_materials.cpp
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
         "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)
@@ -17,7 +21,21 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
     return kSupported;
 }
 
+const std::vector<std::string_view>& gltfExtensionsReadThroughFallbacks() {
+    // KHR_texture_basisu, EXT_texture_webp: their KTX2 and WebP images are not decoded;
+    // textures use their PNG or JPEG `source` (gltf_materials.cpp). A file that requires one
+    // has no such fallback.
+    static const std::vector<std::string_view> kFallback = {"KHR_texture_basisu",
+                                                            "EXT_texture_webp"};
+    return kFallback;
+}
+
 namespace gltf {
+
+bool isFallbackExtension(std::string_view name) {
+    const auto& list = gltfExtensionsReadThroughFallbacks();
+    return std::find(list.begin(), list.end(), name) != list.end();
+}
 
 bool isSupportedExtension(std::string_view name) {
     const auto& list = supportedGltfExtensions();

@@ -253,12 +253,18 @@ private:
     }
 
     void checkExtensions() const {
+        ctx_.setExtensionsUsed(stringList("extensionsUsed"));
         for (const std::string& name : stringList("extensionsRequired"))
             if (!isSupportedExtension(name))
                 ctx_.fail("extensionsRequired",
-                          fmt::format("extension {} is required but not supported", name));
+                          isFallbackExtension(name)
+                              ? fmt::format("extension {} is required but not supported (no "
+                                            "decoder for its images, and a required extension "
+                                            "leaves no PNG/JPEG fallback)",
+                                            name)
+                              : fmt::format("extension {} is required but not supported", name));
         for (const std::string& name : stringList("extensionsUsed"))
-            if (!isSupportedExtension(name))
+            if (!isSupportedExtension(name) && !isFallbackExtension(name))
                 ctx_.warnOnce("extension:" + name,
                               fmt::format("extension {} is not supported; ignored", name));
     }
@@ -290,6 +296,8 @@ private:
     void checkBuffer(const Json& o, const std::string& p, std::size_t index) const {
         const std::uint64_t length = *unsignedField(o, "byteLength", p, true, 1);
         const Json* uriValue = stringField(o, "uri", p);
+        // EXT_meshopt_compression's fallback buffers hold nothing: decoding fills them.
+        if (!uriValue && isMeshoptFallbackBuffer(o)) return;
         if (!uriValue) {
             if (!contents_.binary || index != 0)
                 ctx_.fail(p, "has no uri (only the first buffer of a .glb may use its BIN chunk)");

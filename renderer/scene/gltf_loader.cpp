@@ -2,6 +2,9 @@
 // (images, textures, materials, meshes, nodes) into a Scene.
 #include "scene/gltf_loader.h"
 
+#include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -75,18 +78,44 @@ Scene loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options
 
     const gltf::FileContents contents = gltf::readGltfFile(ctx, file);
     gltf::NoiseExtension noise;
+    std::vector<std::pair<int, std::uint64_t>> fallbacks;
+    std::vector<int> dracoIndices;
+    std::optional<gltf::FileContents> rewritten;
     {
-        const nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
+        nlohmann::json doc = gltf::parseGltfJson(ctx, contents);
         gltf::checkGltfJson(ctx, doc, contents);
         noise = gltf::readNoiseExtension(ctx, doc);
+        // What tinygltf would refuse in compressed files is changed in the JSON it parses
+        // (the checks above saw the file as it is) and restored on its model.
+        fallbacks = gltf::stubMeshoptFallbacks(doc);
+        dracoIndices = gltf::stubDracoIndexViews(doc);
+        if (!fallbacks.empty() || !dracoIndices.empty()) {
+            rewritten = gltf::withJson(contents, doc.dump());
+            if (rewritten->bytes.size() > std::numeric_limits<std::uint32_t>::max())
+                ctx.fail("", "the file grows beyond the 4 GiB tinygltf reads when its compressed "
+                             "data is prepared for parsing");
+        }
     }
-    tinygltf::Model model = gltf::parseWithTinygltf(ctx, contents, options);
+    tinygltf::Model model = gltf::parseWithTinygltf(ctx, rewritten ? *rewritten : contents, options);
+    rewritten.reset();
 
+    gltf::restoreDracoIndexViews(dracoIndices, model);
+    gltf::restoreMeshoptFallbacks(ctx, fallbacks, model);
+    gltf::decodeMeshoptViews(ctx, model);
+    gltf::decodeDracoPrimitives(ctx, model);
+    gltf::describeFile(ctx, model, scene.catalogue);
     gltf::loadImages(ctx, model, scene);
     gltf::loadTextures(ctx, model, scene);
     gltf::loadMaterials(ctx, model, scene);
-    const auto meshPrimitives = gltf::loadMeshes(ctx, model, scene);
-    gltf::placeNodes(ctx, model, meshPrimitives, scene);
+    gltf::LoadedMeshes meshes =
+        gltf::loadMeshes(ctx, model, scene, gltf::variantMaterials(ctx, model, options.variant));
+    std::vector<gltf::NodePose> poses = gltf::restPoses(ctx, model);
+    if (!options.animation.empty()) {
+        if (!std::isfinite(options.time)) ctx.fail("", "the animation time is not finite");
+        gltf::applyAnimation(ctx, model, gltf::findAnimation(ctx, model, options.animation),
+                             options.time, meshes, poses);
+    }
+    gltf::placeNodes(ctx, model, meshes, poses, scene);
     gltf::applyNoiseExtension(ctx, std::move(noise), scene);
     return scene;
 }
