@@ -318,26 +318,7 @@ std::filesystem::path writeMeshopt(const MeshoptFile& f, const std::filesystem::
     // buffers[0] is the BIN chunk; the fallback follows it.
     nlohmann::json d = b.doc;
     d["buffers"] = {{{"byteLength", b.bin.size()}}, f.fallback};
-    std::string json = d.dump();
-    while (json.size() % 4)
-        json += ' ';
-    std::vector<unsigned char> chunk = b.bin;
-    while (chunk.size() % 4)
-        chunk.push_back(0);
-    std::vector<unsigned char> out;
-    const auto u32 = [&](std::uint32_t v) {
-        for (int k = 0; k < 4; ++k)
-            out.push_back(static_cast<unsigned char>(v >> (8 * k)));
-    };
-    u32(0x46546C67);
-    u32(2);
-    u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + chunk.size()));
-    u32(static_cast<std::uint32_t>(json.size()));
-    u32(0x4E4F534A);
-    out.insert(out.end(), json.begin(), json.end());
-    u32(static_cast<std::uint32_t>(chunk.size()));
-    u32(0x004E4942);
-    out.insert(out.end(), chunk.begin(), chunk.end());
+    const std::vector<unsigned char> out = test::glbContainer(d, b.bin);
     test::writeBytes(dir / (name + ".glb"), out.data(), out.size());
     return dir / (name + ".glb");
 }

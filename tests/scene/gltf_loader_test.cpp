@@ -13,9 +13,10 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "expect_vec_near.h"
+#include "gltf_test_builder.h"
 #include "scene/gltf_loader.h"
 #include "scene/mesh_generation.h"
-#include "gltf_test_builder.h"
 
 namespace gabortrace {
 namespace {
@@ -24,29 +25,28 @@ using test::GltfBuilder;
 
 constexpr float kEps = 1e-5f;
 
-#define EXPECT_VEC_NEAR(a, b, eps)                                             \
-    do {                                                                       \
-        const auto va_ = (a);                                                  \
-        const auto vb_ = (b);                                                  \
-        for (int k_ = 0; k_ < va_.length(); ++k_)                              \
-            EXPECT_NEAR(va_[k_], vb_[k_], eps) << "component " << k_;          \
-    } while (0)
+std::filesystem::path sharedAssets() {
+    return GABORTRACE_SHARED_DIR "/assets/gltf";
+}
+std::filesystem::path testData() {
+    return GABORTRACE_SOURCE_DIR "/tests/data/gltf";
+}
 
-std::filesystem::path sharedAssets() { return GABORTRACE_SHARED_DIR "/assets/gltf"; }
-std::filesystem::path testData() { return GABORTRACE_SOURCE_DIR "/tests/data/gltf"; }
-
-#define REQUIRE_SHARED_ASSETS()                                                           \
-    if (!std::filesystem::is_directory(sharedAssets()))                                   \
-    GTEST_SKIP() << "shared glTF assets not found at " << sharedAssets()                  \
+#define REQUIRE_SHARED_ASSETS()                                          \
+    if (!std::filesystem::is_directory(sharedAssets()))                  \
+    GTEST_SKIP() << "shared glTF assets not found at " << sharedAssets() \
                  << " (they live in ../shared beside the project root)"
 
 std::size_t triangles(const Scene& s) {
     std::size_t n = 0;
-    for (const Mesh& m : s.meshes) n += m.triangleCount();
+    for (const Mesh& m : s.meshes)
+        n += m.triangleCount();
     return n;
 }
 
-glm::vec3 transformPoint(const glm::mat4& m, glm::vec3 p) { return glm::vec3(m * glm::vec4(p, 1)); }
+glm::vec3 transformPoint(const glm::mat4& m, glm::vec3 p) {
+    return glm::vec3(m * glm::vec4(p, 1));
+}
 
 // ---- the shared Khronos samples ----
 
@@ -64,8 +64,10 @@ TEST(GltfLoaderAssets, EveryAssetLoadsWithoutWarnings) {
         for (const Mesh& m : s.meshes) {
             EXPECT_EQ(m.indices.size() % 3, 0u);
             EXPECT_EQ(m.normals.size(), m.positions.size());
-            for (std::uint32_t i : m.indices) ASSERT_LT(i, m.positions.size());
-            for (const glm::vec3& n : m.normals) EXPECT_NEAR(glm::length(n), 1.0f, 1e-4f);
+            for (std::uint32_t i : m.indices)
+                ASSERT_LT(i, m.positions.size());
+            for (const glm::vec3& n : m.normals)
+                EXPECT_NEAR(glm::length(n), 1.0f, 1e-4f);
         }
         ++loaded;
     }
@@ -142,7 +144,8 @@ TEST(GltfLoaderAssets, CamerasHasOnePerspectiveAndOneOrthographic) {
     EXPECT_EQ(triangles(s), 2u);
     EXPECT_TRUE(s.meshes[0].generatedNormals);
     EXPECT_EQ(s.meshes[0].positions.size(), 6u);
-    for (const glm::vec3& n : s.meshes[0].normals) EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
+    for (const glm::vec3& n : s.meshes[0].normals)
+        EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
 }
 
 TEST(GltfLoaderAssets, SimpleMeshesInstancesOneMeshTwice) {
@@ -220,7 +223,8 @@ TEST(GltfLoaderAssets, TriangleWithoutIndices) {
     EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2}));
     EXPECT_TRUE(m.generatedNormals);
     ASSERT_EQ(m.normals.size(), 3u);
-    for (const glm::vec3& n : m.normals) EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
+    for (const glm::vec3& n : m.normals)
+        EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
     EXPECT_EQ(m.material, -1);
     EXPECT_TRUE(s.materials.empty());
 }
@@ -238,8 +242,8 @@ TEST(GltfLoaderExternal, ImageBufferAndMaterialFeatures) {
     ASSERT_EQ(im.height, 2);
     ASSERT_EQ(im.channels, 4);
     EXPECT_EQ(im.bitsPerChannel, 8);
-    const std::vector<std::uint8_t> expected = {255, 0,   0,   255, 0,   255, 0,   255,
-                                                0,   0,   255, 255, 255, 255, 255, 255};
+    const std::vector<std::uint8_t> expected = {255, 0, 0,   255, 0,   255, 0,   255,
+                                                0,   0, 255, 255, 255, 255, 255, 255};
     EXPECT_EQ(im.data, expected);  // red green / blue white, row 0 at the top
 
     ASSERT_EQ(s.textures.size(), 1u);
@@ -274,7 +278,8 @@ TEST(GltfLoaderExternal, ImageBufferAndMaterialFeatures) {
     const Mesh& mesh = s.meshes[0];
     EXPECT_TRUE(mesh.generatedNormals);
     ASSERT_EQ(mesh.tangents.size(), mesh.positions.size());
-    for (const glm::vec4& tg : mesh.tangents) EXPECT_VEC_NEAR(tg, glm::vec4(1, 0, 0, 1), 1e-5f);
+    for (const glm::vec4& tg : mesh.tangents)
+        EXPECT_VEC_NEAR(tg, glm::vec4(1, 0, 0, 1), 1e-5f);
 
     ASSERT_EQ(s.instances.size(), 1u);
     EXPECT_EQ(s.instances[0].nodeName, "quad");
@@ -340,7 +345,7 @@ TEST(GltfLoaderFormats, GlbImageFromBufferView) {
     ASSERT_EQ(s.images.size(), 1u);
     EXPECT_EQ(s.images[0].name, "checker");
     EXPECT_EQ(s.images[0].width, 2);
-    EXPECT_EQ(s.images[0].data[4], 0);    // pixel (1, 0) is green
+    EXPECT_EQ(s.images[0].data[4], 0);  // pixel (1, 0) is green
     EXPECT_EQ(s.images[0].data[5], 255);
     // The material samples TEXCOORD_0, which the triangle lacks: one warning.
     ASSERT_EQ(s.warnings.size(), 1u);
@@ -364,8 +369,7 @@ TEST(GltfLoaderAccessors, InterleavedStrideNormalizedAndSparse) {
     const auto dir = test::freshTestDir();
     GltfBuilder b;
     // POSITION and NORMAL interleaved in one view of stride 24.
-    const std::vector<float> interleaved = {0, 0, 0, 0, 0, 2, 1, 0, 0, 0, 0, 3,
-                                            0, 1, 0, 0, 0, 4};
+    const std::vector<float> interleaved = {0, 0, 0, 0, 0, 2, 1, 0, 0, 0, 0, 3, 0, 1, 0, 0, 0, 4};
     const int view = b.addView(interleaved, 24);
     const int pos = b.addAccessor(view, 5126, 3, "VEC3");
     const int nrm = b.addAccessor(view, 5126, 3, "VEC3", 12);
@@ -381,14 +385,16 @@ TEST(GltfLoaderAccessors, InterleavedStrideNormalizedAndSparse) {
         {"indices", {{"bufferView", b.addView(sparseIdx)}, {"componentType", 5121}}},
         {"values", {{"bufferView", b.addView(sparseVal)}}}};
     // COLOR_0 normalized UNSIGNED_SHORT VEC4.
-    const std::vector<std::uint16_t> col = {65535, 0, 0, 65535, 0, 65535, 0, 32768,
-                                            0, 0, 65535, 0};
+    const std::vector<std::uint16_t> col = {65535, 0, 0, 65535, 0, 65535, 0, 32768, 0, 0, 65535, 0};
     const int colAcc = b.addAccessor(b.addView(col), 5123, 3, "VEC4", 0, true);
     const std::vector<std::uint32_t> idx = {0, 1, 2};
     const int idxAcc = b.addAccessor(b.addView(idx), 5125, 3, "SCALAR");
     b.addMesh({{"attributes",
-                {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uvAcc},
-                 {"TEXCOORD_1", uv1}, {"COLOR_0", colAcc}}},
+                {{"POSITION", pos},
+                 {"NORMAL", nrm},
+                 {"TEXCOORD_0", uvAcc},
+                 {"TEXCOORD_1", uv1},
+                 {"COLOR_0", colAcc}}},
                {"indices", idxAcc}});
     b.addNode({{"mesh", 0}});
 
@@ -398,7 +404,8 @@ TEST(GltfLoaderAccessors, InterleavedStrideNormalizedAndSparse) {
     EXPECT_VEC_NEAR(m.positions[1], glm::vec3(1, 0, 0), 0.0f);
     EXPECT_VEC_NEAR(m.positions[2], glm::vec3(0, 1, 0), 0.0f);
     // NORMAL of lengths 2, 3 and 4: normalised.
-    for (const glm::vec3& n : m.normals) EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
+    for (const glm::vec3& n : m.normals)
+        EXPECT_VEC_NEAR(n, glm::vec3(0, 0, 1), kEps);
     EXPECT_VEC_NEAR(m.texcoords[0][0], glm::vec2(0, 1), kEps);
     EXPECT_VEC_NEAR(m.texcoords[0][1], glm::vec2(1, 128.0f / 255.0f), kEps);
     EXPECT_VEC_NEAR(m.texcoords[0][2], glm::vec2(0.2f, 0), kEps);
@@ -436,7 +443,8 @@ TEST(GltfLoaderAccessors, StripsAndFansBecomeTriangleLists) {
     b.addMesh({{"attributes", attrs}, {"mode", 6}});  // fan
     b.addMesh({{"attributes", attrs}, {"mode", 0}});  // points: skipped
     b.addMesh({{"attributes", attrs}, {"mode", 1}});  // lines: skipped
-    for (int i = 0; i < 4; ++i) b.addNode({{"mesh", i}});
+    for (int i = 0; i < 4; ++i)
+        b.addNode({{"mesh", i}});
     const Scene s = loadGltf(b.writeGltf(dir, "modes"));
     ASSERT_EQ(s.meshes.size(), 2u);
     // Strip: p_i = {v_i, v_(i+1+i%2), v_(i+2-i%2)}; fan: {v_(i+1), v_(i+2), v_0}.
@@ -499,22 +507,20 @@ TEST(GltfLoaderNodes, DefaultSceneIsChosenAndHiddenNodesAreDropped) {
 TEST(GltfLoaderNodes, CamerasFollowTheirIndexAndLightsTheirNodes) {
     const auto dir = test::freshTestDir();
     GltfBuilder b = GltfBuilder::triangle();
-    b.doc["cameras"] = {
-        {{"type", "orthographic"},
-         {"orthographic", {{"xmag", 2}, {"ymag", 1}, {"znear", 0}, {"zfar", 10}}}},
-        {{"type", "perspective"},
-         {"name", "persp"},
-         {"perspective", {{"yfov", 1}, {"znear", 0.1}}}}};
+    b.doc["cameras"] = {{{"type", "orthographic"},
+                         {"orthographic", {{"xmag", 2}, {"ymag", 1}, {"znear", 0}, {"zfar", 10}}}},
+                        {{"type", "perspective"},
+                         {"name", "persp"},
+                         {"perspective", {{"yfov", 1}, {"znear", 0.1}}}}};
     b.addNode({{"camera", 1}, {"name", "second"}});
     b.addNode({{"camera", 0}, {"name", "first"}, {"scale", {3, 3, 3}}, {"translation", {0, 0, 4}}});
     b.doc["extensions"]["KHR_lights_punctual"]["lights"] = {
-        {{"type", "directional"}, {"intensity", 3}},
-        {{"type", "point"}, {"color", {1, 0, 0}}}};
+        {{"type", "directional"}, {"intensity", 3}}, {{"type", "point"}, {"color", {1, 0, 0}}}};
     const float h = std::sqrt(0.5f);
     b.addNode({{"rotation", {0, h, 0, h}},  // -Z turns to -X
                {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
-    b.addNode({{"translation", {1, 2, 3}},
-               {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    b.addNode(
+        {{"translation", {1, 2, 3}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
     b.doc["scenes"] = {{{"nodes", {0, 1, 2, 3, 4}}}};
     b.doc["extensionsUsed"] = {"KHR_lights_punctual"};
     const Scene s = loadGltf(b.writeGltf(dir, "camlights"));
@@ -561,8 +567,10 @@ TEST(GltfLoaderMeshGeneration, FlatNormalsUnshareVertices) {
     EXPECT_EQ(m.indices, (std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5}));
     EXPECT_VEC_NEAR(m.positions[4], glm::vec3(0, 0, 1), 0.0f);
     EXPECT_VEC_NEAR(m.texcoords[0][4], glm::vec2(1, 1), 0.0f);
-    for (int i = 0; i < 3; ++i) EXPECT_VEC_NEAR(m.normals[i], glm::vec3(0, 0, 1), 1e-6f);
-    for (int i = 3; i < 6; ++i) EXPECT_VEC_NEAR(m.normals[i], glm::vec3(0, 1, 0), 1e-6f);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_VEC_NEAR(m.normals[i], glm::vec3(0, 0, 1), 1e-6f);
+    for (int i = 3; i < 6; ++i)
+        EXPECT_VEC_NEAR(m.normals[i], glm::vec3(0, 1, 0), 1e-6f);
     EXPECT_TRUE(m.generatedNormals);
 }
 
@@ -574,15 +582,18 @@ TEST(GltfLoaderMeshGeneration, TangentsFollowUAndHandedness) {
     // glTF uv: v grows downward in the image, so image-up is -v.
     m.texcoords[0] = {{0, 1}, {1, 1}, {0, 0}};
     ASSERT_TRUE(generateTangents(m, 0));
-    for (const glm::vec4& t : m.tangents) EXPECT_VEC_NEAR(t, glm::vec4(1, 0, 0, 1), 1e-6f);
+    for (const glm::vec4& t : m.tangents)
+        EXPECT_VEC_NEAR(t, glm::vec4(1, 0, 0, 1), 1e-6f);
     // Mirror u: the tangent flips, and so does w.
     m.texcoords[1] = {{1, 1}, {0, 1}, {1, 0}};
     ASSERT_TRUE(generateTangents(m, 1));
-    for (const glm::vec4& t : m.tangents) EXPECT_VEC_NEAR(t, glm::vec4(-1, 0, 0, -1), 1e-6f);
+    for (const glm::vec4& t : m.tangents)
+        EXPECT_VEC_NEAR(t, glm::vec4(-1, 0, 0, -1), 1e-6f);
     // Flip v instead: the tangent stays, w flips.
     m.texcoords[1] = {{0, 0}, {1, 0}, {0, 1}};
     ASSERT_TRUE(generateTangents(m, 1));
-    for (const glm::vec4& t : m.tangents) EXPECT_VEC_NEAR(t, glm::vec4(1, 0, 0, -1), 1e-6f);
+    for (const glm::vec4& t : m.tangents)
+        EXPECT_VEC_NEAR(t, glm::vec4(1, 0, 0, -1), 1e-6f);
     // Degenerate uvs: some unit tangent orthogonal to the normal.
     m.texcoords[1] = {{0.5f, 0.5f}, {0.5f, 0.5f}, {0.5f, 0.5f}};
     ASSERT_TRUE(generateTangents(m, 1));

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "expect_scene_error.h"
+#include "expect_vec_near.h"
 #include "gltf_test_builder.h"
 #include "scene/gltf_loader.h"
 
@@ -17,14 +18,6 @@ namespace {
 
 constexpr float kEps = 1e-5f;
 const float kS = std::sqrt(0.5f);  // sin 45 = cos 45
-
-#define EXPECT_VEC_NEAR(a, b, eps)                                    \
-    do {                                                              \
-        const auto va_ = (a);                                         \
-        const auto vb_ = (b);                                         \
-        for (int k_ = 0; k_ < va_.length(); ++k_)                     \
-            EXPECT_NEAR(va_[k_], vb_[k_], eps) << "component " << k_; \
-    } while (0)
 
 std::filesystem::path testScene(const char* name) {
     return std::filesystem::path(GABORTRACE_SOURCE_DIR "/tests/scenes") / name;

@@ -41,7 +41,8 @@ inline std::string base64(const std::vector<unsigned char>& data) {
     std::size_t i = 0;
     for (; i + 2 < data.size(); i += 3) {
         const std::uint32_t v = data[i] << 16 | data[i + 1] << 8 | data[i + 2];
-        for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
+        for (int k = 18; k >= 0; k -= 6)
+            out += kAlphabet[(v >> k) & 63];
     }
     if (i + 1 == data.size()) {
         const std::uint32_t v = data[i] << 16;
@@ -55,6 +56,31 @@ inline std::string base64(const std::vector<unsigned char>& data) {
         out += kAlphabet[(v >> 6) & 63];
         out += '=';
     }
+    return out;
+}
+
+// A .glb file: the header, the JSON chunk (space-padded) and the BIN chunk (zero-padded).
+inline std::vector<unsigned char> glbContainer(const nlohmann::json& doc,
+                                               std::vector<unsigned char> chunk) {
+    std::string json = doc.dump();
+    while (json.size() % 4)
+        json += ' ';
+    while (chunk.size() % 4)
+        chunk.push_back(0);
+    std::vector<unsigned char> out;
+    const auto u32 = [&](std::uint32_t v) {
+        for (int k = 0; k < 4; ++k)
+            out.push_back(static_cast<unsigned char>(v >> (8 * k)));
+    };
+    u32(0x46546C67);  // "glTF"
+    u32(2);
+    u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + chunk.size()));
+    u32(static_cast<std::uint32_t>(json.size()));
+    u32(0x4E4F534A);  // "JSON"
+    out.insert(out.end(), json.begin(), json.end());
+    u32(static_cast<std::uint32_t>(chunk.size()));
+    u32(0x004E4942);  // "BIN"
+    out.insert(out.end(), chunk.begin(), chunk.end());
     return out;
 }
 
@@ -72,7 +98,8 @@ public:
 
     // Appends bytes to the buffer (4-byte aligned) as a new bufferView; returns its index.
     int addView(const void* data, std::size_t size, int stride = 0) {
-        while (bin.size() % 4) bin.push_back(0);
+        while (bin.size() % 4)
+            bin.push_back(0);
         const std::size_t offset = bin.size();
         bin.resize(offset + size);
         std::memcpy(bin.data() + offset, data, size);
@@ -98,8 +125,7 @@ public:
     }
 
     int addFloats(const std::vector<float>& v, const char* type, int components) {
-        return addAccessor(addView(v), 5126, v.size() / static_cast<std::size_t>(components),
-                           type);
+        return addAccessor(addView(v), 5126, v.size() / static_cast<std::size_t>(components), type);
     }
 
     int addIndices(const std::vector<std::uint16_t>& v) {
@@ -153,24 +179,7 @@ public:
     std::vector<unsigned char> glbBytes() const {
         nlohmann::json d = doc;
         d["buffers"] = {{{"byteLength", bin.size()}}};
-        std::string json = d.dump();
-        while (json.size() % 4) json += ' ';
-        std::vector<unsigned char> chunk = bin;
-        while (chunk.size() % 4) chunk.push_back(0);
-        std::vector<unsigned char> out;
-        const auto u32 = [&](std::uint32_t v) {
-            for (int k = 0; k < 4; ++k) out.push_back(static_cast<unsigned char>(v >> (8 * k)));
-        };
-        u32(0x46546C67);
-        u32(2);
-        u32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + chunk.size()));
-        u32(static_cast<std::uint32_t>(json.size()));
-        u32(0x4E4F534A);
-        out.insert(out.end(), json.begin(), json.end());
-        u32(static_cast<std::uint32_t>(chunk.size()));
-        u32(0x004E4942);
-        out.insert(out.end(), chunk.begin(), chunk.end());
-        return out;
+        return glbContainer(d, bin);
     }
 
     std::filesystem::path writeGlb(const std::filesystem::path& dir,
