@@ -14,20 +14,26 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GABORTRACE_BUILD_TESTS "Build the test suite" ON)
 option(GABORTRACE_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(GABORTRACE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(Warnings)
+include(Sanitizers)
 
-# The noise library is pure arithmetic on fixed-size stack arrays with its own tests; its
-# Highway multi-target files take minutes each to compile under ASan, so the sanitizer build
-# instruments everything after it (the renderer, whose loader reads untrusted files) and
-# links the noise library uninstrumented.
+# With GABORTRACE_SANITIZE_NOISE OFF the noise library (pure arithmetic on fixed-size stack
+# arrays, whose Highway files compile once per SIMD target) is linked uninstrumented and
+# everything after it is instrumented.
+if(GABORTRACE_SANITIZE_NOISE)
+    gabortrace_instrument()
+endif()
 add_subdirectory(noise)
-if(GABORTRACE_SANITIZE)
-    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-    add_link_options(-fsanitize=address,undefined)
+if(GABORTRACE_SANITIZE_NOISE AND GABORTRACE_SANITIZER_LIST)
+    # clang 14 spends over ten minutes on one Highway file under ASan at -O1 (35 s at -O0):
+    # the instrumented noise library is compiled without optimisation.
+    target_compile_options(gabor_noise PRIVATE -O0)
+endif()
+if(NOT GABORTRACE_SANITIZE_NOISE)
+    gabortrace_instrument()
 endif()
 add_subdirectory(renderer)
 
