@@ -5,7 +5,8 @@ usage: make_seeds.py TARGET OUTDIR SOURCE_DIR SHARED_DIR
 
 gltf: the shipped scenes (scenes/, tests/scenes/, tests/data/gltf/) and, when present, the
   sample assets of SHARED_DIR/assets, with external buffers and images inlined as data URIs
-  (the fuzzer writes one file and nothing beside it); files over 256 KB are left out (they slow every mutation).
+  (the fuzzer writes one file and nothing beside it); files over 80 KB are left out (a
+  mutation of a large file is slow to load, and the structure is what the fuzzer explores).
 overlay: experiments/overlays/*.json and one overlay per noise definition of those scenes.
 noise_definition: every noise definition of those scenes and overlays, one per file.
 noise_command: `gabortrace noise` flags for each definition's parameters, and a few runs that
@@ -17,7 +18,7 @@ import os
 import pathlib
 import sys
 
-MAX_BYTES = 256 * 1024
+MAX_BYTES = 80 * 1024
 
 
 def scene_files(source, shared):

@@ -8,7 +8,8 @@
 #            and the seeds made from the shipped scenes (make_seeds.py); a crash, leak, hang
 #            (over 30 s for one input) or sanitizer report fails, its input saved in
 #            WORKDIR/artifacts/. The last line of libFuzzer's status (executions, cov, ft) and
-#            its final statistics are printed.
+#            its final statistics are printed. Inputs are at most 80 KB, as the seeds
+#            (make_seeds.py).
 set -u
 exe=$1 name=$2 dict=$3 work=$4 shared=$5 mode=$6
 here=$(cd "$(dirname "$0")" && pwd)
@@ -36,13 +37,14 @@ if [ "$mode" = replay ]; then
     exec "$exe" $common "$@"
 fi
 
+rm -rf "$work/seeds"
 mkdir -p "$work/corpus" "$work/seeds" "$work/artifacts" || exit 1
 # Absolute: the noise_command target runs in a folder of its own.
 work=$(cd "$work" && pwd)
 python3 "$here/make_seeds.py" "$name" "$work/seeds" "$source" "$shared" || exit 1
 log="$work/last-run.log"
 # shellcheck disable=SC2086
-"$exe" $common -max_total_time="$mode" -dict="$dict" -print_final_stats=1 \
+"$exe" $common -max_len=81920 -max_total_time="$mode" -dict="$dict" -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" "$work/corpus" "$work/seeds" >"$log" 2>&1
 status=$?
 grep -E '^#[0-9]+' "$log" | tail -n 1
