@@ -125,7 +125,7 @@ TEST(GltfLoaderBadInput, IndexOutOfRange) {
 TEST(GltfLoaderBadInput, MaterialTextureAndImageIndicesOutOfRange) {
     expectError(broken("material",
                        [](GltfBuilder& b) {
-                           b.doc["materials"] = {nlohmann::json::object()};
+                           b.doc["materials"] = nlohmann::json::array({nlohmann::json::object()});
                            b.doc["meshes"][0]["primitives"][0]["material"] = 3;
                        }),
                 {"meshes[0].primitives[0].material", "index 3 out of range", "materials has 1"});

@@ -130,7 +130,7 @@ TEST(NoiseOverlay, UvNoiseOnAMeshWithoutUvIsAnErrorAndLeavesTheSceneAlone) {
     applyNoiseOverlay(
         scene, writeOverlay(
                    dir,
-                   {{"noises", {surface}},
+                   {{"noises", json::array({surface})},
                     {"materials", {{{"material", "Plain"}, {"baseColorTexture", {{"noise", 0}}}}}}},
                    "surface.json"));
     ASSERT_EQ(scene.noises.size(), 1u);
@@ -164,7 +164,7 @@ json onGround(const json& extra = json::object()) {
 }
 
 TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
-    const json noises = {isotropic()};
+    const json noises = json::array({isotropic()});
     // A vector, so that one entry stays a one-element array (a braced json would collapse).
     const auto with = [&](const std::vector<json>& materials) {
         return json({{"noises", noises}, {"materials", json(materials)}}).dump();
@@ -174,12 +174,12 @@ TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
     json surface = isotropic();
     surface["space"] = "surface";
     expectOverlayError(
-        json({{"noises", {surface}}, {"materials", json::array({onGround()})}}).dump(),
+        json({{"noises", json::array({surface})}, {"materials", json::array({onGround()})}}).dump(),
         {"noises[0].uvScale: applies only to uv space (space is surface)"});
     surface.erase("uvScale");
     surface["coordinates"] = "view";
     expectOverlayError(
-        json({{"noises", {surface}}, {"materials", json::array({onGround()})}}).dump(),
+        json({{"noises", json::array({surface})}, {"materials", json::array({onGround()})}}).dump(),
         {"noises[0].coordinates: 'view' is not object or world"});
     expectOverlayError("{\"materials\": [\n  {\"material\": 0,,}\n]}", {"invalid JSON", "line 2"});
     expectOverlayError("[]", {"expected an object"});
@@ -219,7 +219,7 @@ TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
                        {"noises[0].a: must be finite and > 0"});
     json badOutput = isotropic();
     badOutput["output"] = {{"spline", {0, 1}}};
-    expectOverlayError(json({{"noises", {badOutput}}, {"materials", {onGround()}}}).dump(),
+    expectOverlayError(json({{"noises", json::array({badOutput})}, {"materials", json::array({onGround()})}}).dump(),
                        {"noises[0].output.spline: unknown output kind"});
     expectOverlayError(json({{"noises", isotropic()}, {"materials", {onGround()}}}).dump(),
                        {"noises: expected an array of noise definitions"});
