@@ -219,8 +219,10 @@ TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
                        {"noises[0].a: must be finite and > 0"});
     json badOutput = isotropic();
     badOutput["output"] = {{"spline", {0, 1}}};
-    expectOverlayError(json({{"noises", json::array({badOutput})}, {"materials", json::array({onGround()})}}).dump(),
-                       {"noises[0].output.spline: unknown output kind"});
+    expectOverlayError(
+        json({{"noises", json::array({badOutput})}, {"materials", json::array({onGround()})}})
+            .dump(),
+        {"noises[0].output.spline: unknown output kind"});
     expectOverlayError(json({{"noises", isotropic()}, {"materials", {onGround()}}}).dump(),
                        {"noises: expected an array of noise definitions"});
 }
