@@ -6,11 +6,14 @@
 
 #include <glm/common.hpp>
 
+#include "filtered_noise_internal.h"  // usablePoint
 #include "gabor/random.h"
 
 namespace gabor {
 
-double kernelRadius(double a) { return std::sqrt(-std::log(0.05) / std::numbers::pi) / a; }
+double kernelRadius(double a) {
+    return std::sqrt(-std::log(0.05) / std::numbers::pi) / a;
+}
 
 GaborNoise::GaborNoise(const GaborParams& params) : params_(params) {
     if (std::string error = validateParams(params); !error.empty()) {
@@ -43,11 +46,16 @@ void GaborNoise::cellImpulses(glm::ivec2 cell, CellImpulses& out) const {
         out.weight[i] = rng.uniform(-1.0f, 1.0f);
         float f = F0, w = w0;
         switch (params_.type) {
-            case NoiseType::Anisotropic: break;
-            case NoiseType::Isotropic: w = rng.uniform(0.0f, twoPi); break;
+            case NoiseType::Anisotropic:
+                break;
+            case NoiseType::Isotropic:
+                w = rng.uniform(0.0f, twoPi);
+                break;
             case NoiseType::BandLimited:
-                f = rng.uniform(static_cast<float>(params_.F0Min), static_cast<float>(params_.F0Max));
-                w = rng.uniform(static_cast<float>(params_.w0Min), static_cast<float>(params_.w0Max));
+                f = rng.uniform(static_cast<float>(params_.F0Min),
+                                static_cast<float>(params_.F0Max));
+                w = rng.uniform(static_cast<float>(params_.w0Min),
+                                static_cast<float>(params_.w0Max));
                 break;
         }
         out.fx[i] = f * std::cos(w);
@@ -56,6 +64,7 @@ void GaborNoise::cellImpulses(glm::ivec2 cell, CellImpulses& out) const {
 }
 
 float GaborNoise::evaluateScalar(glm::vec2 x) const {
+    if (!usablePoint(x, radius_)) return 0.0f;  // as evaluate
     const float r = radius_;
     const glm::vec2 xc = x / r;
     const glm::vec2 base = glm::floor(xc);

@@ -19,6 +19,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "filtered_noise_internal.h"  // usablePoint
 #include "noise_simd-inl.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -46,7 +47,9 @@ void GatherImpulses(const NoiseConstants& k, glm::vec2 x, float cullRadius2, int
     Gather(k, x, cullRadius2, extent, out);
 }
 
-const char* ChosenTargetName() { return TargetNameImpl(); }
+const char* ChosenTargetName() {
+    return TargetNameImpl();
+}
 
 }  // namespace gabor::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -66,9 +69,8 @@ namespace {
 
 bool sameParams(const GaborParams& a, const GaborParams& b) {
     return a.type == b.type && a.K == b.K && a.a == b.a && a.F0 == b.F0 && a.w0 == b.w0 &&
-           a.F0Min == b.F0Min && a.F0Max == b.F0Max && a.w0Min == b.w0Min &&
-           a.w0Max == b.w0Max && a.impulsesPerKernel == b.impulsesPerKernel &&
-           a.seed == b.seed && a.seeding == b.seeding;
+           a.F0Min == b.F0Min && a.F0Max == b.F0Max && a.w0Min == b.w0Min && a.w0Max == b.w0Max &&
+           a.impulsesPerKernel == b.impulsesPerKernel && a.seed == b.seed && a.seeding == b.seeding;
 }
 
 // Each quantity as noise.cpp computes it, so the shared ones are bit-identical.
@@ -76,7 +78,9 @@ NoiseConstants makeConstants(const GaborNoise& noise) {
     const GaborParams& p = noise.params();
     NoiseConstants k;
     k.type = p.type;
-    k.drawsPerImpulse = p.type == NoiseType::Anisotropic ? 3 : p.type == NoiseType::Isotropic ? 4 : 5;
+    k.drawsPerImpulse = p.type == NoiseType::Anisotropic ? 3
+                        : p.type == NoiseType::Isotropic ? 4
+                                                         : 5;
     k.r = noise.radius();
     k.r2 = k.r * k.r;
     k.piA2 = std::numbers::pi_v<float> * static_cast<float>(p.a * p.a);
@@ -148,7 +152,9 @@ NeighbourhoodImpulses& threadNeighbourhood() {
     return impulses;
 }
 
-const char* simdTargetName() { return HWY_DYNAMIC_DISPATCH(ChosenTargetName)(); }
+const char* simdTargetName() {
+    return HWY_DYNAMIC_DISPATCH(ChosenTargetName)();
+}
 
 std::vector<std::int64_t> supportedSimdTargets() {
     return hwy::SupportedAndGeneratedTargets();
@@ -182,10 +188,22 @@ void evaluateRow(const GaborNoise& noise, glm::vec2 start, glm::vec2 step, std::
 }  // namespace
 }  // namespace detail
 
-float GaborNoise::evaluate(glm::vec2 x) const { return detail::evaluatePoint(*this, x); }
+// Points beyond 2^24 cells (or not finite) get the mean, 0, as in the filtered evaluator: their
+// cell index would overflow the int the SIMD paths convert it to.
+float GaborNoise::evaluate(glm::vec2 x) const {
+    if (!usablePoint(x, radius())) return 0.0f;
+    return detail::evaluatePoint(*this, x);
+}
 
 void GaborNoise::evaluateRow(glm::vec2 start, glm::vec2 step, std::span<float> out) const {
     if (out.empty()) return;
+    const glm::vec2 last = start + step * static_cast<float>(out.size() - 1);
+    if (!usablePoint(start, radius()) || !usablePoint(last, radius())) {
+        // A row that leaves the usable square (rare: absurd offsets or scales) point by point.
+        for (std::size_t i = 0; i < out.size(); ++i)
+            out[i] = evaluate(start + step * static_cast<float>(i));
+        return;
+    }
     detail::evaluateRow(*this, start, step, out);
 }
 

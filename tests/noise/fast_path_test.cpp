@@ -13,14 +13,14 @@
 #include <thread>
 #include <vector>
 
-#include <glm/common.hpp>
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
+#include <glm/common.hpp>
 
-#include "gabor/noise.h"
-#include "gabor/statistics.h"
 #include "../../noise/src/neighbourhood.h"
 #include "../../noise/src/noise_simd.h"
+#include "gabor/noise.h"
+#include "gabor/statistics.h"
 
 namespace gabor {
 namespace {
@@ -42,8 +42,8 @@ struct Config {
 };
 
 std::string configName(const testing::TestParamInfo<Config>& info) {
-    return std::string(toString(info.param.type)) + "_" + std::string(toString(info.param.seeding)) +
-           "_" + std::to_string(info.param.impulses);
+    return std::string(toString(info.param.type)) + "_" +
+           std::string(toString(info.param.seeding)) + "_" + std::to_string(info.param.impulses);
 }
 
 GaborParams makeParams(const Config& c) {
@@ -71,7 +71,8 @@ double& maxDifferenceSeen() {
 
 class FastPathTest : public testing::TestWithParam<Config> {
 protected:
-    FastPathTest() : noise_(makeParams(GetParam())), sigma_(std::sqrt(analyticVariance(noise_.params()))) {}
+    FastPathTest()
+        : noise_(makeParams(GetParam())), sigma_(std::sqrt(analyticVariance(noise_.params()))) {}
 
     void expectClose(float fast, float scalar, glm::vec2 x, const char* what) {
         const double diff = std::abs(static_cast<double>(fast) - scalar) / sigma_;
@@ -89,11 +90,14 @@ protected:
         std::uniform_int_distribution<int> edge(-30, 30);
         std::uniform_real_distribution<float> tiny(-1e-3f, 1e-3f);
         std::vector<glm::vec2> points;
-        for (int i = 0; i < 200; ++i) points.emplace_back(near(gen), near(gen));
-        for (int i = 0; i < 100; ++i) points.emplace_back(far(gen), far(gen));
+        for (int i = 0; i < 200; ++i)
+            points.emplace_back(near(gen), near(gen));
+        for (int i = 0; i < 100; ++i)
+            points.emplace_back(far(gen), far(gen));
         for (int i = 0; i < 100; ++i) {
             // On and just beside cell boundaries, in x, y or both.
-            const float bx = static_cast<float>(edge(gen)) * r, by = static_cast<float>(edge(gen)) * r;
+            const float bx = static_cast<float>(edge(gen)) * r,
+                        by = static_cast<float>(edge(gen)) * r;
             const float ox = tiny(gen) * r, oy = tiny(gen) * r;
             points.emplace_back(bx, near(gen));
             points.emplace_back(near(gen), by + oy);
@@ -108,7 +112,8 @@ protected:
 };
 
 TEST_P(FastPathTest, EvaluateMatchesScalar) {
-    for (glm::vec2 x : testPoints(1)) expectClose(noise_.evaluate(x), noise_.evaluateScalar(x), x, "evaluate");
+    for (glm::vec2 x : testPoints(1))
+        expectClose(noise_.evaluate(x), noise_.evaluateScalar(x), x, "evaluate");
 }
 
 TEST_P(FastPathTest, RowMatchesScalarAlongX) {
@@ -139,8 +144,8 @@ TEST_P(FastPathTest, RowMatchesScalarAlongX) {
 TEST_P(FastPathTest, RowMatchesScalarForAnyStep) {
     const float r = noise_.radius();
     // Diagonal, vertical, and steps longer than a cell: the per-point path.
-    const std::vector<glm::vec2> steps = {{0.7f, 0.3f}, {0.0f, 1.0f}, {-1.3f, 2.1f}, {0.9f * r, 0.0f},
-                                          {0.0f, 0.0f}};
+    const std::vector<glm::vec2> steps = {
+        {0.7f, 0.3f}, {0.0f, 1.0f}, {-1.3f, 2.1f}, {0.9f * r, 0.0f}, {0.0f, 0.0f}};
     for (glm::vec2 step : steps) {
         const glm::vec2 start(-21.5f, 63.25f);
         std::vector<float> out(45);
@@ -160,7 +165,8 @@ TEST_P(FastPathTest, CutsAtTheSameFloatAsScalar) {
     // The first non-empty cell along a row of cells (at 1 impulse per kernel most are empty).
     CellImpulses cell;
     glm::ivec2 id(3, -2);
-    for (; cell.count == 0; ++id.x) noise_.cellImpulses(id, cell);
+    for (; cell.count == 0; ++id.x)
+        noise_.cellImpulses(id, cell);
     --id.x;
     int walked = 0;
     for (int i = 0; i < std::min(cell.count, 6); ++i) {
@@ -170,7 +176,8 @@ TEST_P(FastPathTest, CutsAtTheSameFloatAsScalar) {
             const glm::vec2 dir(std::cos(angle), std::sin(angle));
             std::vector<float> xs;
             float t = r * (1.0f - 4e-6f);
-            for (int s = 0; s < 160; ++s, t = std::nextafter(t, 2.0f * r)) xs.push_back(t);
+            for (int s = 0; s < 160; ++s, t = std::nextafter(t, 2.0f * r))
+                xs.push_back(t);
             for (float tt : xs) {
                 const glm::vec2 x = centre + tt * dir;
                 expectClose(noise_.evaluate(x), noise_.evaluateScalar(x), x, "evaluate at the cut");
@@ -195,7 +202,8 @@ TEST_P(FastPathTest, GatherGivesTheScalarImpulses) {
     detail::NeighbourhoodImpulses gathered;
     CellImpulses cell;
     const auto maxF0 = static_cast<float>(std::max(noise_.params().F0, noise_.params().F0Max));
-    for (glm::vec2 x : {glm::vec2(13.7f, -2.2f), glm::vec2(-4e3f * r, 77.0f), glm::vec2(0.0f, 0.0f)}) {
+    for (glm::vec2 x :
+         {glm::vec2(13.7f, -2.2f), glm::vec2(-4e3f * r, 77.0f), glm::vec2(0.0f, 0.0f)}) {
         detail::gatherNeighbourhood(noise_, x, std::numeric_limits<float>::infinity(), gathered);
         // evaluateScalar's offsets, cell by cell in the same order.
         const glm::vec2 xc = x / r;
@@ -219,7 +227,8 @@ TEST_P(FastPathTest, GatherGivesTheScalarImpulses) {
         }
         EXPECT_EQ(gathered.count, n);
         ASSERT_EQ(gathered.paddedCount % detail::NeighbourhoodImpulses::kImpulseBlock, 0u);
-        for (std::size_t i = gathered.count; i < gathered.paddedCount; ++i) EXPECT_EQ(gathered.weight()[i], 0.0f);
+        for (std::size_t i = gathered.count; i < gathered.paddedCount; ++i)
+            EXPECT_EQ(gathered.weight()[i], 0.0f);
 
         // With the cut at r^2, exactly the impulses the scalar sum uses remain.
         detail::gatherNeighbourhood(noise_, x, r * r, gathered);
@@ -241,7 +250,8 @@ TEST_P(FastPathTest, GatherGivesTheScalarImpulses) {
 TEST_P(FastPathTest, RepeatedCallsAreBitIdentical) {
     const std::vector<glm::vec2> points = testPoints(7);
     std::vector<float> first;
-    for (glm::vec2 x : points) first.push_back(noise_.evaluate(x));
+    for (glm::vec2 x : points)
+        first.push_back(noise_.evaluate(x));
     std::vector<float> rowA(512), rowB(512);
     noise_.evaluateRow({0.5f, 40.5f}, {1.0f, 0.0f}, rowA);
     // Other work in between must not leave state behind.
@@ -276,7 +286,8 @@ TEST_P(FastPathTest, RowPiecesMatchWholeRow) {
 TEST_P(FastPathTest, ConcurrentUseGivesTheSameValues) {
     const std::vector<glm::vec2> points = testPoints(3);
     std::vector<float> expected;
-    for (glm::vec2 x : points) expected.push_back(noise_.evaluate(x));
+    for (glm::vec2 x : points)
+        expected.push_back(noise_.evaluate(x));
     std::vector<float> expectedRow(384);
     noise_.evaluateRow({-200.5f, 9.5f}, {1.0f, 0.0f}, expectedRow);
 
@@ -299,10 +310,14 @@ TEST_P(FastPathTest, ConcurrentUseGivesTheSameValues) {
             noise_.evaluateRow({-200.5f, 9.5f}, {1.0f, 0.0f}, gotRows[t]);
         });
     }
-    for (auto& th : threads) th.join();
+    for (auto& th : threads)
+        th.join();
     for (int t = 0; t < kThreads; ++t) {
-        EXPECT_EQ(std::memcmp(got[t].data(), expected.data(), expected.size() * sizeof(float)), 0) << t;
-        EXPECT_EQ(std::memcmp(gotRows[t].data(), expectedRow.data(), expectedRow.size() * sizeof(float)), 0)
+        EXPECT_EQ(std::memcmp(got[t].data(), expected.data(), expected.size() * sizeof(float)), 0)
+            << t;
+        EXPECT_EQ(
+            std::memcmp(gotRows[t].data(), expectedRow.data(), expectedRow.size() * sizeof(float)),
+            0)
             << t;
     }
 }
@@ -311,7 +326,8 @@ std::vector<Config> allConfigs() {
     std::vector<Config> configs;
     for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
         for (Seeding seeding : {Seeding::Mixed, Seeding::Paper}) {
-            for (int impulses : {1, 4, 64}) configs.push_back({type, seeding, impulses});
+            for (int impulses : {1, 4, 64})
+                configs.push_back({type, seeding, impulses});
         }
     }
     return configs;
@@ -328,17 +344,20 @@ TEST(FastPathTargets, EveryCompiledTargetMatchesScalar) {
     for (std::int64_t target : targets) {
         hwy::SetSupportedTargetsForTest(target);
         EXPECT_STREQ(detail::simdTargetName(), hwy::TargetName(target));
-        for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+        for (NoiseType type :
+             {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
             for (int impulses : {4, 64}) {
                 const GaborNoise noise(makeParams({type, Seeding::Mixed, impulses}));
-                const double tolerance = kToleranceSigmas * std::sqrt(analyticVariance(noise.params()));
+                const double tolerance =
+                    kToleranceSigmas * std::sqrt(analyticVariance(noise.params()));
                 const float r = noise.radius();
                 std::mt19937 gen(static_cast<std::uint32_t>(impulses));
                 std::uniform_real_distribution<float> coord(-300.0f * r, 300.0f * r);
                 for (int i = 0; i < 60; ++i) {
                     const glm::vec2 x(coord(gen), coord(gen));
                     EXPECT_NEAR(noise.evaluate(x), noise.evaluateScalar(x), tolerance)
-                        << hwy::TargetName(target) << " " << toString(type) << " at " << x.x << ", " << x.y;
+                        << hwy::TargetName(target) << " " << toString(type) << " at " << x.x << ", "
+                        << x.y;
                 }
                 std::vector<float> row(70);
                 const glm::vec2 start(coord(gen), coord(gen)), step(0.8f, 0.0f);
@@ -363,6 +382,32 @@ public:
                     detail::simdTargetName(), maxDifferenceSeen());
     }
 };
+TEST(FastPath, PointsFarBeyondTheCellRangeGetTheMean) {
+    // Found by fuzz_noise_definition: a uvScale of 1.3e7 put points 4e9 cells out, and the SIMD
+    // paths converted the cell index to int (undefined behaviour, garbage seeds). Beyond 2^24
+    // cells every evaluator returns the mean, as the filtered one always did.
+    GaborParams p;
+    p.type = NoiseType::Isotropic;
+    p.a = 0.08;
+    p.F0 = 0.06;
+    const GaborNoise noise(p);
+    const float far = 0x1p26f * noise.radius();
+    for (const glm::vec2 x : {glm::vec2(far, 0.0f), glm::vec2(0.0f, -far), glm::vec2(1e30f, 3.0f),
+                              glm::vec2(std::numeric_limits<float>::infinity(), 0.0f),
+                              glm::vec2(std::numeric_limits<float>::quiet_NaN(), 1.0f)}) {
+        EXPECT_EQ(noise.evaluate(x), 0.0f) << x.x << ", " << x.y;
+        EXPECT_EQ(noise.evaluateScalar(x), 0.0f) << x.x << ", " << x.y;
+    }
+    // A row from ordinary points out past the limit: the near end unchanged, the far end 0.
+    std::vector<float> row(8);
+    const glm::vec2 start(3.0f, 5.0f), step(far / 4.0f, 0.0f);
+    noise.evaluateRow(start, step, row);
+    EXPECT_NEAR(row[0], noise.evaluateScalar(start), 1e-4f);
+    EXPECT_EQ(row[7], 0.0f);
+    for (float v : row)
+        EXPECT_TRUE(std::isfinite(v));
+}
+
 [[maybe_unused]] testing::Environment* const kReport =
     testing::AddGlobalTestEnvironment(new MaxDifferenceReport);
 
