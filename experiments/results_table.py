@@ -41,6 +41,19 @@ def table(directory):
             m = im["metrics"][region]
             lines.append(f"| {im['mode']} | {im['spp']} | {im['time_s']:.3g} | " +
                          " | ".join(_fmt(m.get(k)) for k, _ in figures) + " |")
+    cxx = results.get("cxx", {}) if report else results
+    split = [im for im in cxx.get("images", []) if im.get("texture_lighting_split")]
+    if split:
+        names = [r for r in ("all", "small", "medium", "large")
+                 if r in split[0]["texture_lighting_split"]]
+        lines += ["", "texture and lighting parts of the error (RMSE)", "",
+                  "| mode | spp | " + " | ".join(f"{r}: texture | {r}: lighting" for r in names) +
+                  " |", "|---|---|" + "---|---|" * len(names)]
+        for im in split:
+            s = im["texture_lighting_split"]
+            lines.append(f"| {im['mode']} | {im['spp']} | " + " | ".join(
+                f"{_fmt(s[r]['texture_rmse'])} | {_fmt(s[r]['lighting_rmse'])}" for r in names) +
+                " |")
     if report:
         lines.append("")
         for finding in results.get("findings", []):

@@ -113,6 +113,39 @@ def _cxx_section(results):
     return "\n".join(lines)
 
 
+def split_rows(results):
+    """(image name, mode, spp, {region: (texture RMSE, lighting RMSE)}) of a path-traced run's
+    texture/lighting split (the C++ figures under "cxx"); empty for other runs."""
+    rows = []
+    for e in (results.get("cxx") or {}).get("images", []):
+        split = e.get("texture_lighting_split")
+        if split:
+            rows.append((e["name"], e["mode"], e["spp"],
+                         {r: (v["texture_rmse"], v["lighting_rmse"]) for r, v in split.items()}))
+    return rows
+
+
+def _split_section(results):
+    rows = split_rows(results)
+    if not rows:
+        return ""
+    regions = [r for r in ("all", "small", "medium", "large") if r in rows[0][3]]
+
+    def cell(v):
+        return "–" if v is None else f"{v:.4g}"
+    head = "".join(f"<th>{_e(r)}: texture</th><th>{_e(r)}: lighting</th>" for r in regions)
+    body = "".join(
+        f"<tr><td>{_e(mode)}</td><td>{spp}</td>" +
+        "".join(f"<td>{cell(s[r][0])}</td><td>{cell(s[r][1])}</td>" for r in regions) + "</tr>"
+        for _, mode, spp, s in rows)
+    return ("<h2 id=\"split\">Texture and lighting parts of the error</h2><p>RMSE of each part "
+            "of the error against the ground truth: the texture part (a − a<sub>gt</sub>) · "
+            "G / a<sub>gt</sub> and the lighting part (the rest), a being the first-hit albedo "
+            "layer and G the ground truth's beauty. The parts add up to the error pixel by "
+            "pixel; the texture filter acts on the first.</p>"
+            f"<table><tr><th>mode</th><th>spp</th>{head}</tr>{body}</table>")
+
+
 def render(results, outputs):
     """The page as a string. outputs: file names (relative to the report's folder) of
     montage, plot_png, plot_svg, heatmaps {image name: file}, results_json, results_csv."""
@@ -155,6 +188,7 @@ def render(results, outputs):
     ]
     for region in results["regions"][1:]:
         parts.append(_table(results, region["name"], f"Mask: {region['name']}"))
+    parts.append(_split_section(results))
     parts.append("</section>")
     parts += ['<section id="heatmaps">', "<h2>Error maps</h2>",
               "<p>Per image: the HDR FLIP map (0 to 1) and the absolute error of linear "

@@ -248,6 +248,7 @@ def run(directory):
     cxx = _cxx_results(directory)
     if cxx is not None:
         results["cxx"] = cxx
+        results["findings"] += summary.split_findings(cxx.get("images", []))
 
     staging = tempfile.mkdtemp(prefix=".report-staging-", dir=directory)
     try:

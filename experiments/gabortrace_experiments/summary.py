@@ -117,3 +117,25 @@ def findings(entries, far_region=None):
                       + " images, so there is no time-to-quality comparison."
                       if missing else "No figures to compare."})
     return items
+
+
+def split_findings(cxx_images, region="all"):
+    """At every spp rendered both ways in a path-traced run: the texture and the lighting parts
+    of the error (the C++ texture_lighting_split), unfiltered against filtered."""
+    by_mode = {m: {e.get("spp"): e["texture_lighting_split"][region] for e in cxx_images
+                   if region in e.get("texture_lighting_split", {}) and e.get("mode") == m}
+               for m in ("unfiltered", "filtered")}
+    items = []
+    for spp in sorted(set(by_mode["unfiltered"]) & set(by_mode["filtered"])):
+        u, f = by_mode["unfiltered"][spp], by_mode["filtered"][spp]
+        if None in (u["texture_rmse"], f["texture_rmse"], u["lighting_rmse"], f["lighting_rmse"]):
+            continue
+        ratio = u["texture_rmse"] / f["texture_rmse"] if f["texture_rmse"] > 0 else float("inf")
+        items.append({"kind": "texture_lighting_split", "spp": spp, "region": region,
+                      "unfiltered": u, "filtered": f,
+                      "sentence": (f"At {spp} spp, the texture part of the error is "
+                                   f"{_fmt(u['texture_rmse'])} unfiltered against "
+                                   f"{_fmt(f['texture_rmse'])} filtered ({ratio:.1f}×); the "
+                                   f"lighting part {_fmt(u['lighting_rmse'])} against "
+                                   f"{_fmt(f['lighting_rmse'])}.")})
+    return items

@@ -53,3 +53,19 @@ def test_run_with_unfiltered_images_only(tmp_path):
     saved = json.loads((tmp_path / "results.json").read_text())
     assert saved["findings"] == results["findings"]
     assert (tmp_path / "report.html").is_file() and (tmp_path / "montage.png").is_file()
+
+
+def test_split_findings_pair_unfiltered_and_filtered_at_each_spp():
+    def image(mode, spp, texture, lighting):
+        return {"name": f"{mode}_{spp}spp", "mode": mode, "spp": spp,
+                "texture_lighting_split": {"all": {"texture_rmse": texture,
+                                                   "lighting_rmse": lighting}}}
+    images = [image("unfiltered", 1, 0.08, 0.3), image("unfiltered", 4, 0.03, 0.09),
+              image("filtered", 4, 0.003, 0.085), image("filtered", 16, 0.002, 0.04),
+              {"name": "unfiltered_64spp", "mode": "unfiltered", "spp": 64}]
+    items = summary.split_findings(images)
+    assert [i["spp"] for i in items] == [4]  # the only spp rendered both ways with a split
+    assert items[0]["sentence"] == ("At 4 spp, the texture part of the error is 0.03 unfiltered "
+                                    "against 0.003 filtered (10.0×); the lighting part 0.09 "
+                                    "against 0.085.")
+    assert summary.split_findings([{"name": "x", "spp": 1}]) == []

@@ -27,6 +27,7 @@ void keepLayers(CompareImage& image, std::span<const float> data,
                 const std::vector<std::string>& names) {
     image.rgb = pickChannels(data, names, {"R", "G", "B"});
     image.radii = pickChannels(data, names, {"footprint.radii"});
+    image.albedo = pickChannels(data, names, {"albedo.R", "albedo.G", "albedo.B"});
     if (image.mode == "ground_truth") {
         image.alpha = pickChannels(data, names, {"A"});
         image.normal = pickChannels(data, names, {"N.X", "N.Y", "N.Z"});

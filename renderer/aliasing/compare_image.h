@@ -18,6 +18,8 @@ struct CompareImage {
     // The ground truth keeps what the valid mask is made of (alpha, normal: 3 per pixel), every
     // image the noise footprint; a layer is empty when its source lacks it.
     std::vector<float> alpha, normal, radii;
+    // First-hit base colour (3 per pixel), for the texture/lighting split of path-traced images.
+    std::vector<float> albedo;
     bool reused = false;  // a stored ground truth, not rendered by this run
 };
 
@@ -27,7 +29,7 @@ std::vector<float> pickChannels(std::span<const float> data, const std::vector<s
                                 std::initializer_list<const char*> names);
 
 // Fills the image's layers from interleaved `data` with channel names `names` (R, G, B,
-// footprint.radii, and for the ground truth A and N.X, N.Y, N.Z).
+// footprint.radii, albedo.R/G/B, and for the ground truth A and N.X, N.Y, N.Z).
 void keepLayers(CompareImage& image, std::span<const float> data,
                 const std::vector<std::string>& names);
 

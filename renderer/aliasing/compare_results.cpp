@@ -26,15 +26,30 @@ CompareResults measureCompare(CompareRun run, const CompareImage& gt,
                               std::span<const std::uint8_t> hits, std::vector<NamedMask> masks) {
     const int w = run.width, h = run.height;
     const double peakRaw = maxValue(ImageView{w, h, 3, gt.rgb}, valid);
+    const std::uint64_t gtSeed = run.groundTruthSeed;
     CompareResults r{std::move(run),
-                     {gt.name, "", gt.spp, gt.seconds, gt.reused},
+                     {gt.name, "", gt.spp, gt.seconds, gt.reused, gtSeed},
                      peakRaw > 0.0 ? peakRaw : 1.0,
                      countPixels(valid),
                      std::move(masks),
                      {}};
+    const bool split = r.run.integrator == "path" && !gt.albedo.empty();
     for (const CompareImage& im : images) {
-        r.images.push_back({{im.name, im.mode, im.spp, im.seconds, std::nullopt},
-                            compareRegionFigures(im, gt, w, h, valid, r.masks, hits, r.psnrPeak)});
+        CompareResultImage entry{
+            {im.name, im.mode, im.spp, im.seconds, std::nullopt, std::nullopt},
+            compareRegionFigures(im, gt, w, h, valid, r.masks, hits, r.psnrPeak),
+            {}};
+        if (split && im.albedo.size() == gt.albedo.size()) {
+            auto add = [&](const std::string& name, std::span<const std::uint8_t> region) {
+                entry.splits.push_back(
+                    {name, textureLightingSplit(im.rgb, im.albedo, gt.rgb, gt.albedo, region)});
+            };
+            add("all", valid);
+            for (const NamedMask& m : r.masks)
+                add(m.name, m.pixels);
+            add("hits", hits);
+        }
+        r.images.push_back(std::move(entry));
     }
     return r;
 }
@@ -77,6 +92,14 @@ json CompareResults::toJson() const {
             metrics[r.region] = figuresWithPixelsJson(r.figures);
         json entry = manifestImageJson(im.image);
         entry["metrics"] = metrics;
+        if (!im.splits.empty()) {
+            json split = json::object();
+            for (const RegionSplit& s : im.splits) {
+                split[s.region] = {{"texture_rmse", numberOrNull(s.split.textureRmse)},
+                                   {"lighting_rmse", numberOrNull(s.split.lightingRmse)}};
+            }
+            entry["texture_lighting_split"] = split;
+        }
         imageList.push_back(entry);
     }
     return {{"schema", kCompareResultsSchema},
@@ -91,6 +114,7 @@ json CompareResults::toJson() const {
             {"environment", run.environment},
             {"resolution", {run.width, run.height}},
             {"seed", run.seed},
+            {"ground_truth_seed", run.groundTruthSeed},
             {"integrator", run.integrator},
             {"max_depth", run.maxDepth},
             {"pixel_filter_sigma", run.pixelFilterSigma},
@@ -100,6 +124,10 @@ json CompareResults::toJson() const {
             {"psnr_peak", psnrPeak},
             {"valid_mask",
              {{"exr", "valid.exr"}, {"meaning", kNoiseInteriorMeaning}, {"pixels", validPixels}}},
+            {"split_note",
+             "path integrator: texture_lighting_split holds, per region, the RMSE of the "
+             "texture part (a_i - a_g) G / a_g and of the lighting part (the rest) of the "
+             "error, a being the albedo layer; the two parts add up to the error"},
             {"regions_note",
              "'all' is the valid mask; small/medium/large are footprint masks within it; 'hits' "
              "is every pixel most ground-truth samples hit (silhouettes included), C++ only"},

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aliasing/compare_image.h"
+#include "aliasing/error_split.h"
 #include "aliasing/experiment_manifest.h"
 #include "aliasing/experiment_masks.h"
 #include "aliasing/experiment_metrics.h"
@@ -33,9 +34,16 @@ std::vector<RegionFigures> compareRegionFigures(const CompareImage& image,
                                                 std::span<const NamedMask> masks,
                                                 std::span<const std::uint8_t> hits, double peak);
 
+struct RegionSplit {
+    std::string region;
+    ErrorSplit split;
+};
+
 struct CompareResultImage {
     ManifestImage image;
     std::vector<RegionFigures> regions;  // the first is "all"
+    // Path-traced runs: each region's error split into texture and lighting (error_split.h).
+    std::vector<RegionSplit> splits;
 };
 
 // What a run of `compare` is: the fields manifest.json and results.json both record.
@@ -45,6 +53,7 @@ struct CompareRun {
     std::string camera, environment;
     int width = 0, height = 0;
     std::uint64_t seed = 0;
+    std::uint64_t groundTruthSeed = 0;
     std::string integrator;
     int maxDepth = 0;
     double pixelFilterSigma = 0.5;
@@ -67,7 +76,8 @@ struct CompareResults {
 };
 
 // Every image against the ground truth over the valid mask, each of `masks` and every hit
-// pixel, with PSNR against the ground truth's brightest valid value (1 when none is above 0).
+// pixel, with PSNR against the ground truth's brightest valid value (1 when none is above 0);
+// for the path integrator, with albedo layers in both, the texture/lighting split of each.
 CompareResults measureCompare(CompareRun run, const CompareImage& groundTruth,
                               std::span<const CompareImage> images,
                               std::span<const std::uint8_t> valid,

@@ -41,6 +41,7 @@ json groundTruthJson(const ManifestImage& gt) {
               {"spp", gt.spp},
               {"time_s", gt.seconds}};
     if (gt.reused) j["reused"] = *gt.reused;
+    if (gt.seed) j["seed"] = *gt.seed;
     return j;
 }
 

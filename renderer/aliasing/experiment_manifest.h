@@ -35,10 +35,13 @@ struct ManifestImage {
     int spp = 0;
     double seconds = 0.0;
     std::optional<bool> reused;  // the ground truth of `compare`: kept from an earlier run
+    // The ground truth of `compare`: its own seed, so that its noise is independent of the
+    // images' (they would otherwise be prefixes of its samples and look better than they are).
+    std::optional<std::uint64_t> seed;
 };
 // {"name", "mode", "spp", "exr", "png", "time_s"}.
 nlohmann::json manifestImageJson(const ManifestImage& image);
-// {"name", "exr", "png", "spp", "time_s"} and "reused" when it is set.
+// {"name", "exr", "png", "spp", "time_s"} and "reused" and "seed" when they are set.
 nlohmann::json groundTruthJson(const ManifestImage& groundTruth);
 
 struct ExperimentManifest {

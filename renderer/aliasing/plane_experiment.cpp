@@ -140,7 +140,7 @@ json runPlaneExperiment(const PlaneCamera& camera, const PlaneExperimentSettings
         .pixelFilterSigma = kPlanePixelFilterSigma,
         .commandLine = settings.commandLine,
         .machine = MachineInfo::current(settings.threads),
-        .groundTruth = {gt.name, "", gt.spp, gt.seconds, std::nullopt},
+        .groundTruth = {gt.name, "", gt.spp, gt.seconds, std::nullopt, std::nullopt},
         .masks = std::vector<std::string>(kBandNames.begin(), kBandNames.end()),
         .crop = belowFirstRowCrop(mask, v.width, v.heightPixels)};
     for (const PlaneRendered& r : images) {

@@ -1,10 +1,11 @@
-// `gabortrace compare`: the aliasing experiment on a glTF scene. One scene, camera and seed
-// rendered as a supersampled unfiltered ground truth, unfiltered at each --spp and with the
-// analytic texture filter at each --filtered-spp; masks by pixel footprint, the C++ metrics
-// (RMSE, relative MSE, PSNR) and DIR/manifest.json, then the Python report (SSIM, FLIP, heat
-// maps, montage, time-to-quality plot, report.html). Every flag is checked before any work,
-// every output is staged and moved into place at the end, and the ground truth is reused when
-// DIR holds one rendered with the same inputs.
+// `gabortrace compare`: the aliasing experiment on a glTF scene. One scene and camera rendered
+// as a supersampled unfiltered ground truth (with a seed of its own), unfiltered at each --spp
+// and with the analytic texture filter at each --filtered-spp; masks by pixel footprint, the C++
+// metrics (RMSE, relative MSE, PSNR, and for the path integrator the error split into texture
+// and lighting) and DIR/manifest.json, then the Python report (SSIM, FLIP, heat maps, montage,
+// time-to-quality plot, report.html). Every flag is checked before any work, every output is
+// staged and moved into place at the end, and the ground truth is reused when DIR holds one
+// rendered with the same inputs.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,6 +59,7 @@ struct CompareOptions {
     std::vector<int> res;
     int threads = 0;
     std::uint64_t seed = 0;
+    std::optional<std::uint64_t> gtSeed;
     int maxDepth = 8;
     bool noReport = false, quiet = false;
 };
@@ -105,6 +107,10 @@ int runCompare(const CompareOptions& o) {
                             static_cast<std::size_t>(o.threads));
     }
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+    // The ground truth's own seed: with the images' seed its first samples would be theirs, so
+    // their errors would be correlated with its noise and look smaller than they are.
+    const std::uint64_t gtSeed = o.gtSeed.value_or(o.seed + 1);
+    if (gtSeed == o.seed) fail(fmt::format("--gt-seed {}: must differ from --seed", gtSeed));
 
     FolderGuard folders;
     folders.probe("--out", dir / "gt.exr");
@@ -132,7 +138,7 @@ int runCompare(const CompareOptions& o) {
                 ? o.camera
                 : (setup.camera.name.empty() ? std::string("(default)") : setup.camera.name);
         const nlohmann::json gtKey = groundTruthKey(
-            {scenePath, o.overlay, setup.environmentName, cameraName, w, h, o.gtSpp, o.seed,
+            {scenePath, o.overlay, setup.environmentName, cameraName, w, h, o.gtSpp, gtSeed,
              integratorName(integrator), o.maxDepth, std::string(toString(sampler))});
         const std::string key = gtKey.dump();
 
@@ -152,13 +158,14 @@ int runCompare(const CompareOptions& o) {
         StagingFolder staging(dir, ".compare-staging-");
         auto metadata = [&](const std::string& mode, const RenderSettings& rs,
                             const RenderStats& stats) {
+            const std::uint64_t seed = rs.seed;
             Metadata md;
             md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
             md.set("gabortrace:version", GABORTRACE_VERSION);
             md.set("gabortrace:commandLine", recordedCommandLine());
             md.set("gabortrace:scene", sceneAbs);
             md.set("gabortrace:spp", rs.spp);
-            md.set("gabortrace:seed", std::to_string(o.seed));
+            md.set("gabortrace:seed", std::to_string(seed));
             md.set("gabortrace:resolution", fmt::format("{}x{}", w, h));
             md.set("gabortrace:renderTime", stats.seconds);
             md.set("gabortrace:rays", static_cast<long long>(stats.rays));
@@ -181,7 +188,7 @@ int runCompare(const CompareOptions& o) {
             rs.height = h;
             rs.window = {0, 0, w, h};
             rs.spp = s;
-            rs.seed = o.seed;
+            rs.seed = mode == "ground_truth" ? gtSeed : o.seed;
             rs.maxDepth = o.maxDepth;
             rs.integrator = integrator;
             rs.threads = o.threads;
@@ -248,7 +255,7 @@ int runCompare(const CompareOptions& o) {
         // --- C++ metrics, manifest.json, results.json ---------------------------------------
         const CompareResults results =
             measureCompare({recordedCommandLine(), sceneAbs, overlayAbs, cameraName,
-                            setup.environmentName, w, h, o.seed, integratorName(integrator),
+                            setup.environmentName, w, h, o.seed, gtSeed, integratorName(integrator),
                             o.maxDepth, kPixelFilterSigma, MachineInfo::current(threads), gtKey},
                            *gt, images, valid, hits, std::move(masks));
         writeTextAtomic(staging / "results.json", results.toJson().dump(2) + "\n");
@@ -322,8 +329,11 @@ Runner registerCompareCommand(CLI::App& app) {
         ->type_name("W H");
     sub->add_option("--threads", o->threads, "worker threads, 0 = all cores")
         ->capture_default_str();
-    sub->add_option("--seed", o->seed, "random seed (the same for every image)")
+    sub->add_option("--seed", o->seed, "random seed of the unfiltered and filtered images")
         ->capture_default_str();
+    sub->add_option("--gt-seed", o->gtSeed,
+                    "random seed of the ground truth (default: --seed + 1; it must differ, so "
+                    "that the images' noise is independent of the ground truth's)");
     sub->add_option("--camera", o->camera, "camera index or name (default: the file's first)");
     sub->add_option("--integrator", o->integrator,
                     "path (beauty) | albedo (the texture alone, no lighting noise)")

@@ -181,12 +181,67 @@ TEST(CompareCli, GroundTruthIsReusedOnlyWhenItsInputsMatch) {
     EXPECT_NE(r.err.find("not reused: its inputs differ"), std::string::npos) << r.err;
     const nlohmann::json third = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
     EXPECT_FALSE(third["ground_truth"]["reused"].get<bool>());
-    EXPECT_EQ(third["ground_truth_key"]["seed"], "2");
+    // The ground truth has a seed of its own, --seed + 1 unless --gt-seed says otherwise.
+    EXPECT_EQ(third["ground_truth_key"]["seed"], "3");
+    EXPECT_EQ(third["ground_truth_seed"], 3);
+    EXPECT_EQ(third["seed"], 2);
     // No staging folder is left behind.
     for (const auto& e : fs::directory_iterator(dir / "out")) {
         EXPECT_EQ(e.path().filename().string().rfind(".compare-staging", 0), std::string::npos)
             << e.path();
     }
+}
+
+// With its own seed the ground truth shares no samples with the images: an unfiltered image of
+// as many samples differs from it (with one seed for both it was the same image, error 0).
+TEST(CompareCli, TheGroundTruthsNoiseIsIndependentOfTheImages) {
+    ScratchFolder dir("compare_gt_seed");
+    std::vector<std::string> args = tinyRun("4");
+    args[std::find(args.begin(), args.end(), "--gt-spp") - args.begin() + 1] = "1";
+    RunResult r = runGabortrace(args, dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json results = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_EQ(results["ground_truth_seed"], 5);
+    EXPECT_GT(image(results["images"], "unfiltered_1spp")["metrics"]["all"]["rmse"].get<double>(),
+              0.01);
+    args.insert(args.end(), {"--gt-seed", "9"});
+    r = runGabortrace(args, dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    results = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_EQ(results["ground_truth_seed"], 9);
+    EXPECT_EQ(results["ground_truth_key"]["seed"], "9");
+}
+
+// The path-traced run splits each image's error into the texture's part and the lighting's:
+// the analytic filter removes most of the texture part at 1 spp, not the lighting part.
+TEST(CompareCli, PathTracedErrorIsSplitIntoTextureAndLighting) {
+    ScratchFolder dir("compare_split");
+    const RunResult r =
+        runGabortrace({"compare", "--res", "64", "36", "--gt-spp", "64", "--spp", "1",
+                       "--filtered-spp", "1", "--threads", "2", "--no-report", "--out", "out"},
+                      dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json results = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_EQ(results["integrator"], "path");
+    double texture[2] = {0, 0}, lighting[2] = {0, 0};
+    for (int filtered = 0; filtered < 2; ++filtered) {
+        const nlohmann::json& e =
+            image(results["images"], filtered ? "filtered_1spp" : "unfiltered_1spp");
+        ASSERT_TRUE(e.contains("texture_lighting_split")) << e.dump();
+        for (const char* region : {"all", "small", "medium", "large", "hits"}) {
+            ASSERT_TRUE(e["texture_lighting_split"].contains(region)) << region;
+        }
+        texture[filtered] = e["texture_lighting_split"]["all"]["texture_rmse"].get<double>();
+        lighting[filtered] = e["texture_lighting_split"]["all"]["lighting_rmse"].get<double>();
+        EXPECT_GT(lighting[filtered], 0.0);
+    }
+    EXPECT_LT(texture[1], 0.5 * texture[0]);
+    EXPECT_LT(lighting[1], 2.0 * lighting[0]);
+    // The albedo integrator has no split (its image is the texture).
+    const RunResult albedo = runGabortrace(tinyRun("1"), dir.path());
+    ASSERT_EQ(albedo.exitCode, 0) << albedo.err;
+    const nlohmann::json a = nlohmann::json::parse(readWhole(dir / "out" / "results.json"));
+    EXPECT_FALSE(a["images"][0].contains("texture_lighting_split"));
 }
 
 TEST(CompareCli, WithoutPythonItWarnsAndKeepsTheCxxMetrics) {
@@ -225,6 +280,7 @@ TEST(CompareCli, BadInputIsOneLineAndWritesNothing) {
         {{"missing.gltf", "--out", "out"}, "missing.gltf"},
         {{"--spp", "1"}, "--out"},
         {{"--out", "out", "--spp", "x"}, "--spp"},
+        {{"--out", "out", "--seed", "5", "--gt-seed", "5"}, "--gt-seed"},
     };
     expectEachRefused({"compare", "--res", "16", "12", "--gt-spp", "4"}, cases);
     // --out naming a file.
