@@ -1,13 +1,12 @@
 #include "shading/bsdf.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
 
-#include "sampling/sampler.h"
 #include "sampling/sampling.h"
+#include "shading/ggx_tables.h"
 
 namespace gabortrace {
 namespace ggx {
@@ -58,179 +57,16 @@ float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha) {
     return g1 * ndf(h.z, alpha) / (4.0f * wo.z);
 }
 
-namespace {
-
-// Directional albedo of single-scattering GGX, split by Fresnel as
-// E(f0) = f0 (A - B) + B with A = E[G2/G1] and B = E[G2/G1 (1 - v.h)^5] under visible-normal
-// sampling. Rows are cos(theta_o) at bin centres, columns roughness from 0 to 1.
-constexpr int kMuBins = 32;
-constexpr int kRoughBins = 32;
-constexpr int kStrata = 32;  // kStrata^2 stratified samples per entry
-
-struct AlbedoTables {
-    std::array<float, kMuBins * kRoughBins> a{}, b{};
-    std::array<float, kRoughBins> aAvg{}, bAvg{};
-
-    AlbedoTables() {
-        for (int j = 0; j < kRoughBins; ++j) {
-            const float alpha = alphaFromRoughness(static_cast<float>(j) / (kRoughBins - 1));
-            double sumA = 0.0, sumB = 0.0;
-            for (int i = 0; i < kMuBins; ++i) {
-                const float mu = (static_cast<float>(i) + 0.5f) / kMuBins;
-                const glm::vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
-                const float lo = lambda(mu, alpha);
-                double ea = 0.0, eb = 0.0;
-                for (int s = 0; s < kStrata * kStrata; ++s) {
-                    // Jittered strata with a fixed hash, so the tables are reproducible.
-                    const std::uint64_t bits = mixBits(0x51ed27ull * (i * kRoughBins + j) + s);
-                    const glm::vec2 u(
-                        (s % kStrata + PixelSampler::toUnit(bits)) / kStrata,
-                        (s / kStrata + PixelSampler::toUnit(mixBits(bits))) / kStrata);
-                    const glm::vec3 h = sampleVisibleNormal(wo, alpha, u);
-                    const float voh = glm::dot(wo, h);
-                    const glm::vec3 wi = 2.0f * voh * h - wo;
-                    if (wi.z <= 0.0f || voh <= 0.0f) continue;
-                    const float w = (1.0f + lo) / (1.0f + lo + lambda(wi.z, alpha));
-                    const float c = std::pow(1.0f - voh, 5.0f);
-                    ea += w;
-                    eb += w * c;
-                }
-                const double n = kStrata * kStrata;
-                a[i * kRoughBins + j] = static_cast<float>(ea / n);
-                b[i * kRoughBins + j] = static_cast<float>(eb / n);
-                sumA += 2.0 * mu * ea / n / kMuBins;
-                sumB += 2.0 * mu * eb / n / kMuBins;
-            }
-            aAvg[j] = static_cast<float>(sumA);
-            bAvg[j] = static_cast<float>(sumB);
-        }
-    }
-};
-
-const AlbedoTables& tables() {
-    static const AlbedoTables t;
-    return t;
-}
-
-// Bilinear in cos(theta_o) (bin centres) and roughness (bin edges) of a row-major table.
-template <int MuBins, int RoughBins>
-float lerpTable(const std::array<float, MuBins * RoughBins>& t, float mu, float roughness) {
-    const float x = std::clamp(mu * MuBins - 0.5f, 0.0f, MuBins - 1.0f);
-    const float y = std::clamp(roughness, 0.0f, 1.0f) * (RoughBins - 1);
-    const int x0 = std::min(static_cast<int>(x), MuBins - 2);
-    const int y0 = std::min(static_cast<int>(y), RoughBins - 2);
-    const float fx = x - x0, fy = y - y0;
-    auto at = [&](int i, int j) { return t[i * RoughBins + j]; };
-    return (1 - fx) * ((1 - fy) * at(x0, y0) + fy * at(x0, y0 + 1)) +
-           fx * ((1 - fy) * at(x0 + 1, y0) + fy * at(x0 + 1, y0 + 1));
-}
-
-float lerpAverage(const std::array<float, kRoughBins>& t, float roughness) {
-    const float y = std::clamp(roughness, 0.0f, 1.0f) * (kRoughBins - 1);
-    const int y0 = std::min(static_cast<int>(y), kRoughBins - 2);
-    const float fy = y - y0;
-    return (1 - fy) * t[y0] + fy * t[y0 + 1];
-}
-
-}  // namespace
-
 float directionalAlbedo(float cosThetaO, float roughness, float f0) {
-    const AlbedoTables& t = tables();
-    const float a = lerpTable<kMuBins, kRoughBins>(t.a, cosThetaO, roughness);
-    const float b = lerpTable<kMuBins, kRoughBins>(t.b, cosThetaO, roughness);
-    return f0 * (a - b) + b;
+    return directionalAlbedo(shippedTables(), cosThetaO, roughness, f0);
 }
 
 float averageAlbedo(float roughness, float f0) {
-    const AlbedoTables& t = tables();
-    const float a = lerpAverage(t.aAvg, roughness);
-    const float b = lerpAverage(t.bAvg, roughness);
-    return f0 * (a - b) + b;
+    return averageAlbedo(shippedTables(), roughness, f0);
 }
-
-namespace {
-
-// The specular lobes' mixture weights, of a white metal (single scattering with Schlick's
-// Fresnel of f0 = 1, plus the compensation lobe) or of the dielectric layer (f0 = 0.04, single
-// scattering: its diffuse base is sampled by the cosine lobe anyway). For each entry, stratified
-// directions from an even mixture m = (p_vndf + p_cos) / 2 estimate the second moment of every
-// candidate mixture q at once, M(q) = E_m[g^2 / (p_q m)] with g = f cos and p_q = q p_vndf + (1 -
-// q) p_cos; the table keeps the q of least M (the variance is M minus the albedo squared, the same
-// for all q).
-constexpr int kShareMuBins = 16;
-constexpr int kShareRoughBins = 16;
-constexpr int kShareStrata = 32;
-constexpr int kShareCandidates = 21;
-
-double shareCandidate(int k) {
-    return static_cast<double>(k) / (kShareCandidates - 1);
-}
-
-struct ShareTable {
-    std::array<float, kShareMuBins * kShareRoughBins> q{};
-
-    explicit ShareTable(bool metal) {
-        const float f0 = metal ? 1.0f : 0.04f;
-        for (int j = 0; j < kShareRoughBins; ++j) {
-            const float roughness = static_cast<float>(j) / (kShareRoughBins - 1);
-            const float alpha = alphaFromRoughness(roughness);
-            const float eAvg = averageAlbedo(roughness, 1.0f);
-            const float msScale = 1.0f / (kPi * std::max(1.0f - eAvg, 1e-6f));
-            for (int i = 0; i < kShareMuBins; ++i) {
-                const float mu = (static_cast<float>(i) + 0.5f) / kShareMuBins;
-                const glm::vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
-                const float eo = directionalAlbedo(mu, roughness, 1.0f);
-                const float lo = lambda(mu, alpha);
-                std::array<double, kShareCandidates> moment{};
-                const int n = kShareStrata * kShareStrata;
-                for (int s = 0; s < n; ++s) {
-                    const std::uint64_t bits = mixBits(0x3c6ef3ull * (i * kShareRoughBins + j) + s);
-                    const glm::vec2 u(
-                        (s % kShareStrata + PixelSampler::toUnit(bits)) / kShareStrata,
-                        (s / kShareStrata + PixelSampler::toUnit(mixBits(bits))) / kShareStrata);
-                    glm::vec3 wi;
-                    if (s % 2 == 0) {
-                        const glm::vec3 h = sampleVisibleNormal(wo, alpha, u);
-                        wi = 2.0f * glm::dot(wo, h) * h - wo;
-                    } else {
-                        wi = squareToCosineHemisphere(u);
-                    }
-                    if (wi.z <= 0.0f) continue;
-                    const glm::vec3 h = glm::normalize(wo + wi);
-                    const float g2 = 1.0f / (1.0f + lo + lambda(wi.z, alpha));
-                    const float fresnel =
-                        f0 + (1.0f - f0) * std::pow(1.0f - std::max(0.0f, glm::dot(wo, h)), 5.0f);
-                    const float single = fresnel * ndf(h.z, alpha) * g2 / (4.0f * mu);
-                    const float multiple =
-                        metal
-                            ? msScale * std::max(0.0f, 1.0f - eo) *
-                                  std::max(0.0f, 1.0f - directionalAlbedo(wi.z, roughness, 1.0f)) *
-                                  wi.z
-                            : 0.0f;
-                    const double g = single + multiple;
-                    const double pv = reflectionPdf(wo, wi, alpha), pc = cosineHemispherePdf(wi.z);
-                    const double m = 0.5 * (pv + pc);
-                    for (int k = 0; k < kShareCandidates; ++k) {
-                        const double qk = shareCandidate(k);
-                        moment[k] += g * g / ((qk * pv + (1.0 - qk) * pc) * m);
-                    }
-                }
-                int best = kShareCandidates - 1;
-                for (int k = 0; k < kShareCandidates; ++k) {
-                    if (moment[k] < moment[best]) best = k;
-                }
-                q[i * kShareRoughBins + j] = static_cast<float>(shareCandidate(best));
-            }
-        }
-    }
-};
-
-}  // namespace
 
 float visibleNormalShare(float cosThetaO, float roughness, bool metal) {
-    static const ShareTable metalTable(true), dielectricTable(false);
-    return lerpTable<kShareMuBins, kShareRoughBins>(metal ? metalTable.q : dielectricTable.q,
-                                                    cosThetaO, roughness);
+    return visibleNormalShare(shippedTables(), cosThetaO, roughness, metal);
 }
 
 }  // namespace ggx
