@@ -26,6 +26,11 @@ Environment::Environment(std::vector<float> rgb, int width, int height)
             hi[c] = std::max(hi[c], rgb_[i + c]);
         }
     }
+    // Every texel the same: eval() needs no lookup (white furnaces, --env-constant).
+    uniform_ = true;
+    for (std::size_t i = 3; i < rgb_.size() && uniform_; ++i)
+        uniform_ = rgb_[i] == rgb_[i % 3];
+    uniformRadiance_ = glm::vec3(rgb_[0], rgb_[1], rgb_[2]);
     constant_ = true;
     for (int c = 0; c < 3; ++c)
         constant_ = constant_ && hi[c] - lo[c] <= 1e-3f * std::max({hi[0], hi[1], hi[2]});
@@ -160,13 +165,14 @@ float Environment::pdfAt(glm::vec2 uv) const {
 }
 
 glm::vec3 Environment::eval(const glm::vec3& direction) const {
+    if (uniform_) return uniformRadiance_;
     return lookup(directionToUv(direction));
 }
 
 glm::vec3 Environment::eval(const glm::vec3& direction, float* pdf) const {
     const glm::vec2 uv = directionToUv(direction);
     *pdf = pdfAt(uv);
-    return lookup(uv);
+    return uniform_ ? uniformRadiance_ : lookup(uv);
 }
 
 glm::vec3 Environment::sample(glm::vec2 u, float* pdf, glm::vec3* radiance) const {

@@ -56,6 +56,8 @@ private:
     Distribution2D distribution_;
     float averageLuminance_ = 0.0f;
     bool constant_ = false;
+    bool uniform_ = false;  // every texel equal to uniformRadiance_
+    glm::vec3 uniformRadiance_{0.0f};
 };
 
 }  // namespace gabortrace

@@ -194,7 +194,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
     // rough bounces (ray_differentials.h); the camera's angular spread per pixel seeds them.
     RayDifferential rd = cameraDifferential(ctx, cameraRay);
     const float cameraSpread = glm::length(rd.dDdy);
-    bool haveDifferentials = true;
+    // Only texture lookups read the differentials: a scene without textures skips them.
+    bool haveDifferentials = ctx.materials.anyReadsTextures();
     // The differentials are the camera ray's, transferred exactly (mirror bounces only).
     bool exactDifferentials = true;
 
@@ -212,13 +213,15 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                        : ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit);
         if (!found) {
             if (env) {
+                // An environment that next-event estimation never samples (a constant one)
+                // is the BSDF's alone: weight 1, and no density to look up.
+                const float selection = ctx.lights.environmentSelectionProbability();
                 float envPdf = 0.0f;
-                const glm::vec3 le = env->eval(dir, &envPdf);
-                const float w =
-                    depth == 0
-                        ? 1.0f
-                        : powerHeuristic(prevPdf,
-                                         ctx.lights.environmentSelectionProbability() * envPdf);
+                const glm::vec3 le =
+                    depth > 0 && selection > 0.0f ? env->eval(dir, &envPdf) : env->eval(dir);
+                const float w = depth == 0 || selection <= 0.0f
+                                    ? 1.0f
+                                    : powerHeuristic(prevPdf, selection * envPdf);
                 light[std::min(depth, 2)] += beta * le * w;
             }
             break;

@@ -101,11 +101,12 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     const float c5 = std::pow(1.0f - voh, 5.0f);
 
     glm::vec3 f(0.0f);
+    const ggx::AlbedoTerms albedoIn = ggx::albedoTerms(ggx::shippedTables(), wi.z, roughness_);
     if (metallic_ < 1.0f) {
         const float spec =
             specularWeight_ * (kDielectricF0 + (1.0f - kDielectricF0) * c5) * microfacet;
         const float eo = outgoing(wo.z).dielectric;
-        const float ei = specularWeight_ * ggx::directionalAlbedo(wi.z, roughness_, kDielectricF0);
+        const float ei = specularWeight_ * albedoIn.at(kDielectricF0);
         const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) /
                            std::max(1.0f - dielectricAvg_, 1e-6f);
         f += (1.0f - metallic_) * (glm::vec3(spec) + baseColor_ * (kInvPi * base));
@@ -113,7 +114,7 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (metallic_ > 0.0f) {
         const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
         const float eo = outgoing(wo.z).metal;
-        const float ei = ggx::directionalAlbedo(wi.z, roughness_, 1.0f);
+        const float ei = albedoIn.at(1.0f);
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
         f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms);
     }
@@ -124,8 +125,9 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
     if (outgoing_.cosTheta == cosThetaO) return outgoing_;
     OutgoingTerms& o = outgoing_;
     o.cosTheta = cosThetaO;
-    o.dielectric = specularWeight_ * ggx::directionalAlbedo(cosThetaO, roughness_, kDielectricF0);
-    o.metal = ggx::directionalAlbedo(cosThetaO, roughness_, 1.0f);
+    const ggx::AlbedoTerms albedo = ggx::albedoTerms(ggx::shippedTables(), cosThetaO, roughness_);
+    o.dielectric = specularWeight_ * albedo.at(kDielectricF0);
+    o.metal = albedo.at(1.0f);
     // Energy of the specular lobes (dielectric layer, metal with its multiple scattering) and
     // of the diffuse base; each specular lobe sends visibleNormalShare of its energy to the
     // visible normals and the rest, with the base, to the cosine lobe.
@@ -133,9 +135,8 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
                  ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/false);
     float total = spec + (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
     if (metallic_ > 0.0f) {
-        const glm::vec3 metalSs(ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.r),
-                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.g),
-                                ggx::directionalAlbedo(cosThetaO, roughness_, baseColor_.b));
+        const glm::vec3 metalSs(albedo.at(baseColor_.r), albedo.at(baseColor_.g),
+                                albedo.at(baseColor_.b));
         const float metal = luminance(metalSs) + luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
                                                      std::max(1.0f - metalAvg_, 1e-6f);
         spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);

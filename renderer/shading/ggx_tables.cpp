@@ -185,10 +185,13 @@ std::string tablesSource(const GgxTables& t) {
     return out.str();
 }
 
+AlbedoTerms albedoTerms(const GgxTables& t, float cosThetaO, float roughness) {
+    return {lerpTable<kMuBins, kRoughBins>(t.a, cosThetaO, roughness),
+            lerpTable<kMuBins, kRoughBins>(t.b, cosThetaO, roughness)};
+}
+
 float directionalAlbedo(const GgxTables& t, float cosThetaO, float roughness, float f0) {
-    const float a = lerpTable<kMuBins, kRoughBins>(t.a, cosThetaO, roughness);
-    const float b = lerpTable<kMuBins, kRoughBins>(t.b, cosThetaO, roughness);
-    return f0 * (a - b) + b;
+    return albedoTerms(t, cosThetaO, roughness).at(f0);
 }
 
 float averageAlbedo(const GgxTables& t, float roughness, float f0) {

@@ -37,7 +37,14 @@ GgxTables computeTables();
 // reads back to the same float).
 std::string tablesSource(const GgxTables& tables);
 
+// E(f0) = f0 (a - b) + b at one cos(theta_o) and roughness: one lookup serves every f0.
+struct AlbedoTerms {
+    float a = 0.0f, b = 0.0f;
+    float at(float f0) const { return f0 * (a - b) + b; }
+};
+
 // Bilinear lookups of one table, clamped at its edges.
+AlbedoTerms albedoTerms(const GgxTables& tables, float cosThetaO, float roughness);
 float directionalAlbedo(const GgxTables& tables, float cosThetaO, float roughness, float f0);
 float averageAlbedo(const GgxTables& tables, float roughness, float f0);
 float visibleNormalShare(const GgxTables& tables, float cosThetaO, float roughness, bool metal);

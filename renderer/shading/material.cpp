@@ -59,7 +59,10 @@ void recordFootprint(float axis, const NoiseTexture& noise, ShadingInputs* footp
 
 MaterialSystem::MaterialSystem(const Scene& scene, const TextureStore& textures,
                                const MaterialOptions& options)
-    : scene_(scene), textures_(textures), options_(options) {}
+    : scene_(scene), textures_(textures), options_(options) {
+    for (std::size_t i = 0; i < scene.materials.size(); ++i)
+        anyReadsTextures_ = anyReadsTextures_ || readsTextures(static_cast<int>(i));
+}
 
 const Material& MaterialSystem::material(int index) const {
     if (index < 0 || static_cast<std::size_t>(index) >= scene_.materials.size()) return default_;

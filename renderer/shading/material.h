@@ -60,6 +60,8 @@ public:
     // Whether shading a point of the material reads any image or noise texture (so moving its
     // lookups can change anything).
     bool readsTextures(int index) const;
+    // Whether any material of the scene does: without one, ray differentials serve nothing.
+    bool anyReadsTextures() const { return anyReadsTextures_; }
     // The emitted radiance of a material without its texture (light selection weights).
     glm::vec3 emissiveFactor(int index) const;
 
@@ -75,6 +77,7 @@ private:
     const TextureStore& textures_;
     MaterialOptions options_;
     Material default_;
+    bool anyReadsTextures_ = false;
 };
 
 }  // namespace gabortrace

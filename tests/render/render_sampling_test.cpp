@@ -190,6 +190,15 @@ TEST(RenderEnvironment, UniformIsConstantAndSampledUniformly) {
     EXPECT_NEAR(env.averageLuminance(), 2.0f, 1e-4f);
     // Density within a percent of 1 / (4 pi) away from the poles.
     EXPECT_NEAR(env.pdf({0.3f, 0.2f, -0.93f}) * 4.0f * kPi, 1.0f, 0.01f);
+    float pdf = 0.0f;
+    EXPECT_EQ(env.eval({0.6f, -0.8f, 0.0f}, &pdf), glm::vec3(2.0f));
+    EXPECT_NEAR(pdf * 4.0f * kPi, 1.0f, 0.03f);  // the rows discretise sin(theta)
+    // Within constant()'s tolerance but not uniform: eval still reads the texels.
+    std::vector<float> rgb(8 * 4 * 3, 1.0f);
+    rgb[(1 * 8 + 2) * 3 + 1] = 1.0005f;
+    const Environment almost(rgb, 8, 4);
+    EXPECT_TRUE(almost.constant());
+    EXPECT_FLOAT_EQ(almost.eval(Environment::uvToDirection({2.5f / 8.0f, 1.5f / 4.0f})).g, 1.0005f);
 }
 
 TEST(RenderWarps, CosineHemisphereAndTriangle) {
