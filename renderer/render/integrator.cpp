@@ -76,9 +76,10 @@ TextureContext attachDifferentials(const RenderContext& ctx, const RayDifferenti
 // through the pixel centre meets the hit's tangent plane, with that ray's own footprint (J,
 // dp/dx, dp/dy): exact on a planar triangle, where uv is affine in the point but projective in
 // the film position, and where the footprint itself changes across the pixel toward a grazing
-// horizon. Where the centre ray misses the plane (or meets it beyond the pixel filter's reach)
-// the first-order move, -pixelOffset through the hit's own differentials, stands in.
-void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, SurfacePoint& sp) {
+// horizon. Returns false, with `sp` untouched, where the centre ray misses the plane (or meets
+// it beyond the pixel filter's reach); `centre` is then unset.
+bool centreFirstHitContext(const RenderContext& ctx, const CameraRay& ray, SurfacePoint& sp,
+                           TextureContext& centreContext) {
     const glm::vec3& n = sp.geometricNormal;
     const CameraRay c = ctx.camera.generateRay(ray.filmPosition - ray.pixelOffset);
     const float dn = glm::dot(c.direction, n);
@@ -99,11 +100,19 @@ void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, Surfa
             if (glm::dot(offset, offset) < 16.0f) {
                 applyDifferentials(tc, sp);
                 moveTextureLookups(sp, offset);
-                return;
+                centreContext = tc;
+                return true;
             }
         }
     }
-    moveTextureLookups(sp, -ray.pixelOffset);
+    return false;
+}
+
+// centreFirstHitContext, or where it fails the first-order move, -pixelOffset through the
+// hit's own differentials (already applied to `sp`).
+void centreFirstHitLookups(const RenderContext& ctx, const CameraRay& ray, SurfacePoint& sp) {
+    TextureContext unused;
+    if (!centreFirstHitContext(ctx, ray, sp, unused)) moveTextureLookups(sp, -ray.pixelOffset);
 }
 
 // Texture lookups at the pixel centre (FootprintMode::PixelCentre) where the path's
@@ -228,9 +237,20 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         }
         SurfacePoint sp = ctx.geometry.at(hit, dir);
         TextureContext tc;
-        if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
         const glm::vec2 hitUv = sp.uv[0];
-        centreTextureLookups(ctx, cameraRay, exactDifferentials && tc.hasDifferentials, depth, sp);
+        if (depth == 0 && haveDifferentials && ctx.centreTextureLookups &&
+            ctx.materials.readsTextures(sp.material)) {
+            // The centre's context serves the lookups and, to first order the same footprint,
+            // the next bounce's differentials: the hit's own is computed only as the fallback.
+            if (!centreFirstHitContext(ctx, cameraRay, sp, tc)) {
+                tc = attachDifferentials(ctx, rd, sp);
+                if (tc.hasDifferentials) moveTextureLookups(sp, -cameraRay.pixelOffset);
+            }
+        } else {
+            if (haveDifferentials) tc = attachDifferentials(ctx, rd, sp);
+            centreTextureLookups(ctx, cameraRay, exactDifferentials && tc.hasDifferentials, depth,
+                                 sp);
+        }
         const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
         if (depth == 0) recordFirstHit(ctx, sp, hitUv, sh, r);
         if (sh.emission != glm::vec3(0.0f)) {
