@@ -8,3 +8,7 @@ target_include_directories(gabor_noise PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(gabor_noise
     PUBLIC glm::glm
     PRIVATE hwy::hwy hwy::hwy_contrib PkgConfig::FFTW3 gabortrace_warnings)
+# No unity build for noise/ (CMAKE_UNITY_BUILD, used by the sanitized tree): its Highway files
+# include themselves once per SIMD target (foreach_target.h), and its files keep file-local
+# helpers of the same names (kPi, finite3) that one unity file would define twice.
+set_target_properties(gabor_noise PROPERTIES UNITY_BUILD OFF)

@@ -69,6 +69,14 @@ target_compile_definitions(gabortrace_scene PUBLIC
     GABORTRACE_VERSION="${PROJECT_VERSION}"
     GABORTRACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Files that define a file-local name another file of their module also defines (kExtension,
+# finite, find, ...) compile alone in a unity build (CMAKE_UNITY_BUILD, used by the sanitized
+# tree), one of each pair; the rest are merged.
+set_source_files_properties(
+    render/integrator.cpp scene/gltf_meshes.cpp scene/gltf_meshopt.cpp scene/gltf_variants.cpp
+    scene/mesh_generation.cpp scene/noise_json.cpp scene/overlay.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 # One target with every module, for programs that use the renderer as a whole (bench, tests).
 add_library(gabortrace_renderer INTERFACE)
 target_link_libraries(gabortrace_renderer INTERFACE gabortrace_aliasing)

@@ -44,6 +44,14 @@ gabortrace_add_module_tests(shading LIBS gabortrace_render)
 gabortrace_add_module_tests(render LIBS gabortrace_output gabortrace_aliasing)
 gabortrace_add_module_tests(output)
 gabortrace_add_module_tests(aliasing)
+# Unity builds (CMAKE_UNITY_BUILD, the sanitized tree): test files that define a file-local
+# name (kInf, kSize, testData, ...) another test file of their executable also defines compile
+# alone, one of each pair.
+set_source_files_properties(
+    aliasing/ground_truth_cache_test.cpp geometry/render_scene_test.cpp
+    geometry/robustness_test.cpp render/render_clamp_test.cpp render/render_convergence_test.cpp
+    scene/gltf_loader_test.cpp scene/gltf_pose_test.cpp
+    PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_subdirectory(architecture)
 add_subdirectory(image)
 add_subdirectory(cli)
