@@ -3,7 +3,9 @@
 # (tests/data/fuzz-regressions/<name>/, one minimised input per bug found) and fuzzes for a
 # bounded time under CTest (label "fuzz"); scripts/fuzz runs them for longer. In a build with
 # GABORTRACE_SANITIZE they run under ASan + UBSan, which is how CI builds them.
-set(GABORTRACE_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+# 15 s: in CI this is a smoke run from the seeds (each target starts, reaches its checks and
+# runs a few thousand inputs beside the regression replay); campaigns are scripts/fuzz's.
+set(GABORTRACE_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz target runs under CTest")
 set(GABORTRACE_FUZZ_TARGETS gltf overlay noise_definition noise_command)
 set(_fuzz_libs_gltf gabortrace_cli)
 set(_fuzz_libs_overlay gabortrace_render)
