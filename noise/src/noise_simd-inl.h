@@ -370,6 +370,11 @@ private:
 
 using KeptLanes = KeptLanesOf<DF>;
 
+// 1.5 2^23: adding it to a float of magnitude below 2^22 rounds that float to an integer, which
+// the sum's low mantissa bits then hold (its representation is kShifterBits plus the integer).
+inline constexpr float kShifter = 12582912.0f;
+inline constexpr std::int32_t kShifterBits = 0x4b400000;
+
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
 // minimax polynomials on [-pi/4, pi/4] (the classic single-precision ones) and the quadrant's
@@ -378,7 +383,10 @@ using KeptLanes = KeptLanesOf<DF>;
 HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     const DF df;
     const DI di;
-    const VF q = hn::Round(hn::Mul(x, hn::Set(df, 0.636619772367581343f)));
+    // q = round(x 2 / pi) by the 1.5 2^23 shifter (see ExpNonPositive): q's low bits are then
+    // the low bits of the sum's representation, which is all the quadrant logic reads.
+    const VF shifted = hn::MulAdd(x, hn::Set(df, 0.636619772367581343f), hn::Set(df, kShifter));
+    const VF q = hn::Sub(shifted, hn::Set(df, kShifter));
     VF t = hn::MulAdd(q, hn::Set(df, -1.5703125f), x);
     t = hn::MulAdd(q, hn::Set(df, -4.837512969970703125e-4f), t);
     t = hn::MulAdd(q, hn::Set(df, -7.549789948768648e-8f), t);
@@ -390,7 +398,7 @@ HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     cp = hn::MulAdd(z, cp, hn::Set(df, 4.166664568298827e-2f));
     const VF cosT =
         hn::MulAdd(hn::Mul(z, z), cp, hn::MulAdd(z, hn::Set(df, -0.5f), hn::Set(df, 1.0f)));
-    const auto qi = hn::ConvertTo(di, q);
+    const auto qi = hn::BitCast(di, shifted);
     const auto odd = hn::RebindMask(df, hn::Ne(hn::And(qi, hn::Set(di, 1)), hn::Zero(di)));
     const auto signMask = hn::Set(di, static_cast<std::int32_t>(0x80000000u));
     const VF sinSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(qi), signMask));
@@ -409,7 +417,11 @@ HWY_INLINE VF ExpNonPositive(VF x) {
     const DF df;
     const DI di;
     x = hn::Max(x, hn::Set(df, -87.0f));
-    const VF n = hn::Round(hn::Mul(x, hn::Set(df, 1.44269504088896341f)));
+    // n = round(x / ln 2) by adding 1.5 2^23, where the float spacing is 1: the sum's low
+    // mantissa bits are then n itself, so 2^n needs no float-to-int conversion (Highway's
+    // ConvertTo adds an overflow fix-up of four instructions on x86, for a range n never leaves).
+    const VF shifted = hn::MulAdd(x, hn::Set(df, 1.44269504088896341f), hn::Set(df, kShifter));
+    const VF n = hn::Sub(shifted, hn::Set(df, kShifter));
     VF f = hn::MulAdd(n, hn::Set(df, -0.693145751953125f), x);
     f = hn::MulAdd(n, hn::Set(df, -1.428606820309417e-6f), f);
     VF p = hn::MulAdd(hn::Set(df, 1.0f / 5040.0f), f, hn::Set(df, 1.0f / 720.0f));
@@ -419,7 +431,8 @@ HWY_INLINE VF ExpNonPositive(VF x) {
     p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
     p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
     p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
-    const auto scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    const auto scale =
+        hn::ShiftLeft<23>(hn::Add(hn::BitCast(di, shifted), hn::Set(di, 127 - kShifterBits)));
     return hn::Mul(p, hn::BitCast(df, scale));
 }
 
