@@ -85,11 +85,18 @@ HWY_INLINE void CellSeeds3D(const Lattice3D& l, const std::int32_t* HWY_RESTRICT
 
 // ------------------------------------------------------------------ impulses
 
-// The draws of a block of up to Lanes impulses of one cell, as drawImpulse makes them; the
-// positions stay the integers float(state) = u 2^32, turned into offsets by OffsetTimesR.
+// |d|^2 as the scalar references compute it: (dx dx + dy dy) + dz dz.
+HWY_INLINE VF SquaredLength(VF dx, VF dy, VF dz) {
+    return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+}
+
+// The positions of a block of up to Lanes impulses of one cell, as drawImpulse draws them,
+// kept as the integers float(state) = u 2^32 (OffsetTimesR turns them into offsets), and each
+// lane's stream state at its u draw. The other draws (weight, magnitude, orientation) are made
+// from that state only for the impulses that pass the cut (DrawsOf): about one in five.
 struct Block3D {
+    VU state;
     VF u32, v32, w32;
-    VF weight, magnitude, o0, o1;
     MF valid;
 };
 
@@ -102,58 +109,70 @@ constexpr int drawsPerImpulse3D() {
 }
 
 template <ImpulseOrientation kO, bool kMag, class Sink>
-HWY_INLINE void DrawCell3D(const Lattice3D& l, std::uint32_t state, int count, Sink&& sink) {
+HWY_INLINE void DrawCell3D(std::uint32_t state, int count, Sink&& sink) {
     const DF df;
     const DU du;
     const std::size_t lanes = hn::Lanes(df);
     const JumpTable3D& jump = kJumpTables3D[drawsPerImpulse3D<kO, kMag>() - 4];
     const std::uint32_t stride = jump.stride[lanes];
-    auto draw = [&](VU base, int component) {
-        return hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[component])));
-    };
-    const VF scale = hn::Set(df, 0x1p-32f);
-    // lo + span u as uniformSpan computes it (no fusion); -1 + 2 u as one exact-product FMA.
-    auto span = [&](VF u32, float lo, float width) {
-        return hn::Add(hn::Set(df, lo), hn::Mul(hn::Set(df, width), hn::Mul(u32, scale)));
-    };
-    auto signedUnit = [&](VF u32) {
-        return hn::MulAdd(u32, hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
-    };
     for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
         const VU base = hn::Set(du, state);
         Block3D b;
         b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.u32 = draw(base, 0);
-        b.v32 = draw(base, 1);
-        b.w32 = draw(base, 2);
-        b.weight = signedUnit(draw(base, 3));
-        int k = 4;
-        if constexpr (kMag) {
-            b.magnitude = span(draw(base, k++), l.magnitudeLo, l.magnitudeSpan);
-        } else {
-            b.magnitude = hn::Set(df, l.magnitude);
-        }
-        b.o0 = hn::Zero(df);
-        b.o1 = hn::Zero(df);
-        if constexpr (kO == ImpulseOrientation::Sphere) {
-            b.o0 = signedUnit(draw(base, k));
-            b.o1 = hn::Mul(hn::Set(df, kTwoPiF), hn::Mul(draw(base, k + 1), scale));
-        } else if constexpr (kO == ImpulseOrientation::PlaneAngle) {
-            b.o0 = span(draw(base, k), l.angleLo, l.angleSpan);
-        }
+        b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
+        b.u32 = hn::ConvertTo(df, b.state);
+        b.v32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[1])));
+        b.w32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[2])));
         sink(b);
         state *= stride;
     }
 }
 
-// Impulses gathered from a batch of cells: (a0, a1, a2, a3) = (dx, dy, dz, |d|^2) for the
-// sphere cut, (x, y, h, u) for the ellipsoid cut, plus the draws, padded with zero weights.
+// The draws after the position of impulses whose u-draw states are `state`, as drawImpulse
+// makes them (the k-th draw after u is state a^k); lanes past `valid` get weight 0.
+struct Draws3D {
+    VF weight, magnitude, o0, o1;
+};
+
+template <ImpulseOrientation kO, bool kMag>
+HWY_INLINE Draws3D DrawsOf(const Lattice3D& l, VU state, MF valid) {
+    const DF df;
+    const DU du;
+    auto draw = [&](int k) GABOR_ALWAYS_INLINE {
+        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, lcgPower(k))));
+    };
+    const VF scale = hn::Set(df, 0x1p-32f);
+    // lo + span u as uniformSpan computes it (no fusion); -1 + 2 u as one exact-product FMA.
+    auto span = [&](VF u32, float lo, float width) GABOR_ALWAYS_INLINE {
+        return hn::Add(hn::Set(df, lo), hn::Mul(hn::Set(df, width), hn::Mul(u32, scale)));
+    };
+    auto signedUnit = [&](VF u32) GABOR_ALWAYS_INLINE {
+        return hn::MulAdd(u32, hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
+    };
+    Draws3D d;
+    d.weight = hn::IfThenElseZero(valid, signedUnit(draw(3)));
+    int k = 4;
+    if constexpr (kMag) {
+        d.magnitude = span(draw(k++), l.magnitudeLo, l.magnitudeSpan);
+    } else {
+        d.magnitude = hn::Set(df, l.magnitude);
+    }
+    d.o0 = hn::Zero(df);
+    d.o1 = hn::Zero(df);
+    if constexpr (kO == ImpulseOrientation::Sphere) {
+        d.o0 = signedUnit(draw(k));
+        d.o1 = hn::Mul(hn::Set(df, kTwoPiF), hn::Mul(draw(k + 1), scale));
+    } else if constexpr (kO == ImpulseOrientation::PlaneAngle) {
+        d.o0 = span(draw(k), l.angleLo, l.angleSpan);
+    }
+    return d;
+}
+
+// Impulses gathered from a batch of cells: (a0, a1, a2) = (dx, dy, dz) for the sphere cut, (a0,
+// a1, a2, a3) = (x, y, h, u) for the ellipsoid cut, and their u-draw states.
 struct Gathered {
     float* a[4];
-    float* weight;
-    float* magnitude;
-    float* o0;
-    float* o1;
+    std::uint32_t* state;
     std::size_t count = 0, padded = 0;
 };
 
@@ -163,15 +182,12 @@ HWY_INLINE Gathered Buffers(Scratch3D& s, std::size_t capacity) {
     g.a[1] = s.a1.ensure(capacity);
     g.a[2] = s.a2.ensure(capacity);
     g.a[3] = s.a3.ensure(capacity);
-    g.weight = s.weight.ensure(capacity);
-    g.magnitude = s.magnitude.ensure(capacity);
-    g.o0 = s.o0.ensure(capacity);
-    g.o1 = s.o1.ensure(capacity);
+    g.state = s.impulseStates.ensure(capacity);
     return g;
 }
 
-// Draws every impulse of the batch's cells and keeps those inside the first cut. kEllipsoid:
-// pi d_t^T Q d_t + pi a^2 h^2 < cutRelative in the job's frame; else |d|^2 < r^2.
+// Draws the positions of the batch's cells' impulses and keeps those inside the first cut.
+// kEllipsoid: pi d_t^T Q d_t + pi a^2 h^2 < cutRelative in the job's frame; else |d|^2 < r^2.
 template <ImpulseOrientation kO, bool kMag, bool kEllipsoid>
 HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, std::size_t cells,
                             Gathered& g) {
@@ -192,44 +208,46 @@ HWY_INLINE void GatherBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s, 
     const VF qyy = hn::Set(df, kEllipsoid ? c->qyy : 0.0f);
     const VF piA2 = hn::Set(df, kEllipsoid ? job.footprint->piA2 : 0.0f);
     const VF cutRelative = hn::Set(df, kEllipsoid ? c->cutRelative : 0.0f);
+    // Local copies, so that the stores through them need not reload them (they may alias).
+    float* HWY_RESTRICT a0 = g.a[0];
+    float* HWY_RESTRICT a1 = g.a[1];
+    float* HWY_RESTRICT a2 = g.a[2];
+    float* HWY_RESTRICT a3 = g.a[3];
+    std::uint32_t* HWY_RESTRICT stateOut = g.state;
     std::size_t n = g.count;
     for (std::size_t cell = 0; cell < cells; ++cell) {
         if (counts[cell] == 0) continue;
         const VF vox = hn::Set(df, ox[cell]), voy = hn::Set(df, oy[cell]);
         const VF voz = hn::Set(df, oz[cell]);
-        DrawCell3D<kO, kMag>(l, states[cell], counts[cell], [&](const Block3D& b) {
+        DrawCell3D<kO, kMag>(states[cell], counts[cell], [&](const Block3D& b) {
             const VF dx = OffsetTimesR(vox, b.u32, r);
             const VF dy = OffsetTimesR(voy, b.v32, r);
             const VF dz = OffsetTimesR(voz, b.w32, r);
-            VF q0, q1, q2, q3;
-            MF keep;
             if constexpr (kEllipsoid) {
                 // As glm::dot: (dx tx + dy ty) + dz tz; u as the scalar evaluators write it.
-                q0 = hn::Add(hn::Add(hn::Mul(dx, tx), hn::Mul(dy, ty)), hn::Mul(dz, tz));
-                q1 = hn::Add(hn::Add(hn::Mul(dx, bx), hn::Mul(dy, by)), hn::Mul(dz, bz));
-                q2 = hn::Add(hn::Add(hn::Mul(dx, nx), hn::Mul(dy, ny)), hn::Mul(dz, nz));
-                q3 = hn::Add(
+                const VF q0 = hn::Add(hn::Add(hn::Mul(dx, tx), hn::Mul(dy, ty)), hn::Mul(dz, tz));
+                const VF q1 = hn::Add(hn::Add(hn::Mul(dx, bx), hn::Mul(dy, by)), hn::Mul(dz, bz));
+                const VF q2 = hn::Add(hn::Add(hn::Mul(dx, nx), hn::Mul(dy, ny)), hn::Mul(dz, nz));
+                const VF q3 = hn::Add(
                     hn::Add(hn::Add(hn::Mul(hn::Mul(qxx, q0), q0), hn::Mul(hn::Mul(qxy2, q0), q1)),
                             hn::Mul(hn::Mul(qyy, q1), q1)),
                     hn::Mul(hn::Mul(piA2, q2), q2));
-                keep = hn::And(b.valid, hn::Lt(q3, cutRelative));
+                const KeptLanes kept(hn::And(b.valid, hn::Lt(q3, cutRelative)));
+                kept.append(q0, a0 + n);
+                kept.append(q1, a1 + n);
+                kept.append(q2, a2 + n);
+                kept.append(q3, a3 + n);
+                kept.append(b.state, stateOut + n);
+                n += kept.count();
             } else {
-                q0 = dx;
-                q1 = dy;
-                q2 = dz;
-                q3 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
-                keep = hn::And(b.valid, hn::Lt(q3, r2));
+                // |d|^2 is recomputed by the sum from the same offsets, to the same bits.
+                const KeptLanes kept(hn::And(b.valid, hn::Lt(SquaredLength(dx, dy, dz), r2)));
+                kept.append(dx, a0 + n);
+                kept.append(dy, a1 + n);
+                kept.append(dz, a2 + n);
+                kept.append(b.state, stateOut + n);
+                n += kept.count();
             }
-            const KeptLanes kept(keep);
-            kept.append(q0, g.a[0] + n);
-            kept.append(q1, g.a[1] + n);
-            kept.append(q2, g.a[2] + n);
-            kept.append(q3, g.a[3] + n);
-            kept.append(b.weight, g.weight + n);
-            if constexpr (kMag) kept.append(b.magnitude, g.magnitude + n);
-            if constexpr (kO != ImpulseOrientation::Fixed) kept.append(b.o0, g.o0 + n);
-            if constexpr (kO == ImpulseOrientation::Sphere) kept.append(b.o1, g.o1 + n);
-            n += kept.count();
         });
     }
     g.count = n;
@@ -300,7 +318,8 @@ HWY_INLINE Dir3 SolidDir(const Job3D& job, VF o0, VF o1) {
 // K-free sum over the gathered impulses of one job kind; `kept` counts the kernels inside every
 // cut (filtered kinds).
 template <Job3DKind kKind, ImpulseOrientation kO, bool kMag>
-HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& kept) {
+HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered& g,
+                            std::size_t& kept) {
     const DF df;
     const std::size_t lanes = hn::Lanes(df);
     const VF twoPi = hn::Set(df, kTwoPiF);
@@ -314,13 +333,15 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
     std::size_t keptCount = 0;
     for (std::size_t i = 0; i < g.padded; i += lanes) {
         const VF a0 = hn::Load(df, g.a[0] + i), a1 = hn::Load(df, g.a[1] + i);
-        const VF a2 = hn::Load(df, g.a[2] + i), a3 = hn::Load(df, g.a[3] + i);
-        const VF w = hn::Load(df, g.weight + i);
-        const VF mag = kMag ? hn::Load(df, g.magnitude + i) : hn::Set(df, job.magnitude);
-        const VF o0 = kO != ImpulseOrientation::Fixed ? hn::Load(df, g.o0 + i) : hn::Zero(df);
-        const VF o1 = kO == ImpulseOrientation::Sphere ? hn::Load(df, g.o1 + i) : hn::Zero(df);
+        const VF a2 = hn::Load(df, g.a[2] + i);
+        const MF valid = hn::FirstN(df, i < g.count ? g.count - i : 0);
+        const Draws3D d = DrawsOf<kO, kMag>(l, hn::Load(DU(), g.state + i), valid);
+        const VF w = d.weight;
+        const VF mag = kMag ? d.magnitude : hn::Set(df, job.magnitude);
+        const VF o0 = d.o0, o1 = d.o1;
         if constexpr (kKind == Job3DKind::SurfaceUnfiltered) {
-            // (a0, a1, a2, a3) = (dx, dy, dz, |d|^2).
+            // (a0, a1, a2) = (dx, dy, dz).
+            const VF a3 = SquaredLength(a0, a1, a2);
             const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
             VF amp, turns;  // the phase in turns (cycles)
             MF ok;
@@ -349,12 +370,14 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
             const VF value = hn::Mul(hn::Mul(amp, env), CosTurns(turns));
             sum = hn::Add(sum, hn::IfThenElseZero(ok, value));
         } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
+            const VF a3 = SquaredLength(a0, a1, a2);
             const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
             const Dir3 v = SolidDir<kO>(job, o0, o1);
             const VF turns = hn::Mul(mag, Dot(v, a0, a1, a2));
             sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), CosTurns(turns)));
         } else {
             // (a0, a1, a2, a3) = (x, y, h, u): frame coordinates and the envelope exponent.
+            const VF a3 = hn::Load(df, g.a[3] + i);
             VF fx, fy, amp, extraPhase = hn::Zero(df);
             MF ok;
             if constexpr (kKind == Job3DKind::SurfaceFiltered) {
@@ -373,8 +396,7 @@ HWY_INLINE float SumKernels(const Job3D& job, const Gathered& g, std::size_t& ke
                                          hn::Mul(hn::Mul(hn::Set(df, 2.0f * c->mxy), fx), fy)),
                                  hn::Mul(hn::Mul(hn::Set(df, c->myy), fy), fy));
             const VF t = hn::Add(a3, e);
-            const MF keep = hn::And(hn::And(ok, hn::Lt(t, hn::Set(df, c->cutAbsolute))),
-                                    hn::FirstN(df, i < g.count ? g.count - i : 0));
+            const MF keep = hn::And(hn::And(ok, hn::Lt(t, hn::Set(df, c->cutAbsolute))), valid);
             keptCount += hn::CountTrue(df, keep);
             const VF gxx = hn::Set(df, c->gxx), gxy = hn::Set(df, c->gxy);
             const VF gyy = hn::Set(df, c->gyy);
@@ -432,21 +454,24 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
             GatherBatch<kO, kMag, false>(l, job, s, batch, g);
         }
         g.padded = (g.count + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
-        for (float* a : {g.a[0], g.a[1], g.a[2], g.a[3], g.weight, g.magnitude, g.o0, g.o1}) {
+        // The padding's offsets are zeroed (their weights are by DrawsOf), so that no lane of a
+        // sum can hold a NaN or an infinity.
+        for (float* a : {g.a[0], g.a[1], g.a[2], g.a[3]}) {
             ZeroTail(a, g.count, g.padded);
         }
+        ZeroTail(reinterpret_cast<float*>(g.state), g.count, g.padded);
         switch (job.kind) {
             case Job3DKind::SurfaceUnfiltered:
-                sum += SumKernels<Job3DKind::SurfaceUnfiltered, kO, kMag>(job, g, kept);
+                sum += SumKernels<Job3DKind::SurfaceUnfiltered, kO, kMag>(l, job, g, kept);
                 break;
             case Job3DKind::SurfaceFiltered:
-                sum += SumKernels<Job3DKind::SurfaceFiltered, kO, kMag>(job, g, kept);
+                sum += SumKernels<Job3DKind::SurfaceFiltered, kO, kMag>(l, job, g, kept);
                 break;
             case Job3DKind::SolidUnfiltered:
-                sum += SumKernels<Job3DKind::SolidUnfiltered, kO, kMag>(job, g, kept);
+                sum += SumKernels<Job3DKind::SolidUnfiltered, kO, kMag>(l, job, g, kept);
                 break;
             case Job3DKind::SlicedFiltered:
-                sum += SumKernels<Job3DKind::SlicedFiltered, kO, kMag>(job, g, kept);
+                sum += SumKernels<Job3DKind::SlicedFiltered, kO, kMag>(l, job, g, kept);
                 break;
         }
         batch = 0;

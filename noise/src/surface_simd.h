@@ -50,9 +50,9 @@ struct Job3D {
     glm::vec3 t{0.0f}, b{0.0f}, n{0.0f};
     float K = 0.0f;
     float piA2 = 0.0f;
-    float magnitude = 0.0f;              // |F| when the lattice does not draw it
-    float fx0 = 0.0f, fy0 = 0.0f;        // surface, Fixed orientation: F in the frame
-    glm::vec3 direction{0.0f};           // solid, Fixed orientation: unit F direction
+    float magnitude = 0.0f;                     // |F| when the lattice does not draw it
+    float fx0 = 0.0f, fy0 = 0.0f;               // surface, Fixed orientation: F in the frame
+    glm::vec3 direction{0.0f};                  // solid, Fixed orientation: unit F direction
     const PlaneFootprint* footprint = nullptr;  // filtered kinds
 };
 
@@ -61,7 +61,8 @@ struct Scratch3D {
     AlignedBuffer<std::int32_t> cx, cy, cz, counts;
     AlignedBuffer<std::uint32_t> seeds, states;
     AlignedBuffer<float> ox, oy, oz;
-    AlignedBuffer<float> a0, a1, a2, a3, weight, magnitude, o0, o1;
+    AlignedBuffer<float> a0, a1, a2, a3;
+    AlignedBuffer<std::uint32_t> impulseStates;
 };
 
 // The job's value; `stats` (if not null) receives cells, impulses and kernels of filtered jobs.
