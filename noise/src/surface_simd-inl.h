@@ -412,6 +412,60 @@ HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered
 
 // ------------------------------------------------------------------ one evaluation
 
+// The 3 x 3 x 3 cell offsets in forEachNearCell's order (di fastest, then dj, then dk).
+inline constexpr std::size_t kNearCellCount = 27;
+struct NearCellOffsets {
+    alignas(64) std::int32_t d[3][kNearCellCount + kMaxLanes];
+};
+
+constexpr NearCellOffsets makeNearCellOffsets() {
+    NearCellOffsets t{};
+    for (std::size_t c = 0; c < kNearCellCount; ++c) {
+        t.d[0][c] = static_cast<std::int32_t>(c % 3) - 1;
+        t.d[1][c] = static_cast<std::int32_t>(c / 3 % 3) - 1;
+        t.d[2][c] = static_cast<std::int32_t>(c / 9) - 1;
+    }
+    return t;
+}
+
+inline constexpr NearCellOffsets kNearCellOffsets = makeNearCellOffsets();
+
+// forEachNearCell in lanes: the cells and offsets o it would visit, packed in its order into
+// the batch arrays (which need a vector of slack); returns their number. The scalar loop's
+// branches and clamps were about a tenth of an unfiltered evaluation.
+HWY_INLINE std::size_t NearCells(const LatticePoint& lp, std::int32_t* HWY_RESTRICT cx,
+                                 std::int32_t* HWY_RESTRICT cy, std::int32_t* HWY_RESTRICT cz,
+                                 float* HWY_RESTRICT ox, float* HWY_RESTRICT oy,
+                                 float* HWY_RESTRICT oz) {
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+    const VF limit = hn::Set(df, 1.0f + 1e-4f);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < kNearCellCount; i += hn::Lanes(df)) {
+        const auto d0 = hn::Load(di, kNearCellOffsets.d[0] + i);
+        const auto d1 = hn::Load(di, kNearCellOffsets.d[1] + i);
+        const auto d2 = hn::Load(di, kNearCellOffsets.d[2] + i);
+        // As forEachNearCell: o = frac - d, near = o - clamp(o, 0, 1), dot(near, near).
+        const VF o0 = hn::Sub(hn::Set(df, lp.frac.x), hn::ConvertTo(df, d0));
+        const VF o1 = hn::Sub(hn::Set(df, lp.frac.y), hn::ConvertTo(df, d1));
+        const VF o2 = hn::Sub(hn::Set(df, lp.frac.z), hn::ConvertTo(df, d2));
+        const VF n0 = hn::Sub(o0, hn::Min(hn::Max(o0, zero), one));
+        const VF n1 = hn::Sub(o1, hn::Min(hn::Max(o1, zero), one));
+        const VF n2 = hn::Sub(o2, hn::Min(hn::Max(o2, zero), one));
+        const KeptLanes kept(
+            hn::And(hn::FirstN(df, kNearCellCount - i), hn::Lt(SquaredLength(n0, n1, n2), limit)));
+        kept.append(hn::Add(hn::Set(di, lp.cell.x), d0), cx + n);
+        kept.append(hn::Add(hn::Set(di, lp.cell.y), d1), cy + n);
+        kept.append(hn::Add(hn::Set(di, lp.cell.z), d2), cz + n);
+        kept.append(o0, ox + n);
+        kept.append(o1, oy + n);
+        kept.append(o2, oz + n);
+        n += kept.count();
+    }
+    return n;
+}
+
 template <ImpulseOrientation kO, bool kMag>
 HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, FilterStats* stats) {
     const bool filtered =
@@ -488,7 +542,8 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
     if (filtered) {
         forEachSupportCell3D(job.p, l.r, *job.footprint, add);
     } else {
-        forEachNearCell(locate(job.p, l.r), add);
+        static_assert(kNearCellCount <= kCellBatch);
+        batch = NearCells(locate(job.p, l.r), cx, cy, cz, ox, oy, oz);
     }
     flush();
     if (stats) {
