@@ -249,28 +249,12 @@ HWY_NOINLINE void DrainStaged(PointState& s, StagedImpulses& st) {
     const DF df;
     const dn::DU du;
     const std::size_t lanes = hn::Lanes(df);
-    const detail::NoiseConstants& k = s.k;
-    const VF scale = hn::Set(df, 0x1p-32f);
-    // An impulse's draw `after` places past its u draw: its u state times a^after.
-    auto draw = [&](hn::Vec<dn::DU> state, int after) GABOR_ALWAYS_INLINE {
-        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, detail::lcgPower(after))));
-    };
     for (std::size_t i = 0; i < st.n; i += lanes) {
         if (s.n + lanes > kFlushImpulses) Flush<kType>(s);
         const MF valid = hn::FirstN(df, st.n - i);
-        const auto state = hn::Load(du, st.state + i);
+        const dn::LaterDraws later = dn::DrawsAfterU<kType>(s.k, hn::Load(du, st.state + i));
         const VF dx = hn::Load(df, st.dx + i), dy = hn::Load(df, st.dy + i);
-        const VF weight = hn::MulAdd(draw(state, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
-        VF freq = hn::Zero(df), angle;
-        if constexpr (kType == NoiseType::Isotropic) {
-            angle = hn::Add(hn::Set(df, k.angleLo),
-                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 3), scale)));
-        } else {
-            freq = hn::Add(hn::Set(df, k.freqLo),
-                           hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(state, 3), scale)));
-            angle = hn::Add(hn::Set(df, k.angleLo),
-                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 4), scale)));
-        }
+        const VF weight = later.weight, freq = later.freq, angle = later.angle;
         MF keep = valid;
         if constexpr (kBoundExponent) {
             const VF low = ExponentLowerBound<kType>(s, angle, freq);

@@ -241,9 +241,44 @@ HWY_INLINE VF OffsetTimesR(VF origin, VF u32, VF r) {
     return hn::Mul(hn::MulAdd(u32, hn::Set(DF(), -0x1p-32f), origin), r);
 }
 
+// The draws after u and v of impulses whose streams are at `state` at their u draw, as
+// GaborNoise::cellImpulses makes them: the weight and (isotropic, band-limited) the angle and
+// (band-limited) the frequency; the draw `after` places past u is state a^after.
+struct LaterDraws {
+    VF weight, freq, angle;
+};
+
+template <NoiseType kType>
+HWY_INLINE LaterDraws DrawsAfterU(const NoiseConstants& k, VU state) {
+    const DF df;
+    const DU du;
+    auto draw = [&](int after) GABOR_ALWAYS_INLINE {
+        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, lcgPower(after))));
+    };
+    const VF scale = hn::Set(df, 0x1p-32f);
+    LaterDraws d;
+    // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u is
+    // exact, so one fused multiply-add rounds as the scalar sum does.
+    d.weight = hn::MulAdd(draw(2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
+    d.freq = hn::Zero(df);
+    d.angle = hn::Zero(df);
+    if constexpr (kType == NoiseType::Isotropic) {
+        d.angle = hn::Add(hn::Set(df, k.angleLo),
+                          hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(3), scale)));
+    } else if constexpr (kType == NoiseType::BandLimited) {
+        d.freq = hn::Add(hn::Set(df, k.freqLo),
+                         hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(3), scale)));
+        d.angle = hn::Add(hn::Set(df, k.angleLo),
+                          hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(4), scale)));
+    }
+    return d;
+}
+
 // Draws the impulses of a cell whose stream is at `state` after its Poisson draw and that
 // holds `count` impulses, a block of Lanes impulses at a time, and hands each block to
-// sink(block). The draws are those of GaborNoise::cellImpulses, in the same stream order.
+// sink(block). The draws are those of GaborNoise::cellImpulses, in the same stream order. (A
+// sink that reads only the positions and the state leaves the other draws to be optimised
+// away.)
 template <NoiseType kType, class Sink>
 HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, int count,
                                  Sink&& sink) {
@@ -252,32 +287,17 @@ HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, i
     const std::size_t lanes = hn::Lanes(df);
     const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
     const std::uint32_t stride = jump.stride[lanes];
-    // float(state) of component `component` of each lane's impulse (rounded as the scalar cast).
-    auto draw = [&](VU base, int component) {
-        return hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[component])));
-    };
-    const VF scale = hn::Set(df, 0x1p-32f);
     for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
         const VU base = hn::Set(du, state);
         ImpulseBlock b;
         b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
         b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
         b.u32 = hn::ConvertTo(df, b.state);
-        b.v32 = draw(base, 1);
-        // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u
-        // is exact, so one fused multiply-add rounds as the scalar sum does.
-        b.weight = hn::MulAdd(draw(base, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
-        b.freq = hn::Zero(df);
-        b.angle = hn::Zero(df);
-        if constexpr (kType == NoiseType::Isotropic) {
-            b.angle = hn::Add(hn::Set(df, k.angleLo),
-                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 3), scale)));
-        } else if constexpr (kType == NoiseType::BandLimited) {
-            b.freq = hn::Add(hn::Set(df, k.freqLo),
-                             hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(base, 3), scale)));
-            b.angle = hn::Add(hn::Set(df, k.angleLo),
-                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 4), scale)));
-        }
+        b.v32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[1])));
+        const LaterDraws later = DrawsAfterU<kType>(k, b.state);
+        b.weight = later.weight;
+        b.freq = later.freq;
+        b.angle = later.angle;
         sink(b);
         state *= stride;
     }
@@ -586,9 +606,11 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
 
     float* HWY_RESTRICT dx = out.dx();
     float* HWY_RESTRICT dy = out.dy();
-    float* HWY_RESTRICT weight = out.weight();
+    float* weight = out.weight();  // not restrict: states below is the same memory
     float* HWY_RESTRICT angle = out.fx();
     float* HWY_RESTRICT freq = out.fy();
+    // The same memory as weight: each state is read before its lane's weight is stored.
+    std::uint32_t* impulseStates = reinterpret_cast<std::uint32_t*>(weight);
     const VF r = hn::Set(df, k.r);
     const VF cull = hn::Set(df, cullRadius2);
     std::size_t n = 0;
@@ -606,19 +628,25 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             if constexpr (!std::is_same_v<Refine, NoRefine>) {
                 keep = hn::And(keep, refine(d2, b));
             }
+            // The weight, angle and frequency are drawn below for the kept impulses only
+            // (about a third of those drawn), from their states, kept in the weight array.
             const KeptLanes kept(keep);
             kept.append(ddx, dx + n);
             kept.append(ddy, dy + n);
-            kept.append(b.weight, weight + n);
-            if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, angle + n);
-            if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, freq + n);
+            kept.append(b.state, impulseStates + n);
             n += kept.count();
         });
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
     const std::size_t padded = (n + block - 1) / block * block;
-    for (float* a : {dx, dy, weight, angle, freq})
-        ZeroTail(a, n, padded);
+    ZeroTail(dx, n, padded);
+    ZeroTail(dy, n, padded);
+    for (std::size_t i = 0; i < padded; i += lanes) {
+        const LaterDraws d = DrawsAfterU<kType>(k, hn::Load(du, impulseStates + i));
+        hn::Store(hn::IfThenElseZero(hn::FirstN(df, i < n ? n - i : 0), d.weight), df, weight + i);
+        hn::Store(d.angle, df, angle + i);
+        hn::Store(d.freq, df, freq + i);
+    }
     out.count = n;
     out.paddedCount = padded;
 }
