@@ -196,7 +196,7 @@ HWY_INLINE VF ExponentLowerBound(const PointState& s, VF angle, VF freq) {
     const VF f2 =
         kType == NoiseType::BandLimited ? hn::Mul(freq, freq) : hn::Set(df, s.k.F0 * s.k.F0);
     VF x = hn::Sub(hn::Add(angle, angle), hn::Set(df, s.ePhi));
-    x = hn::NegMulAdd(hn::Round(hn::Mul(x, hn::Set(df, 0.15915494309189535f))),
+    x = hn::NegMulAdd(dn::RoundSmall(hn::Mul(x, hn::Set(df, 0.15915494309189535f))),
                       hn::Set(df, 6.283185307179586f), x);
     const VF z = hn::Mul(x, x);
     VF p = hn::MulAdd(z, hn::Set(df, -1.0f / 3628800.0f), hn::Set(df, 1.0f / 40320.0f));

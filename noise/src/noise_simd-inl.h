@@ -395,6 +395,13 @@ using KeptLanes = KeptLanesOf<DF>;
 inline constexpr float kShifter = 12582912.0f;
 inline constexpr std::int32_t kShifterBits = 0x4b400000;
 
+// round(x) to nearest even for |x| < 2^22, branch-free on every target (Highway's Round on the
+// one-lane fallback branches on the sign, which is random for a kernel's phase).
+HWY_INLINE VF RoundSmall(VF x) {
+    const VF shifter = hn::Set(DF(), kShifter);
+    return hn::Sub(hn::Add(x, shifter), shifter);
+}
+
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
 // minimax polynomials on [-pi/4, pi/4] (the classic single-precision ones) and the quadrant's
@@ -463,7 +470,7 @@ HWY_INLINE VF ExpNonPositive(VF x) {
 // operations of Highway's Cos.
 HWY_INLINE VF CosTurns(VF c) {
     const DF df;
-    const VF y = hn::Sub(c, hn::Round(c));
+    const VF y = hn::Sub(c, RoundSmall(c));
     const VF u = hn::Mul(hn::Sub(hn::Set(df, 0.25f), hn::Abs(y)), hn::Set(df, kTwoPi));
     const VF z = hn::Mul(u, u);
     VF p = hn::MulAdd(hn::Set(df, -1.0f / 1307674368000.0f), z, hn::Set(df, 1.0f / 6227020800.0f));
