@@ -532,16 +532,18 @@ HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& 
     const DF df;
     const std::size_t count = imp.count;
     std::size_t keptCount = 0;
-    const float sum = dn::SumVectors(imp.paddedCount, [&](std::size_t i) GABOR_ALWAYS_INLINE {
-        const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
-        const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
-        MF keep = InsideCuts(c, t);
-        if constexpr (kCount) {
-            keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
-            keptCount += hn::CountTrue(df, keep);
-        }
-        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t, t.phase);
-    });
+    const float sum =
+        dn::SumVectors(dn::PaddedToLanes(count), [&](std::size_t i) GABOR_ALWAYS_INLINE {
+            const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
+            const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+            MF keep = InsideCuts(c, t);
+            if constexpr (kCount) {
+                keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
+                keptCount += hn::CountTrue(df, keep);
+            }
+            return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t,
+                               t.phase);
+        });
     if constexpr (kCount) *kept = static_cast<int>(keptCount);
     return sum;
 }
@@ -560,7 +562,7 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
     float* HWY_RESTRICT t = imp.dx();
     float* HWY_RESTRICT phase = imp.dy();
     std::size_t n = 0;
-    for (std::size_t i = 0; i < imp.paddedCount; i += lanes) {
+    for (std::size_t i = 0; i < dn::PaddedToLanes(count); i += lanes) {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const VF weight = hn::Load(df, w + i);
         const Terms terms = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);

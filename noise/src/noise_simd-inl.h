@@ -521,6 +521,14 @@ HWY_INLINE void FinishFrequencies(const NoiseConstants& k, float* HWY_RESTRICT f
     }
 }
 
+// n rounded up to whole vectors of this target: gathered arrays are padded to kImpulseBlock
+// lanes (the widest target's), but the sums need only their own width, a vector less per
+// sum on average on 8-lane targets.
+HWY_INLINE std::size_t PaddedToLanes(std::size_t n) {
+    const std::size_t lanes = hn::Lanes(DF());
+    return (n + lanes - 1) / lanes * lanes;
+}
+
 // Zeroes dst[from, to), to - from < kMaxLanes (the padding after a gather).
 HWY_INLINE void ZeroTail(float* HWY_RESTRICT dst, std::size_t from, std::size_t to) {
     const DF df;
@@ -588,7 +596,9 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     // Only the cells within reach are drawn, packed (in order) so that fewer lanes idle.
     HWY_ALIGN std::uint32_t seeds[kMaxCells + 2 * kMaxLanes];
-    HWY_ALIGN std::int32_t live[kMaxCells + 2 * kMaxLanes];
+    // Per live cell, as evaluateScalar: frac - (di, dj), the point's offset from its corner.
+    HWY_ALIGN float cellOx[kMaxCells + 2 * kMaxLanes];
+    HWY_ALIGN float cellOy[kMaxCells + 2 * kMaxLanes];
     HWY_ALIGN std::int32_t counts[kMaxCells + kMaxLanes];
     HWY_ALIGN std::uint32_t states[kMaxCells + kMaxLanes];
     std::size_t liveCells = 0;
@@ -603,7 +613,8 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const KeptLanes kept(
             hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2))));
         kept.append(seed, seeds + liveCells);
-        kept.append(hn::Iota(di, static_cast<std::int32_t>(i)), live + liveCells);
+        kept.append(hn::Sub(fx, oiF), cellOx + liveCells);
+        kept.append(hn::Sub(fy, ojF), cellOy + liveCells);
         liveCells += kept.count();
     }
     for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
@@ -623,10 +634,9 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     std::size_t n = 0;
     for (std::size_t l = 0; l < liveCells; ++l) {
         if (counts[l] == 0) continue;
-        const auto c = static_cast<std::size_t>(live[l]);
         // As evaluateScalar: dx = (frac.x - di - u) r, d2 = dx dx + dy dy.
-        const VF ox = hn::Set(df, fracx - static_cast<float>(offsets.di[c]));
-        const VF oy = hn::Set(df, fracy - static_cast<float>(offsets.dj[c]));
+        const VF ox = hn::Set(df, cellOx[l]);
+        const VF oy = hn::Set(df, cellOy[l]);
         DrawCellImpulses<kType>(k, states[l], counts[l], [&](const ImpulseBlock& b) {
             const VF ddx = OffsetTimesR(ox, b.u32, r);
             const VF ddy = OffsetTimesR(oy, b.v32, r);
@@ -646,14 +656,17 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
     const std::size_t padded = (n + block - 1) / block * block;
+    const std::size_t vectors = PaddedToLanes(n);
     ZeroTail(dx, n, padded);
     ZeroTail(dy, n, padded);
-    for (std::size_t i = 0; i < padded; i += lanes) {
+    for (std::size_t i = 0; i < vectors; i += lanes) {
         const LaterDraws d = DrawsAfterU<kType>(k, hn::Load(du, impulseStates + i));
-        hn::Store(hn::IfThenElseZero(hn::FirstN(df, i < n ? n - i : 0), d.weight), df, weight + i);
+        hn::Store(hn::IfThenElseZero(hn::FirstN(df, n - i), d.weight), df, weight + i);
         hn::Store(d.angle, df, angle + i);
         hn::Store(d.freq, df, freq + i);
     }
+    for (float* a : {weight, angle, freq})
+        ZeroTail(a, vectors, padded);
     out.count = n;
     out.paddedCount = padded;
 }
@@ -715,7 +728,7 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
 // already), with the frequency vectors made from the raw draws on the fly.
 template <NoiseType kType>
 HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp) {
-    return k.K * SumVectors(imp.paddedCount,
+    return k.K * SumVectors(PaddedToLanes(imp.count),
                             [&](std::size_t i) { return KernelTerms<kType>(k, imp, i); });
 }
 
