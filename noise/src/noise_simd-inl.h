@@ -228,11 +228,14 @@ constexpr int drawsPerImpulse(NoiseType type) {
 // The draws of a block of up to Lanes impulses of one cell. The positions are kept as the
 // integers float(state) = u 2^32; OffsetTimesR turns them into offsets. freq is drawn only by
 // band-limited noise and angle only by isotropic and band-limited noise (else zero).
-struct ImpulseBlock {
+struct PlaneBlock {
     VU state;     // each lane's stream state at its u draw (its later draws: times A^c)
     VF u32, v32;  // u 2^32, v 2^32 (exact integers in float)
+    MF valid;     // lanes that are impulses of the cell
+};
+
+struct ImpulseBlock : PlaneBlock {
     VF weight, freq, angle;
-    MF valid;  // lanes that are impulses of the cell
 };
 
 // (origin - u) r as evaluateScalar computes it, from u 2^32: the product by -2^-32 is exact,
@@ -274,33 +277,57 @@ HWY_INLINE LaterDraws DrawsAfterU(const NoiseConstants& k, VU state) {
     return d;
 }
 
-// Draws the impulses of a cell whose stream is at `state` after its Poisson draw and that
-// holds `count` impulses, a block of Lanes impulses at a time, and hands each block to
-// sink(block). The draws are those of GaborNoise::cellImpulses, in the same stream order. (A
-// sink that reads only the positions and the state leaves the other draws to be optimised
-// away.)
+// Runs block(base, valid) over the impulses of a cell whose stream is at `state` after its
+// Poisson draw and that holds `count` impulses, Lanes impulses at a time: base is the stream's
+// state before the block's first impulse, valid its lanes that are impulses. `jump` is a
+// JumpTable (2D) or JumpTable3D for the cell's draws per impulse.
+template <class Table, class Block>
+HWY_INLINE void ForEachImpulseBlock(const Table& jump, std::uint32_t state, int count,
+                                    Block&& block) {
+    const DF df;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::uint32_t stride = jump.stride[lanes];
+    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
+        block(hn::Set(du, state), hn::FirstN(df, static_cast<std::size_t>(count - i0)));
+        state *= stride;
+    }
+}
+
+// The stream state at draw `component` of each lane's impulse of a block.
+template <class Table>
+HWY_INLINE VU DrawState(const Table& jump, VU base, int component) {
+    return hn::Mul(base, hn::Load(DU(), jump.lane[component]));
+}
+
+// The first two draws (u, v) of a block's impulses, shared by the 2D and 3D lattices.
+template <class Table>
+HWY_INLINE void DrawPlane(const Table& jump, VU base, MF valid, PlaneBlock& b) {
+    const DF df;
+    b.valid = valid;
+    b.state = DrawState(jump, base, 0);
+    b.u32 = hn::ConvertTo(df, b.state);
+    b.v32 = hn::ConvertTo(df, DrawState(jump, base, 1));
+}
+
+// Draws the impulses of a cell, a block of Lanes impulses at a time (see ForEachImpulseBlock),
+// and hands each block to sink(block). The draws are those of GaborNoise::cellImpulses, in the
+// same stream order. (A sink that reads only the positions and the state leaves the other draws
+// to be optimised away.)
 template <NoiseType kType, class Sink>
 HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, int count,
                                  Sink&& sink) {
     const DF df;
-    const DU du;
-    const std::size_t lanes = hn::Lanes(df);
     const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
-    const std::uint32_t stride = jump.stride[lanes];
-    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
-        const VU base = hn::Set(du, state);
+    ForEachImpulseBlock(jump, state, count, [&](VU base, MF valid) GABOR_ALWAYS_INLINE {
         ImpulseBlock b;
-        b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
-        b.u32 = hn::ConvertTo(df, b.state);
-        b.v32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[1])));
+        DrawPlane(jump, base, valid, b);
         const LaterDraws later = DrawsAfterU<kType>(k, b.state);
         b.weight = later.weight;
         b.freq = later.freq;
         b.angle = later.angle;
         sink(b);
-        state *= stride;
-    }
+    });
 }
 
 // The byte shuffles of the two 4-lane halves of an 8-lane vector (see KeptLanes).

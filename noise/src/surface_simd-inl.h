@@ -94,10 +94,8 @@ HWY_INLINE VF SquaredLength(VF dx, VF dy, VF dz) {
 // kept as the integers float(state) = u 2^32 (OffsetTimesR turns them into offsets), and each
 // lane's stream state at its u draw. The other draws (weight, magnitude, orientation) are made
 // from that state only for the impulses that pass the cut (DrawsOf): about one in five.
-struct Block3D {
-    VU state;
-    VF u32, v32, w32;
-    MF valid;
+struct Block3D : PlaneBlock {
+    VF w32;
 };
 
 template <ImpulseOrientation kO, bool kMag>
@@ -111,21 +109,13 @@ constexpr int drawsPerImpulse3D() {
 template <ImpulseOrientation kO, bool kMag, class Sink>
 HWY_INLINE void DrawCell3D(std::uint32_t state, int count, Sink&& sink) {
     const DF df;
-    const DU du;
-    const std::size_t lanes = hn::Lanes(df);
     const JumpTable3D& jump = kJumpTables3D[drawsPerImpulse3D<kO, kMag>() - 4];
-    const std::uint32_t stride = jump.stride[lanes];
-    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
-        const VU base = hn::Set(du, state);
+    ForEachImpulseBlock(jump, state, count, [&](VU base, MF valid) GABOR_ALWAYS_INLINE {
         Block3D b;
-        b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
-        b.u32 = hn::ConvertTo(df, b.state);
-        b.v32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[1])));
-        b.w32 = hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[2])));
+        DrawPlane(jump, base, valid, b);
+        b.w32 = hn::ConvertTo(df, DrawState(jump, base, 2));
         sink(b);
-        state *= stride;
-    }
+    });
 }
 
 // The draws after the position of impulses whose u-draw states are `state`, as drawImpulse
