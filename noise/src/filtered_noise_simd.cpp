@@ -196,7 +196,7 @@ HWY_INLINE VF ExponentLowerBound(const PointState& s, VF angle, VF freq) {
     const VF f2 =
         kType == NoiseType::BandLimited ? hn::Mul(freq, freq) : hn::Set(df, s.k.F0 * s.k.F0);
     VF x = hn::Sub(hn::Add(angle, angle), hn::Set(df, s.ePhi));
-    x = hn::NegMulAdd(hn::Round(hn::Mul(x, hn::Set(df, 0.15915494309189535f))),
+    x = hn::NegMulAdd(dn::RoundSmall(hn::Mul(x, hn::Set(df, 0.15915494309189535f))),
                       hn::Set(df, 6.283185307179586f), x);
     const VF z = hn::Mul(x, x);
     VF p = hn::MulAdd(z, hn::Set(df, -1.0f / 3628800.0f), hn::Set(df, 1.0f / 40320.0f));
@@ -249,28 +249,12 @@ HWY_NOINLINE void DrainStaged(PointState& s, StagedImpulses& st) {
     const DF df;
     const dn::DU du;
     const std::size_t lanes = hn::Lanes(df);
-    const detail::NoiseConstants& k = s.k;
-    const VF scale = hn::Set(df, 0x1p-32f);
-    // An impulse's draw `after` places past its u draw: its u state times a^after.
-    auto draw = [&](hn::Vec<dn::DU> state, int after) GABOR_ALWAYS_INLINE {
-        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, detail::lcgPower(after))));
-    };
     for (std::size_t i = 0; i < st.n; i += lanes) {
         if (s.n + lanes > kFlushImpulses) Flush<kType>(s);
         const MF valid = hn::FirstN(df, st.n - i);
-        const auto state = hn::Load(du, st.state + i);
+        const dn::LaterDraws later = dn::DrawsAfterU<kType>(s.k, hn::Load(du, st.state + i));
         const VF dx = hn::Load(df, st.dx + i), dy = hn::Load(df, st.dy + i);
-        const VF weight = hn::MulAdd(draw(state, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
-        VF freq = hn::Zero(df), angle;
-        if constexpr (kType == NoiseType::Isotropic) {
-            angle = hn::Add(hn::Set(df, k.angleLo),
-                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 3), scale)));
-        } else {
-            freq = hn::Add(hn::Set(df, k.freqLo),
-                           hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(state, 3), scale)));
-            angle = hn::Add(hn::Set(df, k.angleLo),
-                            hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(state, 4), scale)));
-        }
+        const VF weight = later.weight, freq = later.freq, angle = later.angle;
         MF keep = valid;
         if constexpr (kBoundExponent) {
             const VF low = ExponentLowerBound<kType>(s, angle, freq);
@@ -548,16 +532,18 @@ HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& 
     const DF df;
     const std::size_t count = imp.count;
     std::size_t keptCount = 0;
-    const float sum = dn::SumVectors(imp.paddedCount, [&](std::size_t i) GABOR_ALWAYS_INLINE {
-        const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
-        const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
-        MF keep = InsideCuts(c, t);
-        if constexpr (kCount) {
-            keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
-            keptCount += hn::CountTrue(df, keep);
-        }
-        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t, t.phase);
-    });
+    const float sum =
+        dn::SumVectors(dn::PaddedToLanes(count), [&](std::size_t i) GABOR_ALWAYS_INLINE {
+            const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
+            const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+            MF keep = InsideCuts(c, t);
+            if constexpr (kCount) {
+                keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
+                keptCount += hn::CountTrue(df, keep);
+            }
+            return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t,
+                               t.phase);
+        });
     if constexpr (kCount) *kept = static_cast<int>(keptCount);
     return sum;
 }
@@ -576,7 +562,7 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
     float* HWY_RESTRICT t = imp.dx();
     float* HWY_RESTRICT phase = imp.dy();
     std::size_t n = 0;
-    for (std::size_t i = 0; i < imp.paddedCount; i += lanes) {
+    for (std::size_t i = 0; i < dn::PaddedToLanes(count); i += lanes) {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const VF weight = hn::Load(df, w + i);
         const Terms terms = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);

@@ -228,11 +228,14 @@ constexpr int drawsPerImpulse(NoiseType type) {
 // The draws of a block of up to Lanes impulses of one cell. The positions are kept as the
 // integers float(state) = u 2^32; OffsetTimesR turns them into offsets. freq is drawn only by
 // band-limited noise and angle only by isotropic and band-limited noise (else zero).
-struct ImpulseBlock {
+struct PlaneBlock {
     VU state;     // each lane's stream state at its u draw (its later draws: times A^c)
     VF u32, v32;  // u 2^32, v 2^32 (exact integers in float)
+    MF valid;     // lanes that are impulses of the cell
+};
+
+struct ImpulseBlock : PlaneBlock {
     VF weight, freq, angle;
-    MF valid;  // lanes that are impulses of the cell
 };
 
 // (origin - u) r as evaluateScalar computes it, from u 2^32: the product by -2^-32 is exact,
@@ -241,46 +244,90 @@ HWY_INLINE VF OffsetTimesR(VF origin, VF u32, VF r) {
     return hn::Mul(hn::MulAdd(u32, hn::Set(DF(), -0x1p-32f), origin), r);
 }
 
-// Draws the impulses of a cell whose stream is at `state` after its Poisson draw and that
-// holds `count` impulses, a block of Lanes impulses at a time, and hands each block to
-// sink(block). The draws are those of GaborNoise::cellImpulses, in the same stream order.
+// The draws after u and v of impulses whose streams are at `state` at their u draw, as
+// GaborNoise::cellImpulses makes them: the weight and (isotropic, band-limited) the angle and
+// (band-limited) the frequency; the draw `after` places past u is state a^after.
+struct LaterDraws {
+    VF weight, freq, angle;
+};
+
+template <NoiseType kType>
+HWY_INLINE LaterDraws DrawsAfterU(const NoiseConstants& k, VU state) {
+    const DF df;
+    const DU du;
+    auto draw = [&](int after) GABOR_ALWAYS_INLINE {
+        return hn::ConvertTo(df, hn::Mul(state, hn::Set(du, lcgPower(after))));
+    };
+    const VF scale = hn::Set(df, 0x1p-32f);
+    LaterDraws d;
+    // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u is
+    // exact, so one fused multiply-add rounds as the scalar sum does.
+    d.weight = hn::MulAdd(draw(2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
+    d.freq = hn::Zero(df);
+    d.angle = hn::Zero(df);
+    if constexpr (kType == NoiseType::Isotropic) {
+        d.angle = hn::Add(hn::Set(df, k.angleLo),
+                          hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(3), scale)));
+    } else if constexpr (kType == NoiseType::BandLimited) {
+        d.freq = hn::Add(hn::Set(df, k.freqLo),
+                         hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(3), scale)));
+        d.angle = hn::Add(hn::Set(df, k.angleLo),
+                          hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(4), scale)));
+    }
+    return d;
+}
+
+// Runs block(base, valid) over the impulses of a cell whose stream is at `state` after its
+// Poisson draw and that holds `count` impulses, Lanes impulses at a time: base is the stream's
+// state before the block's first impulse, valid its lanes that are impulses. `jump` is a
+// JumpTable (2D) or JumpTable3D for the cell's draws per impulse.
+template <class Table, class Block>
+HWY_INLINE void ForEachImpulseBlock(const Table& jump, std::uint32_t state, int count,
+                                    Block&& block) {
+    const DF df;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(df);
+    const std::uint32_t stride = jump.stride[lanes];
+    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
+        block(hn::Set(du, state), hn::FirstN(df, static_cast<std::size_t>(count - i0)));
+        state *= stride;
+    }
+}
+
+// The stream state at draw `component` of each lane's impulse of a block.
+template <class Table>
+HWY_INLINE VU DrawState(const Table& jump, VU base, int component) {
+    return hn::Mul(base, hn::Load(DU(), jump.lane[component]));
+}
+
+// The first two draws (u, v) of a block's impulses, shared by the 2D and 3D lattices.
+template <class Table>
+HWY_INLINE void DrawPlane(const Table& jump, VU base, MF valid, PlaneBlock& b) {
+    const DF df;
+    b.valid = valid;
+    b.state = DrawState(jump, base, 0);
+    b.u32 = hn::ConvertTo(df, b.state);
+    b.v32 = hn::ConvertTo(df, DrawState(jump, base, 1));
+}
+
+// Draws the impulses of a cell, a block of Lanes impulses at a time (see ForEachImpulseBlock),
+// and hands each block to sink(block). The draws are those of GaborNoise::cellImpulses, in the
+// same stream order. (A sink that reads only the positions and the state leaves the other draws
+// to be optimised away.)
 template <NoiseType kType, class Sink>
 HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, int count,
                                  Sink&& sink) {
     const DF df;
-    const DU du;
-    const std::size_t lanes = hn::Lanes(df);
     const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
-    const std::uint32_t stride = jump.stride[lanes];
-    // float(state) of component `component` of each lane's impulse (rounded as the scalar cast).
-    auto draw = [&](VU base, int component) {
-        return hn::ConvertTo(df, hn::Mul(base, hn::Load(du, jump.lane[component])));
-    };
-    const VF scale = hn::Set(df, 0x1p-32f);
-    for (int i0 = 0; i0 < count; i0 += static_cast<int>(lanes)) {
-        const VU base = hn::Set(du, state);
+    ForEachImpulseBlock(jump, state, count, [&](VU base, MF valid) GABOR_ALWAYS_INLINE {
         ImpulseBlock b;
-        b.valid = hn::FirstN(df, static_cast<std::size_t>(count - i0));
-        b.state = hn::Mul(base, hn::Load(du, jump.lane[0]));
-        b.u32 = hn::ConvertTo(df, b.state);
-        b.v32 = draw(base, 1);
-        // uniform(lo, hi) = lo + (hi - lo) u, as Lcg::uniform; for (-1, 1) the product 2 u
-        // is exact, so one fused multiply-add rounds as the scalar sum does.
-        b.weight = hn::MulAdd(draw(base, 2), hn::Set(df, 0x1p-31f), hn::Set(df, -1.0f));
-        b.freq = hn::Zero(df);
-        b.angle = hn::Zero(df);
-        if constexpr (kType == NoiseType::Isotropic) {
-            b.angle = hn::Add(hn::Set(df, k.angleLo),
-                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 3), scale)));
-        } else if constexpr (kType == NoiseType::BandLimited) {
-            b.freq = hn::Add(hn::Set(df, k.freqLo),
-                             hn::Mul(hn::Set(df, k.freqSpan), hn::Mul(draw(base, 3), scale)));
-            b.angle = hn::Add(hn::Set(df, k.angleLo),
-                              hn::Mul(hn::Set(df, k.angleSpan), hn::Mul(draw(base, 4), scale)));
-        }
+        DrawPlane(jump, base, valid, b);
+        const LaterDraws later = DrawsAfterU<kType>(k, b.state);
+        b.weight = later.weight;
+        b.freq = later.freq;
+        b.angle = later.angle;
         sink(b);
-        state *= stride;
-    }
+    });
 }
 
 // The byte shuffles of the two 4-lane halves of an 8-lane vector (see KeptLanes).
@@ -370,6 +417,25 @@ private:
 
 using KeptLanes = KeptLanesOf<DF>;
 
+// 1.5 2^23: adding it to a float of magnitude below 2^22 rounds that float to an integer, which
+// the sum's low mantissa bits then hold (its representation is kShifterBits plus the integer).
+inline constexpr float kShifter = 12582912.0f;
+inline constexpr std::int32_t kShifterBits = 0x4b400000;
+
+// Polynomials by Estrin's scheme (shorter dependency chains, two more operations) on targets of
+// at most 4 lanes, Horner's on wider ones. A point's few vectors of kernels do not fill the
+// out-of-order window, so with narrow vectors the kernel sums wait on the polynomials' chains
+// (SSE4 and the one-lane target measured +3 to 5% with Estrin); with 8 lanes on a CPU that
+// splits 256-bit operations (Zen 1) the extra operations cost more (AVX2 -2 to 7%).
+inline constexpr bool kShortChains = hn::MaxLanes(DF()) < 8;
+
+// round(x) to nearest even for |x| < 2^22, branch-free on every target (Highway's Round on the
+// one-lane fallback branches on the sign, which is random for a kernel's phase).
+HWY_INLINE VF RoundSmall(VF x) {
+    const VF shifter = hn::Set(DF(), kShifter);
+    return hn::Sub(hn::Add(x, shifter), shifter);
+}
+
 // sin x and cos x sharing one range reduction: x = q pi/2 + t with |t| <= pi/4 (pi/2 split in
 // three parts, the first two short enough that q times them is exact for |x| < 1e4), then
 // minimax polynomials on [-pi/4, pi/4] (the classic single-precision ones) and the quadrant's
@@ -378,7 +444,10 @@ using KeptLanes = KeptLanesOf<DF>;
 HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     const DF df;
     const DI di;
-    const VF q = hn::Round(hn::Mul(x, hn::Set(df, 0.636619772367581343f)));
+    // q = round(x 2 / pi) by the 1.5 2^23 shifter (see ExpNonPositive): q's low bits are then
+    // the low bits of the sum's representation, which is all the quadrant logic reads.
+    const VF shifted = hn::MulAdd(x, hn::Set(df, 0.636619772367581343f), hn::Set(df, kShifter));
+    const VF q = hn::Sub(shifted, hn::Set(df, kShifter));
     VF t = hn::MulAdd(q, hn::Set(df, -1.5703125f), x);
     t = hn::MulAdd(q, hn::Set(df, -4.837512969970703125e-4f), t);
     t = hn::MulAdd(q, hn::Set(df, -7.549789948768648e-8f), t);
@@ -390,7 +459,7 @@ HWY_INLINE void SinCos(VF x, VF& sine, VF& cosine) {
     cp = hn::MulAdd(z, cp, hn::Set(df, 4.166664568298827e-2f));
     const VF cosT =
         hn::MulAdd(hn::Mul(z, z), cp, hn::MulAdd(z, hn::Set(df, -0.5f), hn::Set(df, 1.0f)));
-    const auto qi = hn::ConvertTo(di, q);
+    const auto qi = hn::BitCast(di, shifted);
     const auto odd = hn::RebindMask(df, hn::Ne(hn::And(qi, hn::Set(di, 1)), hn::Zero(di)));
     const auto signMask = hn::Set(di, static_cast<std::int32_t>(0x80000000u));
     const VF sinSign = hn::BitCast(df, hn::And(hn::ShiftLeft<30>(qi), signMask));
@@ -409,17 +478,34 @@ HWY_INLINE VF ExpNonPositive(VF x) {
     const DF df;
     const DI di;
     x = hn::Max(x, hn::Set(df, -87.0f));
-    const VF n = hn::Round(hn::Mul(x, hn::Set(df, 1.44269504088896341f)));
+    // n = round(x / ln 2) by adding 1.5 2^23, where the float spacing is 1: the sum's low
+    // mantissa bits are then n itself, so 2^n needs no float-to-int conversion (Highway's
+    // ConvertTo adds an overflow fix-up of four instructions on x86, for a range n never leaves).
+    const VF shifted = hn::MulAdd(x, hn::Set(df, 1.44269504088896341f), hn::Set(df, kShifter));
+    const VF n = hn::Sub(shifted, hn::Set(df, kShifter));
     VF f = hn::MulAdd(n, hn::Set(df, -0.693145751953125f), x);
     f = hn::MulAdd(n, hn::Set(df, -1.428606820309417e-6f), f);
-    VF p = hn::MulAdd(hn::Set(df, 1.0f / 5040.0f), f, hn::Set(df, 1.0f / 720.0f));
-    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 120.0f));
-    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 24.0f));
-    p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 6.0f));
-    p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
-    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
-    p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
-    const auto scale = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n), hn::Set(di, 127)));
+    VF p;
+    if constexpr (kShortChains) {
+        // Estrin's scheme (pairs, then f^2 and f^4): a chain of 4 operations instead of 7.
+        const VF f2 = hn::Mul(f, f);
+        const VF f4 = hn::Mul(f2, f2);
+        const VF c01 = hn::MulAdd(f, hn::Set(df, 1.0f), hn::Set(df, 1.0f));
+        const VF c23 = hn::MulAdd(f, hn::Set(df, 1.0f / 6.0f), hn::Set(df, 0.5f));
+        const VF c45 = hn::MulAdd(f, hn::Set(df, 1.0f / 120.0f), hn::Set(df, 1.0f / 24.0f));
+        const VF c67 = hn::MulAdd(f, hn::Set(df, 1.0f / 5040.0f), hn::Set(df, 1.0f / 720.0f));
+        p = hn::MulAdd(f4, hn::MulAdd(f2, c67, c45), hn::MulAdd(f2, c23, c01));
+    } else {
+        p = hn::MulAdd(hn::Set(df, 1.0f / 5040.0f), f, hn::Set(df, 1.0f / 720.0f));
+        p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 120.0f));
+        p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 24.0f));
+        p = hn::MulAdd(p, f, hn::Set(df, 1.0f / 6.0f));
+        p = hn::MulAdd(p, f, hn::Set(df, 0.5f));
+        p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+        p = hn::MulAdd(p, f, hn::Set(df, 1.0f));
+    }
+    const auto scale =
+        hn::ShiftLeft<23>(hn::Add(hn::BitCast(di, shifted), hn::Set(di, 127 - kShifterBits)));
     return hn::Mul(p, hn::BitCast(df, scale));
 }
 
@@ -430,15 +516,28 @@ HWY_INLINE VF ExpNonPositive(VF x) {
 // operations of Highway's Cos.
 HWY_INLINE VF CosTurns(VF c) {
     const DF df;
-    const VF y = hn::Sub(c, hn::Round(c));
+    const VF y = hn::Sub(c, RoundSmall(c));
     const VF u = hn::Mul(hn::Sub(hn::Set(df, 0.25f), hn::Abs(y)), hn::Set(df, kTwoPi));
     const VF z = hn::Mul(u, u);
-    VF p = hn::MulAdd(hn::Set(df, -1.0f / 1307674368000.0f), z, hn::Set(df, 1.0f / 6227020800.0f));
-    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 39916800.0f));
-    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 362880.0f));
-    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 5040.0f));
-    p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 120.0f));
-    p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 6.0f));
+    VF p;
+    if constexpr (kShortChains) {
+        // Estrin's scheme in z, as in ExpNonPositive.
+        const VF z2 = hn::Mul(z, z);
+        const VF z4 = hn::Mul(z2, z2);
+        const VF c35 = hn::MulAdd(z, hn::Set(df, 1.0f / 120.0f), hn::Set(df, -1.0f / 6.0f));
+        const VF c79 = hn::MulAdd(z, hn::Set(df, 1.0f / 362880.0f), hn::Set(df, -1.0f / 5040.0f));
+        const VF c1113 =
+            hn::MulAdd(z, hn::Set(df, 1.0f / 6227020800.0f), hn::Set(df, -1.0f / 39916800.0f));
+        const VF high = hn::MulAdd(z2, hn::Set(df, -1.0f / 1307674368000.0f), c1113);
+        p = hn::MulAdd(z4, high, hn::MulAdd(z2, c79, c35));
+    } else {
+        p = hn::MulAdd(hn::Set(df, -1.0f / 1307674368000.0f), z, hn::Set(df, 1.0f / 6227020800.0f));
+        p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 39916800.0f));
+        p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 362880.0f));
+        p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 5040.0f));
+        p = hn::MulAdd(p, z, hn::Set(df, 1.0f / 120.0f));
+        p = hn::MulAdd(p, z, hn::Set(df, -1.0f / 6.0f));
+    }
     return hn::MulAdd(hn::Mul(p, z), u, u);
 }
 
@@ -479,6 +578,14 @@ HWY_INLINE void FinishFrequencies(const NoiseConstants& k, float* HWY_RESTRICT f
         hn::Store(x, df, fx + i);
         hn::Store(y, df, fy + i);
     }
+}
+
+// n rounded up to whole vectors of this target: gathered arrays are padded to kImpulseBlock
+// lanes (the widest target's), but the sums need only their own width, a vector less per
+// sum on average on 8-lane targets.
+HWY_INLINE std::size_t PaddedToLanes(std::size_t n) {
+    const std::size_t lanes = hn::Lanes(DF());
+    return (n + lanes - 1) / lanes * lanes;
 }
 
 // Zeroes dst[from, to), to - from < kMaxLanes (the padding after a gather).
@@ -548,7 +655,9 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
     const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
     // Only the cells within reach are drawn, packed (in order) so that fewer lanes idle.
     HWY_ALIGN std::uint32_t seeds[kMaxCells + 2 * kMaxLanes];
-    HWY_ALIGN std::int32_t live[kMaxCells + 2 * kMaxLanes];
+    // Per live cell, as evaluateScalar: frac - (di, dj), the point's offset from its corner.
+    HWY_ALIGN float cellOx[kMaxCells + 2 * kMaxLanes];
+    HWY_ALIGN float cellOy[kMaxCells + 2 * kMaxLanes];
     HWY_ALIGN std::int32_t counts[kMaxCells + kMaxLanes];
     HWY_ALIGN std::uint32_t states[kMaxCells + kMaxLanes];
     std::size_t liveCells = 0;
@@ -563,7 +672,8 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
         const KeptLanes kept(
             hn::And(hn::FirstN(df, cells - i), hn::Le(near2, hn::Set(df, reach2))));
         kept.append(seed, seeds + liveCells);
-        kept.append(hn::Iota(di, static_cast<std::int32_t>(i)), live + liveCells);
+        kept.append(hn::Sub(fx, oiF), cellOx + liveCells);
+        kept.append(hn::Sub(fy, ojF), cellOy + liveCells);
         liveCells += kept.count();
     }
     for (std::size_t i = liveCells; i < liveCells + kMaxLanes; i += lanes) {
@@ -573,18 +683,19 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
 
     float* HWY_RESTRICT dx = out.dx();
     float* HWY_RESTRICT dy = out.dy();
-    float* HWY_RESTRICT weight = out.weight();
+    float* weight = out.weight();  // not restrict: states below is the same memory
     float* HWY_RESTRICT angle = out.fx();
     float* HWY_RESTRICT freq = out.fy();
+    // The same memory as weight: each state is read before its lane's weight is stored.
+    std::uint32_t* impulseStates = reinterpret_cast<std::uint32_t*>(weight);
     const VF r = hn::Set(df, k.r);
     const VF cull = hn::Set(df, cullRadius2);
     std::size_t n = 0;
     for (std::size_t l = 0; l < liveCells; ++l) {
         if (counts[l] == 0) continue;
-        const auto c = static_cast<std::size_t>(live[l]);
         // As evaluateScalar: dx = (frac.x - di - u) r, d2 = dx dx + dy dy.
-        const VF ox = hn::Set(df, fracx - static_cast<float>(offsets.di[c]));
-        const VF oy = hn::Set(df, fracy - static_cast<float>(offsets.dj[c]));
+        const VF ox = hn::Set(df, cellOx[l]);
+        const VF oy = hn::Set(df, cellOy[l]);
         DrawCellImpulses<kType>(k, states[l], counts[l], [&](const ImpulseBlock& b) {
             const VF ddx = OffsetTimesR(ox, b.u32, r);
             const VF ddy = OffsetTimesR(oy, b.v32, r);
@@ -593,19 +704,28 @@ HWY_INLINE void GatherRaw(const NoiseConstants& k, glm::vec2 x, float cullRadius
             if constexpr (!std::is_same_v<Refine, NoRefine>) {
                 keep = hn::And(keep, refine(d2, b));
             }
+            // The weight, angle and frequency are drawn below for the kept impulses only
+            // (about a third of those drawn), from their states, kept in the weight array.
             const KeptLanes kept(keep);
             kept.append(ddx, dx + n);
             kept.append(ddy, dy + n);
-            kept.append(b.weight, weight + n);
-            if constexpr (kType != NoiseType::Anisotropic) kept.append(b.angle, angle + n);
-            if constexpr (kType == NoiseType::BandLimited) kept.append(b.freq, freq + n);
+            kept.append(b.state, impulseStates + n);
             n += kept.count();
         });
     }
     const std::size_t block = NeighbourhoodImpulses::kImpulseBlock;
     const std::size_t padded = (n + block - 1) / block * block;
-    for (float* a : {dx, dy, weight, angle, freq})
-        ZeroTail(a, n, padded);
+    const std::size_t vectors = PaddedToLanes(n);
+    ZeroTail(dx, n, padded);
+    ZeroTail(dy, n, padded);
+    for (std::size_t i = 0; i < vectors; i += lanes) {
+        const LaterDraws d = DrawsAfterU<kType>(k, hn::Load(du, impulseStates + i));
+        hn::Store(hn::IfThenElseZero(hn::FirstN(df, n - i), d.weight), df, weight + i);
+        hn::Store(d.angle, df, angle + i);
+        hn::Store(d.freq, df, freq + i);
+    }
+    for (float* a : {weight, angle, freq})
+        ZeroTail(a, vectors, padded);
     out.count = n;
     out.paddedCount = padded;
 }
@@ -667,7 +787,7 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
 // already), with the frequency vectors made from the raw draws on the fly.
 template <NoiseType kType>
 HWY_INLINE float SumKernels(const NoiseConstants& k, NeighbourhoodImpulses& imp) {
-    return k.K * SumVectors(imp.paddedCount,
+    return k.K * SumVectors(PaddedToLanes(imp.count),
                             [&](std::size_t i) { return KernelTerms<kType>(k, imp, i); });
 }
 
