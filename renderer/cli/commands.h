@@ -15,5 +15,6 @@ Runner registerRenderCommand(CLI::App& app);
 Runner registerPlaneCommand(CLI::App& app);
 Runner registerCompareCommand(CLI::App& app);
 Runner registerInfoCommand(CLI::App& app);
+Runner registerMergeCommand(CLI::App& app);
 
 }  // namespace gabortrace::cli

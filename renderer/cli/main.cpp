@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     add(gabortrace::cli::registerPlaneCommand(app));
     add(gabortrace::cli::registerCompareCommand(app));
     add(gabortrace::cli::registerInfoCommand(app));
+    add(gabortrace::cli::registerMergeCommand(app));
 
     try {
         app.parse(argc, argv);

@@ -1,7 +1,8 @@
 // `gabortrace render`: path traces a glTF scene (by default the project's scenes/default.gltf)
 // to a multi-layer EXR and a PNG preview. Every flag is checked, the environment read, the
 // outputs probed and the scene loaded before any pixel is traced; Ctrl-C stops the render
-// between tiles and writes what is done, marked partial.
+// between tiles and writes what is done, marked partial. With --part the output is a part file
+// (a tile and/or a sample range of a job, output/part_file.h) for `gabortrace merge`.
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,12 +19,15 @@
 #include <vector>
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 #include <tbb/global_control.h>
 
+#include "aliasing/content_hash.h"
 #include "command_line.h"
 #include "commands.h"
 #include "geometry/camera.h"
 #include "interrupt_scope.h"
+#include "output/part_file.h"
 #include "output/render_output.h"
 #include "output_files.h"
 #include "render/prepared_scene.h"
@@ -48,6 +52,11 @@ struct RenderOptions {
     std::uint64_t seed = 0;
     std::string camera;
     std::vector<int> crop;
+    // A piece of the job for a farm: sample indices FIRST .. FIRST+COUNT-1 (--samples), and,
+    // with --part, the pixels of --tile inside the crop; the output is then a part file.
+    std::vector<int> samples, tile;
+    bool part = false;
+    std::string sceneLabel, overlayLabel;
     int maxDepth = 8;
     std::string integrator = "path";
     EnvironmentFlags env;
@@ -100,10 +109,14 @@ void checkCrop(const std::vector<int>& c, int width, int height) {
 // before the last matched the 14.2 GB measured at 8192 x 8192). A resolution that needs more
 // than half the machine is refused up front rather than swapping or failing with bad_alloc
 // mid-way, after minutes of work.
-constexpr double kBytesPerPixel = sizeof(double) * 10 + 12 + 4 * (12 + 3) * 2 + 4 * 16;
+// The film's exact sums took its share from 92 to 240 bytes (Film::bytesPerPixel()). A part
+// file adds its exact layers twice (the values and the encoded EXR).
+constexpr double kBytesPerPixel = Film::bytesPerPixel() + 4 * (12 + 3) * 2 + 4 * 16;
+const double kPartBytesPerPixel = 4.0 * Film::exactChannelNames().size() * 2;
 
-void checkMemory(const PixelRect& window, int width, int height) {
-    const double need = kBytesPerPixel * window.width() * window.height();
+void checkMemory(const PixelRect& window, int width, int height, bool part) {
+    const double need =
+        (kBytesPerPixel + (part ? kPartBytesPerPixel : 0.0)) * window.width() * window.height();
     const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
     if (pages <= 0 || pageSize <= 0) return;
     const double have = static_cast<double>(pages) * static_cast<double>(pageSize);
@@ -118,6 +131,19 @@ void checkMemory(const PixelRect& window, int width, int height) {
 int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::path& scenePath,
                    const fs::path& exrPath, const fs::path& pngPath,
                    std::optional<Environment> environment, std::string environmentName);
+
+// The environment's content: the image file's bytes (--env, or the scene's hint), else the
+// description of the constant or default sky.
+std::string environmentHash(const RenderOptions& o, const fs::path& scenePath,
+                            const std::string& environmentName) {
+    if (!o.env.file.empty()) return fileContentHash(o.env.file);
+    if (o.env.constant.empty()) {
+        if (const std::optional<fs::path> hint = environmentHint(scenePath);
+            hint && fs::is_regular_file(*hint))
+            return fileContentHash(*hint);
+    }
+    return fmt::format("{:016x}", fnv1a(environmentName));
+}
 
 int runRender(const RenderOptions& o) {
     // --- flags, before any work -----------------------------------------------------------
@@ -137,6 +163,14 @@ int runRender(const RenderOptions& o) {
     if (o.maxImageMib < 1 || o.maxImageMib > kMaxImageMib)
         fail(fmt::format("--max-image-mib = {}: must lie in [1, {}]", o.maxImageMib, kMaxImageMib));
     if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
+    if (!o.samples.empty() &&
+        (o.samples.size() != 2 || o.samples[0] < 0 || o.samples[1] < 1 ||
+         static_cast<long long>(o.samples[0]) + o.samples[1] > o.spp)) {
+        fail(fmt::format("--samples {}: expects FIRST COUNT with 0 <= FIRST, 1 <= COUNT and "
+                         "FIRST + COUNT <= --spp ({})",
+                         fmt::join(o.samples, " "), o.spp));
+    }
+    if (!o.tile.empty() && !o.part) fail("--tile: needs --part (a whole render takes --crop)");
     // With --res given the crop can be checked now; otherwise once the camera sets the size.
     if (!o.crop.empty() && !o.res.empty()) checkCrop(o.crop, o.res[0], o.res[1]);
     IntegratorKind integrator;
@@ -155,7 +189,8 @@ int runRender(const RenderOptions& o) {
         fail("-o " + o.output +
              ": the output must be an .exr file (a .png preview is written beside it)");
     }
-    const fs::path pngPath = previewPathFor(exrPath);
+    // A part is an intermediate for `merge`, which writes the preview of the whole.
+    const fs::path pngPath = o.part ? fs::path() : previewPathFor(exrPath);
 
     const fs::path scenePath = resolveScenePath(o.scene);
 
@@ -172,7 +207,7 @@ int runRender(const RenderOptions& o) {
     // written removes the ones made here, so a failed run leaves nothing behind.
     FolderGuard folders;
     folders.probe("-o", exrPath);
-    folders.probe("-o (preview)", pngPath);
+    if (!o.part) folders.probe("-o (preview)", pngPath);
     try {
         return renderAndWrite(o, integrator, scenePath, exrPath, pngPath, std::move(environment),
                               environmentName);
@@ -202,7 +237,19 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         checkCrop(o.crop, width, height);
         window = {o.crop[0], o.crop[1], o.crop[2], o.crop[3]};
     }
-    checkMemory(window, width, height);
+    // The part's pixels: a rectangle of the job's window (--crop, or the whole image).
+    PixelRect tile = window;
+    if (!o.tile.empty()) {
+        const std::vector<int>& t = o.tile;
+        if (t[0] < window.x0 || t[1] < window.y0 || t[2] > window.x1 || t[3] > window.y1 ||
+            t[0] >= t[2] || t[1] >= t[3]) {
+            fail(fmt::format("--tile {}: must be a non-empty rectangle X0 Y0 X1 Y1 inside the "
+                             "crop {} {} {} {}",
+                             fmt::join(t, " "), window.x0, window.y0, window.x1, window.y1));
+        }
+        tile = {t[0], t[1], t[2], t[3]};
+    }
+    checkMemory(tile, width, height, o.part);
 
     MaterialOptions materialOptions;
     materialOptions.textureFilter = *parseTextureFilter(o.textureFilter);
@@ -215,8 +262,12 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     RenderSettings settings;
     settings.width = width;
     settings.height = height;
-    settings.window = window;
+    settings.window = tile;
     settings.spp = o.spp;
+    if (!o.samples.empty()) {
+        settings.firstSample = o.samples[0];
+        settings.sampleCount = o.samples[1];
+    }
     settings.seed = o.seed;
     settings.maxDepth = o.maxDepth;
     settings.integrator = integrator;
@@ -241,7 +292,12 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("Software", std::string("gabortrace ") + GABORTRACE_VERSION);
     md.set("gabortrace:version", GABORTRACE_VERSION);
     md.set("gabortrace:commandLine", recordedCommandLine());
-    md.set("gabortrace:scene", fs::absolute(scenePath).lexically_normal().string());
+    md.set("gabortrace:scene", o.sceneLabel.empty()
+                                   ? fs::absolute(scenePath).lexically_normal().string()
+                                   : o.sceneLabel);
+    // What the job is, by content (so that a copy of the scene on another machine is the same
+    // job): merge refuses parts whose hashes differ.
+    md.set("gabortrace:sceneHash", sceneContentHash(scenePath));
     md.set("gabortrace:spp", o.spp);
     md.set("gabortrace:samplesCompleted", static_cast<long long>(film.minSampleCount()));
     md.set("gabortrace:seed", std::to_string(o.seed));
@@ -256,6 +312,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     md.set("gabortrace:clampIndirect", o.clampIndirect);
     md.set("gabortrace:camera", camera.name.empty() ? std::string("(unnamed)") : camera.name);
     md.set("gabortrace:environment", environmentName);
+    md.set("gabortrace:environmentHash", environmentHash(o, scenePath, environmentName));
     md.set("gabortrace:pixelFilter", describePixelFilter(settings));
     md.set("gabortrace:sampler", std::string(toString(settings.sampler)));
     md.set("gabortrace:textureFootprint", std::string(toString(settings.footprint)));
@@ -268,10 +325,40 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
            "of sigma_p*J) in noise units and in kernel radii (mean over hits, 0 where no "
            "noise)");
     md.set("gabortrace:textureFilter", o.textureFilter);
-    if (!o.overlay.empty())
-        md.set("gabortrace:overlay", fs::absolute(o.overlay).lexically_normal().string());
+    if (!o.overlay.empty()) {
+        md.set("gabortrace:overlay", o.overlayLabel.empty()
+                                         ? fs::absolute(o.overlay).lexically_normal().string()
+                                         : o.overlayLabel);
+        md.set("gabortrace:overlayHash", fileContentHash(o.overlay));
+    }
+    if (!o.animation.empty()) {
+        md.set("gabortrace:animation", o.animation);
+        md.set("gabortrace:time", o.time);
+    }
+    if (!o.variant.empty()) md.set("gabortrace:variant", o.variant);
     md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
     md.set("gabortrace:partial", stats.cancelled ? 1 : 0);
+    if (!o.samples.empty())
+        md.set(std::string(kSamplesAttribute), fmt::format("{} {}", o.samples[0], o.samples[1]));
+    if (o.part) {
+        if (o.samples.empty())
+            md.set(std::string(kSamplesAttribute), fmt::format("0 {}", o.spp));
+        md.set(std::string(kPartAttribute), 1);
+        md.set(std::string(kTileAttribute),
+               fmt::format("{} {} {} {}", tile.x0, tile.y0, tile.x1, tile.y1));
+        md.set("gabortrace:renderId", newRenderId());
+        md.set(std::string(kExactLayersAttribute),
+               "exact.count, exact.invalid, exact.hits: samples drawn, dropped (non-finite or "
+               "untraceable) and whose camera ray hit; exact.<layer>.0..5: the pixel's sum of "
+               "that layer's sample values on a grid of 2^-64, a 128-bit two's complement "
+               "integer in 24-bit words, least significant first (Film, ExactSum)");
+        stagePartExr(exrPath, film, o.half, md).commit();
+        if (!o.quiet) {
+            fmt::print(stderr, "gabortrace: wrote part {}{}\n", exrPath.string(),
+                       stats.cancelled ? " (interrupted: partial, merge will refuse it)" : "");
+        }
+        return stats.cancelled ? InterruptScope::exitStatus() : 0;
+    }
     writeRenderPair(exrPath, pngPath, film, o.half, md);
     if (!o.quiet) {
         fmt::print(stderr, "gabortrace: wrote {} and {}{}\n", exrPath.string(), pngPath.string(),
@@ -303,6 +390,20 @@ Runner registerRenderCommand(CLI::App& app) {
     sub->add_option("--crop", o->crop, "render only pixels X0 <= x < X1, Y0 <= y < Y1")
         ->expected(4)
         ->type_name("X0 Y0 X1 Y1");
+    sub->add_option("--samples", o->samples,
+                    "draw only sample indices FIRST .. FIRST+COUNT-1 of the --spp (a piece of a "
+                    "job split over machines)")
+        ->expected(2)
+        ->type_name("FIRST COUNT");
+    sub->add_flag("--part", o->part,
+                  "write a part file for `gabortrace merge` (exact sums, no preview)");
+    sub->add_option("--tile", o->tile, "with --part: render only these pixels of the crop")
+        ->expected(4)
+        ->type_name("X0 Y0 X1 Y1");
+    sub->add_option("--scene-label", o->sceneLabel,
+                    "what gabortrace:scene records instead of the scene's path (a farm's copy)");
+    sub->add_option("--overlay-label", o->overlayLabel,
+                    "what gabortrace:overlay records instead of the overlay's path");
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
     sub->add_option("--clamp-direct", o->clampDirect,
                     "largest RGB component of a sample's direct light, 0 = no clamp (biased)")

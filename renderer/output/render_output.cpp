@@ -21,8 +21,7 @@ namespace {
 constexpr float kHalfMax = 65504.0f;
 }  // namespace
 
-StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, bool half,
-                          const Metadata& metadata) {
+ImageSpecOut renderExrSpec(const Film& film, bool half, const Metadata& metadata) {
     ImageSpecOut spec;
     spec.width = film.window().width();
     spec.height = film.window().height();
@@ -41,17 +40,27 @@ StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, b
     }
     spec.metadata = metadata;
     spec.metadata.set("oiio:ColorSpace", "lin_rec709");
+    return spec;
+}
+
+std::vector<float> renderExrPixels(const Film& film, const ImageSpecOut& spec) {
     std::vector<float> pixels = film.resolve();
-    if (half) {
+    if (!spec.channelTypes.empty()) {
         // Half tops out at 65504: a larger value (the footprint of a pixel at a grazing
         // horizon) is saturated rather than written as infinity.
-        const std::size_t nc = spec.channels.size();
+        const std::size_t nc = Film::channelNames().size();
         for (std::size_t i = 0; i < pixels.size(); ++i) {
             if (spec.channelTypes[i % nc] == PixelType::Half)
                 pixels[i] = std::clamp(pixels[i], -kHalfMax, kHalfMax);
         }
     }
-    return stageImage(path, spec, pixels);
+    return pixels;
+}
+
+StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, bool half,
+                          const Metadata& metadata) {
+    const ImageSpecOut spec = renderExrSpec(film, half, metadata);
+    return stageImage(path, spec, renderExrPixels(film, spec));
 }
 
 void writeRenderExr(const std::filesystem::path& path, const Film& film, bool half,

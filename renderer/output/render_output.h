@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "render/film.h"
 #include "output/image_output.h"
@@ -22,6 +23,11 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
 // display and view. Returns a one-line description of the transform used.
 std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
                             const std::filesystem::path& ocioConfig = {});
+
+// The EXR's spec and interleaved pixels (the layers above, half values saturated), for writers
+// that add layers of their own (part files).
+ImageSpecOut renderExrSpec(const Film& film, bool half, const Metadata& metadata);
+std::vector<float> renderExrPixels(const Film& film, const ImageSpecOut& spec);
 
 // The same, staged (image_output.h): written in full and flushed, not yet in place.
 StagedFile stageRenderExr(const std::filesystem::path& path, const Film& film, bool half,

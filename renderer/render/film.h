@@ -1,14 +1,18 @@
 // The film: per-pixel accumulation of camera samples into the layers the EXR carries
 // (beauty RGBA, albedo, normal, depth, sample count, uv, noise footprint). Samples are
 // drawn from the Gaussian pixel filter (sigma 0.5 px) around each pixel's centre and land in
-// that pixel with weight one, so pixels are independent and need no locking.
+// that pixel with weight one, so pixels are independent and need no locking. The sums are
+// exact (ExactSum), so films of tiles and sample ranges merge into the single render's bits.
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "render/exact_sum.h"
 #include "render/integrator.h"
 
 namespace gabortrace {
@@ -42,19 +46,30 @@ public:
     static const std::vector<std::string>& channelNames();
     std::vector<float> resolve() const;
 
+    // The exact per-pixel state (window only, row 0 at the top), for part files: channels
+    // exact.count, exact.invalid, exact.hits, then ExactSum::kWords words of each summed layer
+    // (exact.R.0 ... exact.footprint.radii.5); every value an integer below 2^24.
+    static const std::vector<std::string>& exactChannelNames();
+    std::vector<float> exactState() const;
+    // Adds exactState() values of the rectangle `rect` (absolute pixels inside the window), as
+    // another film of those pixels holds them; returns false, changing nothing, when a value is
+    // not a valid word or count.
+    bool addExactState(const PixelRect& rect, std::span<const float> state);
+
+    // Film memory per pixel, for the command's up-front memory check.
+    static constexpr std::size_t bytesPerPixel();
+
     std::uint64_t invalidSamples() const;
     std::uint32_t minSampleCount() const;
     std::uint32_t sampleCount(int x, int y) const;
 
 private:
+    // The summed layers, in channelNames() order without A (which is hits / valid samples)
+    // and sampleCount.
+    static constexpr int kRgb = 0, kAlbedo = 3, kNormal = 6, kDepth = 9, kUv = 10,
+                         kFootprint = 12, kFootprintRadii = 13, kSums = 14;
     struct Pixel {
-        double rgb[3] = {0, 0, 0};
-        double alpha = 0;
-        double albedo[3] = {0, 0, 0};
-        double normal[3] = {0, 0, 0};
-        double depth = 0;
-        double uv[2] = {0, 0};
-        double footprint = 0, footprintRadii = 0;
+        ExactSum sum[kSums];
         std::uint32_t hits = 0;
         std::uint32_t count = 0;
         std::uint32_t invalid = 0;
@@ -72,5 +87,9 @@ private:
     PixelRect window_;
     std::vector<Pixel> pixels_;
 };
+
+constexpr std::size_t Film::bytesPerPixel() {
+    return sizeof(Pixel);
+}
 
 }  // namespace gabortrace

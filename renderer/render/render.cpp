@@ -116,8 +116,12 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
     ctx.clampDirect = settings.clampDirect;
     ctx.clampIndirect = settings.clampIndirect;
     const float jitter = jitterScale(settings);
+    const int firstSample = settings.firstSample;
+    const int endSample = firstSample + (settings.sampleCount > 0 ? settings.sampleCount
+                                                                  : settings.spp - firstSample);
     if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 ||
-        settings.tileSize <= 0) {
+        settings.tileSize <= 0 || firstSample < 0 || settings.sampleCount < 0 ||
+        endSample > settings.spp || endSample <= firstSample) {
         throw std::invalid_argument("renderImage: bad settings");
     }
     PixelRect window = settings.window;
@@ -129,7 +133,7 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
     const int tilesY = (window.height() + ts - 1) / ts;
     const int tiles = tilesX * tilesY;
     const std::uint64_t total = static_cast<std::uint64_t>(window.width()) * window.height() *
-                                static_cast<std::uint64_t>(settings.spp);
+                                static_cast<std::uint64_t>(endSample - firstSample);
 
     std::atomic<std::uint64_t> samplesDone{0}, rays{0};
     std::atomic<bool> stopped{false};
@@ -174,10 +178,10 @@ Film renderImage(const RenderContext& context, const RenderSettings& settings,
     // Progressive passes (1, 1, 2, 4, ... up to 16 samples per pixel each), so an
     // interrupted render has every pixel sampled about equally.
     std::vector<std::pair<int, int>> passes;
-    for (int start = 0, size = 1; start < settings.spp;) {
-        const int end = std::min(settings.spp, start + size);
+    for (int start = firstSample, size = 1; start < endSample;) {
+        const int end = std::min(endSample, start + size);
         passes.emplace_back(start, end);
-        if (start > 0) size = std::min(size * 2, 16);
+        if (start > firstSample) size = std::min(size * 2, 16);
         start = end;
     }
     // Work items (pass, tile) are handed out in pass-major order from one counter. Passes

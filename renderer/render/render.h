@@ -38,7 +38,12 @@ std::optional<FootprintMode> parseFootprintMode(std::string_view name);
 struct RenderSettings {
     int width = 0, height = 0;  // full image
     PixelRect window;           // empty = the full image (the --crop rectangle otherwise)
+    // The job's samples per pixel: what the differentials' scale and the footprint split are
+    // chosen for, whichever of them this render draws.
     int spp = 16;
+    // The sample indices drawn: firstSample .. firstSample + sampleCount - 1 of every pixel
+    // (sampleCount 0 = all spp), so renders of disjoint ranges together draw the job's samples.
+    int firstSample = 0, sampleCount = 0;
     std::uint64_t seed = 0;
     int maxDepth = 8;
     IntegratorKind integrator = IntegratorKind::Path;
