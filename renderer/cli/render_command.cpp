@@ -232,6 +232,21 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     const int width = setup.width, height = setup.height;
     const Camera& camera = setup.camera;
     environmentName = setup.environmentName;
+    // The scene's environment hint is recorded as an absolute path, like the scene, so that
+    // the name does not depend on the folder the command ran in; a farm's copy of the scene
+    // records it beside the original (--scene-label).
+    if (o.env.file.empty() && o.env.constant.empty()) {
+        if (const std::optional<fs::path> hint = environmentHint(scenePath);
+            hint && environmentName == hint->string()) {
+            environmentName =
+                o.sceneLabel.empty()
+                    ? fs::absolute(*hint).lexically_normal().string()
+                    : (fs::path(o.sceneLabel).parent_path() /
+                       hint->lexically_relative(scenePath.parent_path()))
+                          .lexically_normal()
+                          .string();
+        }
+    }
     PixelRect window{0, 0, width, height};
     if (!o.crop.empty()) {
         checkCrop(o.crop, width, height);
@@ -401,7 +416,8 @@ Runner registerRenderCommand(CLI::App& app) {
         ->expected(4)
         ->type_name("X0 Y0 X1 Y1");
     sub->add_option("--scene-label", o->sceneLabel,
-                    "what gabortrace:scene records instead of the scene's path (a farm's copy)");
+                    "what gabortrace:scene records instead of the scene's path, and the "
+                    "environment hint's path beside it (a farm's copy of the scene)");
     sub->add_option("--overlay-label", o->overlayLabel,
                     "what gabortrace:overlay records instead of the overlay's path");
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
