@@ -295,8 +295,9 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
     payload = {"key": bundle.key(), "scene": scene_rel, "files": bundle.files,
                "hashes": bundle.hashes}
     t1 = time.perf_counter()
-    # Sent once (to each worker that needs it), not once per task.
-    [remote_bundle] = client.scatter([payload], hash=False)
+    # Sent once per worker, not once per task; on every worker, so that a worker that dies
+    # does not take the only copy with it (a restarted one fetches it from the others).
+    [remote_bundle] = client.scatter([payload], hash=False, broadcast=True)
     total = sum(_samples(p) for p in parts)
     key = hashlib.sha256(json.dumps([payload["key"], args, parts]).encode()).hexdigest()[:12]
     futures = {}

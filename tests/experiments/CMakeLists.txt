@@ -5,8 +5,10 @@
 set(_gabortrace_pytest "${CMAKE_CURRENT_SOURCE_DIR}/run-pytest")
 
 add_test(NAME experiments_python COMMAND "${_gabortrace_pytest}" python)
+# The farm's tests (test_farm.py) run the built binary on a LocalCluster.
 set_tests_properties(experiments_python PROPERTIES
-    LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
+    LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900
+    ENVIRONMENT "GABORTRACE_EXE=$<TARGET_FILE:gabortrace>")
 
 add_test(NAME experiments_browser COMMAND "${_gabortrace_pytest}" browser)
 set_tests_properties(experiments_browser PROPERTIES
