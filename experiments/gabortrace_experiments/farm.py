@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import logging
 import os
 import shutil
 import signal
@@ -393,8 +394,10 @@ def connect(scheduler: str | None, local_workers: int | None, timeout: float = 1
         except (OSError, TimeoutError) as e:
             msg = str(e).splitlines()[0] if str(e) else type(e).__name__
             raise FarmError(f"--scheduler {scheduler}: cannot reach the scheduler ({msg})") from None
+    # Its workers' log lines (a cancelled task on Ctrl-C, a restarted worker) would bury the
+    # driver's one-line messages.
     cluster = LocalCluster(n_workers=local_workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 

@@ -199,3 +199,26 @@ def test_the_bundle_is_checked_by_content_hash_on_the_worker(tmp_path, monkeypat
     copy.write_bytes(b"damaged")
     with pytest.raises(RuntimeError, match="content hash"):
         farm._unpacked(payload)
+
+
+def test_ctrl_c_cancels_the_tasks_and_leaves_no_output(tmp_path):
+    exe = _exe()
+    env = dict(os.environ, PYTHONPATH=str(EXPERIMENTS))
+    err = tmp_path / "stderr"
+    out = tmp_path / "out"
+    with open(err, "w") as f:
+        # SIGINT as a terminal's Ctrl-C delivers it (a background child may inherit it ignored).
+        p = subprocess.Popen([sys.executable, "-m", "gabortrace_experiments.farm", "render",
+                              str(SCENE), "--res", "64", "36", "--spp", "4096", "--tiles", "2",
+                              "--sample-chunks", "4", "--local-workers", "2", "--exe", exe,
+                              "-o", str(out / "out.exr")],
+                             stderr=f, env=env,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + 60
+    while "spl" not in err.read_text() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    assert p.wait(30) == 130
+    assert "interrupted" in err.read_text().strip().splitlines()[-1]
+    assert not out.exists() or os.listdir(out) == []
