@@ -117,7 +117,8 @@ MergedRender mergeParts(const std::vector<fs::path>& paths) {
         for (const std::string& field : partJobFields()) {
             const Metadata::Entry* mine = findEntry(p.metadata, field);
             const Metadata::Entry* theirs = findEntry(first.metadata, field);
-            const std::string a = entryText(p.metadata, field), b = entryText(first.metadata, field);
+            const std::string a = entryText(p.metadata, field);
+            const std::string b = entryText(first.metadata, field);
             if (!mine != !theirs || a != b) {
                 refuse(p.path, field,
                        "'" + (mine ? a : std::string("(none)")) + "' where " +

@@ -109,7 +109,8 @@ std::vector<Piece> tilesBySamples(int width, int height, int spp) {
     const int xm = width / 2 - 3, ym = height / 2 + 1;
     const std::vector<std::vector<int>> tiles = {
         {0, 0, xm, ym}, {xm, 0, width, ym}, {0, ym, xm, height}, {xm, ym, width, height}};
-    const std::vector<std::vector<int>> ranges = {{0, 1}, {1, spp / 2}, {1 + spp / 2, spp - 1 - spp / 2}};
+    const std::vector<std::vector<int>> ranges = {
+        {0, 1}, {1, spp / 2}, {1 + spp / 2, spp - 1 - spp / 2}};
     std::vector<Piece> pieces;
     for (const auto& t : tiles)
         for (const auto& r : ranges)
