@@ -411,12 +411,15 @@ def default_exe() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
-        prog="python -m gabortrace_experiments.farm",
+        prog="python -m gabortrace_experiments.farm", allow_abbrev=False,
         description="Render a gabortrace job split over a Dask cluster; the merged EXR is "
         "the single render's bit for bit.")
     sub = p.add_subparsers(dest="command", required=True)
+    # No abbreviations: render's own options (--tile, --time, ...) must not be taken for
+    # the driver's (--tiles, ...).
     r = sub.add_parser("render", help="render SCENE with `gabortrace render` options",
-                       description="Unknown options are passed to `gabortrace render`.")
+                       description="Unknown options are passed to `gabortrace render`.",
+                       allow_abbrev=False)
     r.add_argument("scene")
     r.add_argument("-o", "--output", required=True, help="output .exr (a .png beside it)")
     r.add_argument("--tiles", type=int, default=4, help="horizontal strips of the image")
