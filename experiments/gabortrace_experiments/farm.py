@@ -276,17 +276,21 @@ def _samples(part) -> int:
 
 
 def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[str],
-            tiles: int, chunks: int, output: Path, task_threads: int = 1, retries: int = 2,
-            progress: bool = True, on_submitted=None) -> dict:
-    """Renders the job on `client`'s cluster and merges it into `output` (EXR + PNG preview).
-    Returns timings: seconds for packing + probing, rendering, merging, and per-task seconds.
-    `on_submitted(futures)`, if given, is called once every task is submitted (tests)."""
+            tiles: int, chunks: int, output: Path | None, task_threads: int = 1,
+            retries: int = 2, progress: bool = True, on_submitted=None,
+            parts_dir: Path | None = None) -> dict:
+    """Renders the job on `client`'s cluster and merges it into `output` (EXR + PNG preview),
+    or, with `parts_dir`, only writes the part files there (`gabortrace compare --farm` merges
+    them itself). Returns timings: seconds for packing + probing, rendering, merging, and
+    per-task seconds. `on_submitted(futures)`, if given, is called once every task is
+    submitted (tests)."""
     from distributed import as_completed
 
     _register_by_value()
-    output = Path(output)
-    if output.suffix.lower() != ".exr":
-        raise FarmError(f"-o {output}: the output must be an .exr file")
+    if parts_dir is None:
+        output = Path(output)
+        if output.suffix.lower() != ".exr":
+            raise FarmError(f"-o {output}: the output must be an .exr file")
     t0 = time.perf_counter()
     bundle, scene_rel, args, labels = pack(scene, render_args)
     job = probe_job(exe, scene, render_args)
@@ -310,7 +314,7 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
     if on_submitted:
         on_submitted(list(futures))
     bar = _progress(total, len(parts), progress)
-    work = Path(tempfile.mkdtemp(prefix="gabortrace-farm-parts-"))
+    work = Path(parts_dir) if parts_dir else Path(tempfile.mkdtemp(prefix="gabortrace-farm-parts-"))
     try:
         paths = [None] * len(parts)
         done = 0
@@ -328,8 +332,8 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
         bar.close()
         t2 = time.perf_counter()
         r = subprocess.run([exe, "merge", *map(str, paths), "-q", "-o", str(output)],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
+                           capture_output=True, text=True) if parts_dir is None else None
+        if r is not None and r.returncode != 0:
             lines = r.stderr.strip().splitlines() or [f"exit status {r.returncode}"]
             raise FarmError(lines[-1].removeprefix("gabortrace: error: "))
         t3 = time.perf_counter()
@@ -339,7 +343,8 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
         raise
     finally:
         bar.close()
-        shutil.rmtree(work, ignore_errors=True)
+        if parts_dir is None:
+            shutil.rmtree(work, ignore_errors=True)
     return {"prepare": t1 - t0, "render": t2 - t1, "merge": t3 - t2, "tasks": task_seconds,
             "parts": len(parts), "samples": total}
 
@@ -421,7 +426,9 @@ def main(argv: list[str] | None = None) -> int:
                        description="Unknown options are passed to `gabortrace render`.",
                        allow_abbrev=False)
     r.add_argument("scene")
-    r.add_argument("-o", "--output", required=True, help="output .exr (a .png beside it)")
+    r.add_argument("-o", "--output", help="output .exr (a .png beside it)")
+    r.add_argument("--parts-dir", help="instead of -o: leave the part files in this new "
+                   "folder, unmerged (gabortrace compare --farm)")
     r.add_argument("--tiles", type=int, default=4, help="horizontal strips of the image")
     r.add_argument("--sample-chunks", type=int, default=1, help="ranges of the sample indices")
     where = r.add_mutually_exclusive_group(required=True)
@@ -442,16 +449,27 @@ def main(argv: list[str] | None = None) -> int:
         if v < 1:
             print(f"farm: error: {name} = {v}: must be >= 1", file=sys.stderr)
             return 2
+    if (args.output is None) == (args.parts_dir is None):
+        print("farm: error: -o: give -o OUT.exr or --parts-dir DIR (one of them)",
+              file=sys.stderr)
+        return 2
+    if args.parts_dir and Path(args.parts_dir).exists() and any(Path(args.parts_dir).iterdir()):
+        print(f"farm: error: --parts-dir {args.parts_dir}: exists and is not empty",
+              file=sys.stderr)
+        return 2
     worker_exe = args.worker_exe or (args.exe if args.local_workers else "gabortrace")
     client = cluster = None
     try:
         scene = Path(args.scene)
         pack(scene, render_args)  # missing files fail before connecting
         client, cluster = connect(args.scheduler, args.local_workers, args.connect_timeout)
+        if args.parts_dir:
+            Path(args.parts_dir).mkdir(parents=True, exist_ok=True)
         t = run_job(client, args.exe, worker_exe, scene, render_args, args.tiles,
-                    args.sample_chunks, Path(args.output), args.task_threads, args.retries,
-                    progress=not args.quiet)
-        if not args.quiet:
+                    args.sample_chunks, args.output and Path(args.output), args.task_threads,
+                    args.retries, progress=not args.quiet,
+                    parts_dir=args.parts_dir and Path(args.parts_dir))
+        if not args.quiet and args.output:
             print(f"farm: wrote {args.output} ({t['parts']} parts; render {t['render']:.2f} s, "
                   f"merge {t['merge']:.2f} s)", file=sys.stderr)
         return 0

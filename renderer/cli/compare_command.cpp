@@ -29,6 +29,7 @@
 #include "aliasing/ground_truth_cache.h"
 #include "command_line.h"
 #include "commands.h"
+#include "farm_runner.h"
 #include "interrupt_scope.h"
 #include "output/atomic_outputs.h"
 #include "output/image_output.h"
@@ -62,6 +63,9 @@ struct CompareOptions {
     std::optional<std::uint64_t> gtSeed;
     int maxDepth = 8;
     bool noReport = false, quiet = false;
+    // The ground truth on a Dask cluster (farm_runner.h), split into tiles x sample chunks.
+    std::string farm;
+    std::vector<int> farmSplit{4, 4};
 };
 
 std::vector<int> checkSppList(const std::string& flag, const std::vector<int>& list) {
@@ -97,6 +101,9 @@ int runCompare(const CompareOptions& o) {
     }
     if (!o.overlay.empty() && !fs::is_regular_file(o.overlay))
         fail("--overlay " + o.overlay + ": no such file");
+    if (!o.farm.empty()) checkFarmFlag(o.farm);
+    if (o.farmSplit.size() != 2 || o.farmSplit[0] < 1 || o.farmSplit[1] < 1)
+        fail("--farm-split: expects TILES CHUNKS, each >= 1");
     const fs::path scenePath = resolveScenePath(o.scene);
     std::string environmentName = "none";
     std::optional<Environment> environment = loadEnvironmentFlags(o.env, environmentName);
@@ -205,6 +212,47 @@ int runCompare(const CompareOptions& o) {
             return im;
         };
 
+        // The ground truth as `gabortrace render` renders it with the same settings: unfiltered
+        // noise (which makes the footprint `scaled`), the ground truth's seed; merged from the
+        // farm's parts into the film renderOne would have made, bit for bit.
+        auto renderGroundTruthOnFarm = [&] {
+            std::vector<std::string> args = {
+                "--res",        std::to_string(w),         std::to_string(h),
+                "--spp",        std::to_string(o.gtSpp),   "--seed",
+                std::to_string(gtSeed), "--texture-filter", "none",
+                "--integrator", integratorName(integrator), "--max-depth",
+                std::to_string(o.maxDepth), "--sampler",   std::string(toString(sampler))};
+            if (!o.camera.empty()) args.insert(args.end(), {"--camera", o.camera});
+            if (!o.overlay.empty()) args.insert(args.end(), {"--overlay", o.overlay});
+            if (!o.env.file.empty()) args.insert(args.end(), {"--env", o.env.file});
+            if (!o.env.constant.empty()) {
+                args.push_back("--env-constant");
+                for (float c : o.env.constant)
+                    args.push_back(fmt::format("{}", c));
+            }
+            MergedRender merged = renderOnFarm(o.farm, scenePath.string(), args, o.farmSplit[0],
+                                               o.farmSplit[1], o.quiet);
+            RenderSettings rs;
+            rs.width = w;
+            rs.height = h;
+            rs.spp = o.gtSpp;
+            rs.seed = gtSeed;
+            rs.footprint = FootprintMode::Scaled;
+            RenderStats stats;
+            for (const auto& e : merged.metadata.entries) {
+                if (e.name == "gabortrace:renderTime") stats.seconds = e.f;
+                if (e.name == "gabortrace:rays") stats.rays = static_cast<std::uint64_t>(e.i);
+                if (e.name == "gabortrace:invalidSamples")
+                    stats.invalidSamples = static_cast<std::uint64_t>(e.i);
+            }
+            writeRenderExr(staging / "gt.exr", merged.film, false,
+                           metadata("ground_truth", rs, stats));
+            writePreviewPng(staging / "gt.png", merged.film);
+            CompareImage im{"gt", "ground_truth", o.gtSpp, stats.seconds};
+            keepLayers(im, merged.film.resolve(), Film::channelNames());
+            return im;
+        };
+
         // --- the renders ------------------------------------------------------------------
         StoredGroundTruth stored = readStoredGroundTruth(dir, key, w, h);
         std::optional<CompareImage>& gt = stored.image;
@@ -212,6 +260,12 @@ int runCompare(const CompareOptions& o) {
             progress(fmt::format("ground truth {} spp: reused from {} (rendered in {:.1f} s)",
                                  gt->spp, (dir / "gt.exr").string(), gt->seconds),
                      0.0);
+        } else if (!o.farm.empty()) {
+            gt = renderGroundTruthOnFarm();
+            progress(fmt::format("ground truth {} spp on the farm {} ({} {}x{}, not reused: {})",
+                                 o.gtSpp, o.farm, integratorName(integrator), w, h,
+                                 stored.whyNot),
+                     gt->seconds);
         } else {
             gt = renderOne("gt", "ground_truth", o.gtSpp);
             progress(fmt::format("ground truth {} spp ({} {}x{}, not reused: {})", o.gtSpp,
@@ -341,6 +395,13 @@ Runner registerCompareCommand(CLI::App& app) {
     sub->add_option("--max-depth", o->maxDepth, "maximum bounces")->capture_default_str();
     addEnvironmentOptions(*sub, o->env);
     addSamplerOption(*sub, o->sampler);
+    sub->add_option("--farm", o->farm,
+                    "render the ground truth on a Dask cluster: tcp://HOST:PORT (a scheduler) or "
+                    "local:K (K local worker processes); needs the venv's dask[distributed]");
+    sub->add_option("--farm-split", o->farmSplit, "with --farm: tiles and sample chunks")
+        ->expected(2)
+        ->type_name("TILES CHUNKS")
+        ->capture_default_str();
     sub->add_flag("--no-report", o->noReport, "write the renders and C++ metrics only");
     sub->add_flag("-q,--quiet", o->quiet, "no progress lines on stderr");
     return [o] { return runCompare(*o); };

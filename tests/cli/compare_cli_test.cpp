@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -290,6 +291,55 @@ TEST(CompareCli, BadInputIsOneLineAndWritesNothing) {
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.err.find("--out file: exists and is not a folder"), std::string::npos) << r.err;
     EXPECT_EQ(dir.entries(), std::vector<std::string>{"file"});
+}
+
+// The Python the command runs its helpers with: $GABORTRACE_PYTHON, else the source tree's venv.
+fs::path helperPython() {
+    if (const char* env = std::getenv("GABORTRACE_PYTHON"); env && *env) return env;
+    return kVenvPython;
+}
+
+TEST(CompareCli, AGroundTruthRenderedOnTheFarmIsTheOneCompareRenders) {
+    const fs::path python = helperPython();
+    ScratchFolder probe("farm_probe");
+    if (!fs::exists(python) ||
+        runProgram(python.string(), {"-c", "import distributed"}, probe.path()).exitCode != 0)
+        GTEST_SKIP() << python << " has no dask[distributed] (scripts/setup-python)";
+    ScratchFolder dir("compare_farm");
+    const std::vector<std::string> run = {"compare",      "--res",          "32", "18",
+                                          "--gt-spp",     "12",             "--spp", "1",
+                                          "--filtered-spp", "1",            "--no-report", "-q"};
+    std::vector<std::string> here = run, farm = run;
+    here.insert(here.end(), {"--out", "here"});
+    farm.insert(farm.end(), {"--farm", "local:2", "--farm-split", "3", "2", "--out", "farm"});
+    const RunResult a = runGabortrace(here, dir.path());
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    const RunResult b = runGabortrace(farm, dir.path());
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    const ReadImage x = readImage(dir / "here/gt.exr"), y = readImage(dir / "farm/gt.exr");
+    ASSERT_EQ(x.spec.channelnames, y.spec.channelnames);
+    ASSERT_EQ(x.pixels.size(), y.pixels.size());
+    EXPECT_EQ(std::memcmp(x.pixels.data(), y.pixels.data(), x.pixels.size() * sizeof(float)), 0);
+    EXPECT_EQ(x.spec.get_string_attribute("gabortrace:compareGroundTruth"),
+              y.spec.get_string_attribute("gabortrace:compareGroundTruth"));
+    // The farm's temporary parts are gone; the folder holds what compare writes.
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir / "farm"))
+        names.push_back(e.path().filename().string());
+    std::vector<std::string> expected;
+    for (const auto& e : fs::directory_iterator(dir / "here"))
+        expected.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(names, expected);
+}
+
+TEST(CompareCli, BadFarmFlagsAreOneLine) {
+    expectEachRefused({"compare", "--res", "8", "8", "--out", "made"},
+                      {{{"--farm", "localhost:8786"}, "--farm"},
+                       {{"--farm", "local:0"}, "--farm"},
+                       {{"--farm", "local:x"}, "--farm"},
+                       {{"--farm-split", "0", "2"}, "--farm-split"}});
 }
 
 }  // namespace
