@@ -109,8 +109,9 @@ void checkCrop(const std::vector<int>& c, int width, int height) {
 // before the last matched the 14.2 GB measured at 8192 x 8192). A resolution that needs more
 // than half the machine is refused up front rather than swapping or failing with bad_alloc
 // mid-way, after minutes of work.
-// The film's exact sums took its share from 92 to 240 bytes (Film::bytesPerPixel()). A part
-// file adds its exact layers twice (the values and the encoded EXR).
+// The film's share is Film::bytesPerPixel(): 240 bytes with the exact sums (136 with the
+// former doubles, which this formula counted as 92). A part file adds its exact layers twice
+// (the values and the encoded EXR).
 constexpr double kBytesPerPixel = Film::bytesPerPixel() + 4 * (12 + 3) * 2 + 4 * 16;
 const double kPartBytesPerPixel = 4.0 * Film::exactChannelNames().size() * 2;
 
