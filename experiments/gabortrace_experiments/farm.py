@@ -193,19 +193,27 @@ def _unpacked(bundle: dict) -> Path:
 
 
 def render_part(bundle: dict, exe: str, args: list[str], tile: list[int], samples: list[int],
-                threads: int) -> bytes:
+                threads: int) -> dict:
     """Runs `gabortrace render --part` for one tile and sample range; returns the part's
-    bytes. A failed run raises with the command's own one-line error."""
+    bytes ("part") and the CPU seconds the command took ("cpu": user + system, whatever else
+    the machine runs). A failed run raises with the command's own one-line error."""
+    import resource
+
     root = _unpacked(bundle)
     with tempfile.TemporaryDirectory(prefix="gabortrace-part-") as tmp:
         out = Path(tmp) / "part.exr"
         cmd = [exe, "render", bundle["scene"], *args, "--part", "-q", "--threads", str(threads),
                "--tile", *map(str, tile), "--samples", *map(str, samples), "-o", str(out)]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         r = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if r.returncode != 0:
             lines = r.stderr.strip().splitlines() or [f"exit status {r.returncode}"]
             raise RuntimeError(f"gabortrace render on the worker: {lines[-1]}")
-        return out.read_bytes()
+        # Other tasks' children may finish in between on a multi-threaded worker: then this
+        # is an upper bound.
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        return {"part": out.read_bytes(), "cpu": cpu}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -317,16 +325,18 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
     work = Path(parts_dir) if parts_dir else Path(tempfile.mkdtemp(prefix="gabortrace-farm-parts-"))
     try:
         paths = [None] * len(parts)
+        cpu = [0.0] * len(parts)
         done = 0
         for f in as_completed(list(futures)):
             i = futures[f]
             try:
-                data = f.result()
+                result = f.result()
             except Exception as e:  # the task's own error, after Dask's retries
                 raise FarmError(f"part {i} (tile {parts[i][0]}, samples {parts[i][1]}): "
                                 f"{str(e).splitlines()[0] if str(e) else type(e).__name__}") from None
             paths[i] = work / f"part{i:04d}.exr"
-            paths[i].write_bytes(data)
+            paths[i].write_bytes(result["part"])
+            cpu[i] = result["cpu"]
             done += 1
             bar.update(_samples(parts[i]), done)
         bar.close()
@@ -346,7 +356,7 @@ def run_job(client, exe: str, worker_exe: str, scene: Path, render_args: list[st
         if parts_dir is None:
             shutil.rmtree(work, ignore_errors=True)
     return {"prepare": t1 - t0, "render": t2 - t1, "merge": t3 - t2, "tasks": task_seconds,
-            "parts": len(parts), "samples": total}
+            "task_cpu": cpu, "parts": len(parts), "samples": total}
 
 
 def _exr_float(path: Path, name: str) -> float:
