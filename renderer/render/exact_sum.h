@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -23,10 +24,31 @@ public:
     static constexpr int kWordBits = 24;
 
     void add(float x) {
-        if (x == 0.0f) return;
-        double d = static_cast<double>(x);
-        d = d < -kLimit ? -kLimit : (d > kLimit ? kLimit : d);
-        value_ += static_cast<Int128>(std::nearbyint(std::ldexp(d, kFractionBits)));
+        // Straight from the float's bits: |x| = m 2^(e - 150), so on the 2^-64 grid it is
+        // m 2^(e - 86), a shift of its 24-bit significand, rounded to nearest even when the
+        // shift is to the right. The same integer as nearbyint(ldexp(x, 64)) (tested), without
+        // the libm calls and the double-to-__int128 conversion: those made a Box sample 18%
+        // dearer than the double sums before (callgrind), this 5%.
+        const auto bits = std::bit_cast<std::uint32_t>(x);
+        const int e = static_cast<int>((bits >> 23) & 0xffu);
+        if (e == 0) return;  // zero or subnormal: below half the grid's step
+        Int128 v;
+        if (e >= 127 + 42) {  // |x| >= 2^42 (and infinities): clamped, see kLimit
+            v = static_cast<Int128>(1) << (42 + kFractionBits);
+        } else {
+            const std::uint32_t m = (bits & 0x7fffffu) | 0x800000u;
+            const int shift = e - 86;
+            if (shift >= 0) {
+                v = static_cast<Int128>(m) << shift;
+            } else if (shift >= -24) {
+                const int s = -shift;
+                const std::uint32_t q = m >> s, rest = m & ((1u << s) - 1), half = 1u << (s - 1);
+                v = q + ((rest > half || (rest == half && (q & 1u))) ? 1 : 0);
+            } else {
+                return;  // below half the grid's step
+            }
+        }
+        value_ += (bits >> 31) ? -v : v;
     }
     // Sums of one job cannot overflow (see kLimit); sums read from a damaged part file might,
     // so the addition wraps (unsigned) rather than being undefined.

@@ -2,6 +2,9 @@
 // ordered (what merging part files relies on), its words survive a float file, and the sum
 // rounds to the nearest double once.
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -84,6 +87,43 @@ TEST(ExactSum, RoundsOnceAndClampsHugeSamples) {
     for (int i = 0; i < (1 << 20); ++i)
         many.add(-3.4e38f);
     EXPECT_EQ(many.value(), -ExactSum::kLimit * (1 << 20));
+}
+
+// add() works on the float's bits; it must give the integer the definition gives, each sample
+// rounded once to nearest (ties to even) on the 2^-64 grid and clamped at kLimit.
+TEST(ExactSum, EachSampleIsTheNearestGridPointOfItsValue) {
+    __extension__ typedef __int128 Int128;
+    __extension__ typedef unsigned __int128 UInt128;
+    auto expected = [](float x) {
+        ExactSum s;
+        if (x == 0.0f) return s.words();
+        const double d = std::clamp(static_cast<double>(x), -ExactSum::kLimit, ExactSum::kLimit);
+        const auto v = static_cast<Int128>(std::nearbyint(std::ldexp(d, ExactSum::kFractionBits)));
+        const auto bits = static_cast<UInt128>(v);
+        std::array<float, ExactSum::kWords> w{};
+        for (int k = 0; k < ExactSum::kWords; ++k)
+            w[k] = static_cast<float>(static_cast<std::uint32_t>(bits >> (k * ExactSum::kWordBits)) &
+                                      ((1u << ExactSum::kWordBits) - 1));
+        return w;
+    };
+    std::vector<float> samples = {0x1p-65f,    0x1.8p-65f, 0x1.000002p-65f, 0x1.8p-64f,
+                                  0x1.4p-63f,  0x1p-66f,   0x1p-149f,       0x1p42f,
+                                  0x1.fffffep41f, INFINITY, -INFINITY,      -0.0f};
+    for (int e = -70; e < 45; ++e)
+        for (int k = -3; k <= 3; ++k)
+            samples.push_back(std::ldexp(1.0f + k * 0x1p-23f, e) * (k & 1 ? -1.0f : 1.0f));
+    std::mt19937 rng(11);
+    while (samples.size() < 200000) {
+        const float x = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+        if (!std::isnan(x)) samples.push_back(x);
+    }
+    int wrong = 0;
+    for (const float x : samples) {
+        ExactSum s;
+        s.add(x);
+        if (s.words() != expected(x) && ++wrong <= 5) ADD_FAILURE() << "sample " << std::hexfloat << x;
+    }
+    EXPECT_EQ(wrong, 0);
 }
 
 }  // namespace
