@@ -216,12 +216,21 @@ int runCompare(const CompareOptions& o) {
         // noise (which makes the footprint `scaled`), the ground truth's seed; merged from the
         // farm's parts into the film renderOne would have made, bit for bit.
         auto renderGroundTruthOnFarm = [&] {
-            std::vector<std::string> args = {
-                "--res",        std::to_string(w),         std::to_string(h),
-                "--spp",        std::to_string(o.gtSpp),   "--seed",
-                std::to_string(gtSeed), "--texture-filter", "none",
-                "--integrator", integratorName(integrator), "--max-depth",
-                std::to_string(o.maxDepth), "--sampler",   std::string(toString(sampler))};
+            std::vector<std::string> args = {"--res",
+                                             std::to_string(w),
+                                             std::to_string(h),
+                                             "--spp",
+                                             std::to_string(o.gtSpp),
+                                             "--seed",
+                                             std::to_string(gtSeed),
+                                             "--texture-filter",
+                                             "none",
+                                             "--integrator",
+                                             integratorName(integrator),
+                                             "--max-depth",
+                                             std::to_string(o.maxDepth),
+                                             "--sampler",
+                                             std::string(toString(sampler))};
             if (!o.camera.empty()) args.insert(args.end(), {"--camera", o.camera});
             if (!o.overlay.empty()) args.insert(args.end(), {"--overlay", o.overlay});
             if (!o.env.file.empty()) args.insert(args.end(), {"--env", o.env.file});
@@ -263,8 +272,7 @@ int runCompare(const CompareOptions& o) {
         } else if (!o.farm.empty()) {
             gt = renderGroundTruthOnFarm();
             progress(fmt::format("ground truth {} spp on the farm {} ({} {}x{}, not reused: {})",
-                                 o.gtSpp, o.farm, integratorName(integrator), w, h,
-                                 stored.whyNot),
+                                 o.gtSpp, o.farm, integratorName(integrator), w, h, stored.whyNot),
                      gt->seconds);
         } else {
             gt = renderOne("gt", "ground_truth", o.gtSpp);

@@ -63,8 +63,8 @@ MergedRender renderOnFarm(const std::string& where, const std::string& scene,
     const fs::path parts = tmp.path() / "parts", err = tmp.path() / "stderr";
     std::error_code ec;
     const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    std::vector<std::string> args = {python.string(), "-m", "gabortrace_experiments.farm",
-                                     "render", scene};
+    std::vector<std::string> args = {python.string(), "-m", "gabortrace_experiments.farm", "render",
+                                     scene};
     args.insert(args.end(), renderArgs.begin(), renderArgs.end());
     args.insert(args.end(), {"--tiles", std::to_string(tiles), "--sample-chunks",
                              std::to_string(chunks), "--parts-dir", parts.string()});

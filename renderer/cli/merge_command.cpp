@@ -42,7 +42,8 @@ int runMerge(const MergeOptions& o) {
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (extension != ".exr")
-        fail("-o " + o.output + ": the output must be an .exr file (a .png preview is written "
+        fail("-o " + o.output +
+             ": the output must be an .exr file (a .png preview is written "
              "beside it)");
     const fs::path pngPath = previewPathFor(exrPath);
     std::vector<fs::path> parts(o.parts.begin(), o.parts.end());

@@ -164,12 +164,12 @@ int runRender(const RenderOptions& o) {
     if (o.maxImageMib < 1 || o.maxImageMib > kMaxImageMib)
         fail(fmt::format("--max-image-mib = {}: must lie in [1, {}]", o.maxImageMib, kMaxImageMib));
     if (!o.crop.empty() && o.crop.size() != 4) fail("--crop: expects four values, X0 Y0 X1 Y1");
-    if (!o.samples.empty() &&
-        (o.samples.size() != 2 || o.samples[0] < 0 || o.samples[1] < 1 ||
-         static_cast<long long>(o.samples[0]) + o.samples[1] > o.spp)) {
-        fail(fmt::format("--samples {}: expects FIRST COUNT with 0 <= FIRST, 1 <= COUNT and "
-                         "FIRST + COUNT <= --spp ({})",
-                         fmt::join(o.samples, " "), o.spp));
+    if (!o.samples.empty() && (o.samples.size() != 2 || o.samples[0] < 0 || o.samples[1] < 1 ||
+                               static_cast<long long>(o.samples[0]) + o.samples[1] > o.spp)) {
+        fail(
+            fmt::format("--samples {}: expects FIRST COUNT with 0 <= FIRST, 1 <= COUNT and "
+                        "FIRST + COUNT <= --spp ({})",
+                        fmt::join(o.samples, " "), o.spp));
     }
     if (!o.tile.empty() && !o.part) fail("--tile: needs --part (a whole render takes --crop)");
     // With --res given the crop can be checked now; otherwise once the camera sets the size.
@@ -239,13 +239,12 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     if (o.env.file.empty() && o.env.constant.empty()) {
         if (const std::optional<fs::path> hint = environmentHint(scenePath);
             hint && environmentName == hint->string()) {
-            environmentName =
-                o.sceneLabel.empty()
-                    ? fs::absolute(*hint).lexically_normal().string()
-                    : (fs::path(o.sceneLabel).parent_path() /
-                       hint->lexically_relative(scenePath.parent_path()))
-                          .lexically_normal()
-                          .string();
+            environmentName = o.sceneLabel.empty()
+                                  ? fs::absolute(*hint).lexically_normal().string()
+                                  : (fs::path(o.sceneLabel).parent_path() /
+                                     hint->lexically_relative(scenePath.parent_path()))
+                                        .lexically_normal()
+                                        .string();
         }
     }
     PixelRect window{0, 0, width, height};
@@ -259,9 +258,10 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
         const std::vector<int>& t = o.tile;
         if (t[0] < window.x0 || t[1] < window.y0 || t[2] > window.x1 || t[3] > window.y1 ||
             t[0] >= t[2] || t[1] >= t[3]) {
-            fail(fmt::format("--tile {}: must be a non-empty rectangle X0 Y0 X1 Y1 inside the "
-                             "crop {} {} {} {}",
-                             fmt::join(t, " "), window.x0, window.y0, window.x1, window.y1));
+            fail(
+                fmt::format("--tile {}: must be a non-empty rectangle X0 Y0 X1 Y1 inside the "
+                            "crop {} {} {} {}",
+                            fmt::join(t, " "), window.x0, window.y0, window.x1, window.y1));
         }
         tile = {t[0], t[1], t[2], t[3]};
     }
@@ -357,8 +357,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
     if (!o.samples.empty())
         md.set(std::string(kSamplesAttribute), fmt::format("{} {}", o.samples[0], o.samples[1]));
     if (o.part) {
-        if (o.samples.empty())
-            md.set(std::string(kSamplesAttribute), fmt::format("0 {}", o.spp));
+        if (o.samples.empty()) md.set(std::string(kSamplesAttribute), fmt::format("0 {}", o.spp));
         md.set(std::string(kPartAttribute), 1);
         md.set(std::string(kTileAttribute),
                fmt::format("{} {} {} {}", tile.x0, tile.y0, tile.x1, tile.y1));

@@ -15,14 +15,26 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& partJobFields() {
     // The version first: another build may render other pixels for the same options.
-    static const std::vector<std::string> fields = {
-        "gabortrace:version",     "gabortrace:sceneHash",        "gabortrace:overlayHash",
-        "gabortrace:environmentHash", "gabortrace:resolution",   "gabortrace:crop",
-        "gabortrace:spp",         "gabortrace:seed",             "gabortrace:camera",
-        "gabortrace:integrator",  "gabortrace:maxDepth",         "gabortrace:clampDirect",
-        "gabortrace:clampIndirect", "gabortrace:sampler",        "gabortrace:pixelFilter",
-        "gabortrace:textureFilter", "gabortrace:textureFootprint", "gabortrace:animation",
-        "gabortrace:time",        "gabortrace:variant"};
+    static const std::vector<std::string> fields = {"gabortrace:version",
+                                                    "gabortrace:sceneHash",
+                                                    "gabortrace:overlayHash",
+                                                    "gabortrace:environmentHash",
+                                                    "gabortrace:resolution",
+                                                    "gabortrace:crop",
+                                                    "gabortrace:spp",
+                                                    "gabortrace:seed",
+                                                    "gabortrace:camera",
+                                                    "gabortrace:integrator",
+                                                    "gabortrace:maxDepth",
+                                                    "gabortrace:clampDirect",
+                                                    "gabortrace:clampIndirect",
+                                                    "gabortrace:sampler",
+                                                    "gabortrace:pixelFilter",
+                                                    "gabortrace:textureFilter",
+                                                    "gabortrace:textureFootprint",
+                                                    "gabortrace:animation",
+                                                    "gabortrace:time",
+                                                    "gabortrace:variant"};
     return fields;
 }
 
@@ -37,8 +49,10 @@ std::string entryText(const Metadata& metadata, std::string_view name) {
     const Metadata::Entry* e = findEntry(metadata, name);
     if (!e) return "";
     switch (e->kind) {
-        case Metadata::Entry::Kind::String: return e->s;
-        case Metadata::Entry::Kind::Int: return std::to_string(e->i);
+        case Metadata::Entry::Kind::String:
+            return e->s;
+        case Metadata::Entry::Kind::Int:
+            return std::to_string(e->i);
         case Metadata::Entry::Kind::Float: {
             char text[32];
             std::snprintf(text, sizeof text, "%.9g", e->f);
@@ -153,8 +167,8 @@ PartHeader readPartHeader(const fs::path& path) {
     }
     const auto r = std::find(spec.channelnames.begin(), spec.channelnames.end(), "R");
     if (r == spec.channelnames.end()) refuse(path, "channel R", "missing");
-    part.half = spec.channelformat(static_cast<int>(r - spec.channelnames.begin())) ==
-                OIIO::TypeDesc::HALF;
+    part.half =
+        spec.channelformat(static_cast<int>(r - spec.channelnames.begin())) == OIIO::TypeDesc::HALF;
     return part;
 }
 

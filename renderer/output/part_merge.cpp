@@ -80,15 +80,14 @@ void checkCoverage(const std::vector<PartHeader>& parts, const Job& job) {
                 if (p->firstSample < next) {
                     refuse(p->path, kSamplesAttribute,
                            "samples " + std::to_string(p->firstSample) + ".." +
-                               std::to_string(p->firstSample + p->sampleCount - 1) +
-                               " of pixels " + rectText(cell) + " overlap those of " +
-                               previous->path.string());
+                               std::to_string(p->firstSample + p->sampleCount - 1) + " of pixels " +
+                               rectText(cell) + " overlap those of " + previous->path.string());
                 }
                 if (p->firstSample > next) {
                     refuse(p->path, kSamplesAttribute,
                            "no part has samples " + std::to_string(next) + ".." +
-                               std::to_string(p->firstSample - 1) + " of pixels " +
-                               rectText(cell) + " (a part is missing)");
+                               std::to_string(p->firstSample - 1) + " of pixels " + rectText(cell) +
+                               " (a part is missing)");
                 }
                 next = p->firstSample + p->sampleCount;
                 previous = p;
@@ -121,9 +120,9 @@ MergedRender mergeParts(const std::vector<fs::path>& paths) {
             const std::string b = entryText(first.metadata, field);
             if (!mine != !theirs || a != b) {
                 refuse(p.path, field,
-                       "'" + (mine ? a : std::string("(none)")) + "' where " +
-                           first.path.string() + " has '" +
-                           (theirs ? b : std::string("(none)")) + "' (parts of different jobs)");
+                       "'" + (mine ? a : std::string("(none)")) + "' where " + first.path.string() +
+                           " has '" + (theirs ? b : std::string("(none)")) +
+                           "' (parts of different jobs)");
             }
         }
         if (p.half != first.half)

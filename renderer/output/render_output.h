@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "render/film.h"
 #include "output/image_output.h"
+#include "render/film.h"
 
 namespace gabortrace {
 

@@ -53,8 +53,8 @@ public:
     // Sums of one job cannot overflow (see kLimit); sums read from a damaged part file might,
     // so the addition wraps (unsigned) rather than being undefined.
     ExactSum& operator+=(const ExactSum& other) {
-        value_ = static_cast<Int128>(static_cast<UInt128>(value_) +
-                                     static_cast<UInt128>(other.value_));
+        value_ =
+            static_cast<Int128>(static_cast<UInt128>(value_) + static_cast<UInt128>(other.value_));
         return *this;
     }
     bool operator==(const ExactSum& other) const { return value_ == other.value_; }

@@ -66,8 +66,8 @@ public:
 private:
     // The summed layers, in channelNames() order without A (which is hits / valid samples)
     // and sampleCount.
-    static constexpr int kRgb = 0, kAlbedo = 3, kNormal = 6, kDepth = 9, kUv = 10,
-                         kFootprint = 12, kFootprintRadii = 13, kSums = 14;
+    static constexpr int kRgb = 0, kAlbedo = 3, kNormal = 6, kDepth = 9, kUv = 10, kFootprint = 12,
+                         kFootprintRadii = 13, kSums = 14;
     struct Pixel {
         ExactSum sum[kSums];
         std::uint32_t hits = 0;

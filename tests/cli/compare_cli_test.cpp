@@ -306,9 +306,9 @@ TEST(CompareCli, AGroundTruthRenderedOnTheFarmIsTheOneCompareRenders) {
         runProgram(python.string(), {"-c", "import distributed"}, probe.path()).exitCode != 0)
         GTEST_SKIP() << python << " has no dask[distributed] (scripts/setup-python)";
     ScratchFolder dir("compare_farm");
-    const std::vector<std::string> run = {"compare",      "--res",          "32", "18",
-                                          "--gt-spp",     "12",             "--spp", "1",
-                                          "--filtered-spp", "1",            "--no-report", "-q"};
+    const std::vector<std::string> run = {"compare",        "--res", "32",          "18",
+                                          "--gt-spp",       "12",    "--spp",       "1",
+                                          "--filtered-spp", "1",     "--no-report", "-q"};
     std::vector<std::string> here = run, farm = run;
     here.insert(here.end(), {"--out", "here"});
     farm.insert(farm.end(), {"--farm", "local:2", "--farm-split", "3", "2", "--out", "farm"});

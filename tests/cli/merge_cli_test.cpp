@@ -120,7 +120,10 @@ std::vector<Piece> tilesBySamples(int width, int height, int spp) {
 
 TEST(MergeCli, TilesAndSampleRangesOfTheDefaultSceneMergeToTheSingleRender) {
     const std::vector<std::string> job = {"render", (kSource / "scenes/default.gltf").string(),
-                                          "--res", "32", "18", "--spp", "7", "--threads", "2"};
+                                          "--res",  "32",
+                                          "18",     "--spp",
+                                          "7",      "--threads",
+                                          "2"};
     expectMergeIsSingleRender(job, tilesBySamples(32, 18, 7));
 }
 
@@ -140,11 +143,10 @@ TEST(MergeCli, NoiseAndImageTexturesMergeToTheSingleRenderInEveryLayer) {
 
 TEST(MergeCli, ACropJobAndAnotherIntegratorMergeToTheSingleRender) {
     const std::string scene = (kSource / "tests/scenes/furnace_spheres.gltf").string();
-    expectMergeIsSingleRender({"render", scene, "--res", "40", "20", "--spp", "6", "--crop", "5",
-                               "3", "37", "19", "--env-constant", "1", "1", "1"},
-                              {{{5, 3, 21, 19}, {0, 6}},
-                               {{21, 3, 37, 19}, {0, 2}},
-                               {{21, 3, 37, 19}, {2, 4}}});
+    expectMergeIsSingleRender(
+        {"render", scene, "--res", "40", "20", "--spp", "6", "--crop", "5", "3", "37", "19",
+         "--env-constant", "1", "1", "1"},
+        {{{5, 3, 21, 19}, {0, 6}}, {{21, 3, 37, 19}, {0, 2}}, {{21, 3, 37, 19}, {2, 4}}});
     expectMergeIsSingleRender({"render", scene, "--res", "16", "16", "--spp", "3", "--integrator",
                                "albedo", "--env-constant", "1", "1", "1"},
                               {{{}, {0, 1}}, {{}, {1, 1}}, {{}, {2, 1}}});
@@ -164,13 +166,13 @@ TEST(MergeCli, AnOverlayOnASharedAssetMergesToTheSingleRender) {
 class MergeRefusals : public ::testing::Test {
 protected:
     void SetUp() override {
-        for (const auto& [name, piece] : std::vector<std::pair<std::string, Piece>>{
-                 {"a.exr", {{0, 0, 8, 8}, {0, 2}}},
-                 {"b.exr", {{0, 0, 8, 8}, {2, 2}}},
-                 {"c.exr", {{8, 0, 16, 8}, {}}},
-                 {"seed.exr", {{8, 0, 16, 8}, {}}},
-                 {"spp.exr", {{8, 0, 16, 8}, {}}},
-                 {"over.exr", {{0, 0, 8, 8}, {1, 2}}}}) {
+        for (const auto& [name, piece] :
+             std::vector<std::pair<std::string, Piece>>{{"a.exr", {{0, 0, 8, 8}, {0, 2}}},
+                                                        {"b.exr", {{0, 0, 8, 8}, {2, 2}}},
+                                                        {"c.exr", {{8, 0, 16, 8}, {}}},
+                                                        {"seed.exr", {{8, 0, 16, 8}, {}}},
+                                                        {"spp.exr", {{8, 0, 16, 8}, {}}},
+                                                        {"over.exr", {{0, 0, 8, 8}, {1, 2}}}}) {
             std::vector<std::string> job = kJob;
             if (name == "seed.exr") job.insert(job.end(), {"--seed", "3"});
             if (name == "spp.exr") job[6] = "5";
@@ -211,9 +213,8 @@ protected:
 
 TEST_F(MergeRefusals, TheRightPartsMergeAndEveryWrongSetIsRefusedWithOneLine) {
     // The parts themselves are fine.
-    const RunResult ok = runGabortrace({"merge", "a.exr", "b.exr", "c.exr", "-q", "-o",
-                                        "ok/merged.exr"},
-                                       dir_.path());
+    const RunResult ok = runGabortrace(
+        {"merge", "a.exr", "b.exr", "c.exr", "-q", "-o", "ok/merged.exr"}, dir_.path());
     ASSERT_EQ(ok.exitCode, 0) << ok.err;
     expectSameRender(dir_ / "whole.exr", dir_ / "ok/merged.exr");
     fs::remove_all(dir_ / "ok");
@@ -221,7 +222,7 @@ TEST_F(MergeRefusals, TheRightPartsMergeAndEveryWrongSetIsRefusedWithOneLine) {
     expectRefused({"a.exr", "b.exr", "seed.exr"}, "seed.exr", "gabortrace:seed");
     expectRefused({"a.exr", "b.exr", "spp.exr"}, "spp.exr", "gabortrace:spp");
     expectRefused({"a.exr", "b.exr", "over.exr", "c.exr"}, "over.exr", "gabortrace:samples");
-    expectRefused({"a.exr", "b.exr"}, "a.exr", "gabortrace:tile");  // no right tile
+    expectRefused({"a.exr", "b.exr"}, "a.exr", "gabortrace:tile");     // no right tile
     expectRefused({"a.exr", "c.exr"}, "a.exr", "gabortrace:samples");  // samples 2..3 missing
     expectRefused({"b.exr", "c.exr"}, "b.exr", "gabortrace:samples");  // samples 0..1 missing
     expectRefused({"a.exr", "b.exr", "c.exr", "c.exr"}, "c.exr", "file");
@@ -238,18 +239,18 @@ TEST_F(MergeRefusals, TheRightPartsMergeAndEveryWrongSetIsRefusedWithOneLine) {
 TEST(MergeCli, BadPartFlagsAreOneLineAndWriteNothing) {
     const std::vector<std::string> base = {"render", "--res", "8",  "8",
                                            "--spp",  "4",     "-o", "made/out.exr"};
-    expectEachRefused(base, {
-                                {{"--samples", "2", "3"}, "--samples"},
-                                {{"--samples", "-1", "2"}, "--samples"},
-                                {{"--samples", "0", "0"}, "--samples"},
-                                {{"--samples", "1"}, "--samples"},
-                                {{"--tile", "0", "0", "4", "4"}, "--tile"},
-                                {{"--part", "--tile", "0", "0", "9", "4"}, "--tile"},
-                                {{"--part", "--crop", "2", "2", "6", "6", "--tile", "0", "0",
-                                  "4", "4"},
-                                 "--tile"},
-                                {{"--part", "--tile", "3", "0", "3", "4"}, "--tile"},
-                            });
+    expectEachRefused(
+        base,
+        {
+            {{"--samples", "2", "3"}, "--samples"},
+            {{"--samples", "-1", "2"}, "--samples"},
+            {{"--samples", "0", "0"}, "--samples"},
+            {{"--samples", "1"}, "--samples"},
+            {{"--tile", "0", "0", "4", "4"}, "--tile"},
+            {{"--part", "--tile", "0", "0", "9", "4"}, "--tile"},
+            {{"--part", "--crop", "2", "2", "6", "6", "--tile", "0", "0", "4", "4"}, "--tile"},
+            {{"--part", "--tile", "3", "0", "3", "4"}, "--tile"},
+        });
 }
 
 }  // namespace

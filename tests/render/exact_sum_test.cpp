@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -102,13 +102,14 @@ TEST(ExactSum, EachSampleIsTheNearestGridPointOfItsValue) {
         const auto bits = static_cast<UInt128>(v);
         std::array<float, ExactSum::kWords> w{};
         for (int k = 0; k < ExactSum::kWords; ++k)
-            w[k] = static_cast<float>(static_cast<std::uint32_t>(bits >> (k * ExactSum::kWordBits)) &
-                                      ((1u << ExactSum::kWordBits) - 1));
+            w[k] =
+                static_cast<float>(static_cast<std::uint32_t>(bits >> (k * ExactSum::kWordBits)) &
+                                   ((1u << ExactSum::kWordBits) - 1));
         return w;
     };
-    std::vector<float> samples = {0x1p-65f,    0x1.8p-65f, 0x1.000002p-65f, 0x1.8p-64f,
-                                  0x1.4p-63f,  0x1p-66f,   0x1p-149f,       0x1p42f,
-                                  0x1.fffffep41f, INFINITY, -INFINITY,      -0.0f};
+    std::vector<float> samples = {0x1p-65f,       0x1.8p-65f, 0x1.000002p-65f, 0x1.8p-64f,
+                                  0x1.4p-63f,     0x1p-66f,   0x1p-149f,       0x1p42f,
+                                  0x1.fffffep41f, INFINITY,   -INFINITY,       -0.0f};
     for (int e = -70; e < 45; ++e)
         for (int k = -3; k <= 3; ++k)
             samples.push_back(std::ldexp(1.0f + k * 0x1p-23f, e) * (k & 1 ? -1.0f : 1.0f));
@@ -121,7 +122,8 @@ TEST(ExactSum, EachSampleIsTheNearestGridPointOfItsValue) {
     for (const float x : samples) {
         ExactSum s;
         s.add(x);
-        if (s.words() != expected(x) && ++wrong <= 5) ADD_FAILURE() << "sample " << std::hexfloat << x;
+        if (s.words() != expected(x) && ++wrong <= 5)
+            ADD_FAILURE() << "sample " << std::hexfloat << x;
     }
     EXPECT_EQ(wrong, 0);
 }
