@@ -404,8 +404,12 @@ HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered
 
 // The 3 x 3 x 3 cell offsets in forEachNearCell's order (di fastest, then dj, then dk).
 inline constexpr std::size_t kNearCellCount = 27;
+// Rows padded to whole 64-byte lines (and a vector of slack) so that every row starts aligned:
+// NearCells loads them with the aligned Load (a row of 27 + 16 ints put the second at byte 172,
+// which UBSan reported and a non-VEX target would fault on).
+inline constexpr std::size_t kNearCellRow = (kNearCellCount + kMaxLanes + 15) / 16 * 16;
 struct NearCellOffsets {
-    alignas(64) std::int32_t d[3][kNearCellCount + kMaxLanes];
+    alignas(64) std::int32_t d[3][kNearCellRow];
 };
 
 constexpr NearCellOffsets makeNearCellOffsets() {
