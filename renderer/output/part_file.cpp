@@ -81,11 +81,11 @@ StagedFile stagePartExr(const fs::path& path, const Film& film, bool half,
     return stageImage(path, spec, all);
 }
 
-namespace {
-
-[[noreturn]] void refuse(const fs::path& path, const std::string& field, const std::string& why) {
-    throw std::runtime_error(path.string() + ": " + field + ": " + why);
+void refusePart(const fs::path& path, std::string_view field, const std::string& why) {
+    throw std::runtime_error(path.string() + ": " + std::string(field) + ": " + why);
 }
+
+namespace {
 
 // OIIO's messages may span lines; the command's errors are one line.
 std::string oneLine(std::string text) {
@@ -97,11 +97,11 @@ std::string oneLine(std::string text) {
 
 std::unique_ptr<OIIO::ImageInput> openPart(const fs::path& path) {
     std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) refuse(path, "file", "no such file");
+    if (!fs::is_regular_file(path, ec)) refusePart(path, "file", "no such file");
     auto in = OIIO::ImageInput::open(path.string());
-    if (!in) refuse(path, "file", "not a readable EXR (" + oneLine(OIIO::geterror()) + ")");
+    if (!in) refusePart(path, "file", "not a readable EXR (" + oneLine(OIIO::geterror()) + ")");
     if (std::string(in->format_name()) != "openexr")
-        refuse(path, "file", std::string("not an EXR (") + in->format_name() + ")");
+        refusePart(path, "file", std::string("not an EXR (") + in->format_name() + ")");
     return in;
 }
 
@@ -134,8 +134,8 @@ PartHeader readPartHeader(const fs::path& path) {
         }
     }
     if (spec.get_int_attribute(std::string(kPartAttribute), 0) != 1) {
-        refuse(path, std::string(kPartAttribute),
-               "missing (not a gabortrace part file: render it with --part)");
+        refusePart(path, std::string(kPartAttribute),
+                   "missing (not a gabortrace part file: render it with --part)");
     }
     part.tile = {spec.x, spec.y, spec.x + spec.width, spec.y + spec.height};
     part.fullWidth = spec.full_width;
@@ -144,29 +144,29 @@ PartHeader readPartHeader(const fs::path& path) {
     const std::string tileText = entryText(part.metadata, kTileAttribute);
     if (!parseInts(tileText, t, 4) || t[0] != part.tile.x0 || t[1] != part.tile.y0 ||
         t[2] != part.tile.x1 || t[3] != part.tile.y1) {
-        refuse(path, std::string(kTileAttribute),
-               "'" + tileText + "' does not match the data window");
+        refusePart(path, std::string(kTileAttribute),
+                   "'" + tileText + "' does not match the data window");
     }
     int s[2];
     const std::string samplesText = entryText(part.metadata, kSamplesAttribute);
     if (!parseInts(samplesText, s, 2) || s[0] < 0 || s[1] < 1) {
-        refuse(path, std::string(kSamplesAttribute),
-               "'" + samplesText + "' is not FIRST COUNT (COUNT >= 1)");
+        refusePart(path, std::string(kSamplesAttribute),
+                   "'" + samplesText + "' is not FIRST COUNT (COUNT >= 1)");
     }
     part.firstSample = s[0];
     part.sampleCount = s[1];
     if (spec.get_int_attribute("gabortrace:partial", 0) != 0) {
-        refuse(path, "gabortrace:partial", "1 (the render of this part was interrupted)");
+        refusePart(path, "gabortrace:partial", "1 (the render of this part was interrupted)");
     }
     for (const std::string& name : Film::exactChannelNames()) {
         const auto it = std::find(spec.channelnames.begin(), spec.channelnames.end(), name);
-        if (it == spec.channelnames.end()) refuse(path, "channel " + name, "missing");
+        if (it == spec.channelnames.end()) refusePart(path, "channel " + name, "missing");
         if (spec.channelformat(static_cast<int>(it - spec.channelnames.begin())) !=
             OIIO::TypeDesc::FLOAT)
-            refuse(path, "channel " + name, "not float");
+            refusePart(path, "channel " + name, "not float");
     }
     const auto r = std::find(spec.channelnames.begin(), spec.channelnames.end(), "R");
-    if (r == spec.channelnames.end()) refuse(path, "channel R", "missing");
+    if (r == spec.channelnames.end()) refusePart(path, "channel R", "missing");
     part.half =
         spec.channelformat(static_cast<int>(r - spec.channelnames.begin())) == OIIO::TypeDesc::HALF;
     return part;
@@ -178,7 +178,7 @@ std::vector<float> readPartState(const PartHeader& part) {
     const std::size_t pixels = static_cast<std::size_t>(spec.width) * spec.height;
     std::vector<float> all(pixels * static_cast<std::size_t>(spec.nchannels));
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        refuse(part.path, "pixels", "unreadable, truncated? (" + oneLine(in->geterror()) + ")");
+        refusePart(part.path, "pixels", "unreadable, truncated? (" + oneLine(in->geterror()) + ")");
     const std::vector<std::string>& names = Film::exactChannelNames();
     std::vector<std::size_t> index;
     for (const std::string& name : names)

@@ -45,6 +45,11 @@ PartHeader readPartHeader(const std::filesystem::path& path);
 // tile). Throws "<file>: pixels: ..." for a truncated or damaged file.
 std::vector<float> readPartState(const PartHeader& part);
 
+// Throws std::runtime_error "<file>: <field>: <why>", the one-line refusal of a part file that
+// part_file.cpp and part_merge.cpp share.
+[[noreturn]] void refusePart(const std::filesystem::path& path, std::string_view field,
+                             const std::string& why);
+
 // The attribute `name`, or null.
 const Metadata::Entry* findEntry(const Metadata& metadata, std::string_view name);
 // Its value as text (numbers as the header holds them), "" when absent.

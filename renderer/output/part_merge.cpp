@@ -15,10 +15,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void refuse(const fs::path& path, std::string_view field, const std::string& why) {
-    throw std::runtime_error(path.string() + ": " + std::string(field) + ": " + why);
-}
-
 std::string rectText(const PixelRect& r) {
     return std::to_string(r.x0) + " " + std::to_string(r.y0) + " " + std::to_string(r.x1) + " " +
            std::to_string(r.y1);
@@ -35,15 +31,16 @@ Job jobOf(const PartHeader& p) {
     char tail = 0;
     if (std::sscanf(res.c_str(), "%dx%d%c", &job.width, &job.height, &tail) != 2 ||
         job.width != p.fullWidth || job.height != p.fullHeight)
-        refuse(p.path, "gabortrace:resolution", "'" + res + "' does not match the display window");
+        refusePart(p.path, "gabortrace:resolution",
+                   "'" + res + "' does not match the display window");
     const std::string crop = entryText(p.metadata, "gabortrace:crop");
     PixelRect& c = job.crop;
     if (std::sscanf(crop.c_str(), "%d %d %d %d%c", &c.x0, &c.y0, &c.x1, &c.y1, &tail) != 4 ||
         c.empty() || c.x0 < 0 || c.y0 < 0 || c.x1 > job.width || c.y1 > job.height)
-        refuse(p.path, "gabortrace:crop", "'" + crop + "' is not a rectangle of the image");
+        refusePart(p.path, "gabortrace:crop", "'" + crop + "' is not a rectangle of the image");
     const Metadata::Entry* spp = findEntry(p.metadata, "gabortrace:spp");
     if (!spp || spp->kind != Metadata::Entry::Kind::Int || spp->i < 1)
-        refuse(p.path, "gabortrace:spp", "missing or not a positive integer");
+        refusePart(p.path, "gabortrace:spp", "missing or not a positive integer");
     job.spp = static_cast<int>(spp->i);
     return job;
 }
@@ -78,16 +75,17 @@ void checkCoverage(const std::vector<PartHeader>& parts, const Job& job) {
             const PartHeader* previous = nullptr;
             for (const PartHeader* p : covering) {
                 if (p->firstSample < next) {
-                    refuse(p->path, kSamplesAttribute,
-                           "samples " + std::to_string(p->firstSample) + ".." +
-                               std::to_string(p->firstSample + p->sampleCount - 1) + " of pixels " +
-                               rectText(cell) + " overlap those of " + previous->path.string());
+                    refusePart(p->path, kSamplesAttribute,
+                               "samples " + std::to_string(p->firstSample) + ".." +
+                                   std::to_string(p->firstSample + p->sampleCount - 1) +
+                                   " of pixels " + rectText(cell) + " overlap those of " +
+                                   previous->path.string());
                 }
                 if (p->firstSample > next) {
-                    refuse(p->path, kSamplesAttribute,
-                           "no part has samples " + std::to_string(next) + ".." +
-                               std::to_string(p->firstSample - 1) + " of pixels " + rectText(cell) +
-                               " (a part is missing)");
+                    refusePart(p->path, kSamplesAttribute,
+                               "no part has samples " + std::to_string(next) + ".." +
+                                   std::to_string(p->firstSample - 1) + " of pixels " +
+                                   rectText(cell) + " (a part is missing)");
                 }
                 next = p->firstSample + p->sampleCount;
                 previous = p;
@@ -96,8 +94,8 @@ void checkCoverage(const std::vector<PartHeader>& parts, const Job& job) {
                 const std::string what = "no part has samples " + std::to_string(next) + ".." +
                                          std::to_string(job.spp - 1) + " of pixels " +
                                          rectText(cell) + " (a part is missing)";
-                if (previous) refuse(previous->path, kSamplesAttribute, what);
-                refuse(parts.front().path, kTileAttribute, what);
+                if (previous) refusePart(previous->path, kSamplesAttribute, what);
+                refusePart(parts.front().path, kTileAttribute, what);
             }
         }
     }
@@ -119,31 +117,33 @@ MergedRender mergeParts(const std::vector<fs::path>& paths) {
             const std::string a = entryText(p.metadata, field);
             const std::string b = entryText(first.metadata, field);
             if (!mine != !theirs || a != b) {
-                refuse(p.path, field,
-                       "'" + (mine ? a : std::string("(none)")) + "' where " + first.path.string() +
-                           " has '" + (theirs ? b : std::string("(none)")) +
-                           "' (parts of different jobs)");
+                refusePart(p.path, field,
+                           "'" + (mine ? a : std::string("(none)")) + "' where " +
+                               first.path.string() + " has '" +
+                               (theirs ? b : std::string("(none)")) +
+                               "' (parts of different jobs)");
             }
         }
         if (p.half != first.half)
-            refuse(p.path, "channel R",
-                   std::string(p.half ? "half" : "float") + " where " + first.path.string() +
-                       " has " + (first.half ? "half" : "float") + " (parts of different jobs)");
+            refusePart(p.path, "channel R",
+                       std::string(p.half ? "half" : "float") + " where " + first.path.string() +
+                           " has " + (first.half ? "half" : "float") +
+                           " (parts of different jobs)");
         jobOf(p);  // the display window against the recorded resolution
         if (p.tile.x0 < job.crop.x0 || p.tile.y0 < job.crop.y0 || p.tile.x1 > job.crop.x1 ||
             p.tile.y1 > job.crop.y1)
-            refuse(p.path, kTileAttribute,
-                   rectText(p.tile) + " lies outside the job's crop " + rectText(job.crop));
+            refusePart(p.path, kTileAttribute,
+                       rectText(p.tile) + " lies outside the job's crop " + rectText(job.crop));
         if (p.firstSample + p.sampleCount > job.spp)
-            refuse(p.path, kSamplesAttribute,
-                   std::to_string(p.firstSample) + " " + std::to_string(p.sampleCount) +
-                       " goes beyond the job's " + std::to_string(job.spp) + " samples");
+            refusePart(p.path, kSamplesAttribute,
+                       std::to_string(p.firstSample) + " " + std::to_string(p.sampleCount) +
+                           " goes beyond the job's " + std::to_string(job.spp) + " samples");
     }
     for (std::size_t i = 0; i < parts.size(); ++i) {
         for (std::size_t j = 0; j < i; ++j) {
             std::error_code ec;
             if (fs::equivalent(parts[i].path, parts[j].path, ec))
-                refuse(parts[i].path, "file", "given twice");
+                refusePart(parts[i].path, "file", "given twice");
         }
     }
     checkCoverage(parts, job);
@@ -154,7 +154,7 @@ MergedRender mergeParts(const std::vector<fs::path>& paths) {
     for (const PartHeader& p : parts) {
         const std::vector<float> state = readPartState(p);
         if (!merged.film.addExactState(p.tile, state))
-            refuse(p.path, "exact layers", "values that are not exact sums (a damaged file)");
+            refusePart(p.path, "exact layers", "values that are not exact sums (a damaged file)");
         if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:renderTime"))
             seconds += e->kind == Metadata::Entry::Kind::Float ? e->f : static_cast<double>(e->i);
         if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:rays")) rays += e->i;

@@ -6,12 +6,14 @@
 # 15 s: in CI this is a smoke run from the seeds (each target starts, reaches its checks and
 # runs a few thousand inputs beside the regression replay); campaigns are scripts/fuzz's.
 set(GABORTRACE_FUZZ_SECONDS 15 CACHE STRING "Seconds each fuzz target runs under CTest")
-set(GABORTRACE_FUZZ_TARGETS gltf overlay noise_definition noise_command)
+set(GABORTRACE_FUZZ_TARGETS gltf overlay noise_definition noise_command part_file)
 set(_fuzz_libs_gltf gabortrace_cli)
 set(_fuzz_libs_overlay gabortrace_render)
 set(_fuzz_libs_noise_definition gabortrace_scene)
 set(_fuzz_libs_noise_command gabortrace_cli)
+set(_fuzz_libs_part_file gabortrace_output)
 set(_fuzz_dict_noise_command noise_command.dict)
+set(_fuzz_dict_part_file part_file.dict)
 # What scripts/fuzz reads: one line per target, "NAME EXECUTABLE DICTIONARY".
 set(_fuzz_list "")
 foreach(name ${GABORTRACE_FUZZ_TARGETS})

@@ -11,6 +11,8 @@ overlay: experiments/overlays/*.json and one overlay per noise definition of tho
 noise_definition: every noise definition of those scenes and overlays, one per file.
 noise_command: `gabortrace noise` flags for each definition's parameters, and a few runs that
   use the output flags.
+part_file: the part EXRs of tests/fuzz/seeds/part_file (4 x 4 renders of the default scene by
+  `gabortrace render --part`: whole, half-float, and one sample range of two).
 """
 import base64
 import json
@@ -115,6 +117,9 @@ def main():
                 "--a 0.1 --scale 0.5 --height --ramp 0:#000000,1:#ffffff -o h.png",
                 "--impulses 1 --seeding paper --seed 4294967295 -o n.exr --no-preview"]):
             seeds.append((f"run{i}.txt", line.encode()))
+    elif target == "part_file":
+        for path in sorted((source / "tests" / "fuzz" / "seeds" / "part_file").glob("*.exr")):
+            seeds.append((path.name, path.read_bytes()))
     else:
         sys.exit(f"make_seeds: unknown target '{target}'")
     for name, data in seeds:
