@@ -261,16 +261,31 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         }
         if (depth >= maxDepth) break;
 
-        const GltfBsdf bsdf(sh.baseColor, sh.metallic, sh.roughness, sh.specularWeight);
         Frame frame = Frame::fromNormal(sh.normal);
         glm::vec3 wo = frame.toLocal(-dir);
+        bool remapped = false;
         if (wo.z <= 0.0f) {
             // A normal map can tilt the normal away from the viewer; the interpolated normal
             // is guaranteed to face it.
             frame = Frame::fromNormal(sp.shadingNormal);
             wo = frame.toLocal(-dir);
+            remapped = true;
             if (wo.z <= 0.0f) break;
         }
+        BsdfInputs bi;
+        bi.baseColor = sh.baseColor;
+        bi.metallic = sh.metallic;
+        bi.roughness = sh.roughness;
+        bi.specularWeight = sh.specularWeight;
+        bi.specularF0 = sh.specularF0;
+        bi.clearcoat = sh.clearcoat;
+        bi.clearcoatRoughness = sh.clearcoatRoughness;
+        // The coat's normal in the BSDF's frame; exactly +z when it is the frame's own normal,
+        // so an unmapped coat takes the BSDF's untilted path.
+        const glm::vec3& frameNormal = remapped ? sp.shadingNormal : sh.normal;
+        if (sh.clearcoat > 0.0f && sh.clearcoatNormal != frameNormal)
+            bi.clearcoatNormal = glm::normalize(frame.toLocal(sh.clearcoatNormal));
+        const GltfBsdf bsdf(bi);
         const glm::vec3& ng = sp.geometricNormal;
 
         // Next-event estimation: one light, one shadow ray.

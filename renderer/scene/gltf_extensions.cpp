@@ -15,6 +15,9 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
         "KHR_mesh_quantization",            // gltf_meshes.cpp (integer attribute storages)
         "EXT_meshopt_compression",          // gltf_meshopt.cpp (decoded at load)
         "KHR_materials_emissive_strength",  // gltf_materials.cpp
+        "KHR_materials_ior",                // gltf_materials.cpp (the dielectric's f0)
+        "KHR_materials_specular",           // gltf_materials.cpp (its weight and f0 colour)
+        "KHR_materials_clearcoat",          // gltf_materials.cpp (a coat layer in bsdf.h)
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
         "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)
     };

@@ -1,6 +1,6 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
-// emissive with KHR_materials_emissive_strength, alpha modes), and KHR_texture_transform
-// as a uv matrix per texture reference.
+// emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular and
+// _clearcoat), and KHR_texture_transform as a uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -95,6 +95,103 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
     ref.texture = index;
     ref.texCoord = set;
     return ref;
+}
+
+// A factor of a material extension, in [0, 1] (rounding just outside is clamped); anything
+// else is refused, since the extensions' schemas bound them.
+std::optional<float> extensionUnitFactor(const Context& ctx, const tinygltf::Value& obj,
+                                         const char* key, const std::string& path) {
+    const std::optional<double> v = numberMember(ctx, obj, key, path);
+    if (!v) return std::nullopt;
+    if (*v < -1e-4 || *v > 1.0 + 1e-4)
+        ctx.fail(fmt::format("{}.{}", path, key), fmt::format("{} is outside [0, 1]", *v));
+    return static_cast<float>(std::clamp(*v, 0.0, 1.0));
+}
+
+// A textureInfo inside a material extension: tinygltf leaves those as plain JSON values, so
+// what it checks for the core textureInfos is checked here.
+TextureRef extensionTextureRef(Context& ctx, const Scene& scene, const tinygltf::Value& ext,
+                               const char* key, const std::string& path) {
+    if (!ext.Has(key)) return {};
+    const tinygltf::Value& info = ext.Get(key);
+    const std::string field = fmt::format("{}.{}", path, key);
+    if (!info.IsObject()) ctx.fail(field, "expected an object");
+    const auto nonNegativeInt = [&](const char* member) {
+        const tinygltf::Value& v = info.Get(member);
+        if (!v.IsInt() || v.GetNumberAsInt() < 0)
+            ctx.fail(fmt::format("{}.{}", field, member), "expected a non-negative integer");
+        return v.GetNumberAsInt();
+    };
+    if (!info.Has("index")) ctx.fail(field + ".index", "missing (required)");
+    const int index = nonNegativeInt("index");
+    const int texCoord = info.Has("texCoord") ? nonNegativeInt("texCoord") : 0;
+    tinygltf::ExtensionMap extensions;
+    if (info.Has("extensions")) {
+        const tinygltf::Value& e = info.Get("extensions");
+        if (!e.IsObject()) ctx.fail(field + ".extensions", "expected an object");
+        for (const std::string& name : e.Keys())
+            extensions[name] = e.Get(name);
+    }
+    if (extensions.count("GABORTRACE_gabor_noise"))
+        ctx.fail(field + ".extensions.GABORTRACE_gabor_noise",
+                 "Gabor noise can stand in only for baseColorTexture and "
+                 "metallicRoughnessTexture");
+    TextureRef ref = textureRef(ctx, scene, index, texCoord, extensions, field);
+    ref.scale = static_cast<float>(numberMember(ctx, info, "scale", field).value_or(1.0));
+    return ref;
+}
+
+// The extension object `name` of a material, checked to be an object, or null.
+const tinygltf::Value* materialExtension(const Context& ctx, const tinygltf::Material& m,
+                                         const char* name, const std::string& path) {
+    const tinygltf::Value* ext = findExtension(m.extensions, name);
+    if (ext && !ext->IsObject()) ctx.fail(path, "expected an object");
+    return ext;
+}
+
+void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Material& m,
+                         const std::string& field, Material& out) {
+    const std::string iorPath = field + ".extensions.KHR_materials_ior";
+    if (const tinygltf::Value* e = materialExtension(ctx, m, "KHR_materials_ior", iorPath)) {
+        const double ior = numberMember(ctx, *e, "ior", iorPath).value_or(1.5);
+        // The schema allows 0 besides [1, inf): the formula's limit of an infinite index.
+        if (ior != 0.0 && ior < 1.0)
+            ctx.fail(iorPath + ".ior", fmt::format("{} is below 1 (and not 0)", ior));
+        out.ior = static_cast<float>(ior);
+    }
+    const std::string specPath = field + ".extensions.KHR_materials_specular";
+    if (const tinygltf::Value* e = materialExtension(ctx, m, "KHR_materials_specular", specPath)) {
+        out.specularFactor =
+            extensionUnitFactor(ctx, *e, "specularFactor", specPath).value_or(1.0f);
+        out.specularTexture = extensionTextureRef(ctx, scene, *e, "specularTexture", specPath);
+        if (e->Has("specularColorFactor")) {
+            const tinygltf::Value& c = e->Get("specularColorFactor");
+            const std::string cp = specPath + ".specularColorFactor";
+            if (!c.IsArray() || c.ArrayLen() != 3)
+                ctx.fail(cp, "expected an array of 3 numbers");
+            for (int k = 0; k < 3; ++k) {
+                if (!c.Get(k).IsNumber()) ctx.fail(cp, "expected an array of 3 numbers");
+                const double v = finiteNumber(ctx, c.Get(k).GetNumberAsDouble(), cp);
+                // Above 1 is allowed (f0 is clamped after the ior's factor), negative is not.
+                if (v < 0.0) ctx.fail(cp, fmt::format("{} is negative", v));
+                out.specularColorFactor[k] = static_cast<float>(v);
+            }
+        }
+        out.specularColorTexture =
+            extensionTextureRef(ctx, scene, *e, "specularColorTexture", specPath);
+    }
+    const std::string coatPath = field + ".extensions.KHR_materials_clearcoat";
+    if (const tinygltf::Value* e = materialExtension(ctx, m, "KHR_materials_clearcoat", coatPath)) {
+        out.clearcoatFactor =
+            extensionUnitFactor(ctx, *e, "clearcoatFactor", coatPath).value_or(0.0f);
+        out.clearcoatTexture = extensionTextureRef(ctx, scene, *e, "clearcoatTexture", coatPath);
+        out.clearcoatRoughnessFactor =
+            extensionUnitFactor(ctx, *e, "clearcoatRoughnessFactor", coatPath).value_or(0.0f);
+        out.clearcoatRoughnessTexture =
+            extensionTextureRef(ctx, scene, *e, "clearcoatRoughnessTexture", coatPath);
+        out.clearcoatNormalTexture =
+            extensionTextureRef(ctx, scene, *e, "clearcoatNormalTexture", coatPath);
+    }
 }
 
 bool isUndecodedImage(const tinygltf::Image& image) {
@@ -303,6 +400,7 @@ void loadMaterials(Context& ctx, const tinygltf::Model& model, Scene& scene) {
         out.emissiveTexture = textureRef(ctx, scene, m.emissiveTexture.index,
                                          m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
                                          field + ".emissiveTexture");
+        loadLayerExtensions(ctx, scene, m, field, out);
 
         if (m.alphaMode == "MASK")
             out.alphaMode = AlphaMode::Mask;

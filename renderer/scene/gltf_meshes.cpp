@@ -267,7 +267,8 @@ private:
     int tangentSource(const Mesh& mesh) const {
         if (mesh.material < 0 || !mesh.tangents.empty()) return -1;
         const Material& m = scene_.materials[static_cast<std::size_t>(mesh.material)];
-        return m.normalTexture.present() ? m.normalTexture.texCoord : -1;
+        if (m.normalTexture.present()) return m.normalTexture.texCoord;
+        return m.clearcoatNormalTexture.present() ? m.clearcoatNormalTexture.texCoord : -1;
     }
 
     void warnAboutMissingUvSets(const Mesh& mesh) {
@@ -278,7 +279,13 @@ private:
             {&m.metallicRoughnessTexture, "metallicRoughnessTexture"},
             {&m.normalTexture, "normalTexture"},
             {&m.occlusionTexture, "occlusionTexture"},
-            {&m.emissiveTexture, "emissiveTexture"}};
+            {&m.emissiveTexture, "emissiveTexture"},
+            {&m.specularTexture, "extensions.KHR_materials_specular.specularTexture"},
+            {&m.specularColorTexture, "extensions.KHR_materials_specular.specularColorTexture"},
+            {&m.clearcoatTexture, "extensions.KHR_materials_clearcoat.clearcoatTexture"},
+            {&m.clearcoatRoughnessTexture,
+             "extensions.KHR_materials_clearcoat.clearcoatRoughnessTexture"},
+            {&m.clearcoatNormalTexture, "extensions.KHR_materials_clearcoat.clearcoatNormalTexture"}};
         for (const auto& [ref, what] : refs)
             if (ref->present() && mesh.texcoords[ref->texCoord].empty())
                 ctx_.warnOnce(fmt::format("uv:{}:{}", mesh.material, what),

@@ -68,6 +68,19 @@ struct Material {
     TextureRef normalTexture;
     TextureRef occlusionTexture;
     TextureRef emissiveTexture;  // sRGB-encoded
+    // KHR_materials_ior and KHR_materials_specular: the dielectric's f0 is
+    // min(((ior - 1) / (ior + 1))^2 specularColor, 1), and specular scales its f0 and f90.
+    float ior = 1.5f;
+    float specularFactor = 1.0f;
+    TextureRef specularTexture;  // A = specular
+    glm::vec3 specularColorFactor{1.0f};
+    TextureRef specularColorTexture;  // sRGB-encoded
+    // KHR_materials_clearcoat: a dielectric coat (ior 1.5) over the material; 0 = none.
+    float clearcoatFactor = 0.0f;
+    TextureRef clearcoatTexture;  // R = clearcoat
+    float clearcoatRoughnessFactor = 0.0f;
+    TextureRef clearcoatRoughnessTexture;  // G = clearcoat roughness
+    TextureRef clearcoatNormalTexture;     // scale as normalTexture's
     AlphaMode alphaMode = AlphaMode::Opaque;
     float alphaCutoff = 0.5f;
     bool doubleSided = false;

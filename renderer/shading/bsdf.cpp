@@ -72,18 +72,41 @@ float visibleNormalShare(float cosThetaO, float roughness, bool metal) {
 }  // namespace ggx
 
 namespace {
-constexpr float kDielectricF0 = 0.04f;
+// The coat's f0: KHR_materials_clearcoat fixes its index of refraction at 1.5.
+constexpr float kCoatF0 = 0.04f;
 }
 
 GltfBsdf::GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
                    float specularWeight)
-    : baseColor_(glm::clamp(baseColor, glm::vec3(0.0f), glm::vec3(1.0f))),
-      metallic_(std::clamp(metallic, 0.0f, 1.0f)),
-      roughness_(std::clamp(roughness, 0.0f, 1.0f)),
-      alpha_(ggx::alphaFromRoughness(roughness)),
-      specularWeight_(std::clamp(specularWeight, 0.0f, 1.0f)) {
-    dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, kDielectricF0);
+    : GltfBsdf(BsdfInputs{baseColor, metallic, roughness, specularWeight}) {}
+
+GltfBsdf::GltfBsdf(const BsdfInputs& in)
+    : baseColor_(glm::clamp(in.baseColor, glm::vec3(0.0f), glm::vec3(1.0f))),
+      metallic_(std::clamp(in.metallic, 0.0f, 1.0f)),
+      roughness_(std::clamp(in.roughness, 0.0f, 1.0f)),
+      alpha_(ggx::alphaFromRoughness(in.roughness)),
+      specularWeight_(std::clamp(in.specularWeight, 0.0f, 1.0f)),
+      specularF0_(glm::clamp(in.specularF0, glm::vec3(0.0f), glm::vec3(1.0f))),
+      specularF0Max_(std::max({specularF0_.r, specularF0_.g, specularF0_.b})),
+      clearcoat_(std::clamp(in.clearcoat, 0.0f, 1.0f)),
+      coatRoughness_(std::clamp(in.clearcoatRoughness, 0.0f, 1.0f)),
+      coatAlpha_(ggx::alphaFromRoughness(in.clearcoatRoughness)),
+      coatFrame_(Frame::fromNormal(glm::normalize(in.clearcoatNormal))),
+      coatTilted_(in.clearcoatNormal != glm::vec3(0.0f, 0.0f, 1.0f)) {
+    dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, specularF0Max_);
     metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
+    diffuseAvg_ = 1.0f - dielectricAvg_;
+    if (clearcoat_ > 0.0f) {
+        // The mean of a product is not the product of the means: integrate it, at the tables'
+        // own nodes, so the diffuse base under the coat keeps exactly what both layers leave.
+        double sum = 0.0;
+        for (int i = 0; i < ggx::kMuBins; ++i) {
+            const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
+            const float es = specularWeight_ * ggx::directionalAlbedo(mu, roughness_, specularF0Max_);
+            sum += 2.0 * mu * (1.0 - es) * (1.0 - coatAlbedo(mu)) / ggx::kMuBins;
+        }
+        diffuseAvg_ = static_cast<float>(sum);
+    }
     // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
     // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
     // Schlick's Fresnel.
@@ -92,45 +115,84 @@ GltfBsdf::GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
     metalMsScale_ = fMs / (kPi * std::max(1.0f - metalAvg_, 1e-6f));
 }
 
+float GltfBsdf::coatAlbedo(float mu) const {
+    return clearcoat_ * ggx::directionalAlbedo(std::max(mu, 0.0f), coatRoughness_, kCoatF0);
+}
+
+float GltfBsdf::coatCosine(const glm::vec3& w) const {
+    return coatTilted_ ? glm::dot(w, coatFrame_.n) : w.z;
+}
+
+glm::vec3 GltfBsdf::toCoat(const glm::vec3& w) const {
+    return coatTilted_ ? coatFrame_.toLocal(w) : w;
+}
+
 glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return glm::vec3(0.0f);
+    const OutgoingTerms& o = outgoing(wo);
     const glm::vec3 h = glm::normalize(wo + wi);
     const float voh = std::max(0.0f, glm::dot(wo, h));
     const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
     const float microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
     const float c5 = std::pow(1.0f - voh, 5.0f);
 
+    // What the coat leaves the layers below it (1 without a coat): the diffuse base's share
+    // in the reciprocal product form, the specular lobes' by the larger of the two albedos.
+    const float coatIn = clearcoat_ > 0.0f ? coatAlbedo(coatCosine(wi)) : 0.0f;
+    const float specularThrough = 1.0f - std::max(o.coat, coatIn);
+    const float diffuseThrough = (1.0f - o.coat) * (1.0f - coatIn);
+
     glm::vec3 f(0.0f);
     const ggx::AlbedoTerms albedoIn = ggx::albedoTerms(ggx::shippedTables(), wi.z, roughness_);
     if (metallic_ < 1.0f) {
-        const float spec =
-            specularWeight_ * (kDielectricF0 + (1.0f - kDielectricF0) * c5) * microfacet;
-        const float eo = outgoing(wo.z).dielectric;
-        const float ei = specularWeight_ * albedoIn.at(kDielectricF0);
-        const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) /
-                           std::max(1.0f - dielectricAvg_, 1e-6f);
-        f += (1.0f - metallic_) * (glm::vec3(spec) + baseColor_ * (kInvPi * base));
+        // fresnel_mix: the layer's Fresnel per channel; the base keeps what the strongest
+        // channel's albedo leaves, so no channel exceeds 1.
+        const glm::vec3 spec =
+            specularWeight_ * (specularF0_ + (glm::vec3(1.0f) - specularF0_) * c5) * microfacet;
+        const float eo = o.dielectric;
+        const float ei = specularWeight_ * albedoIn.at(specularF0Max_);
+        const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) *
+                           diffuseThrough / std::max(diffuseAvg_, 1e-6f);
+        f += (1.0f - metallic_) * (spec * specularThrough + baseColor_ * (kInvPi * base));
     }
     if (metallic_ > 0.0f) {
         const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
-        const float eo = outgoing(wo.z).metal;
+        const float eo = o.metal;
         const float ei = albedoIn.at(1.0f);
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
-        f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms);
+        f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms) * specularThrough;
+    }
+    if (clearcoat_ > 0.0f) {
+        const glm::vec3 co = toCoat(wo), ci = toCoat(wi);
+        if (co.z > 0.0f && ci.z > 0.0f) {
+            const glm::vec3 hc = glm::normalize(co + ci);
+            const float c5c = std::pow(1.0f - std::max(0.0f, glm::dot(co, hc)), 5.0f);
+            const float g2c =
+                1.0f / (1.0f + ggx::lambda(co.z, coatAlpha_) + ggx::lambda(ci.z, coatAlpha_));
+            // Divided by wi.z, not ci.z: the integrator weights by the base frame's cosine, and
+            // a coat with a normal of its own reflects as its own frame says (its energy kept;
+            // reciprocal where the two normals agree).
+            f += glm::vec3(clearcoat_ * (kCoatF0 + (1.0f - kCoatF0) * c5c) *
+                           ggx::ndf(hc.z, coatAlpha_) * g2c / (4.0f * co.z * wi.z));
+        }
     }
     return f;
 }
 
-const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
-    if (outgoing_.cosTheta == cosThetaO) return outgoing_;
+const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
+    if (outgoing_.wo == wo) return outgoing_;
     OutgoingTerms& o = outgoing_;
-    o.cosTheta = cosThetaO;
+    o.wo = wo;
+    const float cosThetaO = wo.z;
     const ggx::AlbedoTerms albedo = ggx::albedoTerms(ggx::shippedTables(), cosThetaO, roughness_);
-    o.dielectric = specularWeight_ * albedo.at(kDielectricF0);
+    o.dielectric = specularWeight_ * albedo.at(specularF0Max_);
     o.metal = albedo.at(1.0f);
+    const float coatCos = clearcoat_ > 0.0f ? coatCosine(wo) : 0.0f;
+    o.coat = coatCos > 0.0f ? coatAlbedo(coatCos) : 0.0f;
     // Energy of the specular lobes (dielectric layer, metal with its multiple scattering) and
     // of the diffuse base; each specular lobe sends visibleNormalShare of its energy to the
-    // visible normals and the rest, with the base, to the cosine lobe.
+    // visible normals and the rest, with the base, to the cosine lobe. The coat is one more
+    // dielectric layer (the f0 = 0.04 table is its own), over what it leaves the rest.
     float spec = (1.0f - metallic_) * o.dielectric *
                  ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/false);
     float total = spec + (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
@@ -142,45 +204,82 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(float cosThetaO) const {
         spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);
         total += metallic_ * metal;
     }
+    float coatSpec = 0.0f;
+    if (o.coat > 0.0f) {
+        spec *= 1.0f - o.coat;
+        total = total * (1.0f - o.coat) + o.coat;
+        coatSpec = o.coat * ggx::visibleNormalShare(coatCos, coatRoughness_, /*metal=*/false);
+    }
+    o.coatProbability = 0.0f;
     if (!(total > 0.0f)) {
         o.specularProbability = 0.5f;
-    } else if (spec <= 0.0f) {
-        o.specularProbability = 0.0f;  // every sample from the cosine lobe
     } else {
-        // At least 2% to the visible normals wherever a specular lobe wants any: a mostly
-        // diffuse material's highlight must not rest on the cosine lobe's density alone.
-        o.specularProbability = std::clamp(spec / total, 0.02f, 1.0f);
+        // At least 2% to a lobe's visible normals wherever it wants any: a mostly diffuse
+        // material's highlight must not rest on the cosine lobe's density alone.
+        o.specularProbability = spec <= 0.0f ? 0.0f : std::clamp(spec / total, 0.02f, 1.0f);
+        if (coatSpec > 0.0f) {
+            o.coatProbability = std::clamp(coatSpec / total, 0.02f, 1.0f);
+            const float both = o.specularProbability + o.coatProbability;
+            if (both > 1.0f) {
+                o.specularProbability /= both;
+                o.coatProbability = 1.0f - o.specularProbability;
+            }
+        }
     }
     return o;
 }
 
 BsdfSample GltfBsdf::sample(const glm::vec3& wo, glm::vec2 u) const {
     if (wo.z <= 0.0f) return {};
-    const float ps = outgoing(wo.z).specularProbability;
-    const bool specular = u.x < ps;
-    u.x = specular ? u.x / ps : (u.x - ps) / (1.0f - ps);
+    const OutgoingTerms& o = outgoing(wo);
+    const float ps = o.specularProbability, pc = o.coatProbability;
+    float lobe;  // a uLobe inside the chosen lobe's interval
+    if (u.x < ps) {
+        u.x = u.x / ps;
+        lobe = 0.0f;
+    } else if (u.x < ps + pc) {
+        u.x = (u.x - ps) / pc;
+        lobe = ps;
+    } else {
+        u.x = (u.x - ps - pc) / (1.0f - ps - pc);
+        lobe = 1.0f;
+    }
     u.x = std::min(u.x, 0x1.fffffep-1f);  // rounding must not reach 1
-    return sample(wo, specular ? 0.0f : 1.0f, u);
+    return sample(wo, lobe, u);
+}
+
+float GltfBsdf::basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::vec3& wi) const {
+    const float ps = o.specularProbability, pc = o.coatProbability;
+    float p = ps * ggx::reflectionPdf(wo, wi, alpha_) +
+              std::max(0.0f, 1.0f - ps - pc) * cosineHemispherePdf(wi.z);
+    if (pc > 0.0f) p += pc * ggx::reflectionPdf(toCoat(wo), toCoat(wi), coatAlpha_);
+    return p;
 }
 
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
-    const float ps = outgoing(wo.z).specularProbability;
-    return ps * ggx::reflectionPdf(wo, wi, alpha_) + (1.0f - ps) * cosineHemispherePdf(wi.z);
+    return basePdf(outgoing(wo), wo, wi);
 }
 
 BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const {
     BsdfSample s;
     if (wo.z <= 0.0f) return s;
-    const float ps = outgoing(wo.z).specularProbability;
+    const OutgoingTerms& o = outgoing(wo);
+    const float ps = o.specularProbability, pc = o.coatProbability;
     if (uLobe < ps) {
         const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha_, u);
         s.wi = 2.0f * glm::dot(wo, h) * h - wo;
+    } else if (uLobe < ps + pc) {
+        const glm::vec3 co = toCoat(wo);
+        if (co.z <= 0.0f) return s;
+        const glm::vec3 h = ggx::sampleVisibleNormal(co, coatAlpha_, u);
+        const glm::vec3 ci = 2.0f * glm::dot(co, h) * h - co;
+        s.wi = coatTilted_ ? coatFrame_.toWorld(ci) : ci;
     } else {
         s.wi = squareToCosineHemisphere(u);
     }
     if (s.wi.z <= 0.0f) return s;
-    s.pdf = ps * ggx::reflectionPdf(wo, s.wi, alpha_) + (1.0f - ps) * cosineHemispherePdf(s.wi.z);
+    s.pdf = basePdf(o, wo, s.wi);
     if (!(s.pdf > 0.0f)) return s;
     s.weight = eval(wo, s.wi) * (s.wi.z / s.pdf);
     s.valid = true;

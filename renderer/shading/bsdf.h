@@ -1,17 +1,25 @@
 // The glTF 2.0 metallic-roughness BSDF (spec appendix B): a GGX specular lobe with
 // height-correlated Smith masking and Schlick Fresnel, over Lambert diffuse for the
 // dielectric (f0 = 0.04) and tinted by the base colour for the metal, mixed by metallic.
+// KHR_materials_ior and _specular set the dielectric's f0 colour and weight (fresnel_mix);
+// KHR_materials_clearcoat puts a dielectric coat (f0 = 0.04, its own roughness and normal)
+// over all of it (fresnel_coat).
 //
 // Two departures from appendix B, both so that a white material conserves energy (the
 // furnace test): the energy single-scattering GGX loses at high roughness is put back
 // by a Kulla-Conty multiple-scattering lobe (2017), and the dielectric's diffuse base is
 // weighted by 1 - E_spec (albedo scaling, reciprocal form) instead of 1 - F(v.h), which
-// appendix B itself notes is an approximation. Directions are in the shading frame: +z is
+// appendix B itself notes is an approximation. The coat is layered the same way, by its
+// directional albedo E_coat rather than the reference's F(n.v): the diffuse base by the
+// reciprocal product over both directions (exact energy), the specular lobes by
+// 1 - max(E_coat(wo), E_coat(wi)) (reciprocal, and exact where a lobe is narrow). Directions are in the shading frame: +z is
 // the shading normal, and wo.z > 0 (the caller flips the frame to face the viewer).
 #pragma once
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+
+#include "sampling/sampling.h"
 
 namespace gabortrace {
 
@@ -45,11 +53,24 @@ struct BsdfSample {
     bool valid = false;
 };
 
+// The inputs of the layered BSDF; the defaults are plain glTF.
+struct BsdfInputs {
+    glm::vec3 baseColor{1.0f};
+    float metallic = 1.0f, roughness = 1.0f;
+    // KHR_materials_specular's specular (scales the dielectric's f0 and f90 alike: 0 leaves pure
+    // Lambert) and the dielectric's f0 colour, min(((ior - 1) / (ior + 1))^2 specularColor, 1).
+    float specularWeight = 1.0f;
+    glm::vec3 specularF0{0.04f};
+    // KHR_materials_clearcoat: weight 0 is no coat. The coat's normal is in the BSDF's frame
+    // (+z = the base's shading normal), on the viewer's side.
+    float clearcoat = 0.0f, clearcoatRoughness = 0.0f;
+    glm::vec3 clearcoatNormal{0.0f, 0.0f, 1.0f};
+};
+
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
 class GltfBsdf {
 public:
-    // `specularWeight` scales the dielectric's specular layer as KHR_materials_specular's
-    // specularFactor does (f0 and f90 alike): 1 is plain glTF, 0 leaves pure Lambert.
+    explicit GltfBsdf(const BsdfInputs& inputs);
     GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
              float specularWeight = 1.0f);
 
@@ -68,17 +89,32 @@ private:
     // Table lookups that depend on wo only, memoised: a path vertex evaluates the BSDF for
     // one wo several times (light sample, BSDF sample, MIS densities).
     struct OutgoingTerms {
-        float cosTheta = -1.0f;
-        float dielectric = 0.0f;  // specular albedo of the dielectric layer at wo
+        glm::vec3 wo{0.0f, 0.0f, -1.0f};
+        float dielectric = 0.0f;  // specular albedo of the dielectric layer at wo (its max f0)
         float metal = 0.0f;       // single-scattering albedo of white metal at wo
-        float specularProbability = 0.5f;
+        float coat = 0.0f;        // the coat's albedo (times its weight) at wo
+        float specularProbability = 0.5f;  // of the base's visible normals
+        float coatProbability = 0.0f;      // of the coat's visible normals
     };
-    const OutgoingTerms& outgoing(float cosThetaO) const;
+    const OutgoingTerms& outgoing(const glm::vec3& wo) const;
+    // The coat's albedo (times its weight) seen from a direction of cosine mu to its normal.
+    float coatAlbedo(float mu) const;
+    float coatCosine(const glm::vec3& w) const;  // w . the coat normal
+    glm::vec3 toCoat(const glm::vec3& w) const;  // into the coat's frame (+z its normal)
+    float basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::vec3& wi) const;
 
     glm::vec3 baseColor_;
     float metallic_, roughness_, alpha_, specularWeight_;
+    glm::vec3 specularF0_;
+    float specularF0Max_;  // the diffuse base keeps what the strongest channel leaves
+    float clearcoat_, coatRoughness_, coatAlpha_;
+    Frame coatFrame_;
+    bool coatTilted_;  // the coat's normal differs from +z
     // Per-roughness constants of the compensation lobes.
     float dielectricAvg_, metalAvg_;
+    // The cosine-weighted mean of (1 - E_coat)(1 - E_dielectric): the diffuse base's
+    // normalisation (1 - dielectricAvg_ without a coat).
+    float diffuseAvg_;
     glm::vec3 metalMsScale_;  // Kulla-Conty F_ms / (pi (1 - E_avg))
     mutable OutgoingTerms outgoing_;
 };

@@ -131,7 +131,9 @@ float MaterialSystem::opacity(const SurfaceGeometry& geometry, std::uint32_t ins
 bool MaterialSystem::readsTextures(int index) const {
     const Material& m = material(index);
     for (const TextureRef* ref :
-         {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture}) {
+         {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture,
+          &m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
+          &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture}) {
         if (ref->present() || ref->noise >= 0) return true;
     }
     return false;
@@ -156,47 +158,73 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
     }
     s.metallic = std::clamp(s.metallic, 0.0f, 1.0f);
     s.roughness = std::clamp(s.roughness, 0.0f, 1.0f);
-    if (options_.diffuseOnly) {
-        s.metallic = 0.0f;
-        s.specularWeight = 0.0f;
-    }
+    if (options_.diffuseOnly) s.metallic = 0.0f;
     s.emission = emission(sp);
 
-    s.normal = sp.shadingNormal;
-    if (m.normalTexture.present()) {
-        // The tangent frame as the file defines it (front side), then flipped with the
-        // surface, so a normal map bumps the same way seen from either side.
-        const float side = sp.frontFacing ? 1.0f : -1.0f;
-        const glm::vec3 n = side * sp.shadingNormal;
-        glm::vec3 t(0.0f);
-        float w = 1.0f;
-        if (sp.tangent != glm::vec4(0.0f)) {
-            t = glm::vec3(sp.tangent);
-            w = sp.tangent.w;
-        } else if (glm::length(sp.dpdu) > 0.0f) {
-            // glTF's v runs down the image while the map's +Y is up: +Y is along -dp/dv.
-            t = sp.dpdu;
-            w = glm::dot(glm::cross(n, t), -sp.dpdv) < 0.0f ? -1.0f : 1.0f;
-        }
-        t -= n * glm::dot(n, t);
-        const float tl = glm::length(t);
-        if (tl > 1e-12f) {
-            t /= tl;
-            const glm::vec3 b = glm::cross(n, t) * w;
-            glm::vec3 tn = glm::vec3(sample(m.normalTexture, sp, ColorEncoding::Linear)) * 2.0f -
-                           glm::vec3(1.0f);
-            tn.x *= m.normalTexture.scale;
-            tn.y *= m.normalTexture.scale;
-            glm::vec3 mapped = tn.x * t + tn.y * b + tn.z * n;
-            const float ml = glm::length(mapped);
-            if (ml > 1e-12f && std::isfinite(ml)) {
-                mapped = side * mapped / ml;
-                // Keep the viewer-side convention of the geometry.
-                if (glm::dot(mapped, sp.geometricNormal) > 0.0f) s.normal = mapped;
-            }
-        }
+    // KHR_materials_ior and _specular (fresnel_mix): the f0 colour is clamped per channel
+    // before the specular weight applies. ior 1.5 gives 0.04 to the float.
+    const double iorRatio = (static_cast<double>(m.ior) - 1.0) / (static_cast<double>(m.ior) + 1.0);
+    glm::vec3 specularColor = m.specularColorFactor;
+    if (m.specularColorTexture.present() || m.specularColorTexture.noise >= 0)
+        specularColor *= glm::vec3(sample(m.specularColorTexture, sp, ColorEncoding::Srgb, footprint));
+    s.specularF0 = glm::min(static_cast<float>(iorRatio * iorRatio) * specularColor, glm::vec3(1.0f));
+    float specular = m.specularFactor;
+    if (m.specularTexture.present() || m.specularTexture.noise >= 0)
+        specular *= sample(m.specularTexture, sp, ColorEncoding::Linear, footprint).a;
+    s.specularWeight = options_.diffuseOnly ? 0.0f : std::clamp(specular, 0.0f, 1.0f);
+
+    s.normal = m.normalTexture.present() ? mappedNormal(m.normalTexture, sp, sp.shadingNormal)
+                                         : sp.shadingNormal;
+
+    // KHR_materials_clearcoat: without a clearcoatNormalTexture the coat is not normal mapped,
+    // even where the base is.
+    float coat = m.clearcoatFactor;
+    if (coat > 0.0f && (m.clearcoatTexture.present() || m.clearcoatTexture.noise >= 0))
+        coat *= sample(m.clearcoatTexture, sp, ColorEncoding::Linear, footprint).r;
+    s.clearcoat = options_.diffuseOnly ? 0.0f : std::clamp(coat, 0.0f, 1.0f);
+    if (s.clearcoat > 0.0f) {
+        float coatRoughness = m.clearcoatRoughnessFactor;
+        if (m.clearcoatRoughnessTexture.present() || m.clearcoatRoughnessTexture.noise >= 0)
+            coatRoughness *=
+                sample(m.clearcoatRoughnessTexture, sp, ColorEncoding::Linear, footprint).g;
+        s.clearcoatRoughness = std::clamp(coatRoughness, 0.0f, 1.0f);
+        s.clearcoatNormal = m.clearcoatNormalTexture.present()
+                                ? mappedNormal(m.clearcoatNormalTexture, sp, sp.shadingNormal)
+                                : sp.shadingNormal;
     }
     return s;
+}
+
+glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
+                                       const glm::vec3& fallback) const {
+    // The tangent frame as the file defines it (front side), then flipped with the
+    // surface, so a normal map bumps the same way seen from either side.
+    const float side = sp.frontFacing ? 1.0f : -1.0f;
+    const glm::vec3 n = side * sp.shadingNormal;
+    glm::vec3 t(0.0f);
+    float w = 1.0f;
+    if (sp.tangent != glm::vec4(0.0f)) {
+        t = glm::vec3(sp.tangent);
+        w = sp.tangent.w;
+    } else if (glm::length(sp.dpdu) > 0.0f) {
+        // glTF's v runs down the image while the map's +Y is up: +Y is along -dp/dv.
+        t = sp.dpdu;
+        w = glm::dot(glm::cross(n, t), -sp.dpdv) < 0.0f ? -1.0f : 1.0f;
+    }
+    t -= n * glm::dot(n, t);
+    const float tl = glm::length(t);
+    if (!(tl > 1e-12f)) return fallback;
+    t /= tl;
+    const glm::vec3 b = glm::cross(n, t) * w;
+    glm::vec3 tn = glm::vec3(sample(map, sp, ColorEncoding::Linear)) * 2.0f - glm::vec3(1.0f);
+    tn.x *= map.scale;
+    tn.y *= map.scale;
+    glm::vec3 mapped = tn.x * t + tn.y * b + tn.z * n;
+    const float ml = glm::length(mapped);
+    if (!(ml > 1e-12f && std::isfinite(ml))) return fallback;
+    mapped = side * mapped / ml;
+    // Keep the viewer-side convention of the geometry.
+    return glm::dot(mapped, sp.geometricNormal) > 0.0f ? mapped : fallback;
 }
 
 }  // namespace gabortrace

@@ -1,6 +1,6 @@
 // Material evaluation at a surface point: the glTF metallic-roughness inputs (factors times
-// textures times vertex colour), opacity for the alpha modes, emission, and the normal
-// after normal mapping. The BSDF (bsdf.h) is built from what this returns. occlusionTexture
+// textures times vertex colour), the ior / specular / clearcoat layers' inputs, opacity for
+// the alpha modes, emission, and the normals after normal mapping. The BSDF (bsdf.h) is built from what this returns. occlusionTexture
 // is not applied: baked ambient occlusion would darken what path tracing already occludes.
 #pragma once
 
@@ -20,7 +20,10 @@ struct ShadingInputs {
     glm::vec3 baseColor{1.0f};
     float opacity = 1.0f;
     float metallic = 1.0f, roughness = 1.0f;
-    float specularWeight = 1.0f;  // 0 in diffuse-only (clay) shading
+    float specularWeight = 1.0f;  // KHR_materials_specular's specular; 0 in clay shading
+    glm::vec3 specularF0{0.04f};  // the dielectric's f0 from the ior and specularColor
+    float clearcoat = 0.0f, clearcoatRoughness = 0.0f;
+    glm::vec3 clearcoatNormal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
     // The pixel footprint seen by the noise textures read here (the "footprint" AOVs): the
@@ -72,6 +75,9 @@ private:
     // A noise texel (linear RGB, alpha 1); uvJacobian is d(uv)/d(pixel) of the ref's uv set.
     glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
                           const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
+    // The shading normal bent by a tangent-space normal map (`fallback` where it cannot be).
+    glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp,
+                           const glm::vec3& fallback) const;
 
     const Scene& scene_;
     const TextureStore& textures_;
