@@ -477,6 +477,14 @@ private:
         textureInfo(o, "occlusionTexture", p);
         textureInfo(o, "emissiveTexture", p);
         numberArrayField(o, "emissiveFactor", p, 3);
+        // tinygltf drops an extension that is not an object: refuse it here, before it would
+        // silently render as plain glTF.
+        if (const Json* extensions = objectField(o, "extensions", p)) {
+            const std::string ep = member(p, "extensions");
+            for (const char* name :
+                 {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat"})
+                objectField(*extensions, name, ep);
+        }
         if (const Json* mode = stringField(o, "alphaMode", p)) {
             const std::string m = mode->get<std::string>();
             if (m != "OPAQUE" && m != "MASK" && m != "BLEND")

@@ -1,0 +1,171 @@
+// KHR_materials_ior, _specular and _clearcoat in the loader: defaults that are plain glTF,
+// factors, textures with their texCoord and KHR_texture_transform, and invalid values refused
+// in one line naming the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "expect_scene_error.h"
+#include "expect_vec_near.h"
+#include "gltf_test_builder.h"
+#include "scene/gltf_loader.h"
+
+namespace gabortrace {
+namespace {
+
+using test::GltfBuilder;
+using Json = nlohmann::json;
+
+// The triangle with one image texture (a copy of the quad's checker) and `material` as its
+// only material, written as .gltf + .bin.
+std::filesystem::path layeredMaterialFile(const std::string& name, const Json& material) {
+    const std::filesystem::path dir = test::freshTestDir();
+    std::filesystem::copy_file(GABORTRACE_SOURCE_DIR "/tests/data/gltf/quad/textures/checker.png",
+                               dir / "checker.png");
+    GltfBuilder b = GltfBuilder::triangle();
+    b.doc["images"] = {{{"uri", "checker.png"}}};
+    b.doc["textures"] = {{{"source", 0}}};
+    b.doc["materials"] = {material};
+    b.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular",
+                               "KHR_materials_clearcoat", "KHR_texture_transform"};
+    return b.writeGltf(dir, name);
+}
+
+Json withExtension(const char* name, const Json& body) {
+    return {{"extensions", {{name, body}}}};
+}
+
+TEST(GltfMaterialLayers, DefaultsArePlainGltf) {
+    const Scene s = loadGltf(layeredMaterialFile("plain", Json::object()));
+    ASSERT_EQ(s.materials.size(), 1u);
+    const Material& m = s.materials[0];
+    EXPECT_EQ(m.ior, 1.5f);
+    EXPECT_EQ(m.specularFactor, 1.0f);
+    EXPECT_EQ(m.specularColorFactor, glm::vec3(1.0f));
+    EXPECT_EQ(m.clearcoatFactor, 0.0f);
+    EXPECT_EQ(m.clearcoatRoughnessFactor, 0.0f);
+    for (const TextureRef* ref : {&m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
+                                  &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture})
+        EXPECT_FALSE(ref->present());
+    // An extension present but empty is its defaults too.
+    const Scene e = loadGltf(layeredMaterialFile(
+        "empty", {{"extensions",
+                   {{"KHR_materials_ior", Json::object()},
+                    {"KHR_materials_specular", Json::object()},
+                    {"KHR_materials_clearcoat", Json::object()}}}}));
+    EXPECT_EQ(e.materials[0].ior, 1.5f);
+    EXPECT_EQ(e.materials[0].specularFactor, 1.0f);
+    EXPECT_EQ(e.materials[0].clearcoatFactor, 0.0f);
+}
+
+TEST(GltfMaterialLayers, FactorsTexturesTexCoordsAndTransforms) {
+    const Json transform = {{"KHR_texture_transform",
+                             {{"offset", {0.5, 0}}, {"rotation", M_PI / 2}, {"scale", {2, 3}}}}};
+    const Json material = {
+        {"extensions",
+         {{"KHR_materials_ior", {{"ior", 1.33}}},
+          {"KHR_materials_specular",
+           {{"specularFactor", 0.6},
+            {"specularTexture", {{"index", 0}, {"texCoord", 1}}},
+            {"specularColorFactor", {2.0, 0.5, 0.25}},
+            {"specularColorTexture", {{"index", 0}, {"extensions", transform}}}}},
+          {"KHR_materials_clearcoat",
+           {{"clearcoatFactor", 0.8},
+            {"clearcoatTexture", {{"index", 0}}},
+            {"clearcoatRoughnessFactor", 0.3},
+            {"clearcoatRoughnessTexture", {{"index", 0}, {"texCoord", 1}}},
+            {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}}}}}};
+    const Scene s = loadGltf(layeredMaterialFile("layers", material));
+    const Material& m = s.materials[0];
+    EXPECT_FLOAT_EQ(m.ior, 1.33f);
+    EXPECT_FLOAT_EQ(m.specularFactor, 0.6f);
+    EXPECT_VEC_NEAR(m.specularColorFactor, glm::vec3(2.0f, 0.5f, 0.25f), 1e-6f);
+    EXPECT_FLOAT_EQ(m.clearcoatFactor, 0.8f);
+    EXPECT_FLOAT_EQ(m.clearcoatRoughnessFactor, 0.3f);
+    for (const TextureRef* ref : {&m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
+                                  &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture})
+        EXPECT_EQ(ref->texture, 0);
+    EXPECT_EQ(m.specularTexture.texCoord, 1);
+    EXPECT_EQ(m.clearcoatRoughnessTexture.texCoord, 1);
+    EXPECT_EQ(m.clearcoatTexture.texCoord, 0);
+    EXPECT_FLOAT_EQ(m.clearcoatNormalTexture.scale, 0.5f);
+    // The transform of the core slots: u' = 3 v + 0.5, v' = -2 u.
+    const glm::mat3& t = m.specularColorTexture.uvTransform;
+    EXPECT_VEC_NEAR(t * glm::vec3(1, 0, 1), glm::vec3(0.5f, -2, 1), 1e-5f);
+    EXPECT_VEC_NEAR(t * glm::vec3(0, 1, 1), glm::vec3(3.5f, 0, 1), 1e-5f);
+    EXPECT_EQ(m.clearcoatTexture.uvTransform, glm::mat3(1.0f));
+}
+
+TEST(GltfMaterialLayers, RequiredExtensionsLoad) {
+    const std::filesystem::path dir = test::freshTestDir();
+    GltfBuilder b = GltfBuilder::triangle();
+    b.doc["materials"] = {withExtension("KHR_materials_clearcoat", {{"clearcoatFactor", 1}})};
+    b.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    b.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_ior",
+                               "KHR_materials_specular"};
+    b.doc["extensionsRequired"] = b.doc["extensionsUsed"];
+    const Scene s = loadGltf(b.writeGltf(dir, "required"));
+    EXPECT_EQ(s.materials[0].clearcoatFactor, 1.0f);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
+    const auto expectRefused = [](const std::string& name, const Json& material,
+                                  std::vector<std::string> fragments) {
+        SCOPED_TRACE(name);
+        test::expectLoadError(layeredMaterialFile(name, material), fragments);
+    };
+    const std::string ior = "materials[0].extensions.KHR_materials_ior";
+    const std::string spec = "materials[0].extensions.KHR_materials_specular";
+    const std::string coat = "materials[0].extensions.KHR_materials_clearcoat";
+    expectRefused("ior", withExtension("KHR_materials_ior", {{"ior", 0.5}}),
+                  {ior + ".ior", "0.5 is below 1"});
+    expectRefused("iortype", withExtension("KHR_materials_ior", {{"ior", "glass"}}),
+                  {ior + ".ior", "expected a number"});
+    expectRefused("iorobj", withExtension("KHR_materials_ior", Json::array({1.5})),
+                  {ior, "expected an object"});
+    expectRefused("specular", withExtension("KHR_materials_specular", {{"specularFactor", 1.5}}),
+                  {spec + ".specularFactor", "1.5 is outside [0, 1]"});
+    expectRefused("colour",
+                  withExtension("KHR_materials_specular", {{"specularColorFactor", {1, -1, 1}}}),
+                  {spec + ".specularColorFactor", "-1 is negative"});
+    expectRefused("colourlen",
+                  withExtension("KHR_materials_specular", {{"specularColorFactor", {1, 1}}}),
+                  {spec + ".specularColorFactor", "expected an array of 3 numbers"});
+    expectRefused("coat", withExtension("KHR_materials_clearcoat", {{"clearcoatFactor", -0.5}}),
+                  {coat + ".clearcoatFactor", "-0.5 is outside [0, 1]"});
+    expectRefused("coatrough",
+                  withExtension("KHR_materials_clearcoat", {{"clearcoatRoughnessFactor", 2}}),
+                  {coat + ".clearcoatRoughnessFactor", "2 is outside [0, 1]"});
+    expectRefused("coatindex",
+                  withExtension("KHR_materials_clearcoat", {{"clearcoatTexture", {{"index", 4}}}}),
+                  {coat + ".clearcoatTexture.index", "index 4 out of range (1 textures)"});
+    expectRefused("coatnoindex",
+                  withExtension("KHR_materials_clearcoat",
+                                {{"clearcoatNormalTexture", {{"scale", 1}}}}),
+                  {coat + ".clearcoatNormalTexture.index", "missing"});
+    expectRefused("texcoord",
+                  withExtension("KHR_materials_specular",
+                                {{"specularTexture", {{"index", 0}, {"texCoord", -1}}}}),
+                  {spec + ".specularTexture.texCoord", "expected a non-negative integer"});
+    expectRefused("transform",
+                  withExtension("KHR_materials_clearcoat",
+                                {{"clearcoatRoughnessTexture",
+                                  {{"index", 0},
+                                   {"extensions",
+                                    {{"KHR_texture_transform", {{"scale", {1, "x"}}}}}}}}}),
+                  {coat + ".clearcoatRoughnessTexture.extensions.KHR_texture_transform.scale",
+                   "expected an array of 2 numbers"});
+    expectRefused("noise",
+                  withExtension("KHR_materials_clearcoat",
+                                {{"clearcoatTexture",
+                                  {{"index", 0},
+                                   {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
+                  {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
+                   "only for baseColorTexture and metallicRoughnessTexture"});
+}
+
+}  // namespace
+}  // namespace gabortrace
