@@ -48,6 +48,11 @@ gabortrace_add_image_test(ImageBoxTextured REQUIRES ${_assets}/BoxTextured.gltf
     ARGS ${_assets}/BoxTextured.gltf --res 64 48 --spp 16)
 gabortrace_add_image_test(ImageTextureCoordinateTest REQUIRES ${_assets}/TextureCoordinateTest.gltf
     ARGS ${_assets}/TextureCoordinateTest.gltf --res 64 64 --spp 16 --integrator albedo)
+# KHR_materials_ior and _specular (top row) and KHR_materials_clearcoat (bottom row) on spheres
+# under a sun and the sky (tests/scenes/make_test_scenes.py says which is which).
+gabortrace_add_image_test(ImageMaterialLayers
+    ARGS ${PROJECT_SOURCE_DIR}/tests/scenes/material_layers.gltf
+         --env ${PROJECT_SOURCE_DIR}/scenes/sky.hdr --res 96 48 --spp 16 --threads 2)
 # Uv noise (left) against surface and sliced noise on meshes without uv (right), filtered.
 gabortrace_add_image_test(ImageSurfaceNoiseScene
     ARGS ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf --res 64 48 --spp 16 --threads 2)
@@ -62,6 +67,7 @@ if(GABORTRACE_NODE)
                 ${PROJECT_SOURCE_DIR}/scenes/noise-example.gltf
                 ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/material_layers.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/skinned_bar.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/morph_quad.gltf

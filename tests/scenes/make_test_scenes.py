@@ -8,6 +8,12 @@
                         green and blue ones must show, red ones (single-sided, seen from
                         behind) must not; two are mirrored by a negative scale, whose winding
                         glTF reverses
+  material_layers.gltf  nine spheres under a sun, in front of a grey wall (lit by
+                        scenes/sky.hdr from the command line): top row KHR_materials_ior and
+                        _specular on a red plastic (plain, ior 1.33, ior 2.4, specular 0, a
+                        yellow specularColor above 1), bottom row KHR_materials_clearcoat
+                        (rough red base bare, coated smooth, coated at roughness 0.4, half a
+                        coat over rough blue metal)
   white.hdr             a uniform lat-long environment of radiance 1
 
 The geometry helpers come from scenes/make_default_scene.py.
@@ -103,6 +109,61 @@ def double_sided():
         "xmag": 5.0, "ymag": 1.0, "znear": 0.1, "zfar": 10.0}})
 
 
+def material_layers():
+    b = mds.Builder()
+
+    def plastic(name, roughness=0.35, colour=(0.7, 0.08, 0.05), metallic=0.0, **extensions):
+        m = {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(colour) + [1], "metallicFactor": metallic,
+            "roughnessFactor": roughness}}
+        if extensions:
+            m["extensions"] = {"KHR_materials_" + k: v for k, v in extensions.items()}
+        return m
+
+    materials = [
+        plastic("plain (ior 1.5)"),
+        plastic("ior 1.33", ior={"ior": 1.33}),
+        plastic("ior 2.4", ior={"ior": 2.4}),
+        plastic("specular 0", specular={"specularFactor": 0.0}),
+        plastic("yellow specular colour x 4", specular={"specularColorFactor": [4.0, 3.2, 0.0]}),
+        plastic("rough, no coat", roughness=0.8),
+        plastic("rough, smooth coat", roughness=0.8, clearcoat={"clearcoatFactor": 1.0}),
+        plastic("rough, coat 0.4", roughness=0.8, clearcoat={
+            "clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.4}),
+        plastic("blue metal, half coat", roughness=0.6, colour=(0.2, 0.3, 0.9), metallic=1.0,
+                clearcoat={"clearcoatFactor": 0.5, "clearcoatRoughnessFactor": 0.05}),
+        {"name": "grey wall", "pbrMetallicRoughness": {
+            "baseColorFactor": [0.25, 0.25, 0.25, 1], "metallicFactor": 0.0}},
+    ]
+    first = b.mesh("sphere 0", mds.uv_sphere(0.4, 48, 24), 0)
+    for i in range(1, 9):
+        prim = dict(b.meshes[first]["primitives"][0], material=i)
+        b.meshes.append({"name": "sphere %d" % i, "primitives": [prim]})
+    wall = b.mesh("wall", mds.ground_plane(-3.5, 3.5, -2.0, 2.0, 1), 9)
+    nodes = []
+    for i in range(9):
+        row, col = (0, i) if i < 5 else (1, i - 5)
+        x = (col - 2.0) * 0.9 if row == 0 else (col - 1.5) * 0.9
+        nodes.append({"name": materials[i]["name"], "mesh": i,
+                      "translation": [round(x, 6), 0.45 - 0.9 * row, 0]})
+    # The ground plane faces +Y: turned to face the camera (+Z), behind the spheres.
+    nodes.append({"name": "wall", "mesh": wall, "translation": [0, 0, -0.6],
+                  "rotation": mds.rounded(mds.quaternion_about((1, 0, 0), math.pi / 2))})
+    nodes.append({"name": "camera", "camera": 0, "translation": [0, 0, 5.0]})
+    sun = [0.4, 0.6, 1.0]
+    norm = math.sqrt(sum(c * c for c in sun))
+    nodes.append({"name": "sun", "rotation": mds.rounded(mds.quaternion_from_minus_z_to(
+        [-c / norm for c in sun])), "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    text = json.loads(document(b, nodes, materials, {"type": "perspective", "perspective": {
+        "yfov": round(math.radians(30.0), 6), "aspectRatio": 2.0, "znear": 0.1}}))
+    del text["extras"]  # lit by --env scenes/sky.hdr and the sun
+    text["extensionsUsed"] = ["KHR_lights_punctual", "KHR_materials_clearcoat",
+                              "KHR_materials_ior", "KHR_materials_specular"]
+    text["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.9], "intensity": 2.0}]}}
+    return json.dumps(text, indent=1) + "\n"
+
+
 def white_hdr(width=16, height=8):
     out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n")
     out += ("-Y %d +X %d\n" % (height, width)).encode("ascii")
@@ -113,6 +174,7 @@ def white_hdr(width=16, height=8):
 def main():
     mds.write_text(HERE, "furnace_spheres.gltf", furnace_spheres())
     mds.write_text(HERE, "double_sided.gltf", double_sided())
+    mds.write_text(HERE, "material_layers.gltf", material_layers())
     with open(os.path.join(HERE, "white.hdr"), "wb") as f:
         f.write(white_hdr())
 
