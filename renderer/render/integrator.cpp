@@ -253,6 +253,12 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         }
         const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
         if (depth == 0) recordFirstHit(ctx, sp, hitUv, sh, r);
+        if (sh.unlit) {
+            // KHR_materials_unlit: the base colour is what the surface sends, whatever lights
+            // it; it is no light source (next-event estimation never picks it), so weight 1.
+            light[std::min(depth, 2)] += beta * sh.baseColor;
+            break;
+        }
         if (sh.emission != glm::vec3(0.0f)) {
             const float w = depth == 0
                                 ? 1.0f

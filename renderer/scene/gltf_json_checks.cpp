@@ -482,7 +482,8 @@ private:
         if (const Json* extensions = objectField(o, "extensions", p)) {
             const std::string ep = member(p, "extensions");
             for (const char* name :
-                 {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat"})
+                 {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
+                  "KHR_materials_unlit"})
                 objectField(*extensions, name, ep);
         }
         if (const Json* mode = stringField(o, "alphaMode", p)) {

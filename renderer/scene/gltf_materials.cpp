@@ -1,6 +1,6 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
 // emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular and
-// _clearcoat), and KHR_texture_transform as a uv matrix per texture reference.
+// _clearcoat, _unlit), and KHR_texture_transform as a uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -192,6 +192,8 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
         out.clearcoatNormalTexture =
             extensionTextureRef(ctx, scene, *e, "clearcoatNormalTexture", coatPath);
     }
+    out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
+                                  field + ".extensions.KHR_materials_unlit") != nullptr;
 }
 
 bool isUndecodedImage(const tinygltf::Image& image) {

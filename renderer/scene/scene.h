@@ -81,6 +81,8 @@ struct Material {
     float clearcoatRoughnessFactor = 0.0f;
     TextureRef clearcoatRoughnessTexture;  // G = clearcoat roughness
     TextureRef clearcoatNormalTexture;     // scale as normalTexture's
+    // KHR_materials_unlit: the surface shows its base colour (and alpha) and scatters no light.
+    bool unlit = false;
     AlphaMode alphaMode = AlphaMode::Opaque;
     float alphaCutoff = 0.5f;
     bool doubleSided = false;

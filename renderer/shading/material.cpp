@@ -159,6 +159,7 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
     s.metallic = std::clamp(s.metallic, 0.0f, 1.0f);
     s.roughness = std::clamp(s.roughness, 0.0f, 1.0f);
     if (options_.diffuseOnly) s.metallic = 0.0f;
+    s.unlit = m.unlit;
     s.emission = emission(sp);
 
     // KHR_materials_ior and _specular (fresnel_mix): the f0 colour is clamped per channel

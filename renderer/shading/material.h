@@ -24,6 +24,7 @@ struct ShadingInputs {
     glm::vec3 specularF0{0.04f};  // the dielectric's f0 from the ior and specularColor
     float clearcoat = 0.0f, clearcoatRoughness = 0.0f;
     glm::vec3 clearcoatNormal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+    bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
     // The pixel footprint seen by the noise textures read here (the "footprint" AOVs): the

@@ -30,7 +30,11 @@ const char* const kImplemented[] = {"KHR_mesh_quantization",
                                     "skin",
                                     "morph",
                                     "animation",
-                                    "KHR_texture_basisu"};
+                                    "KHR_texture_basisu",
+                                    "KHR_materials_ior",
+                                    "KHR_materials_specular",
+                                    "KHR_materials_clearcoat",
+                                    "KHR_materials_unlit"};
 
 void renderAndCheck(const AssetRender& r) {
     const fs::path model = extended() / r.model;
@@ -84,6 +88,14 @@ TEST(GltfAssets, MorphPrimitivesTest) {
 }
 TEST(GltfAssets, MorphPrimitivesTestDraco) {
     renderAndCheck({"MorphPrimitivesTest/glTF-Draco/MorphPrimitivesTest.gltf", {}});
+}
+TEST(GltfAssets, ClearCoatTest) {
+    renderAndCheck(
+        {"ClearCoatTest/glTF-Binary/ClearCoatTest.glb", {"--env-constant", "1", "1", "1"}});
+}
+TEST(GltfAssets, SpecularTest) {
+    renderAndCheck(
+        {"SpecularTest/glTF-Binary/SpecularTest.glb", {"--env-constant", "1", "1", "1"}});
 }
 TEST(GltfAssets, MaterialsVariantsShoeEachVariant) {
     for (const char* variant : {"", "midnight", "beach", "street"}) {

@@ -1,4 +1,4 @@
-// KHR_materials_ior, _specular and _clearcoat in the loader: defaults that are plain glTF,
+// KHR_materials_ior, _specular, _clearcoat and _unlit in the loader: defaults that are plain glTF,
 // factors, textures with their texCoord and KHR_texture_transform, and invalid values refused
 // in one line naming the file and the field.
 #include <gtest/gtest.h>
@@ -29,7 +29,8 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     b.doc["materials"] = {material};
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
     b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular",
-                               "KHR_materials_clearcoat", "KHR_texture_transform"};
+                               "KHR_materials_clearcoat", "KHR_materials_unlit",
+                               "KHR_texture_transform"};
     return b.writeGltf(dir, name);
 }
 
@@ -46,6 +47,7 @@ TEST(GltfMaterialLayers, DefaultsArePlainGltf) {
     EXPECT_EQ(m.specularColorFactor, glm::vec3(1.0f));
     EXPECT_EQ(m.clearcoatFactor, 0.0f);
     EXPECT_EQ(m.clearcoatRoughnessFactor, 0.0f);
+    EXPECT_FALSE(m.unlit);
     for (const TextureRef* ref : {&m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
                                   &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture})
         EXPECT_FALSE(ref->present());
@@ -98,13 +100,22 @@ TEST(GltfMaterialLayers, FactorsTexturesTexCoordsAndTransforms) {
     EXPECT_EQ(m.clearcoatTexture.uvTransform, glm::mat3(1.0f));
 }
 
+TEST(GltfMaterialLayers, Unlit) {
+    const Scene s = loadGltf(
+        layeredMaterialFile("unlit", withExtension("KHR_materials_unlit", Json::object())));
+    EXPECT_TRUE(s.materials[0].unlit);
+    test::expectLoadError(
+        layeredMaterialFile("unlitarray", withExtension("KHR_materials_unlit", Json::array())),
+        {"materials[0].extensions.KHR_materials_unlit", "expected an object"});
+}
+
 TEST(GltfMaterialLayers, RequiredExtensionsLoad) {
     const std::filesystem::path dir = test::freshTestDir();
     GltfBuilder b = GltfBuilder::triangle();
     b.doc["materials"] = {withExtension("KHR_materials_clearcoat", {{"clearcoatFactor", 1}})};
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
     b.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_ior",
-                               "KHR_materials_specular"};
+                               "KHR_materials_specular", "KHR_materials_unlit"};
     b.doc["extensionsRequired"] = b.doc["extensionsUsed"];
     const Scene s = loadGltf(b.writeGltf(dir, "required"));
     EXPECT_EQ(s.materials[0].clearcoatFactor, 1.0f);
