@@ -285,7 +285,8 @@ private:
             {&m.clearcoatTexture, "extensions.KHR_materials_clearcoat.clearcoatTexture"},
             {&m.clearcoatRoughnessTexture,
              "extensions.KHR_materials_clearcoat.clearcoatRoughnessTexture"},
-            {&m.clearcoatNormalTexture, "extensions.KHR_materials_clearcoat.clearcoatNormalTexture"}};
+            {&m.clearcoatNormalTexture,
+             "extensions.KHR_materials_clearcoat.clearcoatNormalTexture"}};
         for (const auto& [ref, what] : refs)
             if (ref->present() && mesh.texcoords[ref->texCoord].empty())
                 ctx_.warnOnce(fmt::format("uv:{}:{}", mesh.material, what),

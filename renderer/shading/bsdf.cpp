@@ -102,7 +102,8 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         double sum = 0.0;
         for (int i = 0; i < ggx::kMuBins; ++i) {
             const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
-            const float es = specularWeight_ * ggx::directionalAlbedo(mu, roughness_, specularF0Max_);
+            const float es =
+                specularWeight_ * ggx::directionalAlbedo(mu, roughness_, specularF0Max_);
             sum += 2.0 * mu * (1.0 - es) * (1.0 - coatAlbedo(mu)) / ggx::kMuBins;
         }
         diffuseAvg_ = static_cast<float>(sum);

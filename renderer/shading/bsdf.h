@@ -12,8 +12,9 @@
 // appendix B itself notes is an approximation. The coat is layered the same way, by its
 // directional albedo E_coat rather than the reference's F(n.v): the diffuse base by the
 // reciprocal product over both directions (exact energy), the specular lobes by
-// 1 - max(E_coat(wo), E_coat(wi)) (reciprocal, and exact where a lobe is narrow). Directions are in the shading frame: +z is
-// the shading normal, and wo.z > 0 (the caller flips the frame to face the viewer).
+// 1 - max(E_coat(wo), E_coat(wi)) (reciprocal, and exact where a lobe is narrow). Directions
+// are in the shading frame: +z is the shading normal, and wo.z > 0 (the caller flips the frame
+// to face the viewer).
 #pragma once
 
 #include <glm/vec2.hpp>

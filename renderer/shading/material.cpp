@@ -167,8 +167,10 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
     const double iorRatio = (static_cast<double>(m.ior) - 1.0) / (static_cast<double>(m.ior) + 1.0);
     glm::vec3 specularColor = m.specularColorFactor;
     if (m.specularColorTexture.present() || m.specularColorTexture.noise >= 0)
-        specularColor *= glm::vec3(sample(m.specularColorTexture, sp, ColorEncoding::Srgb, footprint));
-    s.specularF0 = glm::min(static_cast<float>(iorRatio * iorRatio) * specularColor, glm::vec3(1.0f));
+        specularColor *=
+            glm::vec3(sample(m.specularColorTexture, sp, ColorEncoding::Srgb, footprint));
+    s.specularF0 =
+        glm::min(static_cast<float>(iorRatio * iorRatio) * specularColor, glm::vec3(1.0f));
     float specular = m.specularFactor;
     if (m.specularTexture.present() || m.specularTexture.noise >= 0)
         specular *= sample(m.specularTexture, sp, ColorEncoding::Linear, footprint).a;

@@ -1,7 +1,8 @@
 // Material evaluation at a surface point: the glTF metallic-roughness inputs (factors times
 // textures times vertex colour), the ior / specular / clearcoat layers' inputs, opacity for
-// the alpha modes, emission, and the normals after normal mapping. The BSDF (bsdf.h) is built from what this returns. occlusionTexture
-// is not applied: baked ambient occlusion would darken what path tracing already occludes.
+// the alpha modes, emission, and the normals after normal mapping. The BSDF (bsdf.h) is built
+// from what this returns. occlusionTexture is not applied: baked ambient occlusion would darken
+// what path tracing already occludes.
 #pragma once
 
 #include <cstdint>
