@@ -19,9 +19,12 @@ struct FurnaceResult {
     bool allFinite = true;
 };
 
-FurnaceResult furnace(float metallic, float roughness, bool diffuseOnly) {
+FurnaceResult furnace(float metallic, float roughness, bool diffuseOnly, float clearcoat = 0.0f,
+                      float clearcoatRoughness = 0.0f) {
     Scene scene;
     const int mat = testing::addMaterial(scene, glm::vec3(1.0f), metallic, roughness);
+    scene.materials[static_cast<std::size_t>(mat)].clearcoatFactor = clearcoat;
+    scene.materials[static_cast<std::size_t>(mat)].clearcoatRoughnessFactor = clearcoatRoughness;
     testing::addInstance(scene, testing::makeSphere(1.0f, 96, 48, mat));
     testing::computeBounds(scene);
     RenderSettings settings;
@@ -74,6 +77,12 @@ TEST(Furnace, LambertSphereOfAlbedoOne) {
 TEST(Furnace, WhiteDielectricSphere) {
     // glTF's dielectric (specular layer over diffuse) with a white base is energy-conserving.
     expectFurnace(furnace(0.0f, 0.5f, false), "dielectric r=0.5");
+}
+
+TEST(Furnace, ClearcoatOverWhiteDielectric) {
+    // KHR_materials_clearcoat over the white dielectric: what the coat reflects the base no
+    // longer does, through the whole renderer (the coat's lobe choice and MIS included).
+    expectFurnace(furnace(0.0f, 1.0f, false, 1.0f, 0.3f), "clearcoat r=0.3 over dielectric r=1");
 }
 
 TEST(Furnace, GgxMetalRoughness01) {
