@@ -253,6 +253,12 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         }
         const ShadingInputs sh = ctx.materials.evaluate(sp, /*withFootprint=*/depth == 0);
         if (depth == 0) recordFirstHit(ctx, sp, hitUv, sh, r);
+        if (sh.unlit) {
+            // KHR_materials_unlit: the base colour is what the surface sends, whatever lights
+            // it; it is no light source (next-event estimation never picks it), so weight 1.
+            light[std::min(depth, 2)] += beta * sh.baseColor;
+            break;
+        }
         if (sh.emission != glm::vec3(0.0f)) {
             const float w = depth == 0
                                 ? 1.0f
@@ -261,16 +267,31 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         }
         if (depth >= maxDepth) break;
 
-        const GltfBsdf bsdf(sh.baseColor, sh.metallic, sh.roughness, sh.specularWeight);
         Frame frame = Frame::fromNormal(sh.normal);
         glm::vec3 wo = frame.toLocal(-dir);
+        bool remapped = false;
         if (wo.z <= 0.0f) {
             // A normal map can tilt the normal away from the viewer; the interpolated normal
             // is guaranteed to face it.
             frame = Frame::fromNormal(sp.shadingNormal);
             wo = frame.toLocal(-dir);
+            remapped = true;
             if (wo.z <= 0.0f) break;
         }
+        BsdfInputs bi;
+        bi.baseColor = sh.baseColor;
+        bi.metallic = sh.metallic;
+        bi.roughness = sh.roughness;
+        bi.specularWeight = sh.specularWeight;
+        bi.specularF0 = sh.specularF0;
+        bi.clearcoat = sh.clearcoat;
+        bi.clearcoatRoughness = sh.clearcoatRoughness;
+        // The coat's normal in the BSDF's frame; exactly +z when it is the frame's own normal,
+        // so an unmapped coat takes the BSDF's untilted path.
+        const glm::vec3& frameNormal = remapped ? sp.shadingNormal : sh.normal;
+        if (sh.clearcoat > 0.0f && sh.clearcoatNormal != frameNormal)
+            bi.clearcoatNormal = glm::normalize(frame.toLocal(sh.clearcoatNormal));
+        const GltfBsdf bsdf(bi);
         const glm::vec3& ng = sp.geometricNormal;
 
         // Next-event estimation: one light, one shadow ray.
