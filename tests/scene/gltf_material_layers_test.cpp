@@ -26,7 +26,7 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     GltfBuilder b = GltfBuilder::triangle();
     b.doc["images"] = {{{"uri", "checker.png"}}};
     b.doc["textures"] = {{{"source", 0}}};
-    b.doc["materials"] = {material};
+    b.doc["materials"] = Json::array({material});
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
     b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular",
                                "KHR_materials_clearcoat", "KHR_materials_unlit",
@@ -112,7 +112,8 @@ TEST(GltfMaterialLayers, Unlit) {
 TEST(GltfMaterialLayers, RequiredExtensionsLoad) {
     const std::filesystem::path dir = test::freshTestDir();
     GltfBuilder b = GltfBuilder::triangle();
-    b.doc["materials"] = {withExtension("KHR_materials_clearcoat", {{"clearcoatFactor", 1}})};
+    b.doc["materials"] =
+        Json::array({withExtension("KHR_materials_clearcoat", {{"clearcoatFactor", 1}})});
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
     b.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_ior",
                                "KHR_materials_specular", "KHR_materials_unlit"};

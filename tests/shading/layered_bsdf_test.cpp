@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "bsdf_sample_spread.h"
 #include "hemisphere_quadrature.h"
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
@@ -70,8 +71,8 @@ TEST(LayeredBsdf, NormalIncidenceReflectanceIsTheExtensionsF0) {
     // ((ior - 1) / (ior + 1))^2 specularColor specular at normal incidence, per channel.
     const glm::vec3 wo(0.0f, 0.0f, 1.0f);
     for (float ior : {1.0f, 1.33f, 1.5f, 2.4f}) {
-        for (const glm::vec3 color : {glm::vec3(1.0f), glm::vec3(1.0f, 0.5f, 0.1f),
-                                      glm::vec3(4.0f, 2.0f, 0.5f)}) {
+        for (const glm::vec3 color :
+             {glm::vec3(1.0f), glm::vec3(1.0f, 0.5f, 0.1f), glm::vec3(4.0f, 2.0f, 0.5f)}) {
             for (float specular : {1.0f, 0.5f}) {
                 const float r = (ior - 1.0f) / (ior + 1.0f);
                 BsdfInputs in;
@@ -148,15 +149,15 @@ TEST(LayeredBsdf, CoatOverWhiteBasesWhiteFurnace) {
     // its own: measured, at most 0.8% under the diffuse base (its dielectric layer), 2.2% under
     // metal of roughness 0.1, 3.8% at 0.5, 4.1% at 1 (the worst of coats 0.5 and 1, roughness
     // 0.05 to 0.7, cos 1 to 0.1); the highest total is 1.0000.
-    for (const Base base : {Base{0.0f, 0.5f, 0.012}, Base{0.0f, 1.0f, 0.012},
-                            Base{1.0f, 0.1f, 0.03}, Base{1.0f, 0.5f, 0.045},
-                            Base{1.0f, 1.0f, 0.05}}) {
+    for (const Base base :
+         {Base{0.0f, 0.5f, 0.012}, Base{0.0f, 1.0f, 0.012}, Base{1.0f, 0.1f, 0.03},
+          Base{1.0f, 0.5f, 0.045}, Base{1.0f, 1.0f, 0.05}}) {
         for (float coat : {0.5f, 1.0f}) {
             for (float coatRoughness : {0.05f, 0.3f, 0.7f}) {
-                const GltfBsdf bare(coated(glm::vec3(1.0f), base.metallic, base.roughness, 0.0f,
-                                           0.0f));
-                const GltfBsdf bsdf(coated(glm::vec3(1.0f), base.metallic, base.roughness, coat,
-                                           coatRoughness));
+                const GltfBsdf bare(
+                    coated(glm::vec3(1.0f), base.metallic, base.roughness, 0.0f, 0.0f));
+                const GltfBsdf bsdf(
+                    coated(glm::vec3(1.0f), base.metallic, base.roughness, coat, coatRoughness));
                 for (float cosO : {1.0f, 0.7f, 0.3f, 0.1f}) {
                     const glm::vec3 wo = direction(cosO, 0.0f);
                     const double total = sampledAlbedo(bsdf, wo, 1 << 14).g;
@@ -250,8 +251,8 @@ TEST(LayeredBsdf, ReciprocalOverTheHemisphere) {
                     const glm::vec3 w2 = direction((j + 0.5f) / 12.0f, 0.3f + 0.785f * k);
                     const glm::vec3 f12 = bsdf.eval(w1, w2), f21 = bsdf.eval(w2, w1);
                     for (int c = 0; c < 3; ++c)
-                        worst = std::max(worst, std::abs(static_cast<double>(f12[c] - f21[c])) /
-                                                    (1.0 + f12[c]));
+                        worst = std::max(
+                            worst, std::abs(static_cast<double>(f12[c] - f21[c])) / (1.0 + f12[c]));
                 }
             }
         }
@@ -266,20 +267,7 @@ TEST(LayeredBsdf, SmoothCoatIsSampledByItsOwnLobe) {
     const GltfBsdf bsdf(coated(glm::vec3(0.5f), 0.0f, 0.9f, 1.0f, 0.05f));
     const float alpha = ggx::alphaFromRoughness(0.9f);
     const glm::vec3 wo = direction(0.7f, 0.0f);
-    const auto spread = [&](auto&& sample) {
-        double m = 0.0, m2 = 0.0;
-        const int n = 1 << 14;
-        for (int s = 0; s < n; ++s) {
-            PixelSampler rng(5, 8, static_cast<std::uint32_t>(s), 21);
-            const BsdfSample bs = sample(rng.next2D());
-            const double w = bs.valid ? luminance(bs.weight) : 0.0;
-            m += w;
-            m2 += w * w;
-        }
-        m /= n;
-        m2 /= n;
-        return std::sqrt(std::max(0.0, m2 - m * m)) / m;
-    };
+    const auto spread = [](auto&& sample) { return test::relativeSpread(sample, 1 << 14); };
     const double own = spread([&](glm::vec2 u) { return bsdf.sample(wo, u); });
     const double withoutCoatLobe = spread([&](glm::vec2 u) {
         BsdfSample bs;
@@ -292,8 +280,7 @@ TEST(LayeredBsdf, SmoothCoatIsSampledByItsOwnLobe) {
             bs.wi = squareToCosineHemisphere(u);
         }
         if (bs.wi.z <= 0.0f) return bs;
-        bs.pdf = 0.5f * ggx::reflectionPdf(wo, bs.wi, alpha) +
-                 0.5f * cosineHemispherePdf(bs.wi.z);
+        bs.pdf = 0.5f * ggx::reflectionPdf(wo, bs.wi, alpha) + 0.5f * cosineHemispherePdf(bs.wi.z);
         bs.weight = bsdf.eval(wo, bs.wi) * (bs.wi.z / bs.pdf);
         bs.valid = bs.pdf > 0.0f;
         return bs;

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "bsdf_sample_spread.h"
 #include "hemisphere_quadrature.h"
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
@@ -81,22 +82,6 @@ TEST(RenderBsdf, SampledWeightsMatchEvalOverPdf) {
     }
 }
 
-// Relative standard deviation of the luminance of f cos / pdf over n independent samples.
-template <typename Sample>
-double relativeSpread(Sample&& sample, int n) {
-    double m = 0.0, m2 = 0.0;
-    for (int s = 0; s < n; ++s) {
-        PixelSampler rng(5, 8, static_cast<std::uint32_t>(s), 21);
-        const BsdfSample bs = sample(rng.next2D());
-        const double w = bs.valid ? luminance(bs.weight) : 0.0;
-        m += w;
-        m2 += w * w;
-    }
-    m /= n;
-    m2 /= n;
-    return std::sqrt(std::max(0.0, m2 - m * m)) / m;
-}
-
 TEST(RenderBsdf, LobeChoiceIsNearTheLeastVarianceMixture) {
     // The BSDF's own sampling against every fixed mixture q visible normals + (1 - q) cosine,
     // weighted by the same eval: its spread must be near the best of them. An energy-only
@@ -123,11 +108,12 @@ TEST(RenderBsdf, LobeChoiceIsNearTheLeastVarianceMixture) {
         const float alpha = ggx::alphaFromRoughness(mat.roughness);
         for (float cosO : {0.9f, 0.5f, 0.25f}) {
             const glm::vec3 wo = direction(cosO, 0.7f);
-            const double own = relativeSpread([&](glm::vec2 u) { return bsdf.sample(wo, u); }, n);
+            const double own =
+                test::relativeSpread([&](glm::vec2 u) { return bsdf.sample(wo, u); }, n);
             double best = 1e30;
             for (int k = 0; k <= 10; ++k) {
                 const float q = 0.1f * static_cast<float>(k);
-                const double spread = relativeSpread(
+                const double spread = test::relativeSpread(
                     [&](glm::vec2 u) {
                         BsdfSample bs;
                         const bool specular = u.x < q;

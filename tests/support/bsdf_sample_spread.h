@@ -1,0 +1,32 @@
+// Test helper for BSDF sampling: how much the sampled weights f cos / pdf scatter, the measure
+// of a sampling strategy's variance that the lobe-choice tests compare.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "sampling/sampler.h"
+#include "sampling/sampling.h"
+#include "shading/bsdf.h"
+
+namespace gabortrace::test {
+
+// Relative standard deviation of the luminance of f cos / pdf over n independent samples;
+// `sample` maps a 2D number to a BsdfSample.
+template <typename Sample>
+double relativeSpread(Sample&& sample, int n) {
+    double m = 0.0, m2 = 0.0;
+    for (int s = 0; s < n; ++s) {
+        PixelSampler rng(5, 8, static_cast<std::uint32_t>(s), 21);
+        const BsdfSample bs = sample(rng.next2D());
+        const double w = bs.valid ? luminance(bs.weight) : 0.0;
+        m += w;
+        m2 += w * w;
+    }
+    m /= n;
+    m2 /= n;
+    return std::sqrt(std::max(0.0, m2 - m * m)) / m;
+}
+
+}  // namespace gabortrace::test
