@@ -207,13 +207,9 @@ TEST(LayeredBsdf, PdfIntegratesToTheValidSampleFraction) {
             const glm::vec3 wo = direction(cosO, 0.3f);
             const double total =
                 integrateHemisphere([&](const glm::vec3& wi) { return bsdf.pdf(wo, wi); });
-            const int n = 1 << 16;
-            int valid = 0;
-            for (int s = 0; s < n; ++s) {
-                PixelSampler rng(9, 9, static_cast<std::uint32_t>(s), 3);
-                if (bsdf.sample(wo, rng.next2D()).valid) ++valid;
-            }
-            EXPECT_NEAR(total, static_cast<double>(valid) / n, 0.01)
+            const double valid = test::validSampleFraction(
+                [&](PixelSampler& rng) { return bsdf.sample(wo, rng.next2D()); }, 1 << 16);
+            EXPECT_NEAR(total, valid, 0.01)
                 << "coat " << in.clearcoat << " metallic " << in.metallic << " cos " << cosO;
             EXPECT_LE(total, 1.005);
         }

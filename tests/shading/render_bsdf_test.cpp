@@ -30,14 +30,13 @@ TEST(RenderBsdf, PdfIntegratesToTheValidSampleFraction) {
                 const glm::vec3 wo = direction(cosO, 0.3f);
                 const double total =
                     integrateHemisphere([&](const glm::vec3& wi) { return bsdf.pdf(wo, wi); });
-                const int n = 1 << 16;
-                int valid = 0;
-                for (int s = 0; s < n; ++s) {
-                    PixelSampler rng(9, 9, static_cast<std::uint32_t>(s), 3);
-                    const float ul = rng.next1D();
-                    if (bsdf.sample(wo, ul, rng.next2D()).valid) ++valid;
-                }
-                EXPECT_NEAR(total, static_cast<double>(valid) / n, 0.01)
+                const double valid = test::validSampleFraction(
+                    [&](PixelSampler& rng) {
+                        const float ul = rng.next1D();
+                        return bsdf.sample(wo, ul, rng.next2D());
+                    },
+                    1 << 16);
+                EXPECT_NEAR(total, valid, 0.01)
                     << "roughness " << rough << " metallic " << metallic << " cos " << cosO;
                 EXPECT_LE(total, 1.005);
             }

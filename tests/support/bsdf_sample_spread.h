@@ -1,5 +1,6 @@
-// Test helper for BSDF sampling: how much the sampled weights f cos / pdf scatter, the measure
-// of a sampling strategy's variance that the lobe-choice tests compare.
+// Test helpers for BSDF sampling: how much the sampled weights f cos / pdf scatter (the measure
+// of a sampling strategy's variance that the lobe-choice tests compare), and the fraction of
+// samples that are valid (what a pdf with rejected directions integrates to).
 #pragma once
 
 #include <algorithm>
@@ -27,6 +28,18 @@ double relativeSpread(Sample&& sample, int n) {
     m /= n;
     m2 /= n;
     return std::sqrt(std::max(0.0, m2 - m * m)) / m;
+}
+
+// Fraction of n samples that are valid; `sample` draws one BsdfSample from the PixelSampler it
+// is given (one per sample index, seeded as the pdf-integral tests always were).
+template <typename Sample>
+double validSampleFraction(Sample&& sample, int n) {
+    int valid = 0;
+    for (int s = 0; s < n; ++s) {
+        PixelSampler rng(9, 9, static_cast<std::uint32_t>(s), 3);
+        if (sample(rng).valid) ++valid;
+    }
+    return static_cast<double>(valid) / n;
 }
 
 }  // namespace gabortrace::test
