@@ -265,22 +265,8 @@ TEST(LayeredBsdf, SmoothCoatIsSampledByItsOwnLobe) {
     const glm::vec3 wo = direction(0.7f, 0.0f);
     const auto spread = [](auto&& sample) { return test::relativeSpread(sample, 1 << 14); };
     const double own = spread([&](glm::vec2 u) { return bsdf.sample(wo, u); });
-    const double withoutCoatLobe = spread([&](glm::vec2 u) {
-        BsdfSample bs;
-        const bool specular = u.x < 0.5f;
-        u.x = std::min(specular ? 2.0f * u.x : 2.0f * u.x - 1.0f, 0x1.fffffep-1f);
-        if (specular) {
-            const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha, u);
-            bs.wi = 2.0f * glm::dot(wo, h) * h - wo;
-        } else {
-            bs.wi = squareToCosineHemisphere(u);
-        }
-        if (bs.wi.z <= 0.0f) return bs;
-        bs.pdf = 0.5f * ggx::reflectionPdf(wo, bs.wi, alpha) + 0.5f * cosineHemispherePdf(bs.wi.z);
-        bs.weight = bsdf.eval(wo, bs.wi) * (bs.wi.z / bs.pdf);
-        bs.valid = bs.pdf > 0.0f;
-        return bs;
-    });
+    const double withoutCoatLobe =
+        spread([&](glm::vec2 u) { return test::sampleFixedMixture(bsdf, wo, alpha, 0.5f, u); });
     EXPECT_LT(own * 10.0, withoutCoatLobe) << "own " << own << ", without " << withoutCoatLobe;
     EXPECT_LT(own, 1.0);
 }

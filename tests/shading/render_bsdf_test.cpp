@@ -113,24 +113,7 @@ TEST(RenderBsdf, LobeChoiceIsNearTheLeastVarianceMixture) {
             for (int k = 0; k <= 10; ++k) {
                 const float q = 0.1f * static_cast<float>(k);
                 const double spread = test::relativeSpread(
-                    [&](glm::vec2 u) {
-                        BsdfSample bs;
-                        const bool specular = u.x < q;
-                        u.x = specular ? u.x / q : (u.x - q) / (1.0f - q);
-                        u.x = std::min(u.x, 0x1.fffffep-1f);
-                        if (specular) {
-                            const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha, u);
-                            bs.wi = 2.0f * glm::dot(wo, h) * h - wo;
-                        } else {
-                            bs.wi = squareToCosineHemisphere(u);
-                        }
-                        if (bs.wi.z <= 0.0f) return bs;
-                        bs.pdf = q * ggx::reflectionPdf(wo, bs.wi, alpha) +
-                                 (1.0f - q) * cosineHemispherePdf(bs.wi.z);
-                        bs.weight = bsdf.eval(wo, bs.wi) * (bs.wi.z / bs.pdf);
-                        bs.valid = bs.pdf > 0.0f;
-                        return bs;
-                    },
+                    [&](glm::vec2 u) { return test::sampleFixedMixture(bsdf, wo, alpha, q, u); },
                     n);
                 best = std::min(best, spread);
             }
