@@ -16,7 +16,8 @@ float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellIm
     for (int i = 0; i < imp.count; ++i) {
         const float dx = (ox - imp.u[i]) * r;
         const float dy = (oy - imp.v[i]) * r;
-        const float u = c.qxx * dx * dx + 2.0f * c.qxy * dx * dy + c.qyy * dy * dy;
+        // The SIMD paths' operation order (Envelope), so that both cut u alike.
+        const float u = dx * (c.qxx * dx + 2.0f * c.qxy * dy) + c.qyy * dy * dy;
         if (u >= c.cutRelative) continue;
         const float fx = imp.fx[i], fy = imp.fy[i];
         const float t = u + c.mxx * fx * fx + 2.0f * c.mxy * fx * fy + c.myy * fy * fy;

@@ -73,44 +73,78 @@ HWY_INLINE VF CellMinimum(const Coefficients& c, VF ox, VF oy, VF r, VF invQxx, 
     return hn::NegMulAdd(hn::Set(df, 4e-6f), terms, m);
 }
 
-// u = pi d^T Q d in the scalar walk's operation order.
+// u = pi d^T Q d in the scalar walk's operation order: dx (qxx dx + 2 qxy dy) + (qyy dy) dy.
 HWY_INLINE VF Envelope(const Coefficients& c, VF dx, VF dy) {
     const DF df;
-    const VF two = hn::Set(df, 2.0f);
-    return hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.qxx), dx), dx),
-                           hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.qxy)), dx), dy)),
-                   hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
-}
-
-// pi F^T M F, the kernel's amplitude exponent.
-HWY_INLINE VF AmplitudeExponent(const Coefficients& c, VF fx, VF fy) {
-    const DF df;
-    const VF two = hn::Set(df, 2.0f);
-    return hn::Add(hn::Add(hn::Mul(hn::Mul(hn::Set(df, c.mxx), fx), fx),
-                           hn::Mul(hn::Mul(hn::Mul(two, hn::Set(df, c.mxy)), fx), fy)),
-                   hn::Mul(hn::Mul(hn::Set(df, c.myy), fy), fy));
-}
-
-// (2 pi Q A F) . d
-HWY_INLINE VF Phase(const Coefficients& c, VF fx, VF fy, VF dx, VF dy) {
-    const DF df;
-    const VF px = hn::Add(hn::Mul(hn::Set(df, c.gxx), fx), hn::Mul(hn::Set(df, c.gxy), fy));
-    const VF py = hn::Add(hn::Mul(hn::Set(df, c.gxy), fx), hn::Mul(hn::Set(df, c.gyy), fy));
-    return hn::MulAdd(px, dx, hn::Mul(py, dy));
+    const VF inner =
+        hn::Add(hn::Mul(hn::Set(df, c.qxx), dx), hn::Mul(hn::Set(df, 2.0f * c.qxy), dy));
+    return hn::Add(hn::Mul(dx, inner), hn::Mul(hn::Mul(hn::Set(df, c.qyy), dy), dy));
 }
 
 using dn::KernelValue;
 
-// Sum of w exp(-t) cos(phase) over [0, n) of compacted arrays (read up to the next vector).
+// w exp(-t) cos(2 pi turns) for t >= 0 (ExpNonPositive clamps the exponent, so lanes cut away
+// with w = 0 stay 0 however large their t).
+HWY_INLINE VF KernelValueTurns(VF w, VF t, VF turns) {
+    return hn::Mul(hn::Mul(w, dn::ExpNonPositive(hn::Neg(t))), dn::CosTurns(turns));
+}
+
+// Sum of w exp(-t) cos(phase) over [0, n) of compacted arrays (read up to the next vector), the
+// phase in radians, or in turns when kTurns.
+template <bool kTurns>
 HWY_INLINE float SumKept(const float* HWY_RESTRICT w, const float* HWY_RESTRICT t,
                          const float* HWY_RESTRICT phase, std::size_t n) {
     const DF df;
     return dn::SumVectors(n, [&](std::size_t j) GABOR_ALWAYS_INLINE {
         const MF valid = hn::FirstN(df, n - j);
-        return KernelValue(hn::IfThenElseZero(valid, hn::LoadU(df, w + j)),
-                           hn::IfThenElseZero(valid, hn::LoadU(df, t + j)),
-                           hn::IfThenElseZero(valid, hn::LoadU(df, phase + j)));
+        const VF wj = hn::IfThenElseZero(valid, hn::LoadU(df, w + j));
+        const VF tj = hn::IfThenElseZero(valid, hn::LoadU(df, t + j));
+        const VF pj = hn::IfThenElseZero(valid, hn::LoadU(df, phase + j));
+        if constexpr (kTurns) return KernelValueTurns(wj, tj, pj);
+        return KernelValue(wj, tj, pj);
     });
+}
+
+// Per-point constants of the isotropic and band-limited kernels' amplitude exponent and phase,
+// scaled so that the per-kernel work is least: pi M times F0^2 and 2 pi Q A times F0 / (2 pi)
+// for isotropic noise (F is F0 times a unit direction, so the kernels need the direction
+// alone), times 1 and 1 / (2 pi) for band-limited noise; the phase in turns, as CosTurns
+// takes it.
+struct VaryingCoefficients {
+    float mxx, m2xy, myy;  // pi M (scaled), 2 mxy
+    float gxx, gxy, gyy;   // Q A (scaled)
+};
+
+template <NoiseType kType>
+VaryingCoefficients MakeVaryingCoefficients(const detail::NoiseConstants& k,
+                                            const Coefficients& c) {
+    constexpr float kInvTwoPi = 0.159154943091895336f;
+    const float m = kType == NoiseType::Isotropic ? k.F0 * k.F0 : 1.0f;
+    const float g = kType == NoiseType::Isotropic ? k.F0 * kInvTwoPi : kInvTwoPi;
+    return {m * c.mxx, 2.0f * m * c.mxy, m * c.myy, g * c.gxx, g * c.gxy, g * c.gyy};
+}
+
+// t = u + pi F^T M F and the phase (Q A F) . d in turns of an isotropic or band-limited kernel
+// with envelope exponent u, offset d and raw draws (angle, frequency). Not the scalar walk's
+// operation order for t: the amplitude cut may flip a kernel on its edge, where it weighs
+// minAmplitude K at most (the tests bound such flips).
+template <NoiseType kType>
+HWY_INLINE void VaryingTerms(const VaryingCoefficients& v, VF u, VF dx, VF dy, VF angle, VF freq,
+                             VF& t, VF& turns) {
+    const DF df;
+    VF fx, fy;
+    dn::SinCos(angle, fy, fx);
+    if constexpr (kType == NoiseType::BandLimited) {
+        fx = hn::Mul(freq, fx);
+        fy = hn::Mul(freq, fy);
+    }
+    const VF e = hn::Add(
+        hn::Mul(fx, hn::Add(hn::Mul(hn::Set(df, v.mxx), fx), hn::Mul(hn::Set(df, v.m2xy), fy))),
+        hn::Mul(hn::Mul(hn::Set(df, v.myy), fy), fy));
+    t = hn::Add(u, e);
+    const VF gx = hn::MulAdd(hn::Set(df, v.gxx), dx, hn::Mul(hn::Set(df, v.gxy), dy));
+    const VF gy = hn::MulAdd(hn::Set(df, v.gxy), dx, hn::Mul(hn::Set(df, v.gyy), dy));
+    turns = hn::MulAdd(fx, gx, hn::Mul(fy, gy));
 }
 
 // Isotropic and band-limited kernels gathered by the envelope's pre-cut alone, with their raw
@@ -121,17 +155,17 @@ HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients
                              detail::NeighbourhoodImpulses& imp, std::size_t n, int& kept) {
     const DF df;
     const VF cutRelative = hn::Set(df, c.cutRelative), cutAbsolute = hn::Set(df, c.cutAbsolute);
+    const VaryingCoefficients v = MakeVaryingCoefficients<kType>(k, c);
     return dn::SumVectors(n, [&](std::size_t i) GABOR_ALWAYS_INLINE {
-        VF fx, fy;
-        dn::FrequencyOf<kType>(k, hn::Load(df, imp.fx() + i), hn::Load(df, imp.fy() + i), fx, fy);
         const VF x = hn::Load(df, imp.dx() + i), y = hn::Load(df, imp.dy() + i);
         const VF u = Envelope(c, x, y);
-        const VF t = hn::Add(u, AmplitudeExponent(c, fx, fy));
+        VF t, turns;
+        VaryingTerms<kType>(v, u, x, y, hn::Load(df, imp.fx() + i), hn::Load(df, imp.fy() + i), t,
+                            turns);
         const MF keep =
             hn::And(hn::FirstN(df, n - i), hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
         kept += static_cast<int>(hn::CountTrue(df, keep));
-        return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t,
-                           Phase(c, fx, fy, x, y));
+        return KernelValueTurns(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t, turns);
     });
 }
 
@@ -174,7 +208,7 @@ HWY_NOINLINE void Flush(PointState& s) {
     if (s.n == 0) return;
     if constexpr (kType == NoiseType::Anisotropic) {
         s.kept += static_cast<int>(s.n);
-        s.sum += SumKept(s.imp.weight(), s.imp.dx(), s.imp.dy(), s.n);
+        s.sum += SumKept<false>(s.imp.weight(), s.imp.dx(), s.imp.dy(), s.n);
     } else {
         const std::size_t padded =
             (s.n + detail::kMaxLanes - 1) / detail::kMaxLanes * detail::kMaxLanes;
@@ -495,11 +529,11 @@ namespace gathered {
 // and phase = (2 pi Q A F) . d, in the same operation order as filteredCellSumScalar. F comes
 // from the impulse's raw draws (angle, frequency), as the unfiltered sum makes it.
 struct Terms {
-    VF u, t, phase;
+    VF u, t, phase;  // phase in radians (anisotropic) or turns (VaryingTerms)
 };
 
 template <NoiseType kType>
-HWY_INLINE Terms KernelTerms(const detail::NoiseConstants& k, const Coefficients& c, VF dx, VF dy,
+HWY_INLINE Terms KernelTerms(const Coefficients& c, const VaryingCoefficients& v, VF dx, VF dy,
                              const float* HWY_RESTRICT angles, const float* HWY_RESTRICT freqs) {
     const DF df;
     Terms t;
@@ -508,12 +542,17 @@ HWY_INLINE Terms KernelTerms(const detail::NoiseConstants& k, const Coefficients
         t.t = hn::Add(t.u, hn::Set(df, c.exponent));
         t.phase = hn::MulAdd(hn::Set(df, c.phaseX), dx, hn::Mul(hn::Set(df, c.phaseY), dy));
     } else {
-        VF fx, fy;
-        dn::FrequencyOf<kType>(k, hn::Load(df, angles), hn::Load(df, freqs), fx, fy);
-        t.t = hn::Add(t.u, AmplitudeExponent(c, fx, fy));
-        t.phase = Phase(c, fx, fy, dx, dy);
+        VaryingTerms<kType>(v, t.u, dx, dy, hn::Load(df, angles), hn::Load(df, freqs), t.t,
+                            t.phase);
     }
     return t;
+}
+
+// The kernel's value from its terms: the anisotropic phase is in radians, the others' in turns.
+template <NoiseType kType>
+HWY_INLINE VF TermsValue(VF w, const Terms& t) {
+    if constexpr (kType == NoiseType::Anisotropic) return KernelValue(w, t.t, t.phase);
+    return KernelValueTurns(w, t.t, t.phase);
 }
 
 // Lanes inside both cuts. Padding lanes (beyond imp.count) have weight 0, so they add nothing
@@ -530,19 +569,19 @@ template <NoiseType kType, bool kCount>
 HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& c,
                            detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
+    const VaryingCoefficients v = MakeVaryingCoefficients<kType>(k, c);
     const std::size_t count = imp.count;
     std::size_t keptCount = 0;
     const float sum =
         dn::SumVectors(dn::PaddedToLanes(count), [&](std::size_t i) GABOR_ALWAYS_INLINE {
             const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
-            const Terms t = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+            const Terms t = KernelTerms<kType>(c, v, dx, dy, imp.fx() + i, imp.fy() + i);
             MF keep = InsideCuts(c, t);
             if constexpr (kCount) {
                 keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
                 keptCount += hn::CountTrue(df, keep);
             }
-            return KernelValue(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t.t,
-                               t.phase);
+            return TermsValue<kType>(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t);
         });
     if constexpr (kCount) *kept = static_cast<int>(keptCount);
     return sum;
@@ -556,6 +595,7 @@ template <NoiseType kType>
 HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficients& c,
                               detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
+    const VaryingCoefficients v = MakeVaryingCoefficients<kType>(k, c);
     const std::size_t lanes = hn::Lanes(df);
     const std::size_t count = imp.count;
     float* HWY_RESTRICT w = imp.weight();
@@ -565,7 +605,7 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
     for (std::size_t i = 0; i < dn::PaddedToLanes(count); i += lanes) {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
         const VF weight = hn::Load(df, w + i);
-        const Terms terms = KernelTerms<kType>(k, c, dx, dy, imp.fx() + i, imp.fy() + i);
+        const Terms terms = KernelTerms<kType>(c, v, dx, dy, imp.fx() + i, imp.fy() + i);
         const dn::KeptLanes inside(
             hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, terms)));
         inside.append(weight, w + n);
@@ -574,7 +614,7 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
         n += inside.count();
     }
     if (kept) *kept = static_cast<int>(n);
-    return SumKept(w, t, phase, n);
+    return SumKept<kType != NoiseType::Anisotropic>(w, t, phase, n);
 }
 
 // Band-limited kernels that the amplitude cut will drop whatever their angle, dropped while
