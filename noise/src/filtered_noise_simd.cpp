@@ -565,7 +565,7 @@ HWY_INLINE MF InsideCuts(const Coefficients& c, const Terms& t) {
 
 // Sum over the gathered impulses of w exp(-t) cos(phase), each lane masked by the cuts. Best
 // when nearly every gathered impulse is kept (round, small footprints).
-template <NoiseType kType, bool kCount>
+template <NoiseType kType, bool kCount, bool kAmplitudeCut = true>
 HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& c,
                            detail::NeighbourhoodImpulses& imp, int* kept) {
     const DF df;
@@ -576,7 +576,7 @@ HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& 
         dn::SumVectors(dn::PaddedToLanes(count), [&](std::size_t i) GABOR_ALWAYS_INLINE {
             const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
             const Terms t = KernelTerms<kType>(c, v, dx, dy, imp.fx() + i, imp.fy() + i);
-            MF keep = InsideCuts(c, t);
+            MF keep = kAmplitudeCut ? InsideCuts(c, t) : hn::Lt(t.u, hn::Set(df, c.cutRelative));
             if constexpr (kCount) {
                 keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
                 keptCount += hn::CountTrue(df, keep);
@@ -661,6 +661,19 @@ HWY_INLINE float PointT(const detail::NoiseConstants& k, const FootprintFilter& 
         dn::GatherRaw<kType>(k, x, cull2, extent, imp);
     }
     if (compact) return CompactedSum<kType>(k, c, imp, kept);
+    // The amplitude cut drops nothing that the envelope's cut keeps when even the largest
+    // exponent over every F (pi M's largest eigenvalue times the largest |F|^2), rounded up,
+    // stays below it: every small footprint.
+    double eMax = c.exponent;
+    if constexpr (kType != NoiseType::Anisotropic) {
+        const double half = 0.5 * (c.mxx - c.myy);
+        const double fMax = kType == NoiseType::BandLimited ? k.freqLo + k.freqSpan : k.F0;
+        eMax = fMax * fMax * (0.5 * (c.mxx + c.myy) + std::sqrt(half * half + c.mxy * c.mxy));
+    }
+    if ((c.cutRelative + eMax) * (1.0 + 1e-4) < c.cutAbsolute) {
+        return kept ? MaskedSum<kType, true, false>(k, c, imp, kept)
+                    : MaskedSum<kType, false, false>(k, c, imp, kept);
+    }
     return kept ? MaskedSum<kType, true>(k, c, imp, kept)
                 : MaskedSum<kType, false>(k, c, imp, kept);
 }

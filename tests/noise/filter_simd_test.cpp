@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include <glm/glm.hpp>
 #include <hwy/targets.h>
+#include <glm/glm.hpp>
 
 #include "filter_test_util.h"
 #include "gabor/filter.h"
@@ -46,6 +46,8 @@ void expectMatchesTheScalarWalk(const char* target) {
                 const double a = evaluateFiltered(noise, x, fp, &fast);
                 const double b = evaluateFilteredScalar(noise, x, fp, &slow);
                 ASSERT_TRUE(std::isfinite(a));
+                // Without statistics the SIMD path takes its uncounted loops: the same sum.
+                EXPECT_EQ(evaluateFiltered(noise, x, fp), a) << target << " " << toString(mode);
                 keptDiffers += fast.kernels != slow.kernels;
                 walked +=
                     fast.cells > 81;  // more cells than a 9 x 9 box holds: the row-by-row path
@@ -62,7 +64,8 @@ void expectMatchesTheScalarWalk(const char* target) {
         // A kernel on the edge of the amplitude cut can flip between the two (their F differ
         // by a rounding of cos and sin); it weighs at most minAmplitude K there.
         EXPECT_LE(keptDiffers, n / 100) << target << " " << toString(mode);
-        EXPECT_GT(walked, 0) << target << " " << toString(mode);  // both SIMD routes, and the row-by-row walk
+        EXPECT_GT(walked, 0) << target << " "
+                             << toString(mode);  // both SIMD routes, and the row-by-row walk
         EXPECT_GT(gathered, n / 10) << target << " " << toString(mode);
         EXPECT_GT(ellipse, n / 10) << target << " " << toString(mode);
         EXPECT_LT(walked, n / 2) << target << " " << toString(mode);
