@@ -250,9 +250,10 @@ int runCompare(const CompareOptions& o) {
             RenderStats stats;
             for (const auto& e : merged.metadata.entries) {
                 if (e.name == "gabortrace:renderTime") stats.seconds = e.f;
-                if (e.name == "gabortrace:rays") stats.rays = static_cast<std::uint64_t>(e.i);
+                if (e.name == "gabortrace:rays")
+                    stats.rays = static_cast<std::uint64_t>(e.integer());
                 if (e.name == "gabortrace:invalidSamples")
-                    stats.invalidSamples = static_cast<std::uint64_t>(e.i);
+                    stats.invalidSamples = static_cast<std::uint64_t>(e.integer());
             }
             writeRenderExr(staging / "gt.exr", merged.film, false,
                            metadata("ground_truth", rs, stats));

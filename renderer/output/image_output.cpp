@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -23,6 +24,20 @@ void Metadata::set(std::string name, std::string value) {
 void Metadata::set(std::string name, long long value) {
     entries.push_back({std::move(name), Entry::Kind::Int, {}, value, 0.0});
 }
+
+long long Metadata::Entry::integer() const {
+    switch (kind) {
+        case Kind::Int:
+            return i;
+        case Kind::Float:
+            // Beyond +-2^62 the value is no count this program wrote; clamp rather than overflow.
+            return std::isfinite(f) ? std::llround(std::clamp(f, -4.6e18, 4.6e18)) : 0;
+        case Kind::String:
+            return 0;
+    }
+    return 0;
+}
+
 void Metadata::set(std::string name, double value) {
     entries.push_back({std::move(name), Entry::Kind::Float, {}, 0, value});
 }
@@ -86,9 +101,12 @@ void syncFolder(const fs::path& file) {
 
 OIIO::TypeDesc toOiio(PixelType t) {
     switch (t) {
-        case PixelType::Float: return OIIO::TypeDesc::FLOAT;
-        case PixelType::Half: return OIIO::TypeDesc::HALF;
-        case PixelType::UInt8: return OIIO::TypeDesc::UINT8;
+        case PixelType::Float:
+            return OIIO::TypeDesc::FLOAT;
+        case PixelType::Half:
+            return OIIO::TypeDesc::HALF;
+        case PixelType::UInt8:
+            return OIIO::TypeDesc::UINT8;
     }
     return OIIO::TypeDesc::FLOAT;
 }
@@ -189,9 +207,11 @@ StagedFile stageImage(const fs::path& path, const ImageSpecOut& spec,
     s.channelnames = spec.channels;
     if (!spec.channelTypes.empty()) {
         if (spec.channelTypes.size() != nc) {
-            throw std::runtime_error(path.string() + ": internal error, channel type count mismatch");
+            throw std::runtime_error(path.string() +
+                                     ": internal error, channel type count mismatch");
         }
-        for (PixelType t : spec.channelTypes) s.channelformats.push_back(toOiio(t));
+        for (PixelType t : spec.channelTypes)
+            s.channelformats.push_back(toOiio(t));
     }
     s.x = spec.x;
     s.y = spec.y;
@@ -211,8 +231,18 @@ StagedFile stageImage(const fs::path& path, const ImageSpecOut& spec,
     }
     for (const auto& e : spec.metadata.entries) {
         switch (e.kind) {
-            case Metadata::Entry::Kind::String: s.attribute(e.name, e.s); break;
-            case Metadata::Entry::Kind::Int: s.attribute(e.name, static_cast<int>(e.i)); break;
+            case Metadata::Entry::Kind::String:
+                s.attribute(e.name, e.s);
+                break;
+            case Metadata::Entry::Kind::Int:
+                if (e.i >= std::numeric_limits<int>::min() &&
+                    e.i <= std::numeric_limits<int>::max()) {
+                    s.attribute(e.name, static_cast<int>(e.i));
+                } else {
+                    const auto value = static_cast<double>(e.i);
+                    s.attribute(e.name, OIIO::TypeDesc::DOUBLE, &value);
+                }
+                break;
             case Metadata::Entry::Kind::Float:
                 s.attribute(e.name, static_cast<float>(e.f));
                 break;

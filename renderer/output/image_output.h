@@ -11,7 +11,9 @@
 
 namespace gabortrace {
 
-// One header attribute: a name and a string, int or float value.
+// One header attribute: a name and a string, int or float value. EXR headers hold 32-bit ints
+// only: an Int beyond them (the ray count of a large render) is written as a double, exact to
+// 2^53, and read back through integer().
 struct Metadata {
     struct Entry {
         std::string name;
@@ -19,6 +21,8 @@ struct Metadata {
         std::string s;
         long long i = 0;
         double f = 0.0;
+        // The value as an integer: Int as is, Float rounded (0 for strings).
+        long long integer() const;
     };
     std::vector<Entry> entries;
 

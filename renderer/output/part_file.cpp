@@ -131,6 +131,8 @@ PartHeader readPartHeader(const fs::path& path) {
             part.metadata.set(name, static_cast<long long>(p.get_int()));
         } else if (p.type() == OIIO::TypeFloat) {
             part.metadata.set(name, static_cast<double>(p.get_float()));
+        } else if (p.type() == OIIO::TypeDesc::DOUBLE) {
+            part.metadata.set(name, *static_cast<const double*>(p.data()));
         }
     }
     if (spec.get_int_attribute(std::string(kPartAttribute), 0) != 1) {

@@ -157,9 +157,10 @@ MergedRender mergeParts(const std::vector<fs::path>& paths) {
             refusePart(p.path, "exact layers", "values that are not exact sums (a damaged file)");
         if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:renderTime"))
             seconds += e->kind == Metadata::Entry::Kind::Float ? e->f : static_cast<double>(e->i);
-        if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:rays")) rays += e->i;
+        if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:rays"))
+            rays += e->integer();
         if (const Metadata::Entry* e = findEntry(p.metadata, "gabortrace:invalidSamples"))
-            invalid += e->i;
+            invalid += e->integer();
     }
     for (const Metadata::Entry& e : first.metadata.entries) {
         if (e.name == kPartAttribute || e.name == kTileAttribute || e.name == kSamplesAttribute ||
