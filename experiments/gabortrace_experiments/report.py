@@ -270,9 +270,11 @@ def run(directory):
         montage.write_montage(os.path.join(staging, outputs["montage"]),
                               *_montage_cells(man, loaded, entries), crops)
         progress("time-to-quality plot")
+        # The scene's file name: its folder is the machine's, not the experiment's.
+        scene_name = os.path.basename(man.raw["scene"])
         plots.write_time_quality(os.path.join(staging, outputs["plot_png"]),
                                  os.path.join(staging, outputs["plot_svg"]), entries,
-                                 f"{man.raw['scene']}: error against render time")
+                                 f"{scene_name}: error against render time")
         progress("results.json, results.csv")
         results["outputs"] = outputs
         results["report_time_s"] = time.monotonic() - started
