@@ -53,7 +53,7 @@ constexpr JumpTable makeJumpTable(int draws) {
 
 // Indexed by draws per impulse - 3 (anisotropic 3, isotropic 4, band-limited 5).
 inline constexpr std::array<JumpTable, 3> kJumpTables = {makeJumpTable(3), makeJumpTable(4),
-                                                        makeJumpTable(5)};
+                                                         makeJumpTable(5)};
 
 // a^n for the states after a Poisson draw of n - 1 impulses (n draws). The table covers every
 // count the sampler can return for kMaxImpulsesPerKernel; lcgPowerFast falls back beyond it.
@@ -76,8 +76,7 @@ inline std::uint32_t lcgPowerFast(std::size_t n) {
 // noise_simd-inl.h), a namespace-scope constant: Highway 1.0.3's own Compress keeps its table
 // in a function-local constexpr array, which GCC 12 copies onto the stack at every call.
 //
-// For a 4-lane mask m: the byte shuffle that moves the kept 32-bit lanes to the front (8-lane
-// vectors use it on each 128-bit half).
+// For a 4-lane mask m: the byte shuffle that moves the kept 32-bit lanes to the front.
 struct KeptBytesTable {
     alignas(16) std::uint8_t index[16][16];
 };
@@ -92,6 +91,26 @@ inline constexpr KeptBytesTable kKeptBytes4 = [] {
                 table.index[mask][4 * slot + byte] = static_cast<std::uint8_t>(4 * lane + byte);
             }
             ++slot;
+        }
+    }
+    return table;
+}();
+
+// For an 8-lane mask m: the lane indices that move the kept 32-bit lanes to the front of an
+// 8-lane vector in one permutation (the unkept lanes after them).
+struct KeptLanesTable {
+    alignas(32) std::int32_t index[256][8];
+};
+
+inline constexpr KeptLanesTable kKeptLanes8 = [] {
+    KeptLanesTable table{};
+    for (std::uint32_t mask = 0; mask < 256; ++mask) {
+        std::int32_t slot = 0;
+        for (std::int32_t lane = 0; lane < 8; ++lane) {
+            if ((mask >> lane) & 1u) table.index[mask][slot++] = lane;
+        }
+        for (std::int32_t lane = 0; lane < 8; ++lane) {
+            if (!((mask >> lane) & 1u)) table.index[mask][slot++] = lane;
         }
     }
     return table;
