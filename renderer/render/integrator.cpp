@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 
 #include "geometry/ray_differentials.h"
@@ -207,6 +208,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
     bool haveDifferentials = ctx.materials.anyReadsTextures();
     // The differentials are the camera ray's, transferred exactly (mirror bounces only).
     bool exactDifferentials = true;
+    // The absorption coefficient of the volume the ray travels in (KHR_materials_volume): set
+    // on refracting into a closed mesh, cleared on refracting out; 0 outside every volume.
+    glm::vec3 absorption(0.0f);
 
     for (int depth = 0;; ++depth) {
         sampler.startVertex(depth);
@@ -220,6 +224,11 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         const bool found =
             depth == 0 ? cameraHit(ctx, cameraRay, sampler, primary, hit)
                        : ctx.embree.intersect(origin, dir, tMin, kInf, sampler.nextBits(), hit);
+        if (absorption != glm::vec3(0.0f)) {
+            // Beer-Lambert over the segment; a ray leaving an open "volume" is absorbed.
+            if (!found) break;
+            beta *= glm::exp(-absorption * hit.t);
+        }
         if (!found) {
             if (env) {
                 // An environment that next-event estimation never samples (a constant one)
@@ -286,6 +295,10 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         bi.specularF0 = sh.specularF0;
         bi.clearcoat = sh.clearcoat;
         bi.clearcoatRoughness = sh.clearcoatRoughness;
+        bi.transmission = sh.transmission;
+        bi.thinWalled = sh.thinWalled;
+        // Entering through the file's front side, leaving through its back.
+        bi.eta = sp.frontFacing ? sh.ior : 1.0f / sh.ior;
         // The coat's normal in the BSDF's frame; exactly +z when it is the frame's own normal,
         // so an unmapped coat takes the BSDF's untilted path.
         const glm::vec3& frameNormal = remapped ? sp.shadingNormal : sh.normal;
@@ -298,10 +311,14 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         if (!ctx.lights.empty()) {
             sampler.setDimension(vertexBase + kLightDimension);
             const LightSample ls = ctx.lights.sample(sp.position, sampler.next2D());
+            // Through the surface only for a thin sheet: a shadow ray refracted into a closed
+            // volume would find its far wall.
+            const float side = glm::dot(ls.direction, ng);
+            const bool through = side < 0.0f && bsdf.transmits() && sh.thinWalled;
             if (ls.valid && ls.pdf > 0.0f && maxComponent(ls.radiance) > 0.0f &&
-                glm::dot(ls.direction, ng) > 0.0f) {
+                (side > 0.0f || through)) {
                 const glm::vec3 wi = frame.toLocal(ls.direction);
-                if (wi.z > 0.0f) {
+                if (through ? wi.z < 0.0f : wi.z > 0.0f) {
                     const glm::vec3 f = bsdf.eval(wo, wi);
                     if (maxComponent(f) > 0.0f) {
                         const glm::vec3 o = offsetRayOrigin(sp.position, ng, ls.direction);
@@ -313,7 +330,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                             const float w =
                                 ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
                             light[std::min(depth + 1, 2)] +=
-                                beta * f * (wi.z * w / ls.pdf) * ls.radiance;
+                                beta * f * (std::abs(wi.z) * w / ls.pdf) * ls.radiance;
                         }
                     }
                 }
@@ -323,7 +340,12 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         const BsdfSample bs = bsdf.sample(wo, sampler.next2D());
         if (!bs.valid) break;
         const glm::vec3 wiWorld = frame.toWorld(bs.wi);
-        if (glm::dot(wiWorld, ng) <= 0.0f) break;  // would pass through the geometry
+        const bool transmitted = bs.wi.z < 0.0f;
+        // A reflection must leave on the viewer's side of the geometry, a transmission on the
+        // other (the shading normal can disagree with the geometric one).
+        if (transmitted ? glm::dot(wiWorld, ng) >= 0.0f : glm::dot(wiWorld, ng) <= 0.0f) break;
+        if (transmitted && !sh.thinWalled)
+            absorption = sp.frontFacing ? sh.absorption : glm::vec3(0.0f);
         beta *= bs.weight;
         if (!finite(beta) || maxComponent(beta) <= 0.0f) break;
         prevPdf = bs.pdf;
@@ -332,12 +354,26 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         dir = wiWorld;
         tMin = 0.0f;
         if (haveDifferentials && tc.hasDifferentials) {
-            // A sample along the mirror direction of the shading normal is a perfect
-            // specular bounce: transfer exactly; anything else widens like a ray cone.
-            if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
-                tc.normal = sh.normal;
-                rd = reflectDifferential(rd, tc);
+            // A sample along the mirror (or refracted) direction of the shading normal is a
+            // perfect specular bounce: transfer exactly; anything else widens like a ray cone.
+            // A thin sheet refracts in and straight back out: eta 1.
+            bool exact = false;
+            if (!transmitted) {
+                if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
+                    tc.normal = sh.normal;
+                    rd = reflectDifferential(rd, tc);
+                    exact = true;
+                }
             } else {
+                const float etaRel = sh.thinWalled ? 1.0f : 1.0f / bi.eta;
+                if (glm::dot(glm::refract(rd.direction, sh.normal, etaRel), wiWorld) > 0.99999f) {
+                    tc.normal = sh.normal;
+                    RayDifferential refracted;
+                    exact = refractDifferential(rd, tc, etaRel, refracted);
+                    if (exact) rd = refracted;
+                }
+            }
+            if (!exact) {
                 rd = roughBounceDifferential(tc, origin, wiWorld, cameraSpread, sh.roughness);
                 exactDifferentials = false;
             }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,16 @@ struct Material {
     float clearcoatRoughnessFactor = 0.0f;
     TextureRef clearcoatRoughnessTexture;  // G = clearcoat roughness
     TextureRef clearcoatNormalTexture;     // scale as normalTexture's
+    // KHR_materials_transmission: the share of the dielectric that lets light through.
+    float transmissionFactor = 0.0f;
+    TextureRef transmissionTexture;  // R = transmission
+    // KHR_materials_volume: a thickness above 0 makes the mesh a closed volume (refracting, and
+    // absorbing over the distance travelled inside: Beer-Lambert with attenuationColor reached
+    // at attenuationDistance); 0 (or no extension) a thin sheet.
+    float thicknessFactor = 0.0f;
+    TextureRef thicknessTexture;  // G = thickness; read by rasterisers, validated only here
+    float attenuationDistance = std::numeric_limits<float>::infinity();
+    glm::vec3 attenuationColor{1.0f};
     // KHR_materials_unlit: the surface shows its base colour (and alpha) and scatters no light.
     bool unlit = false;
     AlphaMode alphaMode = AlphaMode::Opaque;

@@ -74,7 +74,7 @@ float visibleNormalShare(float cosThetaO, float roughness, bool metal) {
 namespace {
 // The coat's f0: KHR_materials_clearcoat fixes its index of refraction at 1.5.
 constexpr float kCoatF0 = 0.04f;
-}
+}  // namespace
 
 GltfBsdf::GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
                    float specularWeight)
@@ -92,7 +92,11 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
       coatRoughness_(std::clamp(in.clearcoatRoughness, 0.0f, 1.0f)),
       coatAlpha_(ggx::alphaFromRoughness(in.clearcoatRoughness)),
       coatFrame_(Frame::fromNormal(glm::normalize(in.clearcoatNormal))),
-      coatTilted_(in.clearcoatNormal != glm::vec3(0.0f, 0.0f, 1.0f)) {
+      coatTilted_(in.clearcoatNormal != glm::vec3(0.0f, 0.0f, 1.0f)),
+      opaqueWeight_((1.0f - metallic_) * (1.0f - std::clamp(in.transmission, 0.0f, 1.0f))),
+      glassWeight_((1.0f - metallic_) * std::clamp(in.transmission, 0.0f, 1.0f)),
+      glass_(GlassInputs{roughness_, in.eta, in.thinWalled, baseColor_, specularWeight_,
+                         specularF0Max_}) {
     dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, specularF0Max_);
     metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
     diffuseAvg_ = 1.0f - dielectricAvg_;
@@ -129,7 +133,12 @@ glm::vec3 GltfBsdf::toCoat(const glm::vec3& w) const {
 }
 
 glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
-    if (wo.z <= 0.0f || wi.z <= 0.0f) return glm::vec3(0.0f);
+    if (wo.z <= 0.0f || wi.z == 0.0f) return glm::vec3(0.0f);
+    if (wi.z < 0.0f) {
+        // Only the glass transmits; light crosses the coat once, on wo's side.
+        if (glassWeight_ <= 0.0f) return glm::vec3(0.0f);
+        return glassWeight_ * (1.0f - outgoing(wo).coat) * glass_.eval(wo, wi);
+    }
     const OutgoingTerms& o = outgoing(wo);
     const glm::vec3 h = glm::normalize(wo + wi);
     const float voh = std::max(0.0f, glm::dot(wo, h));
@@ -145,16 +154,17 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
 
     glm::vec3 f(0.0f);
     const ggx::AlbedoTerms albedoIn = ggx::albedoTerms(ggx::shippedTables(), wi.z, roughness_);
-    if (metallic_ < 1.0f) {
+    if (glassWeight_ > 0.0f) f += glassWeight_ * specularThrough * glass_.eval(wo, wi);
+    if (opaqueWeight_ > 0.0f) {
         // fresnel_mix: the layer's Fresnel per channel; the base keeps what the strongest
         // channel's albedo leaves, so no channel exceeds 1.
         const glm::vec3 spec =
             specularWeight_ * (specularF0_ + (glm::vec3(1.0f) - specularF0_) * c5) * microfacet;
         const float eo = o.dielectric;
         const float ei = specularWeight_ * albedoIn.at(specularF0Max_);
-        const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) *
-                           diffuseThrough / std::max(diffuseAvg_, 1e-6f);
-        f += (1.0f - metallic_) * (spec * specularThrough + baseColor_ * (kInvPi * base));
+        const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) * diffuseThrough /
+                           std::max(diffuseAvg_, 1e-6f);
+        f += opaqueWeight_ * (spec * specularThrough + baseColor_ * (kInvPi * base));
     }
     if (metallic_ > 0.0f) {
         const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
@@ -194,9 +204,11 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     // of the diffuse base; each specular lobe sends visibleNormalShare of its energy to the
     // visible normals and the rest, with the base, to the cosine lobe. The coat is one more
     // dielectric layer (the f0 = 0.04 table is its own), over what it leaves the rest.
-    float spec = (1.0f - metallic_) * o.dielectric *
+    float spec = opaqueWeight_ * o.dielectric *
                  ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/false);
-    float total = spec + (1.0f - metallic_) * (1.0f - o.dielectric) * luminance(baseColor_);
+    float total = spec + opaqueWeight_ * (1.0f - o.dielectric) * luminance(baseColor_);
+    float glass = glassWeight_ > 0.0f ? glassWeight_ * glass_.energyEstimate(wo) : 0.0f;
+    total += glass;
     if (metallic_ > 0.0f) {
         const glm::vec3 metalSs(albedo.at(baseColor_.r), albedo.at(baseColor_.g),
                                 albedo.at(baseColor_.b));
@@ -208,21 +220,29 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     float coatSpec = 0.0f;
     if (o.coat > 0.0f) {
         spec *= 1.0f - o.coat;
+        glass *= 1.0f - o.coat;
         total = total * (1.0f - o.coat) + o.coat;
         coatSpec = o.coat * ggx::visibleNormalShare(coatCos, coatRoughness_, /*metal=*/false);
     }
     o.coatProbability = 0.0f;
+    o.glassProbability = 0.0f;
     if (!(total > 0.0f)) {
         o.specularProbability = 0.5f;
     } else {
         // At least 2% to a lobe's visible normals wherever it wants any: a mostly diffuse
         // material's highlight must not rest on the cosine lobe's density alone.
         o.specularProbability = spec <= 0.0f ? 0.0f : std::clamp(spec / total, 0.02f, 1.0f);
-        if (coatSpec > 0.0f) {
-            o.coatProbability = std::clamp(coatSpec / total, 0.02f, 1.0f);
-            const float both = o.specularProbability + o.coatProbability;
-            if (both > 1.0f) {
-                o.specularProbability /= both;
+        if (coatSpec > 0.0f) o.coatProbability = std::clamp(coatSpec / total, 0.02f, 1.0f);
+        if (glass > 0.0f) o.glassProbability = std::clamp(glass / total, 0.02f, 1.0f);
+        const float all = o.specularProbability + o.coatProbability + o.glassProbability;
+        if (all > 1.0f) {
+            // The last lobe takes what the others leave, so the shares sum to 1 exactly.
+            o.specularProbability /= all;
+            if (o.glassProbability > 0.0f) {
+                o.coatProbability /= all;
+                o.glassProbability =
+                    std::max(0.0f, 1.0f - o.specularProbability - o.coatProbability);
+            } else {
                 o.coatProbability = 1.0f - o.specularProbability;
             }
         }
@@ -233,7 +253,7 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
 BsdfSample GltfBsdf::sample(const glm::vec3& wo, glm::vec2 u) const {
     if (wo.z <= 0.0f) return {};
     const OutgoingTerms& o = outgoing(wo);
-    const float ps = o.specularProbability, pc = o.coatProbability;
+    const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
     float lobe;  // a uLobe inside the chosen lobe's interval
     if (u.x < ps) {
         u.x = u.x / ps;
@@ -241,8 +261,11 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, glm::vec2 u) const {
     } else if (u.x < ps + pc) {
         u.x = (u.x - ps) / pc;
         lobe = ps;
+    } else if (u.x < ps + pc + pg) {
+        u.x = (u.x - ps - pc) / pg;
+        lobe = ps + pc;
     } else {
-        u.x = (u.x - ps - pc) / (1.0f - ps - pc);
+        u.x = (u.x - ps - pc - pg) / (1.0f - ps - pc - pg);
         lobe = 1.0f;
     }
     u.x = std::min(u.x, 0x1.fffffep-1f);  // rounding must not reach 1
@@ -250,15 +273,18 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, glm::vec2 u) const {
 }
 
 float GltfBsdf::basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::vec3& wi) const {
-    const float ps = o.specularProbability, pc = o.coatProbability;
+    const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
+    const float glass = pg > 0.0f ? pg * glass_.pdf(wo, wi) : 0.0f;
+    if (wi.z < 0.0f) return glass;
     float p = ps * ggx::reflectionPdf(wo, wi, alpha_) +
-              std::max(0.0f, 1.0f - ps - pc) * cosineHemispherePdf(wi.z);
+              std::max(0.0f, 1.0f - ps - pc - pg) * cosineHemispherePdf(wi.z) + glass;
     if (pc > 0.0f) p += pc * ggx::reflectionPdf(toCoat(wo), toCoat(wi), coatAlpha_);
     return p;
 }
 
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
-    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    if (wo.z <= 0.0f || wi.z == 0.0f) return 0.0f;
+    if (wi.z < 0.0f && glassWeight_ <= 0.0f) return 0.0f;
     return basePdf(outgoing(wo), wo, wi);
 }
 
@@ -266,7 +292,7 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const
     BsdfSample s;
     if (wo.z <= 0.0f) return s;
     const OutgoingTerms& o = outgoing(wo);
-    const float ps = o.specularProbability, pc = o.coatProbability;
+    const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
     if (uLobe < ps) {
         const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha_, u);
         s.wi = 2.0f * glm::dot(wo, h) * h - wo;
@@ -276,13 +302,18 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const
         const glm::vec3 h = ggx::sampleVisibleNormal(co, coatAlpha_, u);
         const glm::vec3 ci = 2.0f * glm::dot(co, h) * h - co;
         s.wi = coatTilted_ ? coatFrame_.toWorld(ci) : ci;
+    } else if (uLobe < ps + pc + pg) {
+        s.wi = glass_.sample(wo, u);
+        if (s.wi.z == 0.0f) return s;
     } else {
         s.wi = squareToCosineHemisphere(u);
     }
-    if (s.wi.z <= 0.0f) return s;
+    // Only the glass lobe may go below: the reflection lobes' samples there are rejections.
+    const bool glassLobe = uLobe >= ps + pc && uLobe < ps + pc + pg;
+    if (s.wi.z == 0.0f || (s.wi.z < 0.0f && !glassLobe)) return s;
     s.pdf = basePdf(o, wo, s.wi);
     if (!(s.pdf > 0.0f)) return s;
-    s.weight = eval(wo, s.wi) * (s.wi.z / s.pdf);
+    s.weight = eval(wo, s.wi) * (std::abs(s.wi.z) / s.pdf);
     s.valid = true;
     return s;
 }

@@ -3,7 +3,8 @@
 // dielectric (f0 = 0.04) and tinted by the base colour for the metal, mixed by metallic.
 // KHR_materials_ior and _specular set the dielectric's f0 colour and weight (fresnel_mix);
 // KHR_materials_clearcoat puts a dielectric coat (f0 = 0.04, its own roughness and normal)
-// over all of it (fresnel_coat).
+// over all of it (fresnel_coat). KHR_materials_transmission mixes the dielectric with a glass
+// lobe (bsdf_transmission.h) by its weight; only that lobe reaches below the surface (wi.z < 0).
 //
 // Two departures from appendix B, both so that a white material conserves energy (the
 // furnace test): the energy single-scattering GGX loses at high roughness is put back
@@ -21,6 +22,7 @@
 #include <glm/vec3.hpp>
 
 #include "sampling/sampling.h"
+#include "shading/bsdf_transmission.h"
 
 namespace gabortrace {
 
@@ -66,6 +68,13 @@ struct BsdfInputs {
     // (+z = the base's shading normal), on the viewer's side.
     float clearcoat = 0.0f, clearcoatRoughness = 0.0f;
     glm::vec3 clearcoatNormal{0.0f, 0.0f, 1.0f};
+    // KHR_materials_transmission: the share of the dielectric that is glass (tinted by the base
+    // colour, with the material's roughness); thin without KHR_materials_volume, else a
+    // refracting interface of relative index eta (n beyond the surface / n on the viewer's
+    // side).
+    float transmission = 0.0f;
+    bool thinWalled = true;
+    float eta = 1.5f;
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -84,6 +93,7 @@ public:
     BsdfSample sample(const glm::vec3& wo, glm::vec2 u) const;
 
     const glm::vec3& baseColor() const { return baseColor_; }
+    bool transmits() const { return glassWeight_ > 0.0f; }
     float roughness() const { return roughness_; }
 
 private:
@@ -96,6 +106,7 @@ private:
         float coat = 0.0f;        // the coat's albedo (times its weight) at wo
         float specularProbability = 0.5f;  // of the base's visible normals
         float coatProbability = 0.0f;      // of the coat's visible normals
+        float glassProbability = 0.0f;     // of the glass lobe
     };
     const OutgoingTerms& outgoing(const glm::vec3& wo) const;
     // The coat's albedo (times its weight) seen from a direction of cosine mu to its normal.
@@ -117,6 +128,10 @@ private:
     // normalisation (1 - dielectricAvg_ without a coat).
     float diffuseAvg_;
     glm::vec3 metalMsScale_;  // Kulla-Conty F_ms / (pi (1 - E_avg))
+    // The opaque dielectric's weight, (1 - metallic)(1 - transmission), and the glass lobe's,
+    // (1 - metallic) transmission.
+    float opaqueWeight_, glassWeight_;
+    GlassLobe glass_;
     mutable OutgoingTerms outgoing_;
 };
 

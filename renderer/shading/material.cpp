@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
@@ -133,7 +134,7 @@ bool MaterialSystem::readsTextures(int index) const {
     for (const TextureRef* ref :
          {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture,
           &m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
-          &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture}) {
+          &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture, &m.transmissionTexture}) {
         if (ref->present() || ref->noise >= 0) return true;
     }
     return false;
@@ -195,6 +196,22 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
                                 ? mappedNormal(m.clearcoatNormalTexture, sp, sp.shadingNormal)
                                 : sp.shadingNormal;
     }
+
+    // KHR_materials_transmission and _volume. Whether the surface is thin is the material's
+    // (thicknessFactor), not per point: a path must enter and leave the volume it refracts into.
+    // The thickness texture is for rasterisers, which cannot trace the distance inside.
+    float transmission = m.transmissionFactor;
+    if (transmission > 0.0f &&
+        (m.transmissionTexture.present() || m.transmissionTexture.noise >= 0))
+        transmission *= sample(m.transmissionTexture, sp, ColorEncoding::Linear, footprint).r;
+    // ior 0 (f0 = 1) reflects everything: nothing is left to transmit.
+    s.transmission =
+        options_.diffuseOnly || m.ior < 1.0f ? 0.0f : std::clamp(transmission, 0.0f, 1.0f);
+    s.thinWalled = !(m.thicknessFactor > 0.0f);
+    s.ior = std::max(m.ior, 1.0f);
+    if (!s.thinWalled && std::isfinite(m.attenuationDistance))
+        s.absorption =
+            -glm::log(glm::max(m.attenuationColor, glm::vec3(1e-30f))) / m.attenuationDistance;
     return s;
 }
 

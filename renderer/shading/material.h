@@ -25,6 +25,14 @@ struct ShadingInputs {
     glm::vec3 specularF0{0.04f};  // the dielectric's f0 from the ior and specularColor
     float clearcoat = 0.0f, clearcoatRoughness = 0.0f;
     glm::vec3 clearcoatNormal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+    // KHR_materials_transmission and _volume: the glass share of the dielectric, whether the
+    // surface is a thin sheet (no volume, or thicknessFactor 0), the index of refraction, and
+    // the volume's absorption coefficient -ln(attenuationColor) / attenuationDistance (per
+    // metre, per channel; 0 without absorption).
+    float transmission = 0.0f;
+    bool thinWalled = true;
+    float ior = 1.5f;
+    glm::vec3 absorption{0.0f};
     bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
