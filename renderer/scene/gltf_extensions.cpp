@@ -19,6 +19,8 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
         "KHR_materials_specular",           // gltf_materials.cpp (its weight and f0 colour)
         "KHR_materials_clearcoat",          // gltf_materials.cpp (a coat layer in bsdf.h)
         "KHR_materials_unlit",              // gltf_materials.cpp (integrator.cpp shows it)
+        "KHR_materials_transmission",       // gltf_materials.cpp (bsdf_transmission.h)
+        "KHR_materials_volume",             // gltf_materials.cpp (integrator.cpp's absorption)
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
         "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)
     };

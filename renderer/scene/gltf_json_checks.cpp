@@ -481,10 +481,8 @@ private:
         // silently render as plain glTF.
         if (const Json* extensions = objectField(o, "extensions", p)) {
             const std::string ep = member(p, "extensions");
-            for (const char* name :
-                 {"KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
-                  "KHR_materials_unlit"})
-                objectField(*extensions, name, ep);
+            for (const std::string_view name : supportedGltfExtensions())
+                if (name.substr(0, 14) == "KHR_materials_") objectField(*extensions, name, ep);
         }
         if (const Json* mode = stringField(o, "alphaMode", p)) {
             const std::string m = mode->get<std::string>();

@@ -1,6 +1,7 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
-// emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular and
-// _clearcoat, _unlit), and KHR_texture_transform as a uv matrix per texture reference.
+// emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular,
+// _clearcoat, _transmission, _volume, _unlit), and KHR_texture_transform as a uv matrix per
+// texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -108,6 +109,25 @@ std::optional<float> extensionUnitFactor(const Context& ctx, const tinygltf::Val
     return static_cast<float>(std::clamp(*v, 0.0, 1.0));
 }
 
+// An RGB colour of a material extension: three finite numbers, none negative, and at most 1
+// where the schema says so (specularColorFactor may exceed 1; attenuationColor may not).
+std::optional<glm::vec3> colorMember(const Context& ctx, const tinygltf::Value& obj,
+                                     const char* key, const std::string& path, bool atMostOne) {
+    if (!obj.Has(key)) return std::nullopt;
+    const tinygltf::Value& c = obj.Get(key);
+    const std::string field = fmt::format("{}.{}", path, key);
+    if (!c.IsArray() || c.ArrayLen() != 3) ctx.fail(field, "expected an array of 3 numbers");
+    glm::vec3 out;
+    for (int k = 0; k < 3; ++k) {
+        if (!c.Get(k).IsNumber()) ctx.fail(field, "expected an array of 3 numbers");
+        const double v = finiteNumber(ctx, c.Get(k).GetNumberAsDouble(), field);
+        if (v < 0.0) ctx.fail(field, fmt::format("{} is negative", v));
+        if (atMostOne && v > 1.0 + 1e-4) ctx.fail(field, fmt::format("{} is above 1", v));
+        out[k] = static_cast<float>(atMostOne ? std::min(v, 1.0) : v);
+    }
+    return out;
+}
+
 // A textureInfo inside a material extension: tinygltf leaves those as plain JSON values, so
 // what it checks for the core textureInfos is checked here.
 TextureRef extensionTextureRef(Context& ctx, const Scene& scene, const tinygltf::Value& ext,
@@ -164,19 +184,10 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
         out.specularFactor =
             extensionUnitFactor(ctx, *e, "specularFactor", specPath).value_or(1.0f);
         out.specularTexture = extensionTextureRef(ctx, scene, *e, "specularTexture", specPath);
-        if (e->Has("specularColorFactor")) {
-            const tinygltf::Value& c = e->Get("specularColorFactor");
-            const std::string cp = specPath + ".specularColorFactor";
-            if (!c.IsArray() || c.ArrayLen() != 3)
-                ctx.fail(cp, "expected an array of 3 numbers");
-            for (int k = 0; k < 3; ++k) {
-                if (!c.Get(k).IsNumber()) ctx.fail(cp, "expected an array of 3 numbers");
-                const double v = finiteNumber(ctx, c.Get(k).GetNumberAsDouble(), cp);
-                // Above 1 is allowed (f0 is clamped after the ior's factor), negative is not.
-                if (v < 0.0) ctx.fail(cp, fmt::format("{} is negative", v));
-                out.specularColorFactor[k] = static_cast<float>(v);
-            }
-        }
+        // Above 1 is allowed (f0 is clamped after the ior's factor), negative is not.
+        out.specularColorFactor =
+            colorMember(ctx, *e, "specularColorFactor", specPath, /*atMostOne=*/false)
+                .value_or(glm::vec3(1.0f));
         out.specularColorTexture =
             extensionTextureRef(ctx, scene, *e, "specularColorTexture", specPath);
     }
@@ -191,6 +202,29 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
             extensionTextureRef(ctx, scene, *e, "clearcoatRoughnessTexture", coatPath);
         out.clearcoatNormalTexture =
             extensionTextureRef(ctx, scene, *e, "clearcoatNormalTexture", coatPath);
+    }
+    const std::string transPath = field + ".extensions.KHR_materials_transmission";
+    if (const tinygltf::Value* e =
+            materialExtension(ctx, m, "KHR_materials_transmission", transPath)) {
+        out.transmissionFactor =
+            extensionUnitFactor(ctx, *e, "transmissionFactor", transPath).value_or(0.0f);
+        out.transmissionTexture =
+            extensionTextureRef(ctx, scene, *e, "transmissionTexture", transPath);
+    }
+    const std::string volPath = field + ".extensions.KHR_materials_volume";
+    if (const tinygltf::Value* e = materialExtension(ctx, m, "KHR_materials_volume", volPath)) {
+        const double thickness = numberMember(ctx, *e, "thicknessFactor", volPath).value_or(0.0);
+        if (thickness < 0.0)
+            ctx.fail(volPath + ".thicknessFactor", fmt::format("{} is negative", thickness));
+        out.thicknessFactor = static_cast<float>(thickness);
+        out.thicknessTexture = extensionTextureRef(ctx, scene, *e, "thicknessTexture", volPath);
+        if (const std::optional<double> d = numberMember(ctx, *e, "attenuationDistance", volPath)) {
+            if (!(*d > 0.0))
+                ctx.fail(volPath + ".attenuationDistance", fmt::format("{} is not above 0", *d));
+            out.attenuationDistance = static_cast<float>(*d);
+        }
+        out.attenuationColor = colorMember(ctx, *e, "attenuationColor", volPath, /*atMostOne=*/true)
+                                   .value_or(glm::vec3(1.0f));
     }
     out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
                                   field + ".extensions.KHR_materials_unlit") != nullptr;

@@ -1,8 +1,9 @@
-// KHR_materials_ior, _specular, _clearcoat and _unlit in the loader: defaults that are plain glTF,
-// factors, textures with their texCoord and KHR_texture_transform, and invalid values refused
-// in one line naming the file and the field.
+// KHR_materials_ior, _specular, _clearcoat, _transmission, _volume and _unlit in the loader:
+// defaults that are plain glTF, factors, textures with their texCoord and KHR_texture_transform,
+// and invalid values refused in one line naming the file and the field.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -28,8 +29,9 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     b.doc["textures"] = {{{"source", 0}}};
     b.doc["materials"] = Json::array({material});
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
-    b.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular",
-                               "KHR_materials_clearcoat", "KHR_materials_unlit",
+    b.doc["extensionsUsed"] = {"KHR_materials_ior",          "KHR_materials_specular",
+                               "KHR_materials_clearcoat",    "KHR_materials_unlit",
+                               "KHR_materials_transmission", "KHR_materials_volume",
                                "KHR_texture_transform"};
     return b.writeGltf(dir, name);
 }
@@ -100,6 +102,37 @@ TEST(GltfMaterialLayers, FactorsTexturesTexCoordsAndTransforms) {
     EXPECT_EQ(m.clearcoatTexture.uvTransform, glm::mat3(1.0f));
 }
 
+TEST(GltfMaterialLayers, TransmissionAndVolume) {
+    const Scene d = loadGltf(layeredMaterialFile("novolume", Json::object()));
+    EXPECT_EQ(d.materials[0].transmissionFactor, 0.0f);
+    EXPECT_EQ(d.materials[0].thicknessFactor, 0.0f);
+    EXPECT_TRUE(std::isinf(d.materials[0].attenuationDistance));
+    EXPECT_EQ(d.materials[0].attenuationColor, glm::vec3(1.0f));
+    const Json transform = {{"KHR_texture_transform", {{"offset", {0.25, 0}}}}};
+    const Json material = {
+        {"extensions",
+         {{"KHR_materials_transmission",
+           {{"transmissionFactor", 0.9},
+            {"transmissionTexture", {{"index", 0}, {"texCoord", 1}, {"extensions", transform}}}}},
+          {"KHR_materials_volume",
+           {{"thicknessFactor", 0.02},
+            {"thicknessTexture", {{"index", 0}}},
+            {"attenuationDistance", 0.5},
+            {"attenuationColor", {0.9, 0.5, 0.1}}}}}}};
+    const Scene s = loadGltf(layeredMaterialFile("glass", material));
+    const Material& m = s.materials[0];
+    EXPECT_FLOAT_EQ(m.transmissionFactor, 0.9f);
+    EXPECT_EQ(m.transmissionTexture.texture, 0);
+    EXPECT_EQ(m.transmissionTexture.texCoord, 1);
+    EXPECT_VEC_NEAR(m.transmissionTexture.uvTransform * glm::vec3(0, 0, 1), glm::vec3(0.25f, 0, 1),
+                    1e-6f);
+    EXPECT_FLOAT_EQ(m.thicknessFactor, 0.02f);
+    EXPECT_EQ(m.thicknessTexture.texture, 0);
+    EXPECT_FLOAT_EQ(m.attenuationDistance, 0.5f);
+    EXPECT_VEC_NEAR(m.attenuationColor, glm::vec3(0.9f, 0.5f, 0.1f), 1e-6f);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
 TEST(GltfMaterialLayers, Unlit) {
     const Scene s = loadGltf(
         layeredMaterialFile("unlit", withExtension("KHR_materials_unlit", Json::object())));
@@ -132,6 +165,34 @@ TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
     const std::string ior = "materials[0].extensions.KHR_materials_ior";
     const std::string spec = "materials[0].extensions.KHR_materials_specular";
     const std::string coat = "materials[0].extensions.KHR_materials_clearcoat";
+    const std::string trans = "materials[0].extensions.KHR_materials_transmission";
+    const std::string vol = "materials[0].extensions.KHR_materials_volume";
+    expectRefused("transmission",
+                  withExtension("KHR_materials_transmission", {{"transmissionFactor", 1.2}}),
+                  {trans + ".transmissionFactor", "1.2 is outside [0, 1]"});
+    expectRefused("transmissionobj",
+                  withExtension("KHR_materials_transmission", Json::array({0.5})),
+                  {trans, "expected an object"});
+    expectRefused(
+        "transmissiontex",
+        withExtension("KHR_materials_transmission", {{"transmissionTexture", {{"index", 2}}}}),
+        {trans + ".transmissionTexture.index", "index 2 out of range (1 textures)"});
+    expectRefused("thickness", withExtension("KHR_materials_volume", {{"thicknessFactor", -1}}),
+                  {vol + ".thicknessFactor", "-1 is negative"});
+    expectRefused("thicknesstex",
+                  withExtension("KHR_materials_volume", {{"thicknessTexture", {{"texCoord", 0}}}}),
+                  {vol + ".thicknessTexture.index", "missing"});
+    expectRefused("distance", withExtension("KHR_materials_volume", {{"attenuationDistance", 0}}),
+                  {vol + ".attenuationDistance", "0 is not above 0"});
+    expectRefused("distancetype",
+                  withExtension("KHR_materials_volume", {{"attenuationDistance", "far"}}),
+                  {vol + ".attenuationDistance", "expected a number"});
+    expectRefused("attcolour",
+                  withExtension("KHR_materials_volume", {{"attenuationColor", {1, 1.5, 1}}}),
+                  {vol + ".attenuationColor", "1.5 is above 1"});
+    expectRefused("attcolourlen",
+                  withExtension("KHR_materials_volume", {{"attenuationColor", {1, 1, 1, 1}}}),
+                  {vol + ".attenuationColor", "expected an array of 3 numbers"});
     expectRefused("ior", withExtension("KHR_materials_ior", {{"ior", 0.5}}),
                   {ior + ".ior", "0.5 is below 1"});
     expectRefused("iortype", withExtension("KHR_materials_ior", {{"ior", "glass"}}),
