@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "render_test_scenes.h"
 
@@ -19,12 +20,12 @@ struct FurnaceResult {
     bool allFinite = true;
 };
 
-FurnaceResult furnace(float metallic, float roughness, bool diffuseOnly, float clearcoat = 0.0f,
-                      float clearcoatRoughness = 0.0f) {
+// `layers` sets the material's extensions (coat, transmission, volume) beyond the core factors.
+FurnaceResult furnace(float metallic, float roughness, bool diffuseOnly,
+                      const std::function<void(Material&)>& layers = {}) {
     Scene scene;
     const int mat = testing::addMaterial(scene, glm::vec3(1.0f), metallic, roughness);
-    scene.materials[static_cast<std::size_t>(mat)].clearcoatFactor = clearcoat;
-    scene.materials[static_cast<std::size_t>(mat)].clearcoatRoughnessFactor = clearcoatRoughness;
+    if (layers) layers(scene.materials[static_cast<std::size_t>(mat)]);
     testing::addInstance(scene, testing::makeSphere(1.0f, 96, 48, mat));
     testing::computeBounds(scene);
     RenderSettings settings;
@@ -82,7 +83,36 @@ TEST(Furnace, WhiteDielectricSphere) {
 TEST(Furnace, ClearcoatOverWhiteDielectric) {
     // KHR_materials_clearcoat over the white dielectric: what the coat reflects the base no
     // longer does, through the whole renderer (the coat's lobe choice and MIS included).
-    expectFurnace(furnace(0.0f, 1.0f, false, 1.0f, 0.3f), "clearcoat r=0.3 over dielectric r=1");
+    expectFurnace(furnace(0.0f, 1.0f, false,
+                          [](Material& m) {
+                              m.clearcoatFactor = 1.0f;
+                              m.clearcoatRoughnessFactor = 0.3f;
+                          }),
+                  "clearcoat r=0.3 over dielectric r=1");
+}
+
+// KHR_materials_transmission with KHR_materials_volume: a smooth glass sphere without
+// absorption refracts everything it does not reflect, in and out again (the 1 / eta^2 of
+// entering undone by leaving), so it vanishes in the furnace.
+TEST(Furnace, SmoothGlassSphere) {
+    expectFurnace(furnace(0.0f, 0.0f, false,
+                          [](Material& m) {
+                              m.transmissionFactor = 1.0f;
+                              m.thicknessFactor = 1.0f;
+                          }),
+                  "glass sphere r=0");
+}
+
+// Without a volume the sphere is two thin sheets, energy-conserving at any roughness (the
+// compensation lobe), here rough, half glass and under a coat.
+TEST(Furnace, RoughThinGlassHalfTransmissiveUnderCoat) {
+    expectFurnace(furnace(0.0f, 0.6f, false,
+                          [](Material& m) {
+                              m.transmissionFactor = 0.5f;
+                              m.clearcoatFactor = 1.0f;
+                              m.clearcoatRoughnessFactor = 0.1f;
+                          }),
+                  "thin glass r=0.6 t=0.5 under a coat");
 }
 
 TEST(Furnace, GgxMetalRoughness01) {
