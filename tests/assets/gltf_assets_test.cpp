@@ -1,7 +1,8 @@
 // The Khronos sample models of ../shared/assets that exercise the glTF geometry features
-// (quantized, Draco and meshopt meshes, skins, morph targets, animations, material variants),
-// rendered by the `gabortrace` command at 64 x 64 and 4 samples per pixel: each must exit 0,
-// leave every layer finite, and print no warning about a feature the loader implements.
+// (quantized, Draco and meshopt meshes, skins, morph targets, animations, material variants) and
+// material extensions (layers, glass), rendered by the `gabortrace` command at 64 x 64 and 4
+// samples per pixel: each must exit 0, leave every layer finite, and print no warning about a
+// feature the loader implements.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,7 +35,9 @@ const char* const kImplemented[] = {"KHR_mesh_quantization",
                                     "KHR_materials_ior",
                                     "KHR_materials_specular",
                                     "KHR_materials_clearcoat",
-                                    "KHR_materials_unlit"};
+                                    "KHR_materials_unlit",
+                                    "KHR_materials_transmission",
+                                    "KHR_materials_volume"};
 
 void renderAndCheck(const AssetRender& r) {
     const fs::path model = extended() / r.model;
@@ -96,6 +99,20 @@ TEST(GltfAssets, ClearCoatTest) {
 TEST(GltfAssets, SpecularTest) {
     renderAndCheck(
         {"SpecularTest/glTF-Binary/SpecularTest.glb", {"--env-constant", "1", "1", "1"}});
+}
+// Glass: KHR_materials_transmission (thin, rough, textured, under alpha), with KHR_materials_volume
+// (refraction and absorption in closed meshes).
+TEST(GltfAssets, TransmissionTest) {
+    renderAndCheck(
+        {"TransmissionTest/glTF-Binary/TransmissionTest.glb", {"--env-constant", "1", "1", "1"}});
+}
+TEST(GltfAssets, AttenuationTest) {
+    renderAndCheck(
+        {"AttenuationTest/glTF-Binary/AttenuationTest.glb", {"--env-constant", "1", "1", "1"}});
+}
+TEST(GltfAssets, GlassVaseFlowers) {
+    renderAndCheck(
+        {"GlassVaseFlowers/glTF-Binary/GlassVaseFlowers.glb", {"--env-constant", "1", "1", "1"}});
 }
 TEST(GltfAssets, MaterialsVariantsShoeEachVariant) {
     for (const char* variant : {"", "midnight", "beach", "street"}) {
