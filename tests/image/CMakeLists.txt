@@ -53,6 +53,11 @@ gabortrace_add_image_test(ImageTextureCoordinateTest REQUIRES ${_assets}/Texture
 gabortrace_add_image_test(ImageMaterialLayers
     ARGS ${PROJECT_SOURCE_DIR}/tests/scenes/material_layers.gltf
          --env ${PROJECT_SOURCE_DIR}/scenes/sky.hdr --res 96 48 --spp 16 --threads 2)
+# KHR_materials_transmission thin and with KHR_materials_volume (refracting, absorbing, half
+# transmissive) on spheres in front of coloured bars (tests/scenes/make_test_scenes.py).
+gabortrace_add_image_test(ImageGlass
+    ARGS ${PROJECT_SOURCE_DIR}/tests/scenes/glass.gltf
+         --env ${PROJECT_SOURCE_DIR}/scenes/sky.hdr --res 100 40 --spp 16 --threads 2)
 # Uv noise (left) against surface and sliced noise on meshes without uv (right), filtered.
 gabortrace_add_image_test(ImageSurfaceNoiseScene
     ARGS ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf --res 64 48 --spp 16 --threads 2)
@@ -68,6 +73,7 @@ if(GABORTRACE_NODE)
                 ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/material_layers.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/glass.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/skinned_bar.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/morph_quad.gltf

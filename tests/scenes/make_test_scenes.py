@@ -14,6 +14,11 @@
                         yellow specularColor above 1), bottom row KHR_materials_clearcoat
                         (rough red base bare, coated smooth, coated at roughness 0.4, half a
                         coat over rough blue metal)
+  glass.gltf            five spheres in front of a grey wall crossed by red, green and blue
+                        bars, under a sun and scenes/sky.hdr: KHR_materials_transmission as a thin
+                        sheet (smooth, roughness 0.4), and with KHR_materials_volume (smooth
+                        ior 1.5, absorbing green at attenuationDistance 0.3, half transmissive at
+                        ior 1.33 with a rough base)
   white.hdr             a uniform lat-long environment of radiance 1
 
 The geometry helpers come from scenes/make_default_scene.py.
@@ -164,6 +169,72 @@ def material_layers():
     return json.dumps(text, indent=1) + "\n"
 
 
+def glass():
+    b = mds.Builder()
+
+    def glass_material(name, roughness=0.0, transmission=1.0, volume=None, ior=None,
+                       colour=(1, 1, 1)):
+        m = {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(colour) + [1], "metallicFactor": 0.0,
+            "roughnessFactor": roughness},
+            "extensions": {"KHR_materials_transmission": {"transmissionFactor": transmission}}}
+        if volume:
+            m["extensions"]["KHR_materials_volume"] = volume
+        if ior:
+            m["extensions"]["KHR_materials_ior"] = {"ior": ior}
+        return m
+
+    def matte(name, colour):
+        return {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(colour) + [1], "metallicFactor": 0.0}}
+
+    materials = [
+        glass_material("thin, smooth"),
+        glass_material("thin, roughness 0.4", roughness=0.4),
+        glass_material("volume, smooth", volume={"thicknessFactor": 0.8}),
+        glass_material("volume, absorbing green", volume={
+            "thicknessFactor": 0.8, "attenuationDistance": 0.3,
+            "attenuationColor": [0.2, 0.8, 0.3]}),
+        glass_material("half transmissive, ior 1.33, rough", roughness=0.3, transmission=0.5,
+                       ior=1.33, colour=(0.9, 0.8, 0.6), volume={"thicknessFactor": 0.8}),
+        matte("grey wall", (0.25, 0.25, 0.25)),
+        matte("red bar", (0.8, 0.05, 0.05)),
+        matte("green bar", (0.05, 0.7, 0.1)),
+        matte("blue bar", (0.05, 0.1, 0.8)),
+    ]
+    first = b.mesh("sphere 0", mds.uv_sphere(0.38, 48, 24), 0)
+    for i in range(1, 5):
+        prim = dict(b.meshes[first]["primitives"][0], material=i)
+        b.meshes.append({"name": "sphere %d" % i, "primitives": [prim]})
+    wall = b.mesh("wall", mds.ground_plane(-3.5, 3.5, -2.0, 2.0, 1), 5)
+    bar = b.mesh("bar", mds.ground_plane(-3.5, 3.5, -0.08, 0.08, 1), 6)
+    for i in (7, 8):
+        prim = dict(b.meshes[bar]["primitives"][0], material=i)
+        b.meshes.append({"name": "bar %d" % i, "primitives": [prim]})
+    nodes = []
+    for i in range(5):
+        nodes.append({"name": materials[i]["name"], "mesh": i,
+                      "translation": [round((i - 2.0) * 0.85, 6), 0, 0]})
+    upright = mds.rounded(mds.quaternion_about((1, 0, 0), math.pi / 2))
+    nodes.append({"name": "wall", "mesh": wall, "translation": [0, 0, -0.8], "rotation": upright})
+    for k, y in enumerate((0.25, 0.0, -0.25)):
+        nodes.append({"name": materials[6 + k]["name"], "mesh": bar + k,
+                      "translation": [0, y, -0.79], "rotation": upright})
+    nodes.append({"name": "camera", "camera": 0, "translation": [0, 0, 5.0]})
+    sun = [0.4, 0.6, 1.0]
+    norm = math.sqrt(sum(c * c for c in sun))
+    nodes.append({"name": "sun", "rotation": mds.rounded(mds.quaternion_from_minus_z_to(
+        [-c / norm for c in sun])), "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    text = json.loads(document(b, nodes, materials, {"type": "perspective", "perspective": {
+        "yfov": round(math.radians(22.0), 6), "aspectRatio": 2.5, "znear": 0.1}}))
+    del text["extras"]  # lit by --env scenes/sky.hdr and the sun
+    text["extensionsUsed"] = ["KHR_lights_punctual", "KHR_materials_ior",
+                              "KHR_materials_transmission", "KHR_materials_volume"]
+    text["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.9], "intensity": 2.0}]}}
+    return json.dumps(text, indent=1) + "\n"
+
+
 def white_hdr(width=16, height=8):
     out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n")
     out += ("-Y %d +X %d\n" % (height, width)).encode("ascii")
@@ -175,6 +246,7 @@ def main():
     mds.write_text(HERE, "furnace_spheres.gltf", furnace_spheres())
     mds.write_text(HERE, "double_sided.gltf", double_sided())
     mds.write_text(HERE, "material_layers.gltf", material_layers())
+    mds.write_text(HERE, "glass.gltf", glass())
     with open(os.path.join(HERE, "white.hdr"), "wb") as f:
         f.write(white_hdr())
 
