@@ -299,6 +299,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         bi.thinWalled = sh.thinWalled;
         // Entering through the file's front side, leaving through its back.
         bi.eta = sp.frontFacing ? sh.ior : 1.0f / sh.ior;
+        bi.sheenColor = sh.sheenColor;
+        bi.sheenRoughness = sh.sheenRoughness;
         // The coat's normal in the BSDF's frame; exactly +z when it is the frame's own normal,
         // so an unmapped coat takes the BSDF's untilted path.
         const glm::vec3& frameNormal = remapped ? sp.shadingNormal : sh.normal;

@@ -1,6 +1,6 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
 // emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular,
-// _clearcoat, _transmission, _volume, _unlit), and KHR_texture_transform as a uv matrix per
+// _clearcoat, _transmission, _volume, _sheen, _unlit), and KHR_texture_transform as a uv matrix per
 // texture reference.
 #include <algorithm>
 #include <cmath>
@@ -225,6 +225,17 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
         }
         out.attenuationColor = colorMember(ctx, *e, "attenuationColor", volPath, /*atMostOne=*/true)
                                    .value_or(glm::vec3(1.0f));
+    }
+    const std::string sheenPath = field + ".extensions.KHR_materials_sheen";
+    if (const tinygltf::Value* e = materialExtension(ctx, m, "KHR_materials_sheen", sheenPath)) {
+        out.sheenColorFactor =
+            colorMember(ctx, *e, "sheenColorFactor", sheenPath, /*atMostOne=*/true)
+                .value_or(glm::vec3(0.0f));
+        out.sheenColorTexture = extensionTextureRef(ctx, scene, *e, "sheenColorTexture", sheenPath);
+        out.sheenRoughnessFactor =
+            extensionUnitFactor(ctx, *e, "sheenRoughnessFactor", sheenPath).value_or(0.0f);
+        out.sheenRoughnessTexture =
+            extensionTextureRef(ctx, scene, *e, "sheenRoughnessTexture", sheenPath);
     }
     out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
                                   field + ".extensions.KHR_materials_unlit") != nullptr;

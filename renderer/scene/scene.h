@@ -92,6 +92,11 @@ struct Material {
     TextureRef thicknessTexture;  // G = thickness; read by rasterisers, validated only here
     float attenuationDistance = std::numeric_limits<float>::infinity();
     glm::vec3 attenuationColor{1.0f};
+    // KHR_materials_sheen: a Charlie sheen over the material; colour 0 = none.
+    glm::vec3 sheenColorFactor{0.0f};
+    TextureRef sheenColorTexture;  // sRGB-encoded RGB
+    float sheenRoughnessFactor = 0.0f;
+    TextureRef sheenRoughnessTexture;  // A = sheen roughness
     // KHR_materials_unlit: the surface shows its base colour (and alpha) and scatters no light.
     bool unlit = false;
     AlphaMode alphaMode = AlphaMode::Opaque;

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "sampling/sampling.h"
+#include "shading/bsdf_sheen.h"
 #include "shading/ggx_tables.h"
 
 namespace gabortrace {
@@ -96,7 +97,11 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
       opaqueWeight_((1.0f - metallic_) * (1.0f - std::clamp(in.transmission, 0.0f, 1.0f))),
       glassWeight_((1.0f - metallic_) * std::clamp(in.transmission, 0.0f, 1.0f)),
       glass_(GlassInputs{roughness_, in.eta, in.thinWalled, baseColor_, specularWeight_,
-                         specularF0Max_}) {
+                         specularF0Max_}),
+      sheenColor_(glm::clamp(in.sheenColor, glm::vec3(0.0f), glm::vec3(1.0f))),
+      sheenMax_(std::max({sheenColor_.r, sheenColor_.g, sheenColor_.b})),
+      sheenRoughness_(std::clamp(in.sheenRoughness, 0.0f, 1.0f)),
+      sheenAlpha_(sheen::alphaFromRoughness(in.sheenRoughness)) {
     dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, specularF0Max_);
     metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
     diffuseAvg_ = 1.0f - dielectricAvg_;
@@ -137,7 +142,8 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (wi.z < 0.0f) {
         // Only the glass transmits; light crosses the coat once, on wo's side.
         if (glassWeight_ <= 0.0f) return glm::vec3(0.0f);
-        return glassWeight_ * (1.0f - outgoing(wo).coat) * glass_.eval(wo, wi);
+        const OutgoingTerms& o = outgoing(wo);
+        return glassWeight_ * (1.0f - o.coat) * o.sheen * glass_.eval(wo, wi);
     }
     const OutgoingTerms& o = outgoing(wo);
     const glm::vec3 h = glm::normalize(wo + wi);
@@ -173,6 +179,14 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
         f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms) * specularThrough;
     }
+    if (sheenMax_ > 0.0f) {
+        // The sheen over everything but the coat, reciprocal: the rest scaled by the smaller
+        // of its albedo scalings, the sheen itself under the coat as a specular lobe.
+        const float scaleIn =
+            std::max(0.0f, 1.0f - sheenMax_ * sheen::directionalAlbedo(wi.z, sheenRoughness_));
+        f = f * std::min(o.sheen, scaleIn) +
+            sheenColor_ * (sheen::brdf(wo, wi, sheenAlpha_) * specularThrough);
+    }
     if (clearcoat_ > 0.0f) {
         const glm::vec3 co = toCoat(wo), ci = toCoat(wi);
         if (co.z > 0.0f && ci.z > 0.0f) {
@@ -200,6 +214,10 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     o.metal = albedo.at(1.0f);
     const float coatCos = clearcoat_ > 0.0f ? coatCosine(wo) : 0.0f;
     o.coat = coatCos > 0.0f ? coatAlbedo(coatCos) : 0.0f;
+    const float sheenAlbedo =
+        sheenMax_ > 0.0f ? sheen::directionalAlbedo(cosThetaO, sheenRoughness_) : 0.0f;
+    // Clamped: the sheen's albedo exceeds 1 at grazing angles when it is smooth.
+    o.sheen = std::max(0.0f, 1.0f - sheenMax_ * sheenAlbedo);
     // Energy of the specular lobes (dielectric layer, metal with its multiple scattering) and
     // of the diffuse base; each specular lobe sends visibleNormalShare of its energy to the
     // visible normals and the rest, with the base, to the cosine lobe. The coat is one more
@@ -216,6 +234,12 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
                                                      std::max(1.0f - metalAvg_, 1e-6f);
         spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);
         total += metallic_ * metal;
+    }
+    if (sheenMax_ > 0.0f) {
+        // The sheen's energy goes to the cosine lobe, which samples it.
+        spec *= o.sheen;
+        glass *= o.sheen;
+        total = total * o.sheen + luminance(sheenColor_) * sheenAlbedo;
     }
     float coatSpec = 0.0f;
     if (o.coat > 0.0f) {

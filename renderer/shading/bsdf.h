@@ -5,6 +5,9 @@
 // KHR_materials_clearcoat puts a dielectric coat (f0 = 0.04, its own roughness and normal)
 // over all of it (fresnel_coat). KHR_materials_transmission mixes the dielectric with a glass
 // lobe (bsdf_transmission.h) by its weight; only that lobe reaches below the surface (wi.z < 0).
+// KHR_materials_sheen lays a Charlie sheen (bsdf_sheen.h) between the coat and the rest, which it
+// scales by min(1 - max(sheenColor) E_sheen(wo), 1 - max(sheenColor) E_sheen(wi)), as the
+// specification's albedo scaling; the cosine lobe samples it.
 //
 // Two departures from appendix B, both so that a white material conserves energy (the
 // furnace test): the energy single-scattering GGX loses at high roughness is put back
@@ -75,6 +78,9 @@ struct BsdfInputs {
     float transmission = 0.0f;
     bool thinWalled = true;
     float eta = 1.5f;
+    // KHR_materials_sheen: colour 0 is no sheen.
+    glm::vec3 sheenColor{0.0f};
+    float sheenRoughness = 0.0f;
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -107,6 +113,7 @@ private:
         float specularProbability = 0.5f;  // of the base's visible normals
         float coatProbability = 0.0f;      // of the coat's visible normals
         float glassProbability = 0.0f;     // of the glass lobe
+        float sheen = 0.0f;                // the sheen's albedo scaling of the rest at wo
     };
     const OutgoingTerms& outgoing(const glm::vec3& wo) const;
     // The coat's albedo (times its weight) seen from a direction of cosine mu to its normal.
@@ -132,6 +139,8 @@ private:
     // (1 - metallic) transmission.
     float opaqueWeight_, glassWeight_;
     GlassLobe glass_;
+    glm::vec3 sheenColor_;
+    float sheenMax_, sheenRoughness_, sheenAlpha_;
     mutable OutgoingTerms outgoing_;
 };
 

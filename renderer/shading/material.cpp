@@ -134,7 +134,8 @@ bool MaterialSystem::readsTextures(int index) const {
     for (const TextureRef* ref :
          {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture,
           &m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
-          &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture, &m.transmissionTexture}) {
+          &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture, &m.transmissionTexture,
+          &m.sheenColorTexture, &m.sheenRoughnessTexture}) {
         if (ref->present() || ref->noise >= 0) return true;
     }
     return false;
@@ -212,6 +213,21 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
     if (!s.thinWalled && std::isfinite(m.attenuationDistance))
         s.absorption =
             -glm::log(glm::max(m.attenuationColor, glm::vec3(1e-30f))) / m.attenuationDistance;
+
+    // KHR_materials_sheen.
+    glm::vec3 sheenColor = m.sheenColorFactor;
+    if (sheenColor != glm::vec3(0.0f) &&
+        (m.sheenColorTexture.present() || m.sheenColorTexture.noise >= 0))
+        sheenColor *= glm::vec3(sample(m.sheenColorTexture, sp, ColorEncoding::Srgb, footprint));
+    s.sheenColor = options_.diffuseOnly ? glm::vec3(0.0f)
+                                        : glm::clamp(sheenColor, glm::vec3(0.0f), glm::vec3(1.0f));
+    if (s.sheenColor != glm::vec3(0.0f)) {
+        float sheenRoughness = m.sheenRoughnessFactor;
+        if (m.sheenRoughnessTexture.present() || m.sheenRoughnessTexture.noise >= 0)
+            sheenRoughness *=
+                sample(m.sheenRoughnessTexture, sp, ColorEncoding::Linear, footprint).a;
+        s.sheenRoughness = std::clamp(sheenRoughness, 0.0f, 1.0f);
+    }
     return s;
 }
 

@@ -33,6 +33,8 @@ struct ShadingInputs {
     bool thinWalled = true;
     float ior = 1.5f;
     glm::vec3 absorption{0.0f};
+    glm::vec3 sheenColor{0.0f};  // KHR_materials_sheen; 0 = none
+    float sheenRoughness = 0.0f;
     bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side

@@ -38,11 +38,12 @@ TEST(InfoCli, NamesUnsupportedExtensions) {
     std::ifstream in(scene("variants.gltf"));
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::string used = "\"extensionsUsed\": [";
-    text.replace(text.find(used), used.size(), used + "\"KHR_materials_sheen\", ");
-    std::ofstream(dir / "sheen.gltf") << text;
-    const test::RunResult r = test::runGabortrace({"info", "sheen.gltf"}, dir.path());
+    text.replace(text.find(used), used.size(), used + "\"KHR_materials_diffuse_transmission\", ");
+    std::ofstream(dir / "unsupported.gltf") << text;
+    const test::RunResult r = test::runGabortrace({"info", "unsupported.gltf"}, dir.path());
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_NE(r.out.find("unsupported (ignored): KHR_materials_sheen\n"), std::string::npos)
+    EXPECT_NE(r.out.find("unsupported (ignored): KHR_materials_diffuse_transmission\n"),
+              std::string::npos)
         << r.out;
 }
 

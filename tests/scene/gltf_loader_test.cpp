@@ -307,7 +307,7 @@ TEST(GltfLoaderExternal, ImageBufferAndMaterialFeatures) {
     // The one unsupported extension it uses: one warning, naming the file and it.
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_NE(s.warnings[0].find(file.string()), std::string::npos);
-    EXPECT_NE(s.warnings[0].find("KHR_materials_sheen"), std::string::npos);
+    EXPECT_NE(s.warnings[0].find("KHR_materials_diffuse_transmission"), std::string::npos);
 }
 
 // ---- containers ----

@@ -32,7 +32,7 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     b.doc["extensionsUsed"] = {"KHR_materials_ior",          "KHR_materials_specular",
                                "KHR_materials_clearcoat",    "KHR_materials_unlit",
                                "KHR_materials_transmission", "KHR_materials_volume",
-                               "KHR_texture_transform"};
+                               "KHR_materials_sheen",        "KHR_texture_transform"};
     return b.writeGltf(dir, name);
 }
 
@@ -133,6 +133,25 @@ TEST(GltfMaterialLayers, TransmissionAndVolume) {
     EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
 }
 
+TEST(GltfMaterialLayers, Sheen) {
+    const Scene d = loadGltf(layeredMaterialFile("nosheen", Json::object()));
+    EXPECT_EQ(d.materials[0].sheenColorFactor, glm::vec3(0.0f));
+    EXPECT_EQ(d.materials[0].sheenRoughnessFactor, 0.0f);
+    const Json material = withExtension("KHR_materials_sheen",
+                                        {{"sheenColorFactor", {0.9, 0.5, 0.2}},
+                                         {"sheenColorTexture", {{"index", 0}, {"texCoord", 1}}},
+                                         {"sheenRoughnessFactor", 0.6},
+                                         {"sheenRoughnessTexture", {{"index", 0}}}});
+    const Scene s = loadGltf(layeredMaterialFile("sheen", material));
+    const Material& m = s.materials[0];
+    EXPECT_VEC_NEAR(m.sheenColorFactor, glm::vec3(0.9f, 0.5f, 0.2f), 1e-6f);
+    EXPECT_FLOAT_EQ(m.sheenRoughnessFactor, 0.6f);
+    EXPECT_EQ(m.sheenColorTexture.texture, 0);
+    EXPECT_EQ(m.sheenColorTexture.texCoord, 1);
+    EXPECT_EQ(m.sheenRoughnessTexture.texture, 0);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
 TEST(GltfMaterialLayers, Unlit) {
     const Scene s = loadGltf(
         layeredMaterialFile("unlit", withExtension("KHR_materials_unlit", Json::object())));
@@ -167,6 +186,16 @@ TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
     const std::string coat = "materials[0].extensions.KHR_materials_clearcoat";
     const std::string trans = "materials[0].extensions.KHR_materials_transmission";
     const std::string vol = "materials[0].extensions.KHR_materials_volume";
+    const std::string sheen = "materials[0].extensions.KHR_materials_sheen";
+    expectRefused("sheencolour",
+                  withExtension("KHR_materials_sheen", {{"sheenColorFactor", {0.5, 2, 0}}}),
+                  {sheen + ".sheenColorFactor", "2 is above 1"});
+    expectRefused("sheenrough",
+                  withExtension("KHR_materials_sheen", {{"sheenRoughnessFactor", -0.1}}),
+                  {sheen + ".sheenRoughnessFactor", "-0.1 is outside [0, 1]"});
+    expectRefused("sheentex",
+                  withExtension("KHR_materials_sheen", {{"sheenColorTexture", {{"index", "a"}}}}),
+                  {sheen + ".sheenColorTexture.index", "expected a non-negative integer"});
     expectRefused("transmission",
                   withExtension("KHR_materials_transmission", {{"transmissionFactor", 1.2}}),
                   {trans + ".transmissionFactor", "1.2 is outside [0, 1]"});
