@@ -53,10 +53,10 @@ struct Lattice3D {
     Seeding seeding = Seeding::Mixed;
     ImpulseOrientation orientation = ImpulseOrientation::Sphere;
     bool drawsMagnitude = false;
-    float magnitude = 0.0f;                         // when not drawn
+    float magnitude = 0.0f;                          // when not drawn
     float magnitudeLo = 0.0f, magnitudeSpan = 0.0f;  // band-limited: lo + span u
     float angleLo = 0.0f, angleSpan = 0.0f;          // PlaneAngle: lo + span u
-    float fixedAngle = 0.0f;                        // surface noise, Fixed: w0 in the plane
+    float fixedAngle = 0.0f;                         // surface noise, Fixed: w0 in the plane
 };
 
 Lattice3D makeLattice(const GaborParams& params, ImpulseOrientation orientation);
@@ -88,6 +88,10 @@ public:
     double meanImpulsesPerCell() const { return lattice_.meanPerCell; }
     int maxImpulsesPerCell() const { return lattice_.cap; }
     const detail::Lattice3D& lattice() const { return lattice_; }
+    // Anisotropic noise: the unit direction of F, as the evaluators use it; the 2D noise that
+    // carries the filter maths in the tangent plane (both for the gradient, gradient.h).
+    glm::vec3 unitDirection() const { return direction_; }
+    const GaborNoise& planeNoise() const { return plane_; }
 
     void cellImpulses(glm::ivec3 cell, CellImpulses3D& out) const;
 

@@ -43,6 +43,9 @@ public:
     double meanImpulsesPerCell() const { return lattice_.meanPerCell; }
     int maxImpulsesPerCell() const { return lattice_.cap; }
     const detail::Lattice3D& lattice() const { return lattice_; }
+    // The 2D noise of the same parameters, which carries the filter maths in the tangent plane
+    // (for evaluators outside this class: the gradient, gradient.h).
+    const GaborNoise& planeNoise() const { return plane_; }
     // True when kernels are oriented relative to SurfacePoint::direction (anisotropic noise, and
     // band-limited noise with a partial w0 range).
     bool usesDirection() const { return lattice_.orientation != ImpulseOrientation::Sphere; }

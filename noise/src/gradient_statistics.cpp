@@ -1,0 +1,205 @@
+// Closed-form covariance of the gradient of 2D, surface and sliced noise, unfiltered and
+// filtered (gabor/gradient_statistics.h): the spectrum of each filtered kernel weighted by
+// 4 pi^2 f f^T, averaged over the noise's frequencies by Gauss-Legendre quadrature.
+#include "gabor/gradient_statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+#include "gabor/noise.h"
+#include "gabor/statistics.h"
+#include "gabor/surface_geometry.h"
+#include "gabor/surface_noise.h"
+#include "quadrature.h"
+
+namespace gabor {
+namespace {
+
+constexpr double kPiG = std::numbers::pi;
+
+// The 2D filter's matrices for footprint J (filter.h): B = 2 pi sigma^2 J J^T, N = I + a^2 B,
+// G = N^-1 = Q / a^2, M = G B.
+struct GradientForms {
+    bool ok = false;
+    double a2 = 0.0, detN = 1.0;
+    glm::dmat2 G{1.0}, M{0.0};
+};
+
+GradientForms gradientForms(double a, const glm::dmat2& J, double sigmaPixels) {
+    GradientForms f;
+    f.a2 = a * a;
+    const glm::dmat2 B = 2.0 * kPiG * sigmaPixels * sigmaPixels * (J * glm::transpose(J));
+    const double nxx = 1.0 + f.a2 * B[0][0], nyy = 1.0 + f.a2 * B[1][1];
+    const double nxy = f.a2 * 0.5 * (B[1][0] + B[0][1]);
+    f.detN = nxx * nyy - nxy * nxy;
+    if (!std::isfinite(f.detN) || !(f.detN > 0.0) || !std::isfinite(sigmaPixels)) return f;
+    f.G = glm::dmat2(nyy, -nxy, -nxy, nxx) / f.detN;
+    f.M = f.G * B;
+    f.ok = true;
+    return f;
+}
+
+double form(const glm::dmat2& X, glm::dvec2 F) {
+    return glm::dot(F, X * F);
+}
+
+// One kernel of (tangential) frequency F, K^2 and lambda E[w^2] aside:
+// exp(-2 pi F^T M F) (G F (G F)^T + (1 + cross exp(-2 pi F^T G F / a^2)) a^2 G / (4 pi)), where
+// cross = 1 for 2D and surface kernels and exp(-2 pi F_n^2 / a^2) for sliced ones.
+glm::dmat2 kernelTerm(const GradientForms& f, glm::dvec2 F, double cross) {
+    const glm::dvec2 Fp = f.G * F;
+    const double bracket = 1.0 + cross * std::exp(-2.0 * kPiG * form(f.G, F) / f.a2);
+    return std::exp(-2.0 * kPiG * form(f.M, F)) *
+           (glm::outerProduct(Fp, Fp) + bracket * f.a2 / (4.0 * kPiG) * f.G);
+}
+
+// Panels for an angle integrand exp(-2 pi F0^2 (half + amp cos(2 w - phase))) times smooth terms.
+int anglePanels(const GradientForms& f, double range, double fMax) {
+    const double amp = std::hypot(0.5 * (f.M[0][0] - f.M[1][1]), 0.5 * (f.M[1][0] + f.M[0][1]));
+    const double z = 2.0 * kPiG * fMax * fMax * amp;
+    return std::clamp(static_cast<int>(std::ceil(2.0 * range * (1.0 + std::sqrt(z)))), 8, 512);
+}
+
+// E_F[kernelTerm(F, 1)] over the 2D noise's distribution of frequency vectors.
+glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f) {
+    auto at = [&](double F0, double w) {
+        return kernelTerm(f, F0 * glm::dvec2(std::cos(w), std::sin(w)), 1.0);
+    };
+    if (p.type == NoiseType::Anisotropic) return at(p.F0, p.w0);
+    const double fLo = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
+    const double fHi = p.type == NoiseType::BandLimited ? p.F0Max : p.F0;
+    const double wLo = p.type == NoiseType::BandLimited ? p.w0Min : 0.0;
+    const double wHi = p.type == NoiseType::BandLimited ? p.w0Max : 2.0 * kPiG;
+    const int panelsW = anglePanels(f, wHi - wLo, fHi);
+    const double mMax = std::max(std::abs(f.M[0][0]) + std::abs(f.M[1][0]),
+                                 std::abs(f.M[1][1]) + std::abs(f.M[0][1]));
+    const int panelsF = std::clamp(
+        static_cast<int>(
+            std::ceil(2.0 * (fHi - fLo) * std::sqrt(2.0 * kPiG * (mMax + 1.0 / f.a2)) + 1.0)),
+        1, 256);
+    glm::dmat2 sum(0.0);
+    for (int c = 0; c < 2; ++c) {
+        for (int r = 0; r <= c; ++r) {
+            sum[c][r] = detail::meanOver(fLo, fHi, panelsF, [&](double F0) {
+                return detail::meanOver(wLo, wHi, panelsW,
+                                        [&](double w) { return at(F0, w)[c][r]; });
+            });
+            sum[r][c] = sum[c][r];
+        }
+    }
+    return sum;
+}
+
+bool finiteVec(glm::dvec3 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool frameFreeSurface(const GaborParams& p) {
+    return p.type == NoiseType::Isotropic ||
+           (p.type == NoiseType::BandLimited && p.w0Max - p.w0Min >= 2.0 * kPiG * (1.0 - 1e-12));
+}
+
+glm::dmat3 toWorld(const glm::dmat2& C, glm::dvec3 t, glm::dvec3 b) {
+    const glm::dmat3x2 T = glm::transpose(glm::dmat2x3(t, b));  // rows t, b: 2x3
+    return glm::transpose(T) * C * T;
+}
+
+// An exactly orthonormal frame in double: t along `hint`'s tangential part (or tangentFrame's).
+bool planeFrameD(glm::dvec3 n, glm::dvec3 hint, bool useHint, glm::dvec3& nh, glm::dvec3& t,
+                 glm::dvec3& b) {
+    const double ln = glm::length(n);
+    if (!finiteVec(n) || !(ln > 0.0) || !std::isfinite(ln)) return false;
+    nh = n / ln;
+    glm::dvec3 u = useHint ? hint : glm::dvec3(tangentFrame(glm::vec3(nh)).t);
+    u -= glm::dot(u, nh) * nh;
+    const double lu = glm::length(u);
+    if (!finiteVec(u) || !(lu > 1e-6 * (useHint ? glm::length(hint) : 1.0))) return false;
+    t = u / lu;
+    b = glm::cross(nh, t);
+    return true;
+}
+
+}  // namespace
+
+glm::dmat2 analyticGradientCovariance(const GaborParams& p, const glm::dmat2& J,
+                                      double sigmaPixels) {
+    const GradientForms f = gradientForms(p.a, J, sigmaPixels);
+    if (!f.ok) return glm::dmat2(0.0);
+    // lambda E[w^2] 4 pi^2 K'^2 / (4 sqrt(det Q)), K'^2 / sqrt(det Q) = K^2 exp(..) /
+    // (a^2 sqrt(det N)), the exponential being in kernelTerm.
+    const double scale =
+        impulseDensity(p) / 3.0 * 4.0 * kPiG * kPiG * p.K * p.K / (4.0 * f.a2 * std::sqrt(f.detN));
+    return scale * meanKernelTerm(p, f);
+}
+
+glm::dmat3 analyticSurfaceGradientCovariance(const GaborParams& p, glm::dvec3 n,
+                                             glm::dvec3 direction, glm::dvec3 dpdx, glm::dvec3 dpdy,
+                                             double sigmaPixels) {
+    glm::dvec3 nh, t, b;
+    if (!finiteVec(dpdx) || !finiteVec(dpdy) ||
+        !planeFrameD(n, direction, !frameFreeSurface(p), nh, t, b)) {
+        return glm::dmat3(0.0);
+    }
+    const glm::dmat2 M(glm::dot(dpdx, t), glm::dot(dpdx, b), glm::dot(dpdy, t), glm::dot(dpdy, b));
+    // What turns the 2D formulas into the surface ones (surface_statistics.cpp): the density
+    // lambda_3 / (a sqrt 2) of the plane's kernels and E[s^2].
+    const double r = kernelRadius(p.a);
+    const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * kPiG * r * r * r);
+    const double scale =
+        lambda3 / (p.a * std::numbers::sqrt2) * surfaceWeightMeanSquare(p) / impulseDensity(p);
+    return toWorld(scale * analyticGradientCovariance(p, M, sigmaPixels), t, b);
+}
+
+glm::dmat3 analyticSlicedGradientCovariance(const SolidParams& sp, glm::dvec3 n, glm::dvec3 dpdx,
+                                            glm::dvec3 dpdy, double sigmaPixels) {
+    const GaborParams& p = sp.noise;
+    glm::dvec3 nh, t, b;
+    if (!finiteVec(dpdx) || !finiteVec(dpdy) || !planeFrameD(n, glm::dvec3(0.0), false, nh, t, b)) {
+        return glm::dmat3(0.0);
+    }
+    const glm::dmat2 M(glm::dot(dpdx, t), glm::dot(dpdx, b), glm::dot(dpdy, t), glm::dot(dpdy, b));
+    const GradientForms f = gradientForms(p.a, M, sigmaPixels);
+    if (!f.ok) return glm::dmat3(0.0);
+    auto term = [&](glm::dvec3 F) {
+        const double Fn = glm::dot(F, nh);
+        return kernelTerm(f, glm::dvec2(glm::dot(F, t), glm::dot(F, b)),
+                          std::exp(-2.0 * kPiG * Fn * Fn / f.a2));
+    };
+    glm::dmat2 mean(0.0);
+    if (p.type == NoiseType::Anisotropic) {
+        mean = term(p.F0 * glm::normalize(sp.direction));
+    } else {
+        // F = |F| v, v uniform on the sphere: z = v.n uniform in [-1, 1], the azimuth uniform.
+        const double fLo = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
+        const double fHi = p.type == NoiseType::BandLimited ? p.F0Max : p.F0;
+        const int panelsZ = std::clamp(static_cast<int>(std::ceil(4.0 * fHi / p.a)) + 4, 4, 256);
+        const int panelsF =
+            std::clamp(static_cast<int>(std::ceil(8.0 * (fHi - fLo) / p.a)) + 1, 1, 128);
+        const int panelsW = anglePanels(f, 2.0 * kPiG, fHi);
+        for (int c = 0; c < 2; ++c) {
+            for (int r = 0; r <= c; ++r) {
+                mean[c][r] = detail::meanOver(fLo, fHi, panelsF, [&](double m) {
+                    return detail::meanOver(-1.0, 1.0, 2 * panelsZ, [&](double z) {
+                        const double rho = m * std::sqrt(std::max(0.0, 1.0 - z * z));
+                        return detail::meanOver(0.0, 2.0 * kPiG, panelsW, [&](double w) {
+                            return term(rho * (std::cos(w) * t + std::sin(w) * b) +
+                                        m * z * nh)[c][r];
+                        });
+                    });
+                });
+                mean[r][c] = mean[c][r];
+            }
+        }
+    }
+    // Solid density lambda_3 integrated against exp(-2 pi a^2 h^2) over h: lambda_3 / (a sqrt 2).
+    const double r = kernelRadius(p.a);
+    const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * kPiG * r * r * r);
+    const double scale = lambda3 / (p.a * std::numbers::sqrt2) / 3.0 * 4.0 * kPiG * kPiG * p.K *
+                         p.K / (4.0 * f.a2 * std::sqrt(f.detN));
+    return toWorld(scale * mean, t, b);
+}
+
+}  // namespace gabor
