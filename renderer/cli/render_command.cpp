@@ -62,6 +62,7 @@ struct RenderOptions {
     EnvironmentFlags env;
     std::string overlay;
     std::string textureFilter = "analytic";
+    bool noRoughnessTransfer = false;  // relief filtered without the roughness transfer
     std::string sampler = "sobol";
     std::string footprint;  // empty: centre with the analytic filter, scaled without
     bool half = false, quiet = false, noWarnings = false;
@@ -269,6 +270,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
 
     MaterialOptions materialOptions;
     materialOptions.textureFilter = *parseTextureFilter(o.textureFilter);
+    materialOptions.roughnessTransfer = !o.noRoughnessTransfer;
     PreparedScene prepared(scene, std::move(setup.environment), camera, width, height,
                            EmbreeOptions{}, materialOptions);
     if (prepared.usesDefaultEnvironment())
@@ -341,6 +343,7 @@ int renderAndWrite(const RenderOptions& o, IntegratorKind integrator, const fs::
            "of sigma_p*J) in noise units and in kernel radii (mean over hits, 0 where no "
            "noise)");
     md.set("gabortrace:textureFilter", o.textureFilter);
+    if (o.noRoughnessTransfer) md.set("gabortrace:roughnessTransfer", "off");
     if (!o.overlay.empty()) {
         md.set("gabortrace:overlay", o.overlayLabel.empty()
                                          ? fs::absolute(o.overlay).lexically_normal().string()
@@ -436,6 +439,9 @@ Runner registerRenderCommand(CLI::App& app) {
                     "JSON putting Gabor noise on the scene's materials (docs/gltf-extension.md)");
     sub->add_option("--texture-filter", o->textureFilter, "noise textures: none | analytic")
         ->capture_default_str();
+    sub->add_flag("--no-roughness-transfer", o->noRoughnessTransfer,
+                  "relief (height noise on normalTexture) filtered without adding the filtered-away "
+                  "slope variance to the roughness (experiments; docs/relief.md)");
     sub->add_option("--texture-footprint", o->footprint,
                     "how textures share the pixel filter with the jitter (experiments): centre "
                     "(default with analytic) | scaled (default with none) | split");

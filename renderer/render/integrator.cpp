@@ -336,6 +336,8 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
             // specular bounce: transfer exactly; anything else widens like a ray cone.
             if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
                 tc.normal = sh.normal;
+                // The bumped normal's derivatives, relief included (none without relief).
+                ctx.materials.shadingNormalDerivatives(sp, tc.dndx, tc.dndy, tc.dndx, tc.dndy);
                 rd = reflectDifferential(rd, tc);
             } else {
                 rd = roughBounceDifferential(tc, origin, wiWorld, cameraSpread, sh.roughness);

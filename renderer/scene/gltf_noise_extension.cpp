@@ -1,7 +1,7 @@
 // GABORTRACE_gabor_noise (docs/gltf-extension.md): Gabor noise definitions in the document's
-// top-level extensions, referenced from the baseColorTexture and metallicRoughnessTexture
-// textureInfos (their ordinary texture being the fallback for other viewers) or, where there is
-// no fallback texture, from the material's own extensions object.
+// top-level extensions, referenced from the baseColorTexture, metallicRoughnessTexture and
+// normalTexture textureInfos (their ordinary texture being the fallback for other viewers) or,
+// where there is no fallback texture, from the material's own extensions object.
 #include "gltf_noise_extension.h"
 
 #include <algorithm>
@@ -60,8 +60,20 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
     for (std::size_t i = 0; materials && materials->is_array() && i < materials->size(); ++i) {
         const Json& m = (*materials)[i];
         const std::string mp = element("materials", i);
-        const auto bind = [&](Slot slot, const Json& ref, const std::string& path) {
-            const int noise = r.reference(ref, path, out.noises.size(), kNoisesPath);
+        // The normal slot's scale: the textureInfo's own normalTexture.scale there (the loader
+        // reads it), the reference's "scale" on the material.
+        const auto bind = [&](Slot slot, const Json& ref, const std::string& path,
+                              bool onTextureInfo) {
+            float scale = 1.0f;
+            const int noise =
+                slot == Slot::Normal && !onTextureInfo
+                    ? r.normalReference(ref, path, out.noises.size(), kNoisesPath, scale)
+                    : r.reference(ref, path, out.noises.size(), kNoisesPath);
+            if (slot == Slot::Normal && onTextureInfo) {
+                const Json* info = find(m, "normalTexture");
+                const Json* s = info ? find(*info, "scale") : nullptr;
+                if (s && s->is_number()) scale = static_cast<float>(s->get<double>());
+            }
             const bool taken = std::any_of(
                 out.bindings.begin(), out.bindings.end(),
                 [&](const NoiseBinding& b) { return b.material == i && b.slot == slot; });
@@ -69,36 +81,40 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
                 r.fail(path, fmt::format("{} already takes its noise from its textureInfo's "
                                          "extension; give one of the two",
                                          noisejson::slotKey(slot)));
-            out.bindings.push_back({i, slot, noise});
+            out.bindings.push_back({i, slot, noise, scale});
             seen = true;
         };
 
-        // On the textureInfos: the ordinary texture there is the other viewers' fallback.
+        // On the textureInfos: the ordinary texture there is the other viewers' fallback (the
+        // normal slot's textureInfo sits on the material itself, the others under
+        // pbrMetallicRoughness).
         const Json* pbr = find(m, "pbrMetallicRoughness");
         for (Slot slot : noisejson::kSlots) {
             const std::string key(noisejson::slotKey(slot));
-            const Json* info = pbr ? find(*pbr, key) : nullptr;
-            const std::string ip = member(member(mp, "pbrMetallicRoughness"), key);
+            const bool onMaterial = slot == Slot::Normal;
+            const Json* info = onMaterial ? find(m, key) : pbr ? find(*pbr, key) : nullptr;
+            const std::string ip =
+                onMaterial ? member(mp, key) : member(member(mp, "pbrMetallicRoughness"), key);
             if (const Json* ref = info ? extensionOf(r, *info, ip) : nullptr)
-                bind(slot, *ref, member(member(ip, "extensions"), kExtensionName));
+                bind(slot, *ref, member(member(ip, "extensions"), kExtensionName), true);
         }
-        for (const char* key : {"normalTexture", "occlusionTexture", "emissiveTexture"}) {
+        for (const char* key : {"occlusionTexture", "emissiveTexture"}) {
             const Json* info = find(m, key);
             const std::string ip = member(mp, key);
             if (info && extensionOf(r, *info, ip))
                 r.fail(member(member(ip, "extensions"), kExtensionName),
-                       "Gabor noise can stand in only for baseColorTexture and "
-                       "metallicRoughnessTexture");
+                       "Gabor noise can stand in only for baseColorTexture, "
+                       "metallicRoughnessTexture and normalTexture");
         }
         // On the material: noise with no fallback texture (glTF requires a textureInfo to
         // name a texture, so a slot without one is named here instead).
         if (const Json* ext = extensionOf(r, m, mp)) {
             const std::string ep = member(member(mp, "extensions"), kExtensionName);
             r.requireObject(*ext, ep);
-            r.onlyKeys(*ext, ep, {"baseColorTexture", "metallicRoughnessTexture"});
+            r.onlyKeys(*ext, ep, {"baseColorTexture", "metallicRoughnessTexture", "normalTexture"});
             for (Slot slot : noisejson::kSlots)
                 if (const Json* ref = find(*ext, noisejson::slotKey(slot)))
-                    bind(slot, *ref, member(ep, noisejson::slotKey(slot)));
+                    bind(slot, *ref, member(ep, noisejson::slotKey(slot)), false);
         }
     }
     if (seen && !listedInUsed(doc))
@@ -112,15 +128,16 @@ void applyNoiseExtension(Context& ctx, NoiseExtension extension, Scene& scene) {
     for (const NoiseBinding& b : extension.bindings) {
         if (b.material >= scene.materials.size())
             ctx.fail(element("materials", b.material), "was not loaded");  // cannot happen
-        noisejson::requireMeshInputs(scene, r, b.material, b.slot,
-                                     extension.noises[static_cast<std::size_t>(b.noise)],
-                                     element(kNoisesPath, static_cast<std::size_t>(b.noise)));
+        const NoiseTexture& noise = extension.noises[static_cast<std::size_t>(b.noise)];
+        const std::string noiseField = element(kNoisesPath, static_cast<std::size_t>(b.noise));
+        noisejson::requireSlotOutput(scene, r, b.material, b.slot, noise, noiseField);
+        noisejson::requireMeshInputs(scene, r, b.material, b.slot, noise, noiseField);
     }
     const int offset = static_cast<int>(scene.noises.size());
     for (NoiseTexture& n : extension.noises)
         scene.noises.push_back(std::move(n));
     for (const NoiseBinding& b : extension.bindings)
-        noisejson::bindNoise(scene, b.material, b.slot, offset + b.noise);
+        noisejson::bindNoise(scene, b.material, b.slot, offset + b.noise, b.scale);
 }
 
 }  // namespace gabortrace::gltf

@@ -17,6 +17,7 @@ struct NoiseBinding {
     std::size_t material = 0;
     noisejson::Slot slot = noisejson::Slot::BaseColor;
     int noise = -1;  // index into NoiseExtension::noises
+    float scale = 1.0f;  // the normal slot's normalTexture.scale
 };
 
 struct NoiseExtension {

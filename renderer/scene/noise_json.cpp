@@ -283,13 +283,13 @@ private:
         std::vector<std::string> kinds;
         for (const auto& [key, value] : v.items()) {
             (void)value;
-            if (key == "colors" || key == "ramp" || key == "range")
+            if (key == "colors" || key == "ramp" || key == "range" || key == "height")
                 kinds.push_back(key);
             else if (key != "extensions" && key != "extras")
                 r_.fail(member(path, key),
-                        "unknown output kind (expected one of colors, ramp, range)");
+                        "unknown output kind (expected one of colors, ramp, range, height)");
         }
-        if (kinds.empty()) r_.fail(path, "needs one of colors, ramp or range");
+        if (kinds.empty()) r_.fail(path, "needs one of colors, ramp, range or height");
         if (kinds.size() > 1)
             r_.fail(path, fmt::format("has both {} and {}; give one", kinds[0], kinds[1]));
         const std::string kind = kinds[0];
@@ -317,6 +317,13 @@ private:
                 out.ramp.push_back(
                     {static_cast<float>(stop[0].get<double>()), color(stop[1], element(sp, 1))});
             }
+        } else if (kind == "height") {
+            out.kind = NoiseOutput::Kind::Height;
+            if (!value.is_number())
+                r_.fail(vp, "expected a number (the relief's height in noise units per standard "
+                            "deviation), got " +
+                                describe(value));
+            out.height = static_cast<float>(value.get<double>());
         } else {
             out.kind = NoiseOutput::Kind::Range;
             const auto n = numbers(value, vp, 2, 2, "an array [lo, hi]");
@@ -378,11 +385,27 @@ std::string element(const std::string& path, std::size_t index) {
 }
 
 std::string_view slotKey(Slot slot) {
-    return slot == Slot::BaseColor ? "baseColorTexture" : "metallicRoughnessTexture";
+    switch (slot) {
+        case Slot::BaseColor:
+            return "baseColorTexture";
+        case Slot::MetallicRoughness:
+            return "metallicRoughnessTexture";
+        case Slot::Normal:
+            return "normalTexture";
+    }
+    return "";
 }
 
 TextureRef& slotRef(Material& material, Slot slot) {
-    return slot == Slot::BaseColor ? material.baseColorTexture : material.metallicRoughnessTexture;
+    switch (slot) {
+        case Slot::BaseColor:
+            return material.baseColorTexture;
+        case Slot::MetallicRoughness:
+            return material.metallicRoughnessTexture;
+        case Slot::Normal:
+            break;
+    }
+    return material.normalTexture;
 }
 
 void Reader::fail(std::string_view field, std::string_view problem) const {
@@ -428,6 +451,26 @@ std::vector<NoiseTexture> Reader::definitions(const nlohmann::json& value,
     return out;
 }
 
+int Reader::normalReference(const nlohmann::json& value, const std::string& path,
+                            std::size_t noiseCount, std::string_view arrayPath,
+                            float& scale) const {
+    requireObject(value, path);
+    onlyKeys(value, path, {"noise", "scale"});
+    scale = 1.0f;
+    if (const Json* s = find(value, "scale")) {
+        if (!s->is_number() || !std::isfinite(s->get<double>()) ||
+            std::abs(s->get<double>()) > 1e6)
+            fail(member(path, "scale"),
+                 "expected a finite number (normalTexture.scale, |scale| <= 1e6), got " +
+                     describe(*s));
+        scale = static_cast<float>(s->get<double>());
+    }
+    Json plain = Json::object();
+    plain["noise"] = value.contains("noise") ? value["noise"] : Json();
+    if (!value.contains("noise")) plain.erase("noise");
+    return reference(plain, path, noiseCount, arrayPath);
+}
+
 int Reader::reference(const nlohmann::json& value, const std::string& path, std::size_t noiseCount,
                       std::string_view arrayPath) const {
     requireObject(value, path);
@@ -444,11 +487,29 @@ int Reader::reference(const nlohmann::json& value, const std::string& path, std:
     return static_cast<int>(index);
 }
 
-void bindNoise(Scene& scene, std::size_t material, Slot slot, int index) {
+void bindNoise(Scene& scene, std::size_t material, Slot slot, int index, float scale) {
     TextureRef& ref = slotRef(scene.materials.at(material), slot);
     ref = TextureRef{};
     ref.noise = index;
     ref.texCoord = scene.noises.at(static_cast<std::size_t>(index)).definition().texCoord;
+    if (slot == Slot::Normal) ref.scale = scale;
+}
+
+void requireSlotOutput(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,
+                       const NoiseTexture& noise, const std::string& noiseField) {
+    const bool relief = noise.definition().output.kind == NoiseOutput::Kind::Height;
+    if (relief == (slot == Slot::Normal)) return;
+    const Material& m = scene.materials.at(material);
+    const std::string where =
+        fmt::format("on material '{}' (materials[{}].{})", m.name, material, slotKey(slot));
+    if (relief)
+        reader.fail(member(noiseField, "output"),
+                    fmt::format("{}: output height is relief, which only normalTexture takes",
+                                where));
+    reader.fail(member(noiseField, "output"),
+                fmt::format("{}: normalTexture takes relief only (output {{\"height\": h}}), not "
+                            "{}",
+                            where, toString(noise.definition().output.kind)));
 }
 
 void requireMeshInputs(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,

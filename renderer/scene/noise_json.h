@@ -19,9 +19,12 @@ namespace gabortrace::noisejson {
 inline constexpr std::string_view kExtensionName = "GABORTRACE_gabor_noise";
 
 // The material slots a noise can stand in for, with the key that names each in JSON.
-enum class Slot { BaseColor, MetallicRoughness };
-inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness};
-std::string_view slotKey(Slot slot);  // "baseColorTexture", "metallicRoughnessTexture"
+// Normal takes relief only (output {"height": h}, docs/relief.md); the others take the colour
+// outputs only.
+enum class Slot { BaseColor, MetallicRoughness, Normal };
+inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness, Slot::Normal};
+// "baseColorTexture", "metallicRoughnessTexture", "normalTexture"
+std::string_view slotKey(Slot slot);
 TextureRef& slotRef(Material& material, Slot slot);
 
 class Reader {
@@ -40,6 +43,10 @@ public:
     // definitions listed at `arrayPath`.
     int reference(const nlohmann::json& value, const std::string& path, std::size_t noiseCount,
                   std::string_view arrayPath) const;
+    // The same for the normal slot, which also takes "scale" (as glTF's normalTexture.scale, a
+    // finite number; 1 when absent): {"noise": i, "scale": s}.
+    int normalReference(const nlohmann::json& value, const std::string& path,
+                        std::size_t noiseCount, std::string_view arrayPath, float& scale) const;
 
     // Fails on any key of `object` outside `allowed` (plus "extensions" and "extras", which
     // glTF allows on every object; "extensions" must be an object).
@@ -52,8 +59,13 @@ private:
 };
 
 // Points a material slot at noise `index` of scene.noises: the noise replaces any texture
-// there (TextureRef::texture becomes -1) and reads its definition's uv set.
-void bindNoise(Scene& scene, std::size_t material, Slot slot, int index);
+// there (TextureRef::texture becomes -1) and reads its definition's uv set. The normal slot
+// keeps `scale` (normalTexture.scale, or the reference's).
+void bindNoise(Scene& scene, std::size_t material, Slot slot, int index, float scale = 1.0f);
+// Fails (one line naming the noise and the slot) where the noise's output does not fit the
+// slot: relief (output height) on a colour slot, or a colour output on normalTexture.
+void requireSlotOutput(const Scene& scene, const Reader& reader, std::size_t material, Slot slot,
+                       const NoiseTexture& noise, const std::string& noiseField);
 
 // Fails (one line naming the noise, the material and the mesh) where a mesh drawn with
 // `material` lacks what `noise` reads there: the uv set of a uv-space noise, or TANGENT for

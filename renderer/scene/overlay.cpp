@@ -99,8 +99,8 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
         const std::string p = element("materials", i);
         r.requireObject(m, p);
         r.onlyKeys(m, p,
-                   {"material", "baseColorTexture", "metallicRoughnessTexture", "baseColorFactor",
-                    "metallicFactor", "roughnessFactor"});
+                   {"material", "baseColorTexture", "metallicRoughnessTexture", "normalTexture",
+                    "baseColorFactor", "metallicFactor", "roughnessFactor"});
         Assignment a;
         a.field = p;
         const Json* sel = find(m, "material");
@@ -114,8 +114,13 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
             r.fail(sp, "expected a material name or a non-negative index, got " + describe(*sel));
         for (noisejson::Slot slot : noisejson::kSlots) {
             if (const Json* ref = find(m, noisejson::slotKey(slot))) {
-                const int noise = r.reference(*ref, member(p, noisejson::slotKey(slot)),
-                                              overlay.noises_.size(), "noises");
+                const std::string rp = member(p, noisejson::slotKey(slot));
+                if (slot == noisejson::Slot::Normal) {
+                    a.normalNoise = r.normalReference(*ref, rp, overlay.noises_.size(), "noises",
+                                                      a.normalScale);
+                    continue;
+                }
+                const int noise = r.reference(*ref, rp, overlay.noises_.size(), "noises");
                 (slot == noisejson::Slot::BaseColor ? a.baseColorNoise : a.metallicRoughnessNoise) =
                     noise;
             }
@@ -133,11 +138,11 @@ NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
             a.metallicFactor = unitNumber(r, *f, member(p, "metallicFactor"));
         if (const Json* f = find(m, "roughnessFactor"))
             a.roughnessFactor = unitNumber(r, *f, member(p, "roughnessFactor"));
-        if (a.baseColorNoise < 0 && a.metallicRoughnessNoise < 0 && !a.baseColorFactor &&
-            !a.metallicFactor && !a.roughnessFactor)
+        if (a.baseColorNoise < 0 && a.metallicRoughnessNoise < 0 && a.normalNoise < 0 &&
+            !a.baseColorFactor && !a.metallicFactor && !a.roughnessFactor)
             r.fail(p,
-                   "assigns nothing (give baseColorTexture, metallicRoughnessTexture or a "
-                   "factor)");
+                   "assigns nothing (give baseColorTexture, metallicRoughnessTexture, "
+                   "normalTexture or a factor)");
         overlay.assignments_.push_back(std::move(a));
     }
     return overlay;
@@ -154,11 +159,14 @@ void NoiseOverlay::apply(Scene& scene) const {
         for (std::size_t m : targets.back())
             for (const auto& [slot, noise] :
                  {std::pair(noisejson::Slot::BaseColor, a.baseColorNoise),
-                  std::pair(noisejson::Slot::MetallicRoughness, a.metallicRoughnessNoise)})
-                if (noise >= 0)
-                    noisejson::requireMeshInputs(
-                        scene, r, m, slot, noises_[static_cast<std::size_t>(noise)],
-                        element("noises", static_cast<std::size_t>(noise)));
+                  std::pair(noisejson::Slot::MetallicRoughness, a.metallicRoughnessNoise),
+                  std::pair(noisejson::Slot::Normal, a.normalNoise)})
+                if (noise >= 0) {
+                    const NoiseTexture& n = noises_[static_cast<std::size_t>(noise)];
+                    const std::string field = element("noises", static_cast<std::size_t>(noise));
+                    noisejson::requireSlotOutput(scene, r, m, slot, n, field);
+                    noisejson::requireMeshInputs(scene, r, m, slot, n, field);
+                }
     }
     const int offset = static_cast<int>(scene.noises.size());
     for (const NoiseTexture& n : noises_)
@@ -172,6 +180,9 @@ void NoiseOverlay::apply(Scene& scene) const {
             if (a.metallicRoughnessNoise >= 0)
                 noisejson::bindNoise(scene, m, noisejson::Slot::MetallicRoughness,
                                      offset + a.metallicRoughnessNoise);
+            if (a.normalNoise >= 0)
+                noisejson::bindNoise(scene, m, noisejson::Slot::Normal, offset + a.normalNoise,
+                                     a.normalScale);
             Material& mat = scene.materials[m];
             if (a.baseColorFactor) mat.baseColorFactor = *a.baseColorFactor;
             if (a.metallicFactor) mat.metallicFactor = *a.metallicFactor;

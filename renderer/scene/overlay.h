@@ -37,6 +37,8 @@ public:
     struct Assignment {
         std::variant<std::size_t, std::string> material;  // glTF index, or name
         int baseColorNoise = -1, metallicRoughnessNoise = -1;  // into the overlay's noises
+        int normalNoise = -1;      // relief (output height)
+        float normalScale = 1.0f;  // its normalTexture.scale
         std::optional<glm::vec4> baseColorFactor;
         std::optional<float> metallicFactor, roughnessFactor;
         std::string field;  // "materials[i]", for messages

@@ -8,6 +8,7 @@
 #include <glm/matrix.hpp>
 
 #include "geometry/ray_differentials.h"
+#include "texture/noise_relief.h"
 
 namespace gabortrace {
 namespace {
@@ -176,8 +177,21 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
         specular *= sample(m.specularTexture, sp, ColorEncoding::Linear, footprint).a;
     s.specularWeight = options_.diffuseOnly ? 0.0f : std::clamp(specular, 0.0f, 1.0f);
 
-    s.normal = m.normalTexture.present() ? mappedNormal(m.normalTexture, sp, sp.shadingNormal)
-                                         : sp.shadingNormal;
+    const bool relief = m.normalTexture.noise >= 0;
+    if (m.normalTexture.present() || relief) {
+        float removed = 0.0f;
+        const bool transfer = relief && options_.roughnessTransfer &&
+                              options_.textureFilter == TextureFilter::Analytic;
+        s.normal = mappedNormal(m.normalTexture, sp, sp.shadingNormal, transfer ? &removed : nullptr);
+        // The roughness transfer: alpha^2 += trace of the slope covariance filtered away
+        // (2 sigma^2 per axis; alpha = roughness^2, docs/relief.md).
+        if (removed > 0.0f) {
+            const float a2 = s.roughness * s.roughness * s.roughness * s.roughness + removed;
+            s.roughness = std::min(1.0f, std::sqrt(std::sqrt(a2)));
+        }
+    } else {
+        s.normal = sp.shadingNormal;
+    }
 
     // KHR_materials_clearcoat: without a clearcoatNormalTexture the coat is not normal mapped,
     // even where the base is.
@@ -199,7 +213,7 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
 }
 
 glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
-                                       const glm::vec3& fallback) const {
+                                       const glm::vec3& fallback, float* removedVariance) const {
     // The tangent frame as the file defines it (front side), then flipped with the
     // surface, so a normal map bumps the same way seen from either side.
     const float side = sp.frontFacing ? 1.0f : -1.0f;
@@ -214,12 +228,47 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         t = sp.dpdu;
         w = glm::dot(glm::cross(n, t), -sp.dpdv) < 0.0f ? -1.0f : 1.0f;
     }
+    const NoiseTexture* reliefNoise =
+        map.noise >= 0 ? &scene_.noises[static_cast<std::size_t>(map.noise)] : nullptr;
+    if (reliefNoise && isVolumetric(reliefNoise->space())) {
+        // The 3D spaces: the tangent plane directly, no uv frame (surface and sliced noise need
+        // none); the slope comes in the noise's coordinates, made a world vector here.
+        const NoiseDefinition& d = reliefNoise->definition();
+        const NoiseGeometry g = noiseGeometry(sp, d.coordinates);
+        const NoiseSlope slope = reliefSlope(*reliefNoise, g, options_.textureFilter,
+                                             options_.filterSigmaPixels, removedVariance != nullptr);
+        glm::vec3 worldSlope = slope.tangent;
+        if (d.coordinates == NoiseCoordinates::Object) {
+            // A gradient maps by the transpose of world-to-object; over |det|^(1/3) a uniformly
+            // scaled object keeps the relief's shape (slopes in noise units per noise unit).
+            const glm::mat3& wo = sp.worldToObject;
+            const float det = std::abs(glm::determinant(wo));
+            worldSlope = glm::transpose(wo) * slope.tangent / std::cbrt(det > 0.0f ? det : 1.0f);
+        }
+        worldSlope -= n * glm::dot(n, worldSlope);
+        const glm::vec3 bumped = bumpedNormal(n, map.scale * worldSlope);
+        if (removedVariance) *removedVariance = map.scale * map.scale * slope.removedVariance;
+        const glm::vec3 mapped = side * bumped;
+        return glm::dot(mapped, sp.geometricNormal) > 0.0f ? mapped : fallback;
+    }
     t -= n * glm::dot(n, t);
     const float tl = glm::length(t);
     if (!(tl > 1e-12f)) return fallback;
     t /= tl;
     const glm::vec3 b = glm::cross(n, t) * w;
-    glm::vec3 tn = glm::vec3(sample(map, sp, ColorEncoding::Linear)) * 2.0f - glm::vec3(1.0f);
+    glm::vec3 tn;
+    if (reliefNoise) {
+        // uv space, as a normal map: +X along +u, +Y (b) along -v, so the tangent-space normal
+        // of the height field is (-dH/du, +dH/dv, 1). Mirrored uvs flip b with w, as for a map.
+        const int set = map.texCoord & 1;
+        const NoiseSlope slope = reliefSlope(*reliefNoise, sp.uv[set], uvJacobianAt(sp, set),
+                                             options_.textureFilter, options_.filterSigmaPixels,
+                                             removedVariance != nullptr);
+        tn = glm::vec3(-slope.uv.x, slope.uv.y, 1.0f);
+        if (removedVariance) *removedVariance = map.scale * map.scale * slope.removedVariance;
+    } else {
+        tn = glm::vec3(sample(map, sp, ColorEncoding::Linear)) * 2.0f - glm::vec3(1.0f);
+    }
     tn.x *= map.scale;
     tn.y *= map.scale;
     glm::vec3 mapped = tn.x * t + tn.y * b + tn.z * n;
@@ -228,6 +277,31 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
     mapped = side * mapped / ml;
     // Keep the viewer-side convention of the geometry.
     return glm::dot(mapped, sp.geometricNormal) > 0.0f ? mapped : fallback;
+}
+
+void MaterialSystem::shadingNormalDerivatives(const SurfacePoint& sp, glm::vec3 geometricDndx,
+                                              glm::vec3 geometricDndy, glm::vec3& dndx,
+                                              glm::vec3& dndy) const {
+    dndx = geometricDndx;
+    dndy = geometricDndy;
+    const Material& m = material(sp.material);
+    if (m.normalTexture.noise < 0) return;
+    // The relief's own change: the bumped normal half a pixel either way with the mesh's normal
+    // held fixed (its change is the geometric term), a central difference over one pixel.
+    auto bumpedAt = [&](glm::vec2 pixels) {
+        SurfacePoint q = sp;
+        moveTextureLookups(q, pixels);
+        return mappedNormal(m.normalTexture, q, sp.shadingNormal);
+    };
+    const glm::vec3 ddx = bumpedAt({0.5f, 0.0f}) - bumpedAt({-0.5f, 0.0f});
+    const glm::vec3 ddy = bumpedAt({0.0f, 0.5f}) - bumpedAt({0.0f, -0.5f});
+    auto finite3 = [](glm::vec3 v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    if (finite3(ddx) && finite3(ddy)) {
+        dndx += ddx;
+        dndy += ddy;
+    }
 }
 
 }  // namespace gabortrace

@@ -43,6 +43,10 @@ struct MaterialOptions {
     // the hit point only. sigma is the pixel filter's, in pixels (the film's Gaussian).
     TextureFilter textureFilter = TextureFilter::Analytic;
     float filterSigmaPixels = 0.5f;
+    // Relief (a height noise on normalTexture) under Analytic filtering: add the slope variance
+    // the footprint filtered away to the GGX alpha^2 (docs/relief.md). Off only for experiments
+    // (--no-roughness-transfer): filtered bumps then lose the sparkles' energy far away.
+    bool roughnessTransfer = true;
 };
 
 class MaterialSystem {
@@ -54,6 +58,14 @@ public:
     // `withFootprint` fills ShadingInputs::noiseFootprint*; only the first hit's is recorded (the
     // footprint AOVs), so deeper path vertices skip its singular value decomposition.
     ShadingInputs evaluate(const SurfacePoint& sp, bool withFootprint = false) const;
+    // The shading normal's derivatives per pixel with the relief's change of normal added to
+    // the mesh's (geometricDndx, geometricDndy: the vertex normals' own, from the ray
+    // differentials), for specular ray differentials: the bumped normal at the point moved by
+    // half a pixel each way (its uv by half the uv Jacobian), differenced. The mesh's derivatives
+    // unchanged where the material has no relief.
+    void shadingNormalDerivatives(const SurfacePoint& sp, glm::vec3 geometricDndx,
+                                  glm::vec3 geometricDndy, glm::vec3& dndx,
+                                  glm::vec3& dndy) const;
     glm::vec3 emission(const SurfacePoint& sp) const;
     // Alpha (factor x texture x vertex colour) at barycentrics, for the intersection filter.
     float opacity(const SurfaceGeometry& geometry, std::uint32_t instance, std::uint32_t primitive,
@@ -77,9 +89,11 @@ private:
     // A noise texel (linear RGB, alpha 1); uvJacobian is d(uv)/d(pixel) of the ref's uv set.
     glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
                           const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
-    // The shading normal bent by a tangent-space normal map (`fallback` where it cannot be).
-    glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp,
-                           const glm::vec3& fallback) const;
+    // The shading normal bent by a tangent-space normal map, or by relief from a height noise
+    // (`fallback` where it cannot be). For relief, *removedVariance (when given) receives the
+    // slope variance filtered away, scaled by map.scale^2 (NoiseSlope::removedVariance).
+    glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp, const glm::vec3& fallback,
+                           float* removedVariance = nullptr) const;
 
     const Scene& scene_;
     const TextureStore& textures_;

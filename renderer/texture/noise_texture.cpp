@@ -9,6 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "gabor/filter.h"
+#include "gabor/gradient_statistics.h"
 #include "gabor/solid_noise.h"
 #include "gabor/statistics.h"
 #include "gabor/surface_geometry.h"
@@ -92,6 +93,12 @@ std::string checkOutput(const NoiseOutput& o) {
                 if (!unitInterval(o.range[k]))
                     return fmt::format("output.range[{}]: must be finite and in [0, 1] (got {})", k,
                                        o.range[k]);
+            return {};
+        case NoiseOutput::Kind::Height:
+            // Past 1e6 noise units per sigma every slope is a wall; the bound keeps squares finite.
+            if (!finite(o.height) || !(o.height > 0.0f) || o.height > 1e6f)
+                return fmt::format("output.height: must be finite and in (0, 1e6] (got {})",
+                                   o.height);
             return {};
     }
     return "output: unknown kind";
@@ -215,6 +222,8 @@ std::string_view toString(NoiseOutput::Kind kind) {
             return "ramp";
         case NoiseOutput::Kind::Range:
             return "range";
+        case NoiseOutput::Kind::Height:
+            return "height";
     }
     return "unknown";
 }
@@ -263,6 +272,34 @@ NoiseTexture::NoiseTexture(NoiseDefinition definition)
             break;
     }
     inverseThreeSigma_ = static_cast<float>(1.0 / (3.0 * sigma_));
+    if (definition_.output.kind == NoiseOutput::Kind::Height) {
+        // The unfiltered covariance's trace is the same in every tangent frame and, for surface
+        // noise, on every plane: any normal and any in-plane field give it.
+        const glm::dvec3 n(0.0, 0.0, 1.0), zero(0.0), direction(1.0, 0.0, 0.0);
+        switch (definition_.space) {
+            case NoiseSpace::Uv:
+                gradientCovariance_ = gabor::analyticGradientCovariance(definition_.params);
+                gradientTrace_ = gradientCovariance_[0][0] + gradientCovariance_[1][1];
+                break;
+            case NoiseSpace::Surface: {
+                const glm::dmat3 c = gabor::analyticSurfaceGradientCovariance(
+                    definition_.params, n, direction, zero, zero);
+                gradientTrace_ = c[0][0] + c[1][1] + c[2][2];
+                break;
+            }
+            case NoiseSpace::Sliced:
+            case NoiseSpace::Solid: {
+                // Sliced noise on a plane whose normal is perpendicular to the constant
+                // direction would differ from one along it; the trace over a plane normal to z is
+                // what the transfer uses (sliced noise takes no transfer per hit, see
+                // noise_relief.h), recorded for the tests and the docs' figures.
+                const glm::dmat3 c =
+                    gabor::analyticSlicedGradientCovariance(solid_->params(), n, zero, zero);
+                gradientTrace_ = c[0][0] + c[1][1] + c[2][2];
+                break;
+            }
+        }
+    }
 }
 
 glm::vec2 NoiseTexture::noisePoint(glm::vec2 uv) const {
@@ -343,6 +380,8 @@ glm::vec3 NoiseTexture::map(float t) const {
             return (*ramp_)(t);
         case NoiseOutput::Kind::Range:
             return glm::vec3(o.range[0] + t * (o.range[1] - o.range[0]));
+        case NoiseOutput::Kind::Height:
+            return glm::vec3(t);
     }
     return glm::vec3(0.0f);
 }

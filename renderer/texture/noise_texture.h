@@ -61,12 +61,17 @@ inline bool isVolumetric(NoiseSpace space) {
 // noise equals filtering the mapped noise wherever the clamp is inactive (all but about 0.3%
 // of the values of Gaussian noise, fewer after filtering, which only shrinks the variance).
 // A ramp is not linear: ramp(filtered N) only approximates the filtered ramp.
+//  - Height: relief, read only by normalTexture (noise_relief.h): the height field
+//    H = height N / sigma, in noise units (so `height` is the bump's height per standard
+//    deviation of the noise, in the noise's own units). As a texel (never read) it maps as Range
+//    [0, 1] would.
 struct NoiseOutput {
-    enum class Kind { Colors, Ramp, Range };
+    enum class Kind { Colors, Ramp, Range, Height };
     Kind kind = Kind::Colors;
     glm::vec3 colors[2] = {glm::vec3(0.0f), glm::vec3(1.0f)};
     std::vector<ColorRamp::Stop> ramp;
     float range[2] = {0.0f, 1.0f};
+    float height = 1.0f;
 };
 
 std::string_view toString(NoiseOutput::Kind kind);
@@ -148,6 +153,16 @@ public:
     // footprint in the tangent plane (what the footprint AOV measures for the 3D spaces).
     glm::mat2 tangentJacobian(const NoiseGeometry& g) const;
 
+    // The evaluators of the 3D spaces (surface: surface space; solid: sliced and solid spaces),
+    // null in the others: for the relief's gradient (noise_relief.h).
+    const gabor::SurfaceNoise* surfaceNoise() const { return surface_ ? &*surface_ : nullptr; }
+    const gabor::SolidNoise* solidNoise() const { return solid_ ? &*solid_ : nullptr; }
+    // Output Height only (else 0): the unfiltered noise's gradient covariance in noise units
+    // (uv space: the 2x2 matrix; the 3D spaces: its trace, the same in every tangent frame), what
+    // the roughness transfer subtracts the filtered one from.
+    const glm::dmat2& unfilteredGradientCovariance() const { return gradientCovariance_; }
+    double unfilteredGradientTrace() const { return gradientTrace_; }
+
     // t = clamp(0.5 + 0.5 N / (3 sigma), 0, 1).
     float normalize(float noiseValue) const;
     // The linear RGB texel at normalised value t (NoiseOutput).
@@ -166,6 +181,8 @@ private:
     std::optional<ColorRamp> ramp_;
     double sigma_ = 1.0;
     float inverseThreeSigma_ = 1.0f;
+    glm::dmat2 gradientCovariance_{0.0};
+    double gradientTrace_ = 0.0;
 };
 
 }  // namespace gabortrace

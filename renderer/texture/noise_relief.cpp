@@ -1,0 +1,104 @@
+#include "texture/noise_relief.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "gabor/filter.h"
+#include "gabor/gradient.h"
+#include "gabor/gradient_statistics.h"
+
+namespace gabortrace {
+namespace {
+
+bool finite2(glm::vec2 v) {
+    return std::isfinite(v.x) && std::isfinite(v.y);
+}
+
+double trace(const glm::dmat2& m) {
+    return m[0][0] + m[1][1];
+}
+
+}  // namespace
+
+NoiseSlope reliefSlope(const NoiseTexture& noise, glm::vec2 uv, const glm::mat2& uvJacobian,
+                       TextureFilter filter, float sigmaPixels, bool withRemovedVariance) {
+    NoiseSlope out;
+    const NoiseDefinition& d = noise.definition();
+    if (d.space != NoiseSpace::Uv || d.output.kind != NoiseOutput::Kind::Height) return out;
+    const glm::vec2 x = noise.noisePoint(uv);
+    if (!finite2(x)) return out;
+    const glm::mat2 J = noise.noiseJacobian(uvJacobian);
+    gabor::ValueGradient2 g;
+    if (filter == TextureFilter::None) {
+        g = gabor::evaluateWithGradient(noise.noise(), x);
+    } else {
+        gabor::FilterOptions options;
+        options.sigmaPixels = sigmaPixels;
+        g = gabor::evaluateFilteredWithGradient(noise.noise(), x, J, options);
+    }
+    // dH/d(uv) = L^T grad H; over sqrt |det L| it is per noise unit for an isotropic map.
+    const glm::mat2 L(glm::vec2(d.uvToNoise[0]), glm::vec2(d.uvToNoise[1]));
+    const float metric = 1.0f / std::sqrt(std::abs(glm::determinant(L)));
+    const float k = static_cast<float>(d.output.height / noise.sigma());
+    out.uv = (k * metric) * (glm::transpose(L) * g.gradient);
+    if (!finite2(out.uv)) out.uv = glm::vec2(0.0f);
+    if (withRemovedVariance && filter == TextureFilter::Analytic) {
+        // The slope's covariance is S C S^T with S = k metric L^T; its trace is what alpha^2 gains.
+        const glm::dmat2 removed =
+            noise.unfilteredGradientCovariance() -
+            gabor::analyticGradientCovariance(d.params, glm::dmat2(J), sigmaPixels);
+        const glm::dmat2 S = static_cast<double>(k * metric) * glm::transpose(glm::dmat2(L));
+        const double t = trace(S * removed * glm::transpose(S));
+        out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
+    }
+    return out;
+}
+
+NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, TextureFilter filter,
+                       float sigmaPixels, bool withRemovedVariance) {
+    NoiseSlope out;
+    const NoiseDefinition& d = noise.definition();
+    if (!isVolumetric(d.space) || d.output.kind != NoiseOutput::Kind::Height) return out;
+    const gabor::SurfacePoint s = noise.surfacePoint(geo);
+    gabor::FilterOptions options;
+    options.sigmaPixels = sigmaPixels;
+    const bool filtered = filter == TextureFilter::Analytic && d.space != NoiseSpace::Solid;
+    const glm::vec3 dpdx = filtered ? d.scale * geo.dpdx : glm::vec3(0.0f);
+    const glm::vec3 dpdy = filtered ? d.scale * geo.dpdy : glm::vec3(0.0f);
+    gabor::ValueGradient3 g;
+    if (d.space == NoiseSpace::Surface) {
+        const gabor::SurfaceNoise& sn = *noise.surfaceNoise();
+        g = filtered ? gabor::evaluateFilteredWithGradient(sn, s, dpdx, dpdy, options)
+                     : gabor::evaluateWithGradient(sn, s);
+    } else {
+        // Sliced, and solid (never filtered): the solid noise's tangential gradient at zero
+        // footprint.
+        g = gabor::evaluateSlicedWithGradient(*noise.solidNoise(), s, dpdx, dpdy, options);
+    }
+    const float k = static_cast<float>(d.output.height / noise.sigma());
+    out.tangent = k * g.gradient;
+    if (!(std::isfinite(out.tangent.x) && std::isfinite(out.tangent.y) &&
+          std::isfinite(out.tangent.z)))
+        out.tangent = glm::vec3(0.0f);
+    if (withRemovedVariance && filtered && d.space == NoiseSpace::Surface) {
+        const glm::dmat3 c = gabor::analyticSurfaceGradientCovariance(
+            d.params, glm::dvec3(s.n), glm::dvec3(s.direction), glm::dvec3(dpdx), glm::dvec3(dpdy),
+            sigmaPixels);
+        const double t =
+            static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - (c[0][0] + c[1][1] + c[2][2]));
+        out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
+    }
+    return out;
+}
+
+glm::vec3 bumpedNormal(glm::vec3 n, glm::vec3 slope) {
+    const glm::vec3 m = n - slope;
+    const float l = glm::length(m);
+    if (!(l > 1e-20f) || !std::isfinite(l)) return n;
+    return m / l;
+}
+
+}  // namespace gabortrace
