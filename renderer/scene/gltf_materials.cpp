@@ -134,8 +134,8 @@ TextureRef extensionTextureRef(Context& ctx, const Scene& scene, const tinygltf:
     }
     if (extensions.count("GABORTRACE_gabor_noise"))
         ctx.fail(field + ".extensions.GABORTRACE_gabor_noise",
-                 "Gabor noise can stand in only for baseColorTexture and "
-                 "metallicRoughnessTexture");
+                 "Gabor noise can stand in only for baseColorTexture, "
+                 "metallicRoughnessTexture and normalTexture");
     TextureRef ref = textureRef(ctx, scene, index, texCoord, extensions, field);
     ref.scale = static_cast<float>(numberMember(ctx, info, "scale", field).value_or(1.0));
     return ref;

@@ -176,7 +176,7 @@ TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
                                   {{"index", 0},
                                    {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
                   {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
-                   "only for baseColorTexture and metallicRoughnessTexture"});
+                   "only for baseColorTexture, metallicRoughnessTexture and normalTexture"});
 }
 
 }  // namespace

@@ -671,7 +671,7 @@ TEST(NoiseExtension, MalformedDefinitionsNameTheField) {
          {n0 + ".output.gradient: unknown output kind"}},
         {"output empty",
          [&](json& d) { def(d, 0)["output"] = json::object(); },
-         {n0 + ".output: needs one of colors, ramp or range"}},
+         {n0 + ".output: needs one of colors, ramp, range or height"}},
         {"output two kinds",
          [&](json& d) {
              def(d, 2)["output"]["colors"] = {{0, 0, 0}, {1, 1, 1}};
@@ -788,8 +788,8 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
              d["materials"][1]["normalTexture"] = {{"index", 0},
                                                    {"extensions", {{kExt, {{"noise", 0}}}}}};
          },
-         {"materials[1].normalTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can "
-          "stand in only for baseColorTexture and metallicRoughnessTexture"}},
+         {"extensions.GABORTRACE_gabor_noise.noises[0].output",
+          "normalTexture takes relief only (output {\"height\": h}), not colors"}},
         {"material-level unknown slot",
          [&](json& d) {
              d["materials"][1]["extensions"][kExt]["emissiveTexture"] = {{"noise", 0}};
