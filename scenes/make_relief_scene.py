@@ -3,8 +3,8 @@
 
 A large glossy ground whose normal is bumped by isotropic Gabor noise in uv space (uv in
 metres, 320 noise units per metre: bumps 5 cm across, so that a pixel covers many of them
-beyond about 10 m and the unfiltered bumps sparkle there), receding to the horizon under the
-default sun and sky; and a metal sphere with anisotropic "brushed" bumps in surface space
+beyond about 10 m and the unfiltered bumps sparkle there), receding to the horizon under a low
+sun ahead of the camera and the default sky; and a metal sphere with anisotropic "brushed" bumps in surface space
 (oriented by the constant direction +Y, so the fine ridges run along its meridians; at the
 poles, where the field is parallel to the normal, the relief fades to flat). Both reference
 their noise from the material's own extension object with a "scale" (glTF's
@@ -21,24 +21,29 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ left in scenes/ by the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from make_default_scene import SUN_TOWARD, Builder, ground_plane  # noqa: E402
+from make_default_scene import Builder, ground_plane  # noqa: E402
 from make_default_scene import (output_folder, quaternion_about,  # noqa: E402
                                 quaternion_from_minus_z_to, rounded, uv_sphere, write_text)
 
 EXTENSION = "GABORTRACE_gabor_noise"
+# The sun low ahead of the camera (16 degrees up, a little to the left), so that its glint on the
+# glossy ground runs from the sphere's foot to the horizon: where unfiltered bumps sparkle. (The
+# default sky's glow stays where scenes/make_default_scene.py puts it, behind the camera.)
+SUN_TOWARD = (-0.25, 0.28, -0.93)
 
 # Ground: F0 = 0.0625 cycles per noise unit at 320 noise units per metre, a 5 cm period;
 # height 0.4 noise units per sigma, so the slopes' RMS is about 2 pi F0 0.4 = 0.16.
 GROUND_RELIEF = {
     "name": "ground bumps", "type": "isotropic", "a": 0.05, "F0": 0.0625, "impulses": 32,
     "seed": 4, "uvScale": 320.0, "output": {"height": 0.4}}
-# Sphere: anisotropic, F across the meridians (w0 = 90 degrees from the field's direction),
-# fine (F0 = 0.2 at 400 noise units per metre: 8 ridges per cm... 2 mm period) and long
-# (a = 0.01: kernels 0.24 m in radius along the ridges), height 0.15 per sigma.
+# Sphere: anisotropic, F across the meridians (w0 = 90 degrees from the field's direction):
+# ridges along the meridians, 5 cm apart (F0 = 0.1 at 200 noise units per metre) and long
+# (a = 0.01: kernels half a metre in radius along the ridges), height 0.25 per sigma (slopes'
+# RMS about 2 pi F0 0.25 = 0.16).
 SPHERE_RELIEF = {
-    "name": "brushed metal", "type": "anisotropic", "a": 0.01, "F0": 0.2, "w0": 1.5707963,
-    "impulses": 32, "seed": 6, "space": "surface", "coordinates": "object", "scale": 400.0,
-    "direction": [0.0, 1.0, 0.0], "output": {"height": 0.15}}
+    "name": "brushed metal", "type": "anisotropic", "a": 0.01, "F0": 0.1, "w0": 1.5707963,
+    "impulses": 32, "seed": 6, "space": "surface", "coordinates": "object", "scale": 200.0,
+    "direction": [0.0, 1.0, 0.0], "output": {"height": 0.25}}
 
 
 def build_gltf():

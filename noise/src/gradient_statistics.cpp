@@ -63,6 +63,22 @@ int anglePanels(const GradientForms& f, double range, double fMax) {
     return std::clamp(static_cast<int>(std::ceil(2.0 * range * (1.0 + std::sqrt(z)))), 8, 512);
 }
 
+// Mean of the matrix g(x) over [lo, hi] (quadrature.h's meanOver, for a matrix integrand: one
+// pass rather than one per entry, since the renderer's roughness transfer calls this per hit).
+template <class G>
+glm::dmat2 meanMatrixOver(double lo, double hi, int panels, G&& g) {
+    if (!(hi > lo)) return g(lo);
+    const double h = (hi - lo) / panels;
+    glm::dmat2 sum(0.0);
+    for (int p = 0; p < panels; ++p) {
+        const double mid = lo + (p + 0.5) * h;
+        for (std::size_t k = 0; k < detail::kGaussLegendreNodes.size(); ++k)
+            sum += detail::kGaussLegendreWeights[k] *
+                   g(mid + 0.5 * h * detail::kGaussLegendreNodes[k]);
+    }
+    return sum / (2.0 * panels);
+}
+
 // E_F[kernelTerm(F, 1)] over the 2D noise's distribution of frequency vectors.
 glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f) {
     auto at = [&](double F0, double w) {
@@ -80,17 +96,9 @@ glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f) {
         static_cast<int>(
             std::ceil(2.0 * (fHi - fLo) * std::sqrt(2.0 * kPiG * (mMax + 1.0 / f.a2)) + 1.0)),
         1, 256);
-    glm::dmat2 sum(0.0);
-    for (int c = 0; c < 2; ++c) {
-        for (int r = 0; r <= c; ++r) {
-            sum[c][r] = detail::meanOver(fLo, fHi, panelsF, [&](double F0) {
-                return detail::meanOver(wLo, wHi, panelsW,
-                                        [&](double w) { return at(F0, w)[c][r]; });
-            });
-            sum[r][c] = sum[c][r];
-        }
-    }
-    return sum;
+    return meanMatrixOver(fLo, fHi, panelsF, [&](double F0) {
+        return meanMatrixOver(wLo, wHi, panelsW, [&](double w) { return at(F0, w); });
+    });
 }
 
 bool finiteVec(glm::dvec3 v) {
@@ -179,20 +187,14 @@ glm::dmat3 analyticSlicedGradientCovariance(const SolidParams& sp, glm::dvec3 n,
         const int panelsF =
             std::clamp(static_cast<int>(std::ceil(8.0 * (fHi - fLo) / p.a)) + 1, 1, 128);
         const int panelsW = anglePanels(f, 2.0 * kPiG, fHi);
-        for (int c = 0; c < 2; ++c) {
-            for (int r = 0; r <= c; ++r) {
-                mean[c][r] = detail::meanOver(fLo, fHi, panelsF, [&](double m) {
-                    return detail::meanOver(-1.0, 1.0, 2 * panelsZ, [&](double z) {
-                        const double rho = m * std::sqrt(std::max(0.0, 1.0 - z * z));
-                        return detail::meanOver(0.0, 2.0 * kPiG, panelsW, [&](double w) {
-                            return term(rho * (std::cos(w) * t + std::sin(w) * b) +
-                                        m * z * nh)[c][r];
-                        });
-                    });
+        mean = meanMatrixOver(fLo, fHi, panelsF, [&](double m) {
+            return meanMatrixOver(-1.0, 1.0, 2 * panelsZ, [&](double z) {
+                const double rho = m * std::sqrt(std::max(0.0, 1.0 - z * z));
+                return meanMatrixOver(0.0, 2.0 * kPiG, panelsW, [&](double w) {
+                    return term(rho * (std::cos(w) * t + std::sin(w) * b) + m * z * nh);
                 });
-                mean[r][c] = mean[c][r];
-            }
-        }
+            });
+        });
     }
     // Solid density lambda_3 integrated against exp(-2 pi a^2 h^2) over h: lambda_3 / (a sqrt 2).
     const double r = kernelRadius(p.a);
