@@ -439,9 +439,10 @@ Runner registerRenderCommand(CLI::App& app) {
                     "JSON putting Gabor noise on the scene's materials (docs/gltf-extension.md)");
     sub->add_option("--texture-filter", o->textureFilter, "noise textures: none | analytic")
         ->capture_default_str();
-    sub->add_flag("--no-roughness-transfer", o->noRoughnessTransfer,
-                  "relief (height noise on normalTexture) filtered without adding the filtered-away "
-                  "slope variance to the roughness (experiments; docs/relief.md)");
+    sub->add_flag(
+        "--no-roughness-transfer", o->noRoughnessTransfer,
+        "relief (height noise on normalTexture) filtered without adding the filtered-away "
+        "slope variance to the roughness (experiments; docs/relief.md)");
     sub->add_option("--texture-footprint", o->footprint,
                     "how textures share the pixel filter with the jitter (experiments): centre "
                     "(default with analytic) | scaled (default with none) | split");

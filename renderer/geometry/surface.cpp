@@ -24,13 +24,14 @@ SurfaceGeometry::SurfaceGeometry(const Scene& scene) : scene_(scene) {
     for (const Mesh& mesh : scene.meshes) {
         // A normal map, or relief from a uv-space height noise (docs/relief.md): both bend the
         // normal in the uv frame.
-        const bool material = mesh.material >= 0 &&
-                              static_cast<std::size_t>(mesh.material) < scene.materials.size();
-        const TextureRef* normal = material ? &scene.materials[mesh.material].normalTexture : nullptr;
-        const bool relief = normal && normal->noise >= 0 &&
-                            static_cast<std::size_t>(normal->noise) < scene.noises.size() &&
-                            scene.noises[static_cast<std::size_t>(normal->noise)].space() ==
-                                NoiseSpace::Uv;
+        const bool material =
+            mesh.material >= 0 && static_cast<std::size_t>(mesh.material) < scene.materials.size();
+        const TextureRef* normal =
+            material ? &scene.materials[mesh.material].normalTexture : nullptr;
+        const bool relief =
+            normal && normal->noise >= 0 &&
+            static_cast<std::size_t>(normal->noise) < scene.noises.size() &&
+            scene.noises[static_cast<std::size_t>(normal->noise)].space() == NoiseSpace::Uv;
         const bool mapped = normal && (normal->present() || relief);
         needsDpdu_.push_back(mapped && mesh.tangents.empty() && !mesh.texcoords[0].empty());
     }

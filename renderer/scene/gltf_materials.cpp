@@ -29,8 +29,8 @@ float unitFactor(const Context& ctx, double v, const std::string& field) {
     return static_cast<float>(std::clamp(finiteNumber(ctx, v, field), 0.0, 1.0));
 }
 
-std::optional<double> numberMember(const Context& ctx, const tinygltf::Value& obj,
-                                   const char* key, const std::string& path) {
+std::optional<double> numberMember(const Context& ctx, const tinygltf::Value& obj, const char* key,
+                                   const std::string& path) {
     if (!obj.Has(key)) return std::nullopt;
     const tinygltf::Value& v = obj.Get(key);
     const std::string field = fmt::format("{}.{}", path, key);
@@ -38,8 +38,8 @@ std::optional<double> numberMember(const Context& ctx, const tinygltf::Value& ob
     return finiteNumber(ctx, v.GetNumberAsDouble(), field);
 }
 
-std::optional<glm::vec2> vec2Member(const Context& ctx, const tinygltf::Value& obj,
-                                    const char* key, const std::string& path) {
+std::optional<glm::vec2> vec2Member(const Context& ctx, const tinygltf::Value& obj, const char* key,
+                                    const std::string& path) {
     if (!obj.Has(key)) return std::nullopt;
     const tinygltf::Value& v = obj.Get(key);
     const std::string field = fmt::format("{}.{}", path, key);
@@ -51,20 +51,22 @@ std::optional<glm::vec2> vec2Member(const Context& ctx, const tinygltf::Value& o
 
 WrapMode wrapMode(int mode) {
     switch (mode) {
-        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return WrapMode::ClampToEdge;
-        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return WrapMode::MirroredRepeat;
-        default: return WrapMode::Repeat;  // values were checked in pass 1
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+            return WrapMode::ClampToEdge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+            return WrapMode::MirroredRepeat;
+        default:
+            return WrapMode::Repeat;  // values were checked in pass 1
     }
 }
 
-TextureRef textureRef(Context& ctx, const Scene& scene, int index,
-                      int texCoord, const tinygltf::ExtensionMap& extensions,
-                      const std::string& field) {
+TextureRef textureRef(Context& ctx, const Scene& scene, int index, int texCoord,
+                      const tinygltf::ExtensionMap& extensions, const std::string& field) {
     TextureRef ref;
     if (index < 0) return ref;
     if (static_cast<std::size_t>(index) >= scene.textures.size())
-        ctx.fail(field + ".index", fmt::format("index {} out of range ({} textures)", index,
-                                               scene.textures.size()));
+        ctx.fail(field + ".index",
+                 fmt::format("index {} out of range ({} textures)", index, scene.textures.size()));
     if (scene.textures[static_cast<std::size_t>(index)].image < 0) {
         ctx.warnOnce(fmt::format("nosource:{}", index),
                      fmt::format("{}: textures[{}] has no image source; ignored", field, index));
@@ -76,8 +78,8 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
         if (!tt->IsObject()) ctx.fail(path, "expected an object");
         const glm::vec2 offset = vec2Member(ctx, *tt, "offset", path).value_or(glm::vec2(0.0f));
         const glm::vec2 scale = vec2Member(ctx, *tt, "scale", path).value_or(glm::vec2(1.0f));
-        const float rotation = static_cast<float>(numberMember(ctx, *tt, "rotation", path)
-                                                      .value_or(0.0));
+        const float rotation =
+            static_cast<float>(numberMember(ctx, *tt, "rotation", path).value_or(0.0));
         ref.uvTransform = textureTransformMatrix(offset, rotation, scale);
         if (tt->Has("texCoord")) {
             const tinygltf::Value& tc = tt->Get("texCoord");
@@ -87,9 +89,10 @@ TextureRef textureRef(Context& ctx, const Scene& scene, int index,
         }
     }
     if (set < 0 || set > 1) {
-        ctx.warn(fmt::format("{} uses TEXCOORD_{}; only TEXCOORD_0 and TEXCOORD_1 are loaded, so "
-                             "the texture is ignored",
-                             field, set));
+        ctx.warn(
+            fmt::format("{} uses TEXCOORD_{}; only TEXCOORD_0 and TEXCOORD_1 are loaded, so "
+                        "the texture is ignored",
+                        field, set));
         return ref;
     }
     ref.texture = index;
@@ -167,8 +170,7 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
         if (e->Has("specularColorFactor")) {
             const tinygltf::Value& c = e->Get("specularColorFactor");
             const std::string cp = specPath + ".specularColorFactor";
-            if (!c.IsArray() || c.ArrayLen() != 3)
-                ctx.fail(cp, "expected an array of 3 numbers");
+            if (!c.IsArray() || c.ArrayLen() != 3) ctx.fail(cp, "expected an array of 3 numbers");
             for (int k = 0; k < 3; ++k) {
                 if (!c.Get(k).IsNumber()) ctx.fail(cp, "expected an array of 3 numbers");
                 const double v = finiteNumber(ctx, c.Get(k).GetNumberAsDouble(), cp);
@@ -210,8 +212,8 @@ bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std:
     static constexpr unsigned char kKtx2Magic[12] = {0xAB, 0x4B, 0x54, 0x58, 0x20, 0x32,
                                                      0x30, 0xBB, 0x0D, 0x0A, 0x1A, 0x0A};
     const bool ktx2 = size >= 12 && std::equal(kKtx2Magic, kKtx2Magic + 12, bytes);
-    const bool webp = size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 &&
-                      std::memcmp(bytes + 8, "WEBP", 4) == 0;
+    const bool webp =
+        size >= 12 && std::memcmp(bytes, "RIFF", 4) == 0 && std::memcmp(bytes + 8, "WEBP", 4) == 0;
     if (ktx2 || webp) {
         image->mimeType = ktx2 ? "image/ktx2" : "image/webp";
         image->image.clear();
@@ -236,15 +238,18 @@ bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std:
     if (tinygltf::LoadImageData(image, index, &inner, warn, width, height, bytes, size, nullptr))
         return true;
     if (err)
-        *err += fmt::format("images[{}]: cannot decode {}{} bytes (stb_image reads PNG and "
-                            "JPEG)\n",
-                            index, image->uri.empty() ? "its " : "'" + image->uri + "': ", size);
+        *err += fmt::format(
+            "images[{}]: cannot decode {}{} bytes (stb_image reads PNG and "
+            "JPEG)\n",
+            index, image->uri.empty() ? "its " : "'" + image->uri + "': ", size);
     return false;
 }
 
 }  // namespace
 
-tinygltf::LoadImageDataFunction imageDecoder() { return &decodeImage; }
+tinygltf::LoadImageDataFunction imageDecoder() {
+    return &decodeImage;
+}
 
 }  // namespace gabortrace::gltf
 
@@ -289,13 +294,12 @@ void loadImages(Context& ctx, tinygltf::Model& model, Scene& scene) {
             (im.bits != 8 && im.bits != 16))
             ctx.fail(field, fmt::format("decoded to an unusable {}x{}x{} image of {} bits",
                                         im.width, im.height, im.component, im.bits));
-        const std::size_t expected = static_cast<std::size_t>(im.width) *
-                                     static_cast<std::size_t>(im.height) *
-                                     static_cast<std::size_t>(im.component) *
-                                     static_cast<std::size_t>(im.bits / 8);
+        const std::size_t expected =
+            static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) *
+            static_cast<std::size_t>(im.component) * static_cast<std::size_t>(im.bits / 8);
         if (im.image.size() != expected)
-            ctx.fail(field, fmt::format("decoded {} bytes, expected {}", im.image.size(),
-                                        expected));
+            ctx.fail(field,
+                     fmt::format("decoded {} bytes, expected {}", im.image.size(), expected));
         Image out;
         out.name = !im.name.empty() ? im.name : external ? im.uri : fmt::format("image[{}]", i);
         out.width = im.width;
@@ -313,9 +317,9 @@ void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene) {
         const tinygltf::Texture& tex = model.textures[i];
         Texture out;
         if (tex.source >= 0 && static_cast<std::size_t>(tex.source) >= scene.images.size())
-            ctx.fail(fmt::format("textures[{}].source", i),
-                     fmt::format("index {} out of range ({} images)", tex.source,
-                                 scene.images.size()));
+            ctx.fail(
+                fmt::format("textures[{}].source", i),
+                fmt::format("index {} out of range ({} images)", tex.source, scene.images.size()));
         out.image = tex.source;
         // A KTX2 or WebP image (KHR_texture_basisu, EXT_texture_webp) cannot be decoded: the
         // texture has nothing to show unless its `source` is a PNG or JPEG fallback.
@@ -324,13 +328,13 @@ void loadTextures(Context& ctx, const tinygltf::Model& model, Scene& scene) {
         if (tex.source < 0 || undecodable)
             for (const char* ext : {"KHR_texture_basisu", "EXT_texture_webp"})
                 if (tex.extensions.count(ext))
-                    ctx.warnOnce(fmt::format("undecodable:{}", i),
-                                 fmt::format("textures[{}] has only a {} image ({}), which "
-                                             "gabortrace cannot decode, and no PNG or JPEG "
-                                             "fallback source; it is ignored",
-                                             i, std::string_view(ext) == "EXT_texture_webp"
-                                                    ? "WebP" : "KTX2",
-                                             ext));
+                    ctx.warnOnce(
+                        fmt::format("undecodable:{}", i),
+                        fmt::format(
+                            "textures[{}] has only a {} image ({}), which "
+                            "gabortrace cannot decode, and no PNG or JPEG "
+                            "fallback source; it is ignored",
+                            i, std::string_view(ext) == "EXT_texture_webp" ? "WebP" : "KTX2", ext));
         if (undecodable) out.image = -1;
         if (tex.sampler >= 0) {
             if (static_cast<std::size_t>(tex.sampler) >= model.samplers.size())
@@ -380,28 +384,23 @@ void loadMaterials(Context& ctx, const tinygltf::Model& model, Scene& scene) {
         }
 
         out.baseColorTexture =
-            textureRef(ctx, scene, pbr.baseColorTexture.index,
-                       pbr.baseColorTexture.texCoord, pbr.baseColorTexture.extensions,
-                       pbrField + ".baseColorTexture");
-        out.metallicRoughnessTexture =
-            textureRef(ctx, scene, pbr.metallicRoughnessTexture.index,
-                       pbr.metallicRoughnessTexture.texCoord,
-                       pbr.metallicRoughnessTexture.extensions,
-                       pbrField + ".metallicRoughnessTexture");
-        out.normalTexture = textureRef(ctx, scene, m.normalTexture.index,
-                                       m.normalTexture.texCoord, m.normalTexture.extensions,
-                                       field + ".normalTexture");
+            textureRef(ctx, scene, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                       pbr.baseColorTexture.extensions, pbrField + ".baseColorTexture");
+        out.metallicRoughnessTexture = textureRef(
+            ctx, scene, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+            pbr.metallicRoughnessTexture.extensions, pbrField + ".metallicRoughnessTexture");
+        out.normalTexture = textureRef(ctx, scene, m.normalTexture.index, m.normalTexture.texCoord,
+                                       m.normalTexture.extensions, field + ".normalTexture");
         out.normalTexture.scale = static_cast<float>(
             finiteNumber(ctx, m.normalTexture.scale, field + ".normalTexture.scale"));
-        out.occlusionTexture = textureRef(ctx, scene, m.occlusionTexture.index,
-                                          m.occlusionTexture.texCoord,
-                                          m.occlusionTexture.extensions,
-                                          field + ".occlusionTexture");
+        out.occlusionTexture =
+            textureRef(ctx, scene, m.occlusionTexture.index, m.occlusionTexture.texCoord,
+                       m.occlusionTexture.extensions, field + ".occlusionTexture");
         out.occlusionTexture.scale =
             unitFactor(ctx, m.occlusionTexture.strength, field + ".occlusionTexture.strength");
-        out.emissiveTexture = textureRef(ctx, scene, m.emissiveTexture.index,
-                                         m.emissiveTexture.texCoord, m.emissiveTexture.extensions,
-                                         field + ".emissiveTexture");
+        out.emissiveTexture =
+            textureRef(ctx, scene, m.emissiveTexture.index, m.emissiveTexture.texCoord,
+                       m.emissiveTexture.extensions, field + ".emissiveTexture");
         loadLayerExtensions(ctx, scene, m, field, out);
 
         if (m.alphaMode == "MASK")
@@ -411,8 +410,8 @@ void loadMaterials(Context& ctx, const tinygltf::Model& model, Scene& scene) {
         else if (m.alphaMode == "OPAQUE")
             out.alphaMode = AlphaMode::Opaque;
         else
-            ctx.fail(field + ".alphaMode", fmt::format("'{}' is not OPAQUE, MASK or BLEND",
-                                                       m.alphaMode));
+            ctx.fail(field + ".alphaMode",
+                     fmt::format("'{}' is not OPAQUE, MASK or BLEND", m.alphaMode));
         const double cutoff = finiteNumber(ctx, m.alphaCutoff, field + ".alphaCutoff");
         if (cutoff < 0.0) ctx.fail(field + ".alphaCutoff", "is negative");
         out.alphaCutoff = static_cast<float>(cutoff);

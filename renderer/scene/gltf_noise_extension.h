@@ -16,7 +16,7 @@ namespace gabortrace::gltf {
 struct NoiseBinding {
     std::size_t material = 0;
     noisejson::Slot slot = noisejson::Slot::BaseColor;
-    int noise = -1;  // index into NoiseExtension::noises
+    int noise = -1;      // index into NoiseExtension::noises
     float scale = 1.0f;  // the normal slot's normalTexture.scale
 };
 

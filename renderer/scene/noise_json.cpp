@@ -320,9 +320,10 @@ private:
         } else if (kind == "height") {
             out.kind = NoiseOutput::Kind::Height;
             if (!value.is_number())
-                r_.fail(vp, "expected a number (the relief's height in noise units per standard "
-                            "deviation), got " +
-                                describe(value));
+                r_.fail(vp,
+                        "expected a number (the relief's height in noise units per standard "
+                        "deviation), got " +
+                            describe(value));
             out.height = static_cast<float>(value.get<double>());
         } else {
             out.kind = NoiseOutput::Kind::Range;
@@ -458,8 +459,7 @@ int Reader::normalReference(const nlohmann::json& value, const std::string& path
     onlyKeys(value, path, {"noise", "scale"});
     scale = 1.0f;
     if (const Json* s = find(value, "scale")) {
-        if (!s->is_number() || !std::isfinite(s->get<double>()) ||
-            std::abs(s->get<double>()) > 1e6)
+        if (!s->is_number() || !std::isfinite(s->get<double>()) || std::abs(s->get<double>()) > 1e6)
             fail(member(path, "scale"),
                  "expected a finite number (normalTexture.scale, |scale| <= 1e6), got " +
                      describe(*s));
@@ -503,9 +503,9 @@ void requireSlotOutput(const Scene& scene, const Reader& reader, std::size_t mat
     const std::string where =
         fmt::format("on material '{}' (materials[{}].{})", m.name, material, slotKey(slot));
     if (relief)
-        reader.fail(member(noiseField, "output"),
-                    fmt::format("{}: output height is relief, which only normalTexture takes",
-                                where));
+        reader.fail(
+            member(noiseField, "output"),
+            fmt::format("{}: output height is relief, which only normalTexture takes", where));
     reader.fail(member(noiseField, "output"),
                 fmt::format("{}: normalTexture takes relief only (output {{\"height\": h}}), not "
                             "{}",

@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "texture/noise_texture.h"
 #include "scene/scene.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace::noisejson {
 

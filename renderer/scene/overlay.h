@@ -12,8 +12,8 @@
 
 #include <glm/vec4.hpp>
 
-#include "texture/noise_texture.h"
 #include "scene/scene.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace {
 
@@ -35,10 +35,10 @@ public:
 
     // One entry of "materials": which material(s), and what to put there.
     struct Assignment {
-        std::variant<std::size_t, std::string> material;  // glTF index, or name
+        std::variant<std::size_t, std::string> material;       // glTF index, or name
         int baseColorNoise = -1, metallicRoughnessNoise = -1;  // into the overlay's noises
-        int normalNoise = -1;      // relief (output height)
-        float normalScale = 1.0f;  // its normalTexture.scale
+        int normalNoise = -1;                                  // relief (output height)
+        float normalScale = 1.0f;                              // its normalTexture.scale
         std::optional<glm::vec4> baseColorFactor;
         std::optional<float> metallicFactor, roughnessFactor;
         std::string field;  // "materials[i]", for messages

@@ -182,7 +182,8 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
         float removed = 0.0f;
         const bool transfer = relief && options_.roughnessTransfer &&
                               options_.textureFilter == TextureFilter::Analytic;
-        s.normal = mappedNormal(m.normalTexture, sp, sp.shadingNormal, transfer ? &removed : nullptr);
+        s.normal =
+            mappedNormal(m.normalTexture, sp, sp.shadingNormal, transfer ? &removed : nullptr);
         // The roughness transfer: alpha^2 += trace of the slope covariance filtered away
         // (2 sigma^2 per axis; alpha = roughness^2, docs/relief.md).
         if (removed > 0.0f) {
@@ -235,8 +236,9 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         // none); the slope comes in the noise's coordinates, made a world vector here.
         const NoiseDefinition& d = reliefNoise->definition();
         const NoiseGeometry g = noiseGeometry(sp, d.coordinates);
-        const NoiseSlope slope = reliefSlope(*reliefNoise, g, options_.textureFilter,
-                                             options_.filterSigmaPixels, removedVariance != nullptr);
+        const NoiseSlope slope =
+            reliefSlope(*reliefNoise, g, options_.textureFilter, options_.filterSigmaPixels,
+                        removedVariance != nullptr);
         glm::vec3 worldSlope = slope.tangent;
         if (d.coordinates == NoiseCoordinates::Object) {
             // A gradient maps by the transpose of world-to-object; over |det|^(1/3) a uniformly
@@ -261,9 +263,9 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         // uv space, as a normal map: +X along +u, +Y (b) along -v, so the tangent-space normal
         // of the height field is (-dH/du, +dH/dv, 1). Mirrored uvs flip b with w, as for a map.
         const int set = map.texCoord & 1;
-        const NoiseSlope slope = reliefSlope(*reliefNoise, sp.uv[set], uvJacobianAt(sp, set),
-                                             options_.textureFilter, options_.filterSigmaPixels,
-                                             removedVariance != nullptr);
+        const NoiseSlope slope =
+            reliefSlope(*reliefNoise, sp.uv[set], uvJacobianAt(sp, set), options_.textureFilter,
+                        options_.filterSigmaPixels, removedVariance != nullptr);
         tn = glm::vec3(-slope.uv.x, slope.uv.y, 1.0f);
         if (removedVariance) *removedVariance = map.scale * map.scale * slope.removedVariance;
     } else {

@@ -64,8 +64,7 @@ public:
     // half a pixel each way (its uv by half the uv Jacobian), differenced. The mesh's derivatives
     // unchanged where the material has no relief.
     void shadingNormalDerivatives(const SurfacePoint& sp, glm::vec3 geometricDndx,
-                                  glm::vec3 geometricDndy, glm::vec3& dndx,
-                                  glm::vec3& dndy) const;
+                                  glm::vec3 geometricDndy, glm::vec3& dndx, glm::vec3& dndy) const;
     glm::vec3 emission(const SurfacePoint& sp) const;
     // Alpha (factor x texture x vertex colour) at barycentrics, for the intersection filter.
     float opacity(const SurfaceGeometry& geometry, std::uint32_t instance, std::uint32_t primitive,

@@ -87,8 +87,8 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, Text
         const glm::dmat3 c = gabor::analyticSurfaceGradientCovariance(
             d.params, glm::dvec3(s.n), glm::dvec3(s.direction), glm::dvec3(dpdx), glm::dvec3(dpdy),
             sigmaPixels);
-        const double t =
-            static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - (c[0][0] + c[1][1] + c[2][2]));
+        const double t = static_cast<double>(k) * k *
+                         (noise.unfilteredGradientTrace() - (c[0][0] + c[1][1] + c[2][2]));
         out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
     }
     return out;

@@ -52,11 +52,11 @@ TEST(GltfMaterialLayers, DefaultsArePlainGltf) {
                                   &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture})
         EXPECT_FALSE(ref->present());
     // An extension present but empty is its defaults too.
-    const Scene e = loadGltf(layeredMaterialFile(
-        "empty", {{"extensions",
-                   {{"KHR_materials_ior", Json::object()},
-                    {"KHR_materials_specular", Json::object()},
-                    {"KHR_materials_clearcoat", Json::object()}}}}));
+    const Scene e =
+        loadGltf(layeredMaterialFile("empty", {{"extensions",
+                                                {{"KHR_materials_ior", Json::object()},
+                                                 {"KHR_materials_specular", Json::object()},
+                                                 {"KHR_materials_clearcoat", Json::object()}}}}));
     EXPECT_EQ(e.materials[0].ior, 1.5f);
     EXPECT_EQ(e.materials[0].specularFactor, 1.0f);
     EXPECT_EQ(e.materials[0].clearcoatFactor, 0.0f);
@@ -154,29 +154,30 @@ TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
     expectRefused("coatindex",
                   withExtension("KHR_materials_clearcoat", {{"clearcoatTexture", {{"index", 4}}}}),
                   {coat + ".clearcoatTexture.index", "index 4 out of range (1 textures)"});
-    expectRefused("coatnoindex",
-                  withExtension("KHR_materials_clearcoat",
-                                {{"clearcoatNormalTexture", {{"scale", 1}}}}),
-                  {coat + ".clearcoatNormalTexture.index", "missing"});
+    expectRefused(
+        "coatnoindex",
+        withExtension("KHR_materials_clearcoat", {{"clearcoatNormalTexture", {{"scale", 1}}}}),
+        {coat + ".clearcoatNormalTexture.index", "missing"});
     expectRefused("texcoord",
                   withExtension("KHR_materials_specular",
                                 {{"specularTexture", {{"index", 0}, {"texCoord", -1}}}}),
                   {spec + ".specularTexture.texCoord", "expected a non-negative integer"});
-    expectRefused("transform",
-                  withExtension("KHR_materials_clearcoat",
-                                {{"clearcoatRoughnessTexture",
-                                  {{"index", 0},
-                                   {"extensions",
-                                    {{"KHR_texture_transform", {{"scale", {1, "x"}}}}}}}}}),
-                  {coat + ".clearcoatRoughnessTexture.extensions.KHR_texture_transform.scale",
-                   "expected an array of 2 numbers"});
-    expectRefused("noise",
-                  withExtension("KHR_materials_clearcoat",
-                                {{"clearcoatTexture",
-                                  {{"index", 0},
-                                   {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
-                  {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
-                   "only for baseColorTexture, metallicRoughnessTexture and normalTexture"});
+    expectRefused(
+        "transform",
+        withExtension(
+            "KHR_materials_clearcoat",
+            {{"clearcoatRoughnessTexture",
+              {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"scale", {1, "x"}}}}}}}}}),
+        {coat + ".clearcoatRoughnessTexture.extensions.KHR_texture_transform.scale",
+         "expected an array of 2 numbers"});
+    expectRefused(
+        "noise",
+        withExtension(
+            "KHR_materials_clearcoat",
+            {{"clearcoatTexture",
+              {{"index", 0}, {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
+        {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
+         "only for baseColorTexture, metallicRoughnessTexture and normalTexture"});
 }
 
 }  // namespace

@@ -24,12 +24,12 @@
 #include "gabor/solid_noise.h"
 #include "gabor/statistics.h"
 #include "gabor/surface_noise.h"
-#include "scene/gltf_loader.h"
-#include "shading/material.h"
-#include "texture/noise_texture.h"
-#include "shading/textures.h"
 #include "gltf_test_builder.h"
 #include "noise_test_scenes.h"
+#include "scene/gltf_loader.h"
+#include "shading/material.h"
+#include "shading/textures.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace {
 namespace {

@@ -121,8 +121,8 @@ TEST(Relief, BumpedNormalIsTheHeightFieldsNormalWithPlainAndMirroredUvs) {
     for (bool mirrored : {false, true}) {
         for (float x : {0.21f, 1.37f, 2.9f}) {
             for (float z : {0.05f, 0.77f, 4.4f}) {
-                SCOPED_TRACE(::testing::Message() << "mirrored " << mirrored << " at " << x << ", "
-                                                  << z);
+                SCOPED_TRACE(::testing::Message()
+                             << "mirrored " << mirrored << " at " << x << ", " << z);
                 const SurfacePoint sp = groundPoint(x, z, mirrored);
                 const glm::vec3 n = materials.evaluate(sp).normal;
                 const glm::vec3 e = expectedGroundNormal(s.noises[0], x, z, mirrored);
@@ -156,8 +156,10 @@ TEST(Relief, SurfaceSpaceBumpsThroughTheTangentPlane) {
         const glm::vec3 n = materials.evaluate(sp).normal;
         const float h = 1e-3f / kUvScale;
         const glm::vec3 p = sp.position;
-        const double dx = (height(p + glm::vec3(h, 0, 0)) - height(p - glm::vec3(h, 0, 0))) / (2 * h);
-        const double dz = (height(p + glm::vec3(0, 0, h)) - height(p - glm::vec3(0, 0, h))) / (2 * h);
+        const double dx =
+            (height(p + glm::vec3(h, 0, 0)) - height(p - glm::vec3(h, 0, 0))) / (2 * h);
+        const double dz =
+            (height(p + glm::vec3(0, 0, h)) - height(p - glm::vec3(0, 0, h))) / (2 * h);
         const glm::vec3 e = glm::normalize(glm::vec3(-dx / kUvScale, 1.0, -dz / kUvScale));
         EXPECT_NEAR(n.x, e.x, 2e-3f);
         EXPECT_NEAR(n.z, e.z, 2e-3f);
@@ -225,7 +227,7 @@ TEST(Relief, RoughnessTransferAddsTheFilteredAwaySlopeVarianceToAlphaSquared) {
         const float r = s.materials[0].roughnessFactor;
         const ShadingInputs a = withTransfer.evaluate(sp), b = without.evaluate(sp);
         EXPECT_NEAR(a.roughness, std::pow(r * r * r * r + slope.removedVariance, 0.25f), 1e-5f);
-        EXPECT_EQ(b.roughness, r);  // filtered, no transfer
+        EXPECT_EQ(b.roughness, r);      // filtered, no transfer
         EXPECT_EQ(a.normal, b.normal);  // the transfer leaves the (filtered) normal alone
         EXPECT_EQ(unfiltered.evaluate(sp).roughness, r);
     }
@@ -310,7 +312,9 @@ TEST(ReliefExtension, BadReliefNamesTheField) {
     };
     const std::vector<ReliefBadCase> cases = {
         {"height zero", height(0.0), {noise0 + ".output.height: must be finite and in (0, 1e6]"}},
-        {"height negative", height(-1.0), {"output.height: must be finite and in (0, 1e6] (got -1)"}},
+        {"height negative",
+         height(-1.0),
+         {"output.height: must be finite and in (0, 1e6] (got -1)"}},
         {"height huge", height(1e7), {"output.height: must be finite and in (0, 1e6]"}},
         {"height not a number", height("tall"), {noise0 + ".output.height: expected a number"}},
         {"two output kinds",
@@ -319,39 +323,47 @@ TEST(ReliefExtension, BadReliefNamesTheField) {
          },
          {noise0 + ".output: has both"}},
         {"scale not a number",
-         [&](json& d) { d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["scale"] = "x"; },
+         [&](json& d) {
+             d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["scale"] = "x";
+         },
          {onMaterial + ".scale: expected a finite number"}},
         {"scale huge",
-         [&](json& d) { d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["scale"] = 1e9; },
+         [&](json& d) {
+             d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["scale"] = 1e9;
+         },
          {onMaterial + ".scale: expected a finite number"}},
         {"unknown field on the reference",
          [&](json& d) { d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["bump"] = 1; },
          {onMaterial + ".bump: unknown field"}},
         {"colour noise on normalTexture",
-         [&](json& d) { d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["noise"] = 1; },
+         [&](json& d) {
+             d["materials"][1]["extensions"][kReliefExt]["normalTexture"]["noise"] = 1;
+         },
          {"extensions.GABORTRACE_gabor_noise.noises[1].output",
           "normalTexture takes relief only (output {\"height\": h}), not colors"}},
         {"relief on baseColorTexture",
          [&](json& d) {
              d["materials"][1]["extensions"][kReliefExt]["baseColorTexture"] = {{"noise", 0}};
          },
-         {noise0 + ".output", "baseColorTexture): output height is relief, which only "
-                              "normalTexture takes"}},
+         {noise0 + ".output",
+          "baseColorTexture): output height is relief, which only "
+          "normalTexture takes"}},
         {"noise on occlusionTexture",
          [](json& d) {
-             d["materials"][1]["occlusionTexture"] = {{"index", 0},
-                                                      {"extensions", {{kReliefExt, {{"noise", 0}}}}}};
+             d["materials"][1]["occlusionTexture"] = {
+                 {"index", 0}, {"extensions", {{kReliefExt, {{"noise", 0}}}}}};
          },
          {"materials[1].occlusionTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can stand "
           "in only for baseColorTexture, metallicRoughnessTexture and normalTexture"}},
         {"noise on emissiveTexture",
          [](json& d) {
-             d["materials"][1]["emissiveTexture"] = {{"index", 0},
-                                                     {"extensions", {{kReliefExt, {{"noise", 0}}}}}};
+             d["materials"][1]["emissiveTexture"] = {
+                 {"index", 0}, {"extensions", {{kReliefExt, {{"noise", 0}}}}}};
          },
          {"materials[1].emissiveTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can stand "
           "in only for"}},
-        {"occlusion on the material", [](json& d) {
+        {"occlusion on the material",
+         [](json& d) {
              d["materials"][1]["extensions"][kReliefExt]["occlusionTexture"] = {{"noise", 0}};
          },
          {"materials[1].extensions.GABORTRACE_gabor_noise.occlusionTexture: unknown field"}},
@@ -370,9 +382,10 @@ TEST(ReliefExtension, ReliefSceneLoadsAndBumpsBothMaterials) {
     ASSERT_EQ(s.noises.size(), 2u);
     int relief = 0;
     for (const Material& m : s.materials)
-        relief += m.normalTexture.noise >= 0 &&
-                  s.noises[static_cast<std::size_t>(m.normalTexture.noise)].definition().output.kind ==
-                      NoiseOutput::Kind::Height;
+        relief +=
+            m.normalTexture.noise >= 0 &&
+            s.noises[static_cast<std::size_t>(m.normalTexture.noise)].definition().output.kind ==
+                NoiseOutput::Kind::Height;
     EXPECT_EQ(relief, 2);
     EXPECT_EQ(s.noises[1].space(), NoiseSpace::Surface);
     EXPECT_EQ(s.noises[1].definition().params.type, gabor::NoiseType::Anisotropic);
@@ -380,9 +393,9 @@ TEST(ReliefExtension, ReliefSceneLoadsAndBumpsBothMaterials) {
 
 TEST(ReliefExtension, ReliefScenePassesTheKhronosValidator) {
     if (std::system("command -v node > /dev/null 2>&1") != 0) GTEST_SKIP() << "no node";
-    const std::string command = "node " GABORTRACE_SOURCE_DIR
-                                "/tests/image/validate_gltf.js " GABORTRACE_SOURCE_DIR
-                                "/scenes/relief.gltf 2>&1";
+    const std::string command =
+        "node " GABORTRACE_SOURCE_DIR "/tests/image/validate_gltf.js " GABORTRACE_SOURCE_DIR
+        "/scenes/relief.gltf 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     ASSERT_NE(pipe, nullptr);
     std::string output;
