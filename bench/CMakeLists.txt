@@ -2,7 +2,7 @@
 # docs/performance.md; nothing here is timed by the test suite. Benchmarks of the noise
 # library link it alone; the others (render_bench) link the renderer.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
-set(noise_benches noise_bench filter_bench surface_bench)
+set(noise_benches noise_bench filter_bench surface_bench gradient_bench)
 foreach(src ${bench_sources})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
