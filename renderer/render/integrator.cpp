@@ -358,11 +358,13 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         if (haveDifferentials && tc.hasDifferentials) {
             // A sample along the mirror (or refracted) direction of the shading normal is a
             // perfect specular bounce: transfer exactly; anything else widens like a ray cone.
-            // A thin sheet refracts in and straight back out: eta 1.
+            // A thin sheet refracts in and straight back out: eta 1. The bumped normal's
+            // derivatives include the relief (none without relief).
             bool exact = false;
             if (!transmitted) {
                 if (glm::dot(glm::reflect(rd.direction, sh.normal), wiWorld) > 0.99999f) {
                     tc.normal = sh.normal;
+                    ctx.materials.shadingNormalDerivatives(sp, tc.dndx, tc.dndy, tc.dndx, tc.dndy);
                     rd = reflectDifferential(rd, tc);
                     exact = true;
                 }
@@ -370,6 +372,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                 const float etaRel = sh.thinWalled ? 1.0f : 1.0f / bi.eta;
                 if (glm::dot(glm::refract(rd.direction, sh.normal, etaRel), wiWorld) > 0.99999f) {
                     tc.normal = sh.normal;
+                    ctx.materials.shadingNormalDerivatives(sp, tc.dndx, tc.dndy, tc.dndx, tc.dndy);
                     RayDifferential refracted;
                     exact = refractDifferential(rd, tc, etaRel, refracted);
                     if (exact) rd = refracted;

@@ -24,12 +24,12 @@
 #include "gabor/solid_noise.h"
 #include "gabor/statistics.h"
 #include "gabor/surface_noise.h"
-#include "scene/gltf_loader.h"
-#include "shading/material.h"
-#include "texture/noise_texture.h"
-#include "shading/textures.h"
 #include "gltf_test_builder.h"
 #include "noise_test_scenes.h"
+#include "scene/gltf_loader.h"
+#include "shading/material.h"
+#include "shading/textures.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace {
 namespace {
@@ -671,7 +671,7 @@ TEST(NoiseExtension, MalformedDefinitionsNameTheField) {
          {n0 + ".output.gradient: unknown output kind"}},
         {"output empty",
          [&](json& d) { def(d, 0)["output"] = json::object(); },
-         {n0 + ".output: needs one of colors, ramp or range"}},
+         {n0 + ".output: needs one of colors, ramp, range or height"}},
         {"output two kinds",
          [&](json& d) {
              def(d, 2)["output"]["colors"] = {{0, 0, 0}, {1, 1, 1}};
@@ -788,8 +788,8 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
              d["materials"][1]["normalTexture"] = {{"index", 0},
                                                    {"extensions", {{kExt, {{"noise", 0}}}}}};
          },
-         {"materials[1].normalTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can "
-          "stand in only for baseColorTexture and metallicRoughnessTexture"}},
+         {"extensions.GABORTRACE_gabor_noise.noises[0].output",
+          "normalTexture takes relief only (output {\"height\": h}), not colors"}},
         {"material-level unknown slot",
          [&](json& d) {
              d["materials"][1]["extensions"][kExt]["emissiveTexture"] = {{"noise", 0}};
