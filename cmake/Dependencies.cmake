@@ -61,6 +61,11 @@ gabortrace_require(meshoptimizer_FOUND libmeshoptimizer-dev "meshoptimizer")
 pkg_check_modules(STB QUIET IMPORTED_TARGET GLOBAL stb)
 gabortrace_require(STB_FOUND libstb-dev "stb")
 
+# cpp-httplib, the HTTP server of `gabortrace explore`: Debian builds it as a library (with
+# TLS, zlib and brotli, whose headers its own header then includes).
+pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET GLOBAL cpp-httplib)
+gabortrace_require(HTTPLIB_FOUND libcpp-httplib-dev "cpp-httplib")
+
 find_package(nlohmann_json CONFIG QUIET)
 gabortrace_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 

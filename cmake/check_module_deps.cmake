@@ -12,7 +12,7 @@ endif()
 # Header roots that belong to a third-party library (anything else in <...> is the standard
 # library, GLM or a test framework, which every module may use).
 set(third_party embree3 OpenImageIO OpenColorIO tiny_gltf.h nlohmann tbb oneapi fmt CLI hwy
-    fftw3.h stb_image.h stb_image_write.h)
+    fftw3.h stb_image.h stb_image_write.h httplib.h)
 
 file(STRINGS ${GRAPH} lines)
 set(module_names gabor)

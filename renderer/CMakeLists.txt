@@ -53,15 +53,24 @@ gabortrace_module(render   USES shading geometry scene texture sampling gabor
                            INCLUDES OpenImageIO tbb fmt
                            PRIVATE_LIBS OpenImageIO::OpenImageIO TBB::tbb fmt::fmt)
 gabortrace_module(output   USES render shading geometry scene texture sampling gabor
-                           INCLUDES OpenImageIO OpenColorIO tbb
-                           PRIVATE_LIBS OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO TBB::tbb)
+                           INCLUDES OpenImageIO OpenColorIO tbb fmt
+                           PRIVATE_LIBS OpenImageIO::OpenImageIO OpenColorIO::OpenColorIO TBB::tbb
+                                        fmt::fmt)
 # Its headers speak JSON (manifests, results) and take a TBB arena (the plane's renders).
 gabortrace_module(aliasing USES output render shading geometry scene texture sampling gabor
                            INCLUDES OpenImageIO nlohmann tbb fmt
                            PUBLIC_LIBS nlohmann_json::nlohmann_json TBB::tbb
                            PRIVATE_LIBS OpenImageIO::OpenImageIO fmt::fmt)
+# The noise explorer (`gabortrace explore`): its HTTP server (the only module that sees
+# cpp-httplib), JSON API, look-dev preview and the page, whose files are built into it.
+gabortrace_module(explore  USES output render shading geometry scene texture sampling gabor
+                           INCLUDES httplib.h nlohmann tbb fmt stb_image_write.h
+                           PRIVATE_LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json TBB::tbb
+                                        fmt::fmt PkgConfig::STB)
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
+gabortrace_embed_web_assets(gabortrace_explore ${CMAKE_CURRENT_SOURCE_DIR}/explore/web)
 # The command sits on top and may use every module.
-set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}cli|aliasing output render shading geometry scene texture sampling gabor|OpenImageIO nlohmann tbb fmt CLI\n")
+set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}cli|explore aliasing output render shading geometry scene texture sampling gabor|OpenImageIO nlohmann tbb fmt CLI\n")
 # The noise library is pure: no renderer module, no renderer dependency.
 set(GABORTRACE_MODULE_GRAPH "${GABORTRACE_MODULE_GRAPH}noise:${PROJECT_SOURCE_DIR}/noise|gabor|hwy fftw3.h\n")
 
@@ -79,7 +88,7 @@ set_source_files_properties(
 
 # One target with every module, for programs that use the renderer as a whole (bench, tests).
 add_library(gabortrace_renderer INTERFACE)
-target_link_libraries(gabortrace_renderer INTERFACE gabortrace_aliasing)
+target_link_libraries(gabortrace_renderer INTERFACE gabortrace_aliasing gabortrace_explore)
 
 file(WRITE ${PROJECT_BINARY_DIR}/module_graph.txt "${GABORTRACE_MODULE_GRAPH}")
 set(GABORTRACE_MODULE_CHECK

@@ -4,7 +4,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(gabortrace_cli STATIC ${cli_sources})
-target_link_libraries(gabortrace_cli PUBLIC gabortrace_aliasing CLI11::CLI11 fmt::fmt TBB::tbb
+target_link_libraries(gabortrace_cli PUBLIC gabortrace_aliasing gabortrace_explore CLI11::CLI11 fmt::fmt TBB::tbb
                                      PRIVATE gabortrace_warnings)
 add_dependencies(gabortrace_cli gabortrace_module_check)
 # Unity builds (the sanitized tree): these define file-local names (fail, given, kMaxSpp,

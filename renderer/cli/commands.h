@@ -16,5 +16,6 @@ Runner registerPlaneCommand(CLI::App& app);
 Runner registerCompareCommand(CLI::App& app);
 Runner registerInfoCommand(CLI::App& app);
 Runner registerMergeCommand(CLI::App& app);
+Runner registerExploreCommand(CLI::App& app);
 
 }  // namespace gabortrace::cli

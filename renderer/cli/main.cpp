@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     add(gabortrace::cli::registerCompareCommand(app));
     add(gabortrace::cli::registerInfoCommand(app));
     add(gabortrace::cli::registerMergeCommand(app));
+    add(gabortrace::cli::registerExploreCommand(app));
 
     try {
         app.parse(argc, argv);

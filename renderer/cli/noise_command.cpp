@@ -24,6 +24,7 @@
 #include "texture/color_ramp.h"
 #include "output/image_output.h"
 #include "output/noise_image.h"
+#include "output/noise_request.h"
 #include "noise_options.h"
 #include "output/atomic_outputs.h"
 #include "output_files.h"
@@ -35,9 +36,6 @@ namespace fs = std::filesystem;
 
 constexpr int kMaxResolution = 16384;
 constexpr int kMaxThreads = 1024;
-// Noise coordinates are floats and cell indices ints: keep the image within this many kernel
-// radii so both stay exact enough (2^24 is where float stops resolving whole cells).
-constexpr double kMaxSpanInRadii = 16777216.0;
 
 struct NoiseOptions {
     NoiseFlags noise;
@@ -61,14 +59,6 @@ struct NoiseOptions {
 
 bool given(const CLI::Option* opt) {
     return opt != nullptr && opt->count() > 0;
-}
-
-std::string rampNameList() {
-    std::string names;
-    for (std::string_view n : colorRampNames()) {
-        names += (names.empty() ? "" : ", ") + std::string(n);
-    }
-    return names;
 }
 
 std::string lowerExtension(const fs::path& p) {
@@ -175,55 +165,21 @@ int runNoise(const NoiseOptions& o) {
     // --- Everything is checked before any noise is evaluated. ---
     const gabor::GaborParams params = noiseParamsFromFlags(o.noise);
 
-    const int width = o.res[0];
-    const int height = o.res.size() > 1 ? o.res[1] : o.res[0];
-    for (int v : {width, height}) {
-        if (v < 1 || v > kMaxResolution) {
-            fail(fmt::format("--res = {}: each size must lie in [1, {}]", v, kMaxResolution));
-        }
-    }
+    NoiseImageFields imageFields;
+    imageFields.width = o.res[0];
+    imageFields.height = o.res.size() > 1 ? o.res[1] : o.res[0];
+    if (given(o.scaleOpt)) imageFields.scale = o.scale;
+    if (given(o.spectrumZoomOpt)) imageFields.spectrumZoom = o.spectrumZoom;
+    if (given(o.colormapOpt)) imageFields.colormap = o.colormap;
+    if (given(o.rampOpt)) imageFields.ramp = o.ramp;
+    NoiseImageSettings image = noiseImageSettings(imageFields, params, kMaxResolution, "--");
+    const int width = image.width, height = image.height;
     if (o.threads < 0 || o.threads > kMaxThreads) {
         fail(fmt::format("--threads = {}: must lie in [0, {}] (0 = all cores)", o.threads,
                          kMaxThreads));
     }
-    if (!std::isfinite(o.scale) || o.scale <= 0.0) {
-        fail(fmt::format("--scale = {}: must be finite and > 0 (pixels per noise unit)", o.scale));
-    }
-    const double spanInRadii = std::max(width, height) / o.scale / gabor::kernelRadius(params.a);
-    if (spanInRadii > kMaxSpanInRadii) {
-        fail(
-            fmt::format("--scale = {}: the image would span {:.3g} kernel radii (at most {:.3g}); "
-                        "raise --scale or lower --a",
-                        o.scale, spanInRadii, kMaxSpanInRadii));
-    }
-    SpectrumViewOptions spectrumOptions;
-    if (given(o.spectrumZoomOpt)) {
-        if (!std::isfinite(o.spectrumZoom) || o.spectrumZoom < 1.0) {
-            fail(fmt::format("--spectrum-zoom = {}: must be finite and >= 1", o.spectrumZoom));
-        }
-        spectrumOptions.zoom = o.spectrumZoom;
-    } else {
-        spectrumOptions.zoom = automaticSpectrumZoom(
-            params, o.scale, std::min(width, kMaxSpectrumTile), std::min(height, kMaxSpectrumTile));
-    }
-
-    std::optional<ColorRamp> ramp;
-    if (given(o.colormapOpt) && given(o.rampOpt)) {
-        fail("--ramp: cannot be combined with --colormap");
-    }
-    if (given(o.colormapOpt)) {
-        ramp = namedColorRamp(o.colormap);
-        if (!ramp) {
-            fail(fmt::format("--colormap: unknown colour map '{}' ({})", o.colormap,
-                             rampNameList()));
-        }
-    } else if (given(o.rampOpt)) {
-        try {
-            ramp = parseColorRamp(o.ramp);
-        } catch (const std::invalid_argument& e) {
-            fail(fmt::format("--ramp: {}", e.what()));
-        }
-    }
+    const SpectrumViewOptions spectrumOptions = image.spectrum;
+    const std::optional<ColorRamp>& ramp = image.ramp;
     const OutputPlan plan = planOutputs(o, ramp);
 
     // --- The work. ---
@@ -236,7 +192,7 @@ int runNoise(const NoiseOptions& o) {
     const gabor::GaborNoise noise(params);
     const auto t0 = std::chrono::steady_clock::now();
     NoiseRaster raster;
-    arena.execute([&] { raster = renderNoise(noise, width, height, o.scale); });
+    arena.execute([&] { raster = renderNoise(noise, width, height, image.scale); });
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -250,7 +206,7 @@ int runNoise(const NoiseOptions& o) {
             spec.height = height;
             spec.channels = {"Y"};
             spec.type = PixelType::Float;
-            spec.metadata = noiseMetadata(params, o.scale, variance, width, height);
+            spec.metadata = noiseMetadata(params, image.scale, variance, width, height);
             writeImageAtomic(*plan.exr, spec, raster.values);
         });
     if (plan.png)
@@ -266,7 +222,7 @@ int runNoise(const NoiseOptions& o) {
         outputs.write(*plan.spectrum, [&] {
             DisplayImage img;
             arena.execute(
-                [&] { img = spectrumView(raster, params, o.scale, spectrumOptions, rampPtr); });
+                [&] { img = spectrumView(raster, params, image.scale, spectrumOptions, rampPtr); });
             writeDisplay(*plan.spectrum, img);
         });
 
@@ -314,7 +270,7 @@ Runner registerNoiseCommand(CLI::App& app) {
                         "magnify the spectrum's centre (>= 1; default: automatic, showing up to "
                         "F0max + 3a)");
     o->colormapOpt = sub->add_option("--colormap", o->colormap,
-                                     "colour noise through a named ramp: " + rampNameList());
+                                     "colour noise through a named ramp: " + colorRampNameList());
     o->rampOpt = sub->add_option("--ramp", o->ramp,
                                  "colour noise through a custom ramp, e.g. "
                                  "\"0:#000000,0.5:#ff8000,1:#ffffff\"");

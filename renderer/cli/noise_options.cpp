@@ -1,29 +1,17 @@
 #include "noise_options.h"
 
-#include <cmath>
-#include <initializer_list>
-#include <stdexcept>
-#include <utility>
+#include <array>
 
 #include <fmt/core.h>
 
 #include "command_line.h"
+#include "output/noise_request.h"
 
 namespace gabortrace::cli {
 namespace {
 
-[[noreturn]] void fail(const std::string& message) {
-    throw std::runtime_error(message);
-}
-
 bool given(const CLI::Option* opt) {
     return opt != nullptr && opt->count() > 0;
-}
-
-void requireFinite(const std::string& flag, std::initializer_list<double> values) {
-    for (double v : values) {
-        if (!std::isfinite(v)) fail(fmt::format("{} = {}: must be a finite number", flag, v));
-    }
 }
 
 }  // namespace
@@ -67,79 +55,19 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& f, const gabor::GaborParams& d) {
 }
 
 gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
-    if (given(o.KOpt)) requireFinite("--K", {o.K});
-    if (given(o.aOpt)) requireFinite("--a", {o.a});
-    if (given(o.F0Opt)) requireFinite("--F0", {o.F0});
-    if (given(o.w0Opt)) requireFinite("--w0", {o.w0});
-    if (given(o.F0RangeOpt)) requireFinite("--F0-range", {o.F0Range[0], o.F0Range[1]});
-    if (given(o.w0RangeOpt)) requireFinite("--w0-range", {o.w0Range[0], o.w0Range[1]});
-
-    gabor::GaborParams p = o.defaults;
-    const bool rangeGiven = given(o.F0RangeOpt) || given(o.w0RangeOpt);
-    if (given(o.typeOpt)) {
-        const auto t = gabor::parseNoiseType(o.type);
-        if (!t) {
-            fail(
-                fmt::format("--type: unknown noise type '{}' (anisotropic, isotropic, "
-                            "bandlimited)",
-                            o.type));
-        }
-        p.type = *t;
-    } else if (rangeGiven) {
-        p.type = gabor::NoiseType::BandLimited;  // a range only means something there
-    }
-    const auto seeding = gabor::parseSeeding(o.seeding);
-    if (!seeding) fail(fmt::format("--seeding: unknown seeding '{}' (mixed, paper)", o.seeding));
-    p.seeding = *seeding;
-
-    // A flag the chosen type ignores would silently give a different noise than asked for.
-    const std::string typeName(gabor::toString(p.type));
-    if (p.type != gabor::NoiseType::BandLimited) {
-        for (const auto& [opt, flag] :
-             {std::pair{o.F0RangeOpt, "--F0-range"}, std::pair{o.w0RangeOpt, "--w0-range"}}) {
-            if (given(opt)) {
-                fail(fmt::format("{}: only used by --type bandlimited, not {}", flag, typeName));
-            }
-        }
-    } else {
-        if (given(o.F0Opt)) fail("--F0: bandlimited noise takes its frequencies from --F0-range");
-        if (given(o.w0Opt)) fail("--w0: bandlimited noise takes its orientations from --w0-range");
-    }
-    if (p.type == gabor::NoiseType::Isotropic && given(o.w0Opt)) {
-        fail(
-            "--w0: isotropic noise draws every impulse's orientation uniformly; use --type "
-            "anisotropic, or bandlimited with --w0-range");
-    }
-
-    p.K = o.K;
-    p.a = o.a;
-    p.F0 = o.F0;
-    p.w0 = o.w0;
-    if (given(o.F0RangeOpt)) {
-        p.F0Min = o.F0Range[0];
-        p.F0Max = o.F0Range[1];
-    }
-    if (given(o.w0RangeOpt)) {
-        p.w0Min = o.w0Range[0];
-        p.w0Max = o.w0Range[1];
-    }
-    p.impulsesPerKernel = o.impulses;
-    p.seed = o.seed;
-    if (std::string error = gabor::validateParams(p); !error.empty()) fail("--" + error);
-    return p;
-}
-
-std::string noiseFlagsString(const gabor::GaborParams& p) {
-    std::string s = fmt::format("--type {} --K {} --a {}", gabor::toString(p.type), p.K, p.a);
-    if (p.type == gabor::NoiseType::BandLimited) {
-        s += fmt::format(" --F0-range {} {} --w0-range {} {}", p.F0Min, p.F0Max, p.w0Min, p.w0Max);
-    } else {
-        s += fmt::format(" --F0 {}", p.F0);
-        if (p.type == gabor::NoiseType::Anisotropic) s += fmt::format(" --w0 {}", p.w0);
-    }
-    s += fmt::format(" --impulses {} --seed {} --seeding {}", p.impulsesPerKernel, p.seed,
-                     gabor::toString(p.seeding));
-    return s;
+    // The checks themselves are shared with the explorer's HTTP API (output/noise_request.h).
+    NoiseFields f;
+    if (given(o.typeOpt)) f.type = o.type;
+    if (given(o.KOpt)) f.K = o.K;
+    if (given(o.aOpt)) f.a = o.a;
+    if (given(o.F0Opt)) f.F0 = o.F0;
+    if (given(o.w0Opt)) f.w0 = o.w0;
+    if (given(o.F0RangeOpt)) f.F0Range = std::array<double, 2>{o.F0Range[0], o.F0Range[1]};
+    if (given(o.w0RangeOpt)) f.w0Range = std::array<double, 2>{o.w0Range[0], o.w0Range[1]};
+    f.impulses = o.impulses;
+    f.seed = o.seed;
+    f.seeding = o.seeding;
+    return noiseParamsFromFields(f, o.defaults, "--");
 }
 
 }  // namespace gabortrace::cli

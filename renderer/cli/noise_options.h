@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gabor/params.h"
+#include "output/noise_request.h"
 
 namespace gabortrace::cli {
 
@@ -34,7 +35,8 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& flags, const gabor::GaborParams& d
 // std::runtime_error with one line naming the flag.
 gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& flags);
 
-// Flags that reproduce exactly these parameters (shortest round-trip decimal forms).
-std::string noiseFlagsString(const gabor::GaborParams& params);
+// Flags that reproduce exactly these parameters (output/noise_request.h, shared with the
+// explorer's command-line export).
+using gabortrace::noiseFlagsString;
 
 }  // namespace gabortrace::cli

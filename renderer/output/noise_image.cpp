@@ -1,6 +1,7 @@
 #include "output/noise_image.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -11,6 +12,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "gabor/filter.h"
 #include "gabor/spectrum.h"
 #include "gabor/statistics.h"
 #include "output/image_output.h"
@@ -60,21 +62,56 @@ std::vector<double> hannWindow(int n) {
 
 }  // namespace
 
+glm::dmat2 NoiseViewport::footprint() const {
+    return glm::dmat2(1.0 / scale, 0.0, 0.0, stretch / scale);
+}
+
 NoiseRaster renderNoise(const gabor::GaborNoise& noise, int width, int height, double scale) {
+    NoiseViewport view;
+    view.scale = scale;
+    return *renderNoiseView(noise, width, height, view);
+}
+
+std::optional<NoiseRaster> renderNoiseView(const gabor::GaborNoise& noise, int width, int height,
+                                           const NoiseViewport& view,
+                                           const std::function<bool()>& cancelled) {
+    const double scale = view.scale;
     if (width <= 0 || height <= 0 || !(scale > 0.0) || !std::isfinite(scale)) {
         throw std::invalid_argument("renderNoise: size must be positive and scale finite > 0");
+    }
+    if (!(view.stretch >= 1.0) || !std::isfinite(view.stretch) || !std::isfinite(view.origin.x) ||
+        !std::isfinite(view.origin.y)) {
+        throw std::invalid_argument("renderNoise: stretch must be finite >= 1, origin finite");
     }
     NoiseRaster raster;
     raster.width = width;
     raster.height = height;
     raster.values.resize(static_cast<std::size_t>(width) * height);
     const glm::vec2 step(static_cast<float>(1.0 / scale), 0.0f);
-    const auto x0 = static_cast<float>(0.5 / scale);
+    const auto x0 = static_cast<float>(view.origin.x + 0.5 / scale);
+    // Built once: the footprint is the same at every pixel of an affine view.
+    std::optional<gabor::FootprintFilter> filter;
+    if (view.filtered) filter.emplace(noise, view.footprint());
+    std::atomic<bool> stop{false};
     forEachRow(height, [&](int j) {
-        const glm::vec2 start(x0, static_cast<float>((j + 0.5) / scale));
+        if (stop.load(std::memory_order_relaxed)) return;
+        if (cancelled && cancelled()) {
+            stop = true;
+            return;
+        }
+        const float y = static_cast<float>(view.origin.y + (j + 0.5) / scale * view.stretch);
         const auto w = static_cast<std::size_t>(width);
-        noise.evaluateRow(start, step, std::span<float>(raster.values).subspan(j * w, w));
+        const std::span<float> row = std::span<float>(raster.values).subspan(j * w, w);
+        if (!filter) {
+            noise.evaluateRow(glm::vec2(x0, y), step, row);
+            return;
+        }
+        for (std::size_t i = 0; i < w; ++i) {
+            const auto x = static_cast<float>(view.origin.x + (static_cast<double>(i) + 0.5) / scale);
+            row[i] = gabor::evaluateFiltered(noise, glm::vec2(x, y), *filter);
+        }
     });
+    if (stop) return std::nullopt;
     return raster;
 }
 

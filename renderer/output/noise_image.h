@@ -3,7 +3,12 @@
 // analytic power spectrum panel of the source document's Figure 1).
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <vector>
+
+#include <glm/mat2x2.hpp>
+#include <glm/vec2.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -26,6 +31,27 @@ struct NoiseRaster {
 // the calling thread's TBB arena; each row is one GaborNoise::evaluateRow call, which makes
 // the result independent of the number of threads and of how rows are scheduled.
 NoiseRaster renderNoise(const gabor::GaborNoise& noise, int width, int height, double scale);
+
+// A view of the noise plane more general than renderNoise's: pixel (i, j) samples
+//   origin + ((i + 0.5) / scale, (j + 0.5) stretch / scale)
+// so `stretch` > 1 squeezes the plane vertically, as a plane tilted away from the viewer by
+// acos(1 / stretch) looks under an orthographic camera; the footprint of a pixel is then
+// J = diag(1, stretch) / scale (noise units per pixel, columns dx/dpx, dx/dpy).
+struct NoiseViewport {
+    glm::dvec2 origin{0.0};
+    double scale = 1.0;    // pixels per noise unit (along x)
+    double stretch = 1.0;  // >= 1
+    bool filtered = false;  // each pixel filtered by its footprint (gabor::evaluateFiltered)
+
+    glm::dmat2 footprint() const;
+};
+
+// renderNoise through a viewport; unfiltered, origin 0 and stretch 1 give renderNoise's values
+// exactly. `cancelled` is polled between rows: once it returns true the remaining rows are
+// skipped and the result is empty. Throws std::invalid_argument for a bad size or viewport.
+std::optional<NoiseRaster> renderNoiseView(const gabor::GaborNoise& noise, int width, int height,
+                                           const NoiseViewport& view,
+                                           const std::function<bool()>& cancelled = {});
 
 // 0.5 + 0.5 n / (3 sigma), clamped to [0, 1]; 0.5 when sigma is not positive. The result is a
 // display value (an sRGB-encoded grey), as in the paper's figures: it is written to 8-bit

@@ -119,6 +119,17 @@ std::vector<float> previewPixels(const Film& film, const std::filesystem::path& 
         for (int c = 0; c < 3; ++c)
             rgb[3 * i + c] = layers[i * nc + c];
     }
+    description = applyDisplayTransform(rgb, w, h, configPath);
+    return rgb;
+}
+
+}  // namespace
+
+std::string applyDisplayTransform(std::vector<float>& rgb, int w, int h,
+                                  const std::filesystem::path& ocioConfig) {
+    const std::filesystem::path configPath =
+        ocioConfig.empty() ? defaultOcioConfigPath() : ocioConfig;
+    std::string description;
     try {
         OCIO::ConstConfigRcPtr config = OCIO::Config::CreateFromFile(configPath.c_str());
         const char* display = config->getDefaultDisplay();
@@ -135,8 +146,10 @@ std::vector<float> previewPixels(const Film& film, const std::filesystem::path& 
     } catch (const OCIO::Exception& e) {
         throw std::runtime_error(configPath.string() + ": OpenColorIO: " + e.what());
     }
-    return rgb;
+    return description;
 }
+
+namespace {
 
 StagedFile stagePreview(const std::filesystem::path& path, const Film& film,
                         const std::filesystem::path& ocioConfig, const Metadata& metadata,

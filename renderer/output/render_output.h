@@ -24,6 +24,11 @@ void writeRenderExr(const std::filesystem::path& path, const Film& film, bool ha
 std::string writePreviewPng(const std::filesystem::path& path, const Film& film,
                             const std::filesystem::path& ocioConfig = {});
 
+// The same display transform applied in place to interleaved linear RGB (w x h x 3), for
+// previews that never become a file (the explorer's look-dev). Returns the description.
+std::string applyDisplayTransform(std::vector<float>& rgb, int w, int h,
+                                  const std::filesystem::path& ocioConfig = {});
+
 // The EXR's spec and interleaved pixels (the layers above, half values saturated), for writers
 // that add layers of their own (part files).
 ImageSpecOut renderExrSpec(const Film& film, bool half, const Metadata& metadata);

@@ -83,7 +83,20 @@ std::vector<std::size_t> select(const Scene& scene, const NoiseOverlay::Assignme
 
 NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
     const noisejson::Reader r(file.string());
-    const Json doc = readJson(r, file);
+    return fromDocument(readJson(r, file), file);
+}
+
+NoiseOverlay NoiseOverlay::parse(const std::string& text, const std::filesystem::path& name) {
+    const noisejson::Reader r(name.string());
+    std::string problem;
+    auto doc = jsontext::parse(text, problem);
+    if (!doc) r.fail("", problem);
+    return fromDocument(*doc, name);
+}
+
+NoiseOverlay NoiseOverlay::fromDocument(const nlohmann::json& doc,
+                                        const std::filesystem::path& file) {
+    const noisejson::Reader r(file.string());
     r.requireObject(doc, "");
     r.onlyKeys(doc, "", {"noises", "materials"});
     NoiseOverlay overlay;

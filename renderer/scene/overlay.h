@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/vec4.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include "texture/noise_texture.h"
 #include "scene/scene.h"
@@ -23,6 +24,9 @@ public:
     // noise index. Material names are resolved by apply(). Throws SceneError
     // "<file>: <field>: <problem>" (gltf_loader.h).
     static NoiseOverlay load(const std::filesystem::path& file);
+    // The same for an overlay held in memory (the explorer's look-dev), `name` standing for
+    // the file in messages.
+    static NoiseOverlay parse(const std::string& text, const std::filesystem::path& name);
 
     // Appends the definitions to scene.noises and binds them to the selected materials (a
     // noise replaces whatever texture or noise the slot had). Throws SceneError naming the
@@ -44,6 +48,8 @@ public:
     const std::vector<Assignment>& assignments() const { return assignments_; }
 
 private:
+    static NoiseOverlay fromDocument(const nlohmann::json& doc, const std::filesystem::path& file);
+
     std::filesystem::path file_;
     std::vector<NoiseTexture> noises_;
     std::vector<Assignment> assignments_;
