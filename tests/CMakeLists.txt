@@ -44,6 +44,12 @@ gabortrace_add_module_tests(shading LIBS gabortrace_render)
 gabortrace_add_module_tests(render LIBS gabortrace_output gabortrace_aliasing)
 gabortrace_add_module_tests(output)
 gabortrace_add_module_tests(aliasing)
+# The explorer's API against a real server; its helpers load the default scene as the command
+# does (cli's scene set-up) and speak HTTP with cpp-httplib's client.
+gabortrace_add_module_tests(explore LIBS gabortrace_cli PkgConfig::HTTPLIB PkgConfig::STB)
+target_include_directories(explore_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/cli
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_compile_definitions(explore_tests PRIVATE GABORTRACE_EXE="$<TARGET_FILE:gabortrace>")
 # Unity builds (CMAKE_UNITY_BUILD, the sanitized tree): test files that define a file-local
 # name (kInf, kSize, testData, ...) another test file of their executable also defines compile
 # alone, one of each pair.

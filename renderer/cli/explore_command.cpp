@@ -72,8 +72,8 @@ int runExplore(const ExploreOptions& o) {
 
     std::unique_ptr<explore::LookDev> lookdev;
     if (!o.noPreview) {
-        SceneSetupOptions setupOptions{resolveScenePath(o.scene), "", "",
-                                       {kPreviewWidth, kPreviewHeight}, true};
+        SceneSetupOptions setupOptions{
+            resolveScenePath(o.scene), "", "", {kPreviewWidth, kPreviewHeight}, true};
         SceneSetup setup = setUpScene(setupOptions, std::nullopt, "none");
         explore::LookDevScene base{std::move(setup.scene), std::move(setup.environment),
                                    setup.camera, o.scene};
@@ -90,10 +90,9 @@ int runExplore(const ExploreOptions& o) {
     explore::ExploreServer httpServer(server, lookdev.get());
     const int port = httpServer.bind();
     const std::string shownHost = o.host == "0.0.0.0" || o.host == "::" ? "127.0.0.1" : o.host;
-    const std::string url = fmt::format("http://{}:{}/", shownHost.find(':') != std::string::npos
-                                                            ? "[" + shownHost + "]"
-                                                            : shownHost,
-                                        port);
+    const std::string url = fmt::format(
+        "http://{}:{}/",
+        shownHost.find(':') != std::string::npos ? "[" + shownHost + "]" : shownHost, port);
     fmt::print("gabortrace explore: serving {} (Ctrl-C stops)\n", url);
     std::fflush(stdout);
     if (o.open) openBrowser(url);

@@ -21,13 +21,13 @@
 #include "gabor/noise.h"
 #include "gabor/params.h"
 #include "gabor/statistics.h"
-#include "texture/color_ramp.h"
+#include "noise_options.h"
+#include "output/atomic_outputs.h"
 #include "output/image_output.h"
 #include "output/noise_image.h"
 #include "output/noise_request.h"
-#include "noise_options.h"
-#include "output/atomic_outputs.h"
 #include "output_files.h"
+#include "texture/color_ramp.h"
 
 namespace gabortrace::cli {
 namespace {

@@ -51,7 +51,9 @@ double millisecondsSince(Clock::time_point t0) {
 }
 
 std::string hexColour(const glm::vec3& c) {
-    auto byte = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
+    auto byte = [](float v) {
+        return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255));
+    };
     return fmt::format("#{:02x}{:02x}{:02x}", byte(c.r), byte(c.g), byte(c.b));
 }
 
@@ -63,8 +65,8 @@ std::shared_ptr<const NoiseRaster> ExploreApi::raster(const ViewRequest& r,
     const std::string key = RasterCache::key(r.params, r.image.width, r.image.height, view);
     if (auto cached = cache_.find(key)) return cached;
     const gabor::GaborNoise noise(r.params);
-    auto fresh = renderNoiseView(noise, r.image.width, r.image.height, view,
-                                 [&] { return ticket.stale(); });
+    auto fresh =
+        renderNoiseView(noise, r.image.width, r.image.height, view, [&] { return ticket.stale(); });
     if (!fresh) return nullptr;
     auto shared = std::make_shared<const NoiseRaster>(std::move(*fresh));
     cache_.insert(key, shared);
@@ -81,8 +83,11 @@ ApiResponse errorResponse(int status, const std::string& message) {
 }
 
 ExploreApi::ExploreApi(ApiConfig config, LookDev* lookdev)
-    : config_(std::move(config)), lookdev_(lookdev), gate_(config_.renderSlots),
-      previewGate_(8), cache_(4) {}
+    : config_(std::move(config)),
+      lookdev_(lookdev),
+      gate_(config_.renderSlots),
+      previewGate_(8),
+      cache_(4) {}
 
 ApiResponse ExploreApi::handle(std::string_view path, const QueryParams& params) {
     try {
@@ -134,7 +139,8 @@ ApiResponse ExploreApi::config() const {
     look["available"] = lookdev_ != nullptr;
     if (lookdev_ != nullptr) {
         Json names = Json::array();
-        for (const Material& m : lookdev_->scene().materials) names.push_back(m.name);
+        for (const Material& m : lookdev_->scene().materials)
+            names.push_back(m.name);
         look["materials"] = names;
         look["scene"] = lookdev_->label().empty() ? "default scene" : lookdev_->label();
         look["width"] = lookdev_->width();
@@ -191,7 +197,8 @@ ApiResponse ExploreApi::spectrum(const QueryParams& params) {
         return supersededResponse(r.channel);
     }
     const ColorRamp* ramp = r.image.ramp ? &*r.image.ramp : nullptr;
-    ApiResponse out = pngResponse(spectrumView(*raster, r.params, r.image.scale, r.image.spectrum, ramp));
+    ApiResponse out =
+        pngResponse(spectrumView(*raster, r.params, r.image.scale, r.image.spectrum, ramp));
     out.headers = {{"X-Spectrum-Zoom", fmt::format("{}", r.image.spectrum.zoom)},
                    {"X-Milliseconds", fmt::format("{:.2f}", millisecondsSince(t0))}};
     return out;
@@ -232,7 +239,8 @@ ApiResponse ExploreApi::save(const QueryParams& params) {
         return errorResponse(403, "saving is off: start the explorer with --save-dir FOLDER");
     }
     const std::filesystem::path target = confinedSavePath(*config_.saveFolder, r.name);
-    const Json overlay = overlayDocument(noiseDefinition(r.params, r.target, r.image.ramp), r.target);
+    const Json overlay =
+        overlayDocument(noiseDefinition(r.params, r.target, r.image.ramp), r.target);
     writeSavedFile(target, overlay.dump(2) + "\n");
     Json s = Json::object();
     s["saved"] = target.string();
@@ -255,16 +263,16 @@ ApiResponse ExploreApi::preview(const QueryParams& params) {
         for (const Material& m : scene.materials)
             names += (names.empty() ? "'" : ", '") + m.name + "'";
         const auto given = params.find("material");
-        return errorResponse(400, fmt::format("material = '{}': not in the scene (it has {})",
-                                              given == params.end() ? "ground" : given->second,
-                                              names));
+        return errorResponse(400,
+                             fmt::format("material = '{}': not in the scene (it has {})",
+                                         given == params.end() ? "ground" : given->second, names));
     }
     auto ticket = previewGate_.enter(r.channel);
     if (!ticket) return supersededResponse(r.channel);
     const std::string overlay =
         overlayDocument(noiseDefinition(r.params, r.target, r.image.ramp), r.target).dump();
-    const auto frame = lookdev_->frame(overlay, r.haveSpp, kPreviewWait,
-                                       [&] { return ticket->stale(); });
+    const auto frame =
+        lookdev_->frame(overlay, r.haveSpp, kPreviewWait, [&] { return ticket->stale(); });
     if (!frame) {
         if (ticket->stale()) {
             previewGate_.countSuperseded();

@@ -28,8 +28,8 @@ struct ApiResponse {
 };
 
 struct ApiConfig {
-    int maxResolution = 2048;  // per side, for every image
-    int renderSlots = 2;       // noise or spectrum renders running at once
+    int maxResolution = 2048;                         // per side, for every image
+    int renderSlots = 2;                              // noise or spectrum renders running at once
     std::optional<std::filesystem::path> saveFolder;  // none: /api/save is refused
 };
 

@@ -52,7 +52,8 @@ ExploreServer::ExploreServer(ServerOptions options, LookDev* lookdev)
         if (req.path.rfind("/api/", 0) == 0) {
             ApiResponse r = impl_->api.handle(req.path, req.params);
             res.status = r.status;
-            for (const auto& [k, v] : r.headers) res.set_header(k, v);
+            for (const auto& [k, v] : r.headers)
+                res.set_header(k, v);
             res.set_header("Cache-Control", "no-store");
             res.set_content(std::move(r.body), r.contentType.c_str());
             return;

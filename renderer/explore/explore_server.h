@@ -11,7 +11,7 @@ namespace gabortrace::explore {
 
 struct ServerOptions {
     std::string host = "127.0.0.1";
-    int port = 0;  // 0: a free port chosen by the system
+    int port = 0;     // 0: a free port chosen by the system
     int threads = 8;  // connections served at once (the API's gate bounds the work)
     ApiConfig api;
 };

@@ -109,11 +109,13 @@ void LookDev::renderJob(const std::string& overlayText, std::uint64_t job,
             if (stats.cancelled || cancel_) return;  // a newer job is waiting
             const std::vector<float> layers = film.resolve();
             for (std::size_t i = 0; i < pixels; ++i) {
-                for (int c = 0; c < 3; ++c) sum[3 * i + c] += double(layers[i * nc + c]) * count;
+                for (int c = 0; c < 3; ++c)
+                    sum[3 * i + c] += double(layers[i * nc + c]) * count;
             }
             spp += count;
             std::vector<float> rgb(pixels * 3);
-            for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<float>(sum[i] / spp);
+            for (std::size_t i = 0; i < rgb.size(); ++i)
+                rgb[i] = static_cast<float>(sum[i] / spp);
             applyDisplayTransform(rgb, width_, height_);
             frame.image.width = width_;
             frame.image.height = height_;

@@ -31,12 +31,12 @@ struct LookDevScene {
 };
 
 struct LookDevFrame {
-    DisplayImage image;        // sRGB display values through the OCIO view, RGB
-    int spp = 0;               // samples per pixel in it
-    bool done = false;         // reached the sample cap: no further frames
-    std::uint64_t job = 0;     // which overlay it belongs to (increases on every change)
-    double firstFrameMs = 0;   // from the change to the first frame of this job
-    std::string error;         // the overlay could not be applied (the message names the field)
+    DisplayImage image;       // sRGB display values through the OCIO view, RGB
+    int spp = 0;              // samples per pixel in it
+    bool done = false;        // reached the sample cap: no further frames
+    std::uint64_t job = 0;    // which overlay it belongs to (increases on every change)
+    double firstFrameMs = 0;  // from the change to the first frame of this job
+    std::string error;        // the overlay could not be applied (the message names the field)
 };
 
 class LookDev {

@@ -32,9 +32,9 @@ std::string encodePng(const DisplayImage& image) {
     static const bool levelSet = (stbi_write_png_compression_level = 1, true);
     (void)levelSet;
     std::string out;
-    const int ok = stbi_write_png_to_func(appendBytes, &out, image.width, image.height,
-                                          image.channels, bytes.data(),
-                                          image.width * image.channels);
+    const int ok =
+        stbi_write_png_to_func(appendBytes, &out, image.width, image.height, image.channels,
+                               bytes.data(), image.width * image.channels);
     if (ok == 0) throw std::runtime_error("PNG encoding failed");
     return out;
 }

@@ -28,7 +28,8 @@ QueryFields::QueryFields(const QueryParams& params, std::initializer_list<std::s
     for (auto it = params.begin(); it != params.end(); it = params.upper_bound(it->first)) {
         if (std::find(known.begin(), known.end(), it->first) == known.end()) {
             std::string list;
-            for (std::string_view k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+            for (std::string_view k : known)
+                list += (list.empty() ? "" : ", ") + std::string(k);
             badField(fmt::format("{}: unknown field (this endpoint reads {})", it->first, list));
         }
         if (params.count(it->first) > 1) badField(it->first + ": given more than once");
@@ -69,12 +70,13 @@ std::optional<std::uint32_t> QueryFields::seed(std::string_view name) const {
     const auto s = text(name);
     if (!s) return std::nullopt;
     std::uint64_t v = 0;
-    const bool digits = !s->empty() && s->size() <= 20 &&
-                        std::all_of(s->begin(), s->end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits =
+        !s->empty() && s->size() <= 20 &&
+        std::all_of(s->begin(), s->end(), [](char c) { return c >= '0' && c <= '9'; });
     const auto [end, ec] = std::from_chars(s->data(), s->data() + s->size(), v);
     if (!digits || ec != std::errc() || end != s->data() + s->size() || v > 4294967295ull) {
-        badField(fmt::format("{} = '{}': must be a decimal whole number in [0, 4294967295]", name,
-                             *s));
+        badField(
+            fmt::format("{} = '{}': must be a decimal whole number in [0, 4294967295]", name, *s));
     }
     return static_cast<std::uint32_t>(v);
 }

@@ -29,7 +29,8 @@ void RasterCache::insert(const std::string& key, std::shared_ptr<const NoiseRast
         if (entry.first == key) return;
     }
     entries_.emplace_front(key, std::move(raster));
-    while (entries_.size() > capacity_) entries_.pop_back();
+    while (entries_.size() > capacity_)
+        entries_.pop_back();
 }
 
 std::size_t RasterCache::hits() const {

@@ -31,7 +31,8 @@ public:
 private:
     const std::size_t capacity_;
     mutable std::mutex mutex_;
-    std::deque<std::pair<std::string, std::shared_ptr<const NoiseRaster>>> entries_;  // newest first
+    std::deque<std::pair<std::string, std::shared_ptr<const NoiseRaster>>>
+        entries_;  // newest first
     std::size_t hits_ = 0;
 };
 

@@ -25,7 +25,7 @@ bool RequestGate::Ticket::stale() const {
     return latest_->load(std::memory_order_relaxed) != generation_;
 }
 
-std::optional<RequestGate::Ticket> RequestGate::enter(const std::string& channel) {
+void RequestGate::checkChannelName(const std::string& channel) {
     const bool nameOk = !channel.empty() && channel.size() <= 64 &&
                         std::all_of(channel.begin(), channel.end(), [](char c) {
                             return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
@@ -35,6 +35,10 @@ std::optional<RequestGate::Ticket> RequestGate::enter(const std::string& channel
         throw RequestError("channel = '" + channel +
                            "': must be 1 to 64 letters, digits, '-' or '_'");
     }
+}
+
+std::optional<RequestGate::Ticket> RequestGate::enter(const std::string& channel) {
+    checkChannelName(channel);
     std::unique_lock lock(mutex_);
     auto it = channels_.find(channel);
     if (it == channels_.end()) {

@@ -22,6 +22,9 @@ public:
 
     explicit RequestGate(int slots);
 
+    // Throws RequestError unless `channel` is 1..64 letters, digits, '-' or '_'.
+    static void checkChannelName(const std::string& channel);
+
     class Ticket {
     public:
         Ticket(Ticket&& other) noexcept;

@@ -14,9 +14,10 @@ std::filesystem::path confinedSavePath(const std::filesystem::path& folder,
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                c == '.' || c == '-' || c == '_';
     };
-    const bool shape = !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), allowed) &&
-                       name.front() != '.' && name.front() != '-' && name.size() > 5 &&
-                       name.substr(name.size() - 5) == ".json" && name.find("..") == std::string::npos;
+    const bool shape =
+        !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), allowed) &&
+        name.front() != '.' && name.front() != '-' && name.size() > 5 &&
+        name.substr(name.size() - 5) == ".json" && name.find("..") == std::string::npos;
     if (!shape) {
         throw RequestError("name = '" + name +
                            "': must be a plain file name ending in .json (letters, digits, '.', "

@@ -41,7 +41,8 @@ Json noiseDefinition(const gabor::GaborParams& p, const MaterialTarget& target,
         Json stops = Json::array();
         for (const ColorRamp::Stop& s : ramp->stops()) {
             Json rgb = Json::array();
-            for (int c = 0; c < 3; ++c) rgb.push_back(srgbToLinear(s.color[c]));
+            for (int c = 0; c < 3; ++c)
+                rgb.push_back(srgbToLinear(s.color[c]));
             stops.push_back(Json::array({s.position, rgb}));
         }
         output["ramp"] = stops;
@@ -100,7 +101,8 @@ std::string shellQuote(const std::string& word) {
     });
     if (plain) return word;
     std::string q = "'";
-    for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    for (char c : word)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
 }
 

@@ -6,6 +6,8 @@
 
 #include <fmt/core.h>
 
+#include "explore/request_gate.h"
+
 namespace gabortrace::explore {
 namespace {
 
@@ -14,10 +16,33 @@ namespace {
 constexpr double kMaxReachInRadii = 16777216.0;
 constexpr double kMaxTiltDegrees = 89.0;
 
-const std::initializer_list<std::string_view> kFields = {
-    "type", "K", "a", "F0", "w0", "F0-range", "w0-range", "impulses", "seed", "seeding",
-    "res", "scale", "x", "y", "tilt", "filter", "colormap", "ramp", "spectrum-zoom", "format",
-    "shading", "channel", "material", "slot", "uv-scale", "spp", "name"};
+const std::initializer_list<std::string_view> kFields = {"type",
+                                                         "K",
+                                                         "a",
+                                                         "F0",
+                                                         "w0",
+                                                         "F0-range",
+                                                         "w0-range",
+                                                         "impulses",
+                                                         "seed",
+                                                         "seeding",
+                                                         "res",
+                                                         "scale",
+                                                         "x",
+                                                         "y",
+                                                         "tilt",
+                                                         "filter",
+                                                         "colormap",
+                                                         "ramp",
+                                                         "spectrum-zoom",
+                                                         "format",
+                                                         "shading",
+                                                         "channel",
+                                                         "material",
+                                                         "slot",
+                                                         "uv-scale",
+                                                         "spp",
+                                                         "name"};
 
 [[noreturn]] void badRequest(const std::string& message) {
     throw RequestError(message);
@@ -57,17 +82,17 @@ ViewRequest parseViewRequest(const QueryParams& params, int maxResolution,
 
     r.tiltDegrees = q.number("tilt").value_or(0.0);
     if (!std::isfinite(r.tiltDegrees) || r.tiltDegrees < 0.0 || r.tiltDegrees > kMaxTiltDegrees) {
-        badRequest(fmt::format("tilt = {}: must lie in [0, {}] degrees", r.tiltDegrees,
-                               kMaxTiltDegrees));
+        badRequest(
+            fmt::format("tilt = {}: must lie in [0, {}] degrees", r.tiltDegrees, kMaxTiltDegrees));
     }
     r.viewport.scale = r.image.scale;
     r.viewport.stretch = 1.0 / std::cos(r.tiltDegrees * std::numbers::pi / 180.0);
     r.viewport.origin = {q.number("x").value_or(0.0), q.number("y").value_or(0.0)};
     const double radius = gabor::kernelRadius(r.params.a);
-    for (const auto& [name, v] : {std::pair{"x", r.viewport.origin.x},
-                                  std::pair{"y", r.viewport.origin.y}}) {
-        const double span = std::max(r.image.width, r.image.height) * r.viewport.stretch /
-                            r.image.scale;
+    for (const auto& [name, v] :
+         {std::pair{"x", r.viewport.origin.x}, std::pair{"y", r.viewport.origin.y}}) {
+        const double span =
+            std::max(r.image.width, r.image.height) * r.viewport.stretch / r.image.scale;
         const double reach = (std::abs(v) + span) / radius;
         if (!std::isfinite(v) || !(reach <= kMaxReachInRadii)) {
             badRequest(fmt::format(
@@ -93,10 +118,12 @@ ViewRequest parseViewRequest(const QueryParams& params, int maxResolution,
     }
     r.height = shading == "height";
     r.channel = q.text("channel").value_or(channel);
+    RequestGate::checkChannelName(r.channel);
 
     if (const auto m = q.text("material")) {
-        const bool digits = !m->empty() && m->size() <= 9 &&
-                            std::all_of(m->begin(), m->end(), [](char c) { return c >= '0' && c <= '9'; });
+        const bool digits =
+            !m->empty() && m->size() <= 9 &&
+            std::all_of(m->begin(), m->end(), [](char c) { return c >= '0' && c <= '9'; });
         if (digits) {
             r.target.material = static_cast<std::size_t>(std::stoul(*m));
         } else {
@@ -105,7 +132,8 @@ ViewRequest parseViewRequest(const QueryParams& params, int maxResolution,
     }
     if (const auto s = q.text("slot")) {
         if (*s != "baseColorTexture" && *s != "metallicRoughnessTexture") {
-            badRequest("slot = '" + *s + "': expected baseColorTexture or metallicRoughnessTexture");
+            badRequest("slot = '" + *s +
+                       "': expected baseColorTexture or metallicRoughnessTexture");
         }
         r.target.slot = *s;
     }

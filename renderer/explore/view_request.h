@@ -26,7 +26,7 @@ struct ViewRequest {
     bool height = false;  // shading=height: the lit height field instead of flat colours
     std::string channel;
     MaterialTarget target;
-    int haveSpp = 0;  // preview: the samples the page already shows
+    int haveSpp = 0;   // preview: the samples the page already shows
     std::string name;  // save: the file name
 };
 

@@ -8,9 +8,9 @@
 #include <span>
 #include <stdexcept>
 
-#include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
 
 #include "gabor/filter.h"
 #include "gabor/spectrum.h"
@@ -24,7 +24,8 @@ namespace {
 template <typename Body>
 void forEachRow(int height, const Body& body) {
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& r) {
-        for (int j = r.begin(); j != r.end(); ++j) body(j);
+        for (int j = r.begin(); j != r.end(); ++j)
+            body(j);
     });
 }
 
@@ -107,7 +108,8 @@ std::optional<NoiseRaster> renderNoiseView(const gabor::GaborNoise& noise, int w
             return;
         }
         for (std::size_t i = 0; i < w; ++i) {
-            const auto x = static_cast<float>(view.origin.x + (static_cast<double>(i) + 0.5) / scale);
+            const auto x =
+                static_cast<float>(view.origin.x + (static_cast<double>(i) + 0.5) / scale);
             row[i] = gabor::evaluateFiltered(noise, glm::vec2(x, y), *filter);
         }
     });
@@ -157,7 +159,8 @@ DisplayImage shadeHeightField(const NoiseRaster& raster, double sigma, const Col
         rowSum[static_cast<std::size_t>(j)] = s;
     });
     double total = 0.0;
-    for (double s : rowSum) total += s;
+    for (double s : rowSum)
+        total += s;
     const double rms = std::sqrt(total / (static_cast<double>(w) * h));
     const float k = rms > 0.0 ? static_cast<float>(shading.rmsSlope / rms) : 0.0f;
 
@@ -178,7 +181,8 @@ DisplayImage shadeHeightField(const NoiseRaster& raster, double sigma, const Col
                 p[0] = linearToSrgb(greyLinear * shade);
             } else {
                 const glm::vec3 c = (*ramp)(displayValue(raster.at(i, j), sigma));
-                for (int ch = 0; ch < 3; ++ch) p[ch] = linearToSrgb(srgbToLinear(c[ch]) * shade);
+                for (int ch = 0; ch < 3; ++ch)
+                    p[ch] = linearToSrgb(srgbToLinear(c[ch]) * shade);
             }
         }
     });
@@ -195,9 +199,8 @@ double automaticSpectrumZoom(const gabor::GaborParams& params, double scale, int
     return std::clamp(std::floor(nyquist / band), 1.0, maxZoom);
 }
 
-DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& params,
-                          double scale, const SpectrumViewOptions& options,
-                          const ColorRamp* ramp) {
+DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& params, double scale,
+                          const SpectrumViewOptions& options, const ColorRamp* ramp) {
     if (!(options.zoom >= 1.0) || !std::isfinite(options.zoom)) {
         throw std::invalid_argument("spectrum zoom must be finite and >= 1");
     }
@@ -210,7 +213,8 @@ DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& p
     const int ox = (raster.width - tw) / 2, oy = (raster.height - th) / 2;
     double mean = 0.0;
     for (int j = 0; j < th; ++j) {
-        for (int i = 0; i < tw; ++i) mean += raster.at(i + ox, j + oy);
+        for (int i = 0; i < tw; ++i)
+            mean += raster.at(i + ox, j + oy);
     }
     mean /= static_cast<double>(tw) * th;
     // A Hann window tapers the tile to zero at its border: unwindowed, the jump between
@@ -219,8 +223,10 @@ DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& p
     // density's scale (and the total power, on average) comparable with the analytic one.
     const std::vector<double> hx = hannWindow(tw), hy = hannWindow(th);
     double rms2x = 0.0, rms2y = 0.0;
-    for (double v : hx) rms2x += v * v;
-    for (double v : hy) rms2y += v * v;
+    for (double v : hx)
+        rms2x += v * v;
+    for (double v : hy)
+        rms2y += v * v;
     const double gain = 1.0 / std::sqrt(rms2x / tw * rms2y / th);
     std::vector<float> tile(static_cast<std::size_t>(tw) * th);
     for (int j = 0; j < th; ++j) {
@@ -250,7 +256,8 @@ DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& p
         }
     });
     double peak = 0.0;
-    for (double v : analytic) peak = std::max(peak, v);
+    for (double v : analytic)
+        peak = std::max(peak, v);
     if (!(peak > 0.0)) peak = std::numeric_limits<double>::min();
 
     const double logPeak = std::log10(peak);
@@ -272,8 +279,8 @@ DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& p
                      ramp);
         }
         for (int s = 0; s < sep; ++s) {
-            float* px = &img.pixels[(static_cast<std::size_t>(q) * img.width + tw + s) *
-                                    img.channels];
+            float* px =
+                &img.pixels[(static_cast<std::size_t>(q) * img.width + tw + s) * img.channels];
             std::fill_n(px, img.channels, 1.0f);
         }
     });

@@ -39,8 +39,8 @@ NoiseRaster renderNoise(const gabor::GaborNoise& noise, int width, int height, d
 // J = diag(1, stretch) / scale (noise units per pixel, columns dx/dpx, dx/dpy).
 struct NoiseViewport {
     glm::dvec2 origin{0.0};
-    double scale = 1.0;    // pixels per noise unit (along x)
-    double stretch = 1.0;  // >= 1
+    double scale = 1.0;     // pixels per noise unit (along x)
+    double stretch = 1.0;   // >= 1
     bool filtered = false;  // each pixel filtered by its footprint (gabor::evaluateFiltered)
 
     glm::dmat2 footprint() const;
@@ -105,8 +105,7 @@ inline constexpr int kMaxSpectrumTile = 4096;
 // A zoom that keeps the band of the noise, up to (largest F0) + 3a, inside the panels with a
 // margin: the largest integer zoom that does, at most min(width, height) / 32 so at least 32
 // bins remain across a panel, and at least 1.
-double automaticSpectrumZoom(const gabor::GaborParams& params, double scale, int width,
-                             int height);
+double automaticSpectrumZoom(const gabor::GaborParams& params, double scale, int width, int height);
 
 // The periodogram of the raster (gabor::measureSpectrum of the Hann-windowed, RMS-normalised
 // tile, so the image's edges leak no cross of power along the axes) beside the analytic
@@ -114,8 +113,7 @@ double automaticSpectrumZoom(const gabor::GaborParams& params, double scale, int
 // below the analytic peak), DC at the centre of each panel, frequency y growing downwards
 // like the image's y, separated by a thin white line. Grey when ramp is null, else RGB
 // through the ramp.
-DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& params,
-                          double scale, const SpectrumViewOptions& options,
-                          const ColorRamp* ramp);
+DisplayImage spectrumView(const NoiseRaster& raster, const gabor::GaborParams& params, double scale,
+                          const SpectrumViewOptions& options, const ColorRamp* ramp);
 
 }  // namespace gabortrace

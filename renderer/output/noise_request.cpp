@@ -50,9 +50,9 @@ gabor::GaborParams noiseParamsFromFields(const NoiseFields& o, const gabor::Gabo
     if (o.type) {
         const auto t = gabor::parseNoiseType(*o.type);
         if (!t) {
-            failField(fmt::format(
-                "{}type: unknown noise type '{}' (anisotropic, isotropic, bandlimited)", pre,
-                *o.type));
+            failField(
+                fmt::format("{}type: unknown noise type '{}' (anisotropic, isotropic, bandlimited)",
+                            pre, *o.type));
         }
         p.type = *t;
     } else if (rangeGiven) {
@@ -61,8 +61,8 @@ gabor::GaborParams noiseParamsFromFields(const NoiseFields& o, const gabor::Gabo
     if (o.seeding) {
         const auto seeding = gabor::parseSeeding(*o.seeding);
         if (!seeding) {
-            failField(fmt::format("{}seeding: unknown seeding '{}' (mixed, paper)", pre,
-                                  *o.seeding));
+            failField(
+                fmt::format("{}seeding: unknown seeding '{}' (mixed, paper)", pre, *o.seeding));
         }
         p.seeding = *seeding;
     }
@@ -71,25 +71,25 @@ gabor::GaborParams noiseParamsFromFields(const NoiseFields& o, const gabor::Gabo
     const std::string typeName(gabor::toString(p.type));
     const std::string typeField = pre + "type";
     if (p.type != gabor::NoiseType::BandLimited) {
-        for (const auto& [given, name] :
-             {std::pair{o.F0Range.has_value(), "F0-range"}, std::pair{o.w0Range.has_value(),
-                                                                       "w0-range"}}) {
+        for (const auto& [given, name] : {std::pair{o.F0Range.has_value(), "F0-range"},
+                                          std::pair{o.w0Range.has_value(), "w0-range"}}) {
             if (given) {
                 failField(fmt::format("{}{}: only used by {} bandlimited, not {}", pre, name,
                                       typeField, typeName));
             }
         }
     } else {
-        if (o.F0) failField(pre + "F0: bandlimited noise takes its frequencies from " + pre +
-                            "F0-range");
-        if (o.w0) failField(pre + "w0: bandlimited noise takes its orientations from " + pre +
-                            "w0-range");
+        if (o.F0)
+            failField(pre + "F0: bandlimited noise takes its frequencies from " + pre + "F0-range");
+        if (o.w0)
+            failField(pre + "w0: bandlimited noise takes its orientations from " + pre +
+                      "w0-range");
     }
     if (p.type == gabor::NoiseType::Isotropic && o.w0) {
-        failField(fmt::format(
-            "{}w0: isotropic noise draws every impulse's orientation uniformly; use {} "
-            "anisotropic, or bandlimited with {}w0-range",
-            pre, typeField, pre));
+        failField(
+            fmt::format("{}w0: isotropic noise draws every impulse's orientation uniformly; use {} "
+                        "anisotropic, or bandlimited with {}w0-range",
+                        pre, typeField, pre));
     }
 
     if (o.K) p.K = *o.K;
@@ -116,8 +116,8 @@ NoiseImageSettings noiseImageSettings(const NoiseImageFields& f, const gabor::Ga
     NoiseImageSettings s;
     for (int v : {f.width, f.height}) {
         if (v < 1 || v > maxResolution) {
-            failField(fmt::format("{}res = {}: each size must lie in [1, {}]", pre, v,
-                                  maxResolution));
+            failField(
+                fmt::format("{}res = {}: each size must lie in [1, {}]", pre, v, maxResolution));
         }
     }
     s.width = f.width;
@@ -137,8 +137,8 @@ NoiseImageSettings noiseImageSettings(const NoiseImageFields& f, const gabor::Ga
     }
     if (f.spectrumZoom) {
         if (!std::isfinite(*f.spectrumZoom) || *f.spectrumZoom < 1.0) {
-            failField(fmt::format("{}spectrum-zoom = {}: must be finite and >= 1", pre,
-                                  *f.spectrumZoom));
+            failField(
+                fmt::format("{}spectrum-zoom = {}: must be finite and >= 1", pre, *f.spectrumZoom));
         }
         s.spectrum.zoom = *f.spectrumZoom;
     } else {

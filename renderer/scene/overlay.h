@@ -13,8 +13,8 @@
 #include <glm/vec4.hpp>
 #include <nlohmann/json_fwd.hpp>
 
-#include "texture/noise_texture.h"
 #include "scene/scene.h"
+#include "texture/noise_texture.h"
 
 namespace gabortrace {
 
@@ -39,7 +39,7 @@ public:
 
     // One entry of "materials": which material(s), and what to put there.
     struct Assignment {
-        std::variant<std::size_t, std::string> material;  // glTF index, or name
+        std::variant<std::size_t, std::string> material;       // glTF index, or name
         int baseColorNoise = -1, metallicRoughnessNoise = -1;  // into the overlay's noises
         std::optional<glm::vec4> baseColorFactor;
         std::optional<float> metallicFactor, roughnessFactor;

@@ -1,0 +1,114 @@
+// A slider storm must not queue minutes of work: newer requests on a channel supersede older
+// ones (409, the render stopped between rows), and clients on different channels are served
+// side by side with the right images.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <future>
+
+#include "explore/request_gate.h"
+#include "explore_test_server.h"
+#include "gabor/noise.h"
+#include "output/noise_image.h"
+
+namespace gabortrace::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+TEST(ExploreConcurrency, ANewerRequestSupersedesTheRenderInProgress) {
+    TestServer server({}, false);
+    // About 4 M evaluations at 1024 impulses per kernel: many seconds of work on 2 cores.
+    const auto t0 = Clock::now();
+    auto slow = std::async(std::launch::async, [&] {
+        return server.client().Get("/api/noise?res=2048&impulses=1024&channel=storm&format=f32");
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    auto fast = server.client().Get("/api/noise?res=32&channel=storm&format=f32");
+    auto slowRes = slow.get();
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    ASSERT_TRUE(fast && slowRes);
+    EXPECT_EQ(fast->status, 200);
+    EXPECT_EQ(slowRes->status, 409) << slowRes->body.substr(0, 200);
+    EXPECT_NE(slowRes->body.find("superseded"), std::string::npos);
+    EXPECT_LT(seconds, 5.0) << "the superseded render kept running";
+    EXPECT_GE(server.server().api().gate().superseded(), 1u);
+}
+
+TEST(ExploreConcurrency, AStormLeavesOnlyTheLastRequestRendering) {
+    TestServer server({}, false);
+    std::vector<std::future<httplib::Result>> storm;
+    const auto t0 = Clock::now();
+    for (int i = 0; i < 12; ++i) {
+        storm.push_back(std::async(std::launch::async, [&, i] {
+            return server.client().Get(
+                ("/api/noise?res=1024&impulses=256&channel=slider&seed=" + std::to_string(i))
+                    .c_str());
+        }));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    int ok = 0, superseded = 0;
+    for (auto& f : storm) {
+        auto r = f.get();
+        ASSERT_TRUE(r);
+        ok += r->status == 200;
+        superseded += r->status == 409;
+    }
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    EXPECT_EQ(ok + superseded, 12);
+    EXPECT_GE(superseded, 9);  // scheduling may let the first few finish; most must not run
+    EXPECT_GE(ok, 1);
+    // Twelve full renders take tens of seconds on 2 cores.
+    EXPECT_LT(seconds, 12.0);
+}
+
+TEST(ExploreConcurrency, ClientsOnDifferentChannelsGetTheirOwnImages) {
+    TestServer server({}, false);
+    std::vector<std::future<httplib::Result>> clients;
+    for (int i = 0; i < 4; ++i) {
+        clients.push_back(std::async(std::launch::async, [&, i] {
+            return server.client().Get(("/api/noise?res=48&format=f32&channel=c" +
+                                        std::to_string(i) + "&seed=" + std::to_string(i + 1))
+                                           .c_str());
+        }));
+    }
+    for (int i = 0; i < 4; ++i) {
+        auto r = clients[i].get();
+        ASSERT_TRUE(r);
+        ASSERT_EQ(r->status, 200);
+        gabor::GaborParams p;
+        p.seed = static_cast<std::uint32_t>(i + 1);
+        const NoiseRaster expected = renderNoise(gabor::GaborNoise(p), 48, 48, 1.0);
+        std::vector<float> got(expected.values.size());
+        ASSERT_EQ(r->body.size(), got.size() * sizeof(float));
+        std::memcpy(got.data(), r->body.data(), r->body.size());
+        EXPECT_EQ(got, expected.values) << "client " << i;
+    }
+}
+
+TEST(ExploreConcurrency, AtMostTheSlotsRenderAtOnce) {
+    explore::RequestGate gate(2);
+    auto a = gate.enter("a");
+    auto b = gate.enter("b");
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(gate.running(), 2);
+    std::atomic<bool> entered{false};
+    auto c = std::async(std::launch::async, [&] {
+        auto t = gate.enter("c");
+        entered = true;
+        return t.has_value();
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_FALSE(entered) << "a third render started beside two";
+    a.reset();
+    EXPECT_TRUE(c.get());
+    // A waiter superseded on its channel leaves without a slot.
+    auto d = std::async(std::launch::async, [&] { return gate.enter("b").has_value(); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_TRUE(b->stale());
+}
+
+}  // namespace
+}  // namespace gabortrace::test
