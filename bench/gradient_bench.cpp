@@ -49,8 +49,7 @@ glm::mat2 footprint2D(int kind, double r) {
     if (kind == 0) return glm::mat2(0.0f);
     const double s = (kind == 1 ? 0.1 : 0.3) * r / 0.5;
     const double c = std::cos(0.6), sn = std::sin(0.6);
-    return glm::mat2(glm::dmat2(c, sn, -sn, c) *
-                     glm::dmat2(s, 0.0, 0.0, kind == 1 ? s : 0.25 * s));
+    return glm::mat2(glm::dmat2(c, sn, -sn, c) * glm::dmat2(s, 0.0, 0.0, kind == 1 ? s : 0.25 * s));
 }
 
 void Bench2D(benchmark::State& state, NoiseType type, int kind, bool gradient) {
@@ -61,8 +60,8 @@ void Bench2D(benchmark::State& state, NoiseType type, int kind, bool gradient) {
     for (auto _ : state) {
         for (const glm::vec2& x : xs) {
             if (kind == 0) {
-                sum += gradient ? gabor::evaluateWithGradient(noise, x).gradient.x
-                                : noise.evaluate(x);
+                sum +=
+                    gradient ? gabor::evaluateWithGradient(noise, x).gradient.x : noise.evaluate(x);
             } else {
                 sum += gradient ? gabor::evaluateFilteredWithGradient(noise, x, J).gradient.x
                                 : gabor::evaluateFiltered(noise, x, J);
@@ -85,8 +84,8 @@ void BenchSurface(benchmark::State& state, NoiseType type, bool filtered, bool g
             const glm::vec3 dx = filtered ? 0.6f * r * t : glm::vec3(0.0f);
             const glm::vec3 dy = filtered ? 0.2f * r * glm::cross(n, t) : glm::vec3(0.0f);
             if (!filtered) {
-                sum += gradient ? gabor::evaluateWithGradient(noise, s).gradient.x
-                                : noise.evaluate(s);
+                sum +=
+                    gradient ? gabor::evaluateWithGradient(noise, s).gradient.x : noise.evaluate(s);
             } else {
                 sum += gradient ? gabor::evaluateFilteredWithGradient(noise, s, dx, dy).gradient.x
                                 : noise.evaluateFiltered(s, dx, dy);
@@ -131,23 +130,22 @@ int registerAll() {
     for (NoiseType t : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
         for (int kind = 0; kind < 3; ++kind)
             for (bool g : {false, true})
-                benchmark::RegisterBenchmark(
-                    (std::string("2d/") + typeName(t) + "/" + kinds2D[kind] +
-                     (g ? "/value+gradient" : "/value"))
-                        .c_str(),
-                    Bench2D, t, kind, g);
+                benchmark::RegisterBenchmark((std::string("2d/") + typeName(t) + "/" +
+                                              kinds2D[kind] + (g ? "/value+gradient" : "/value"))
+                                                 .c_str(),
+                                             Bench2D, t, kind, g);
         for (bool f : {false, true})
             for (bool g : {false, true}) {
-                benchmark::RegisterBenchmark((std::string("surface/") + typeName(t) +
-                                              (f ? "/filtered" : "/unfiltered") +
-                                              (g ? "/value+gradient" : "/value"))
-                                                 .c_str(),
-                                             BenchSurface, t, f, g);
-                benchmark::RegisterBenchmark((std::string("sliced/") + typeName(t) +
-                                              (f ? "/filtered" : "/unfiltered") +
-                                              (g ? "/value+gradient" : "/value"))
-                                                 .c_str(),
-                                             BenchSliced, t, f, g);
+                benchmark::RegisterBenchmark(
+                    (std::string("surface/") + typeName(t) + (f ? "/filtered" : "/unfiltered") +
+                     (g ? "/value+gradient" : "/value"))
+                        .c_str(),
+                    BenchSurface, t, f, g);
+                benchmark::RegisterBenchmark(
+                    (std::string("sliced/") + typeName(t) + (f ? "/filtered" : "/unfiltered") +
+                     (g ? "/value+gradient" : "/value"))
+                        .c_str(),
+                    BenchSliced, t, f, g);
             }
     }
     return 0;

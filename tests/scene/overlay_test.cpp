@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "expect_scene_error.h"
-#include "scene/gltf_loader.h"
-#include "scene/overlay.h"
 #include "gltf_test_builder.h"
 #include "noise_test_scenes.h"
+#include "scene/gltf_loader.h"
+#include "scene/overlay.h"
 
 namespace gabortrace {
 namespace {
@@ -161,6 +161,54 @@ json onGround(const json& extra = json::object()) {
     json entry = {{"material", "Ground"}, {"baseColorTexture", {{"noise", 0}}}};
     entry.update(extra);
     return entry;
+}
+
+// Relief (docs/relief.md): a height noise on normalTexture with its scale; a colour noise there,
+// a height noise on a colour slot and a bad scale are refused naming the overlay's field.
+TEST(NoiseOverlay, ReliefOnNormalTexture) {
+    const auto dir = test::freshTestDir();
+    json relief = isotropic();
+    relief["output"] = {{"height", 0.5}};
+    Scene scene = loadGltf(twoMaterialScene(dir));
+    // json::array throughout: a braced one-element list would collapse to its element.
+    auto overlay = [](const json& noise, const json& assignment) {
+        json o = json::object();
+        o["noises"] = json::array({noise});
+        o["materials"] = json::array({assignment});
+        return o;
+    };
+    json normal = json::object();
+    normal["noise"] = 0;
+    normal["scale"] = 2.5;
+    json onMetal = json::object();
+    onMetal["material"] = "Metal";
+    onMetal["normalTexture"] = normal;
+    applyNoiseOverlay(scene, writeOverlay(dir, overlay(relief, onMetal)));
+    EXPECT_EQ(scene.materials[1].normalTexture.noise, 0);
+    EXPECT_FLOAT_EQ(scene.materials[1].normalTexture.scale, 2.5f);
+    EXPECT_EQ(scene.materials[0].normalTexture.noise, -1);
+
+    struct Bad {
+        json overlay;
+        std::vector<std::string> fragments;
+    };
+    json onBase = json::object();
+    onBase["material"] = 1;
+    onBase["baseColorTexture"] = json::object();
+    onBase["baseColorTexture"]["noise"] = 0;
+    json badScale = onMetal;
+    badScale["normalTexture"]["scale"] = "big";
+    const std::vector<Bad> bad = {
+        {overlay(isotropic(), onMetal), {"noises[0].output", "normalTexture takes relief only"}},
+        {overlay(relief, onBase),
+         {"noises[0].output", "output height is relief, which only normalTexture takes"}},
+        {overlay(relief, badScale), {"materials[0].normalTexture.scale: expected a finite number"}},
+    };
+    for (const Bad& b : bad) {
+        Scene fresh = loadGltf(twoMaterialScene(dir));
+        const auto file = writeOverlay(dir, b.overlay, "bad.json");
+        test::expectSceneError([&] { applyNoiseOverlay(fresh, file); }, file, b.fragments);
+    }
 }
 
 TEST(NoiseOverlay, BadOverlaysNameTheFileAndField) {
