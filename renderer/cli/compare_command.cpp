@@ -63,6 +63,9 @@ struct CompareOptions {
     std::optional<std::uint64_t> gtSeed;
     int maxDepth = 8;
     bool noReport = false, quiet = false;
+    // Relief filtered without the roughness transfer (docs/relief.md): the filtered images only;
+    // the unfiltered ones and the ground truth (reused from the cache) are the same either way.
+    bool noRoughnessTransfer = false;
     // The ground truth on a Dask cluster (farm_runner.h), split into tiles x sample chunks.
     std::string farm;
     std::vector<int> farmSplit{4, 4};
@@ -156,6 +159,7 @@ int runCompare(const CompareOptions& o) {
                 MaterialOptions mo;
                 mo.textureFilter = filtered ? TextureFilter::Analytic : TextureFilter::None;
                 mo.filterSigmaPixels = kPixelFilterSigma;
+                mo.roughnessTransfer = !o.noRoughnessTransfer;
                 p = std::make_unique<PreparedScene>(setup.scene, setup.environment, setup.camera, w,
                                                     h, EmbreeOptions{}, mo);
             }
@@ -184,6 +188,8 @@ int runCompare(const CompareOptions& o) {
             md.set("gabortrace:sampler", std::string(toString(sampler)));
             md.set("gabortrace:textureFilter", mode == "filtered" ? "analytic" : "none");
             md.set("gabortrace:compareMode", mode);
+            if (mode == "filtered" && o.noRoughnessTransfer)
+                md.set("gabortrace:roughnessTransfer", "off");
             if (!overlayAbs.empty()) md.set("gabortrace:overlay", overlayAbs);
             md.set("gabortrace:invalidSamples", static_cast<long long>(stats.invalidSamples));
             if (mode == "ground_truth") md.set(kGroundTruthKeyAttribute, key);
@@ -411,6 +417,9 @@ Runner registerCompareCommand(CLI::App& app) {
         ->type_name("TILES CHUNKS")
         ->capture_default_str();
     sub->add_flag("--no-report", o->noReport, "write the renders and C++ metrics only");
+    sub->add_flag(
+        "--no-roughness-transfer", o->noRoughnessTransfer,
+        "filtered images: relief filtered without the roughness transfer (docs/relief.md)");
     sub->add_flag("-q,--quiet", o->quiet, "no progress lines on stderr");
     return [o] { return runCompare(*o); };
 }
