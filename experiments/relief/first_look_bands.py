@@ -12,15 +12,30 @@ reads the EXRs that these commands write into /tmp/relief:
 
 Needs numpy and the OpenImageIO Python module (the experiments' venv).
 """
-import numpy as np, OpenImageIO as oiio
+import numpy as np
+import OpenImageIO as oiio
+
+
 def load(p):
-    i=oiio.ImageInput.open(p); a=i.read_image("float"); i.close(); return a[...,:3]
-gt=load('/tmp/relief/q_gt.exr')
-bands={'far (rows 30-36)':(30,36),'middle (36-50)':(36,50),'near (50-90)':(50,90)}
-for k in ['n4','n64','a4','f4']:
-    img=load('/tmp/relief/q_%s.exr'%k)
-    parts=[]
-    for name,(r0,r1) in bands.items():
-        a=img[r0:r1,:]; g=gt[r0:r1,:]
-        parts.append("%s mean %.3f vs %.3f (%+.1f%%) rmse %.3f"%(name,a.mean(),g.mean(),100*(a.mean()/g.mean()-1),np.sqrt(((a-g)**2).mean())))
-    print(k, " | ".join(parts))
+    i = oiio.ImageInput.open(p)
+    a = i.read_image("float")
+    i.close()
+    return a[..., :3]
+
+
+def main():
+    gt = load('/tmp/relief/q_gt.exr')
+    bands = {'far (rows 30-36)': (30, 36), 'middle (36-50)': (36, 50), 'near (50-90)': (50, 90)}
+    for k in ['n4', 'n64', 'a4', 'f4']:
+        img = load('/tmp/relief/q_%s.exr' % k)
+        parts = []
+        for name, (r0, r1) in bands.items():
+            a, g = img[r0:r1, :], gt[r0:r1, :]
+            parts.append("%s mean %.3f vs %.3f (%+.1f%%) rmse %.3f" % (
+                name, a.mean(), g.mean(), 100 * (a.mean() / g.mean() - 1),
+                np.sqrt(((a - g) ** 2).mean())))
+        print(k, " | ".join(parts))
+
+
+if __name__ == "__main__":
+    main()
