@@ -130,7 +130,104 @@ bool planeFrameD(glm::dvec3 n, glm::dvec3 hint, bool useHint, glm::dvec3& nh, gl
     return true;
 }
 
+// exp(-|x|) I1(x) (odd in x): the power series below 30, the asymptotic series above.
+double besselI1Scaled(double x) {
+    const double ax = std::abs(x);
+    double v;
+    if (ax < 30.0) {
+        const double q = 0.25 * ax * ax;
+        double term = 1.0, sum = 1.0;  // sum (x^2/4)^k / (k! (k+1)!)
+        for (int k = 1; k < 200 && term > 1e-17 * sum; ++k) {
+            term *= q / (static_cast<double>(k) * (k + 1));
+            sum += term;
+        }
+        v = 0.5 * ax * sum * std::exp(-ax);
+    } else {
+        // 1/sqrt(2 pi x) sum_k (-1)^k prod_j (4 - (2j-1)^2) / (k! (8x)^k).
+        double term = 1.0, sum = 1.0;
+        for (int k = 1; k <= 8; ++k) {
+            const double odd = 2.0 * k - 1.0;
+            term *= -(4.0 - odd * odd) / (k * 8.0 * ax);
+            sum += term;
+        }
+        v = sum / std::sqrt(2.0 * kPiG * ax);
+    }
+    return x < 0.0 ? -v : v;
+}
+
+// The eigenvalues (b1, b2) of the symmetric B = 2 pi sigma^2 J J^T, and from them G's and M's:
+// g = 1 / (1 + a^2 b), m = g b, in B's eigenbasis (where both are diagonal).
+struct DiagonalForms {
+    bool ok = false;
+    double a2 = 0.0, detN = 1.0;
+    double g[2]{1.0, 1.0}, m[2]{0.0, 0.0};
+};
+
+DiagonalForms diagonalForms(double a, const glm::dmat2& J, double sigmaPixels) {
+    DiagonalForms d;
+    d.a2 = a * a;
+    const glm::dmat2 B = 2.0 * kPiG * sigmaPixels * sigmaPixels * (J * glm::transpose(J));
+    const double bxy = 0.5 * (B[1][0] + B[0][1]);
+    const double mid = 0.5 * (B[0][0] + B[1][1]), half = 0.5 * (B[0][0] - B[1][1]);
+    const double spread = std::hypot(half, bxy);
+    const double b[2] = {mid + spread, std::max(0.0, mid - spread)};
+    if (!std::isfinite(b[0]) || !std::isfinite(sigmaPixels)) return d;
+    d.detN = 1.0;
+    for (int k = 0; k < 2; ++k) {
+        d.g[k] = 1.0 / (1.0 + d.a2 * b[k]);
+        d.m[k] = d.g[k] * b[k];
+        d.detN *= 1.0 + d.a2 * b[k];
+    }
+    d.ok = std::isfinite(d.detN);
+    return d;
+}
+
+// The trace of kernelTerm averaged over the whole circle of orientations at |F| = F0:
+// exp(-2 pi F^T M F) (F^T G^2 F + (1 + exp(-2 pi F^T G F / a^2)) a^2 tr(G) / (4 pi)) with every
+// form F0^2 (mean + dif cos 2w), and mean_w exp(-z cos 2w) = I0(z), of exp(-z cos 2w) cos 2w
+// = -I1(z).
+double circleTrace(const DiagonalForms& d, double F0) {
+    const double f2 = F0 * F0, c = 2.0 * kPiG * f2;
+    const double mMean = 0.5 * (d.m[0] + d.m[1]), mDif = 0.5 * (d.m[0] - d.m[1]);
+    const double g2Mean = 0.5 * (d.g[0] * d.g[0] + d.g[1] * d.g[1]);
+    const double g2Dif = 0.5 * (d.g[0] * d.g[0] - d.g[1] * d.g[1]);
+    const double gMean = 0.5 * (d.g[0] + d.g[1]), gDif = 0.5 * (d.g[0] - d.g[1]);
+    const double trG = d.g[0] + d.g[1];
+    const double z = c * mDif;
+    // exp(-c mMean) I(z) = exp(-c mMean + |z|) I_scaled(z), the exponent <= 0 (M >= 0).
+    const double e1 = std::exp(-c * mMean + std::abs(z));
+    const double t1 = f2 * e1 * (g2Mean * besselI0Scaled(z) - g2Dif * besselI1Scaled(z));
+    const double t2 = d.a2 * trG / (4.0 * kPiG) * e1 * besselI0Scaled(z);
+    const double z3 = c * (mDif + gDif / d.a2);
+    const double t3 = d.a2 * trG / (4.0 * kPiG) *
+                      std::exp(-c * (mMean + gMean / d.a2) + std::abs(z3)) * besselI0Scaled(z3);
+    return t1 + t2 + t3;
+}
+
 }  // namespace
+
+double analyticGradientVarianceTrace(const GaborParams& p, const glm::dmat2& J,
+                                     double sigmaPixels) {
+    const bool full =
+        p.type == NoiseType::Isotropic ||
+        (p.type == NoiseType::BandLimited && p.w0Max - p.w0Min >= 2.0 * kPiG * (1.0 - 1e-12));
+    if (!full) {
+        const glm::dmat2 c = analyticGradientCovariance(p, J, sigmaPixels);
+        return c[0][0] + c[1][1];
+    }
+    const DiagonalForms d = diagonalForms(p.a, J, sigmaPixels);
+    if (!d.ok) return 0.0;
+    const double scale =
+        impulseDensity(p) / 3.0 * 4.0 * kPiG * kPiG * p.K * p.K / (4.0 * d.a2 * std::sqrt(d.detN));
+    if (p.type == NoiseType::Isotropic) return scale * circleTrace(d, p.F0);
+    const double mMax = std::max(d.m[0], d.m[1]);
+    const int panelsF = std::clamp(
+        static_cast<int>(std::ceil(
+            2.0 * (p.F0Max - p.F0Min) * std::sqrt(2.0 * kPiG * (mMax + 1.0 / d.a2)) + 1.0)),
+        1, 256);
+    return scale * detail::meanOver(p.F0Min, p.F0Max, panelsF,
+                                    [&](double F0) { return circleTrace(d, F0); });
+}
 
 glm::dmat2 analyticGradientCovariance(const GaborParams& p, const glm::dmat2& J,
                                       double sigmaPixels) {
@@ -159,6 +256,22 @@ glm::dmat3 analyticSurfaceGradientCovariance(const GaborParams& p, glm::dvec3 n,
     const double scale =
         lambda3 / (p.a * std::numbers::sqrt2) * surfaceWeightMeanSquare(p) / impulseDensity(p);
     return toWorld(scale * analyticGradientCovariance(p, M, sigmaPixels), t, b);
+}
+
+double analyticSurfaceGradientVarianceTrace(const GaborParams& p, glm::dvec3 n,
+                                            glm::dvec3 direction, glm::dvec3 dpdx, glm::dvec3 dpdy,
+                                            double sigmaPixels) {
+    glm::dvec3 nh, t, b;
+    if (!finiteVec(dpdx) || !finiteVec(dpdy) ||
+        !planeFrameD(n, direction, !frameFreeSurface(p), nh, t, b)) {
+        return 0.0;
+    }
+    const glm::dmat2 M(glm::dot(dpdx, t), glm::dot(dpdx, b), glm::dot(dpdy, t), glm::dot(dpdy, b));
+    const double r = kernelRadius(p.a);
+    const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * kPiG * r * r * r);
+    const double scale =
+        lambda3 / (p.a * std::numbers::sqrt2) * surfaceWeightMeanSquare(p) / impulseDensity(p);
+    return scale * analyticGradientVarianceTrace(p, M, sigmaPixels);
 }
 
 glm::dmat3 analyticSlicedGradientCovariance(const SolidParams& sp, glm::dvec3 n, glm::dvec3 dpdx,

@@ -46,12 +46,27 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, glm::vec2 uv, const glm::mat2&
     out.uv = (k * metric) * (glm::transpose(L) * g.gradient);
     if (!finite2(out.uv)) out.uv = glm::vec2(0.0f);
     if (withRemovedVariance && filter == TextureFilter::Analytic) {
-        // The slope's covariance is S C S^T with S = k metric L^T; its trace is what alpha^2 gains.
-        const glm::dmat2 removed =
-            noise.unfilteredGradientCovariance() -
-            gabor::analyticGradientCovariance(d.params, glm::dmat2(J), sigmaPixels);
-        const glm::dmat2 S = static_cast<double>(k * metric) * glm::transpose(glm::dmat2(L));
-        const double t = trace(S * removed * glm::transpose(S));
+        // The slope's covariance is S C S^T with S = k metric L^T; its trace is what alpha^2
+        // gains. For a uv-to-noise map that scales uniformly (L L^T = |det L| I, the usual case)
+        // that is k^2 trace(C): the cheap closed form; else the full matrix by quadrature.
+        const glm::dmat2 Ld(L);
+        const glm::dmat2 LLt = Ld * glm::transpose(Ld);
+        const double detL = std::abs(glm::determinant(Ld));
+        const bool uniform = std::abs(LLt[0][0] - detL) <= 1e-6 * detL &&
+                             std::abs(LLt[1][1] - detL) <= 1e-6 * detL &&
+                             std::abs(LLt[1][0]) <= 1e-6 * detL;
+        double t = 0.0;
+        if (uniform) {
+            t = static_cast<double>(k) * k *
+                (noise.unfilteredGradientTrace() -
+                 gabor::analyticGradientVarianceTrace(d.params, glm::dmat2(J), sigmaPixels));
+        } else {
+            const glm::dmat2 removed =
+                noise.unfilteredGradientCovariance() -
+                gabor::analyticGradientCovariance(d.params, glm::dmat2(J), sigmaPixels);
+            const glm::dmat2 S = static_cast<double>(k * metric) * glm::transpose(Ld);
+            t = trace(S * removed * glm::transpose(S));
+        }
         out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
     }
     return out;
@@ -84,11 +99,10 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, Text
           std::isfinite(out.tangent.z)))
         out.tangent = glm::vec3(0.0f);
     if (withRemovedVariance && filtered && d.space == NoiseSpace::Surface) {
-        const glm::dmat3 c = gabor::analyticSurfaceGradientCovariance(
+        const double filtered = gabor::analyticSurfaceGradientVarianceTrace(
             d.params, glm::dvec3(s.n), glm::dvec3(s.direction), glm::dvec3(dpdx), glm::dvec3(dpdy),
             sigmaPixels);
-        const double t = static_cast<double>(k) * k *
-                         (noise.unfilteredGradientTrace() - (c[0][0] + c[1][1] + c[2][2]));
+        const double t = static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - filtered);
         out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
     }
     return out;

@@ -141,6 +141,39 @@ TEST(GradientVariance, SurfaceAndSlicedMatchTheClosedForm) {
     }
 }
 
+// The trace's closed form in the orientation (I0, I1) against the trace of the full quadrature,
+// every mode (band-limited over a full and a partial circle), footprints from 0 to several r,
+// round and 10:1; and the surface version against the surface covariance's trace.
+TEST(GradientVariance, TraceClosedFormMatchesTheQuadratureTrace) {
+    GaborParams full = bandLimitedParams();
+    full.w0Min = 0.0;
+    full.w0Max = 2.0 * kPi;
+    for (const GaborParams& p :
+         {anisotropicParams(), isotropicParams(), bandLimitedParams(), full}) {
+        const double r = kernelRadius(p.a);
+        for (double s : {0.0, 0.05, 0.3, 1.0, 4.0}) {
+            for (double aspect : {1.0, 0.1}) {
+                const glm::dmat2 J(s * r * 0.8, s * r * 0.6, -s * r * 0.6 * aspect,
+                                   s * r * 0.8 * aspect);
+                const glm::dmat2 c = analyticGradientCovariance(p, J);
+                const double trace = c[0][0] + c[1][1];
+                EXPECT_NEAR(analyticGradientVarianceTrace(p, J), trace, 1e-6 * trace + 1e-15)
+                    << toString(p.type) << " s " << s << " aspect " << aspect;
+            }
+        }
+    }
+    const glm::dvec3 n(0.3, -0.5, 0.81), direction(0.7, -0.2, 0.4);
+    for (SurfaceMode mode : kSurfaceModes) {
+        const GaborParams p = surfaceParams(mode);
+        const glm::dvec3 dpdx(4.0, 1.0, 0.5), dpdy(-1.0, 3.0, 2.0);
+        const glm::dmat3 c = analyticSurfaceGradientCovariance(p, n, direction, dpdx, dpdy);
+        const double trace = c[0][0] + c[1][1] + c[2][2];
+        EXPECT_NEAR(analyticSurfaceGradientVarianceTrace(p, n, direction, dpdx, dpdy), trace,
+                    1e-6 * trace)
+            << modeName(mode);
+    }
+}
+
 // The unfiltered closed form against a direct quadrature of grad g grad g^T over the plane for
 // one kernel (the spectrum-based derivation checked independently of any noise evaluation).
 TEST(GradientVariance, ClosedFormMatchesDirectIntegrationOfOneKernel) {

@@ -29,6 +29,16 @@ glm::dmat2 analyticGradientCovariance(const GaborParams& params,
                                       const glm::dmat2& J = glm::dmat2(0.0),
                                       double sigmaPixels = 0.5);
 
+// trace(analyticGradientCovariance(params, J, sigmaPixels)), cheaper (what the renderer's
+// roughness transfer needs per hit): G and M are functions of one matrix B and share its
+// eigenvectors, so over a whole circle of orientations each quadratic form of F is
+// F0^2 (mean + half-difference cos 2w), and the angular mean is closed, through the scaled
+// Bessel functions I0 and I1. Anisotropic noise is a single term; band-limited noise over a full
+// circle takes quadrature in F0 only; a partial w0 range falls back to the full quadrature.
+double analyticGradientVarianceTrace(const GaborParams& params,
+                                     const glm::dmat2& J = glm::dmat2(0.0),
+                                     double sigmaPixels = 0.5);
+
 // Surface noise on a plane of normal n: the 2D covariance in the plane's frame (t along the
 // direction field's tangential part for oriented modes), scaled as analyticSurfaceVariance, as a
 // world tensor T C T^T (T = [t b]) so that it does not depend on the frame. Zero footprint:
@@ -36,6 +46,12 @@ glm::dmat2 analyticGradientCovariance(const GaborParams& params,
 glm::dmat3 analyticSurfaceGradientCovariance(const GaborParams& params, glm::dvec3 n,
                                              glm::dvec3 direction, glm::dvec3 dpdx, glm::dvec3 dpdy,
                                              double sigmaPixels = 0.5);
+
+// The trace of analyticSurfaceGradientCovariance, by analyticGradientVarianceTrace in the
+// plane's frame.
+double analyticSurfaceGradientVarianceTrace(const GaborParams& params, glm::dvec3 n,
+                                            glm::dvec3 direction, glm::dvec3 dpdx, glm::dvec3 dpdy,
+                                            double sigmaPixels = 0.5);
 
 // Sliced solid noise on a plane of normal n: each kernel's tangential frequency F_t, the cross
 // term weighted by exp(-2 pi F_n^2 / a^2) as in analyticSlicedVariance, averaged over the sphere.
