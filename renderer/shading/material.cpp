@@ -182,8 +182,8 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
         float removed = 0.0f;
         const bool transfer = relief && options_.roughnessTransfer &&
                               options_.textureFilter == TextureFilter::Analytic;
-        s.normal =
-            mappedNormal(m.normalTexture, sp, sp.shadingNormal, transfer ? &removed : nullptr);
+        s.normal = mappedNormal(m.normalTexture, sp, sp.shadingNormal,
+                                transfer ? &removed : nullptr, footprint);
         // The roughness transfer: alpha^2 += trace of the slope covariance filtered away
         // (2 sigma^2 per axis; alpha = roughness^2, docs/relief.md).
         if (removed > 0.0f) {
@@ -214,7 +214,8 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
 }
 
 glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
-                                       const glm::vec3& fallback, float* removedVariance) const {
+                                       const glm::vec3& fallback, float* removedVariance,
+                                       ShadingInputs* footprint) const {
     // The tangent frame as the file defines it (front side), then flipped with the
     // surface, so a normal map bumps the same way seen from either side.
     const float side = sp.frontFacing ? 1.0f : -1.0f;
@@ -236,6 +237,10 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         // none); the slope comes in the noise's coordinates, made a world vector here.
         const NoiseDefinition& d = reliefNoise->definition();
         const NoiseGeometry g = noiseGeometry(sp, d.coordinates);
+        if (footprint)
+            recordFootprint(
+                footprintMajorAxis(reliefNoise->tangentJacobian(g), options_.filterSigmaPixels),
+                *reliefNoise, footprint);
         const NoiseSlope slope =
             reliefSlope(*reliefNoise, g, options_.textureFilter, options_.filterSigmaPixels,
                         removedVariance != nullptr);
@@ -263,6 +268,10 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         // uv space, as a normal map: +X along +u, +Y (b) along -v, so the tangent-space normal
         // of the height field is (-dH/du, +dH/dv, 1). Mirrored uvs flip b with w, as for a map.
         const int set = map.texCoord & 1;
+        if (footprint)
+            recordFootprint(footprintMajorAxis(reliefNoise->noiseJacobian(uvJacobianAt(sp, set)),
+                                               options_.filterSigmaPixels),
+                            *reliefNoise, footprint);
         const NoiseSlope slope =
             reliefSlope(*reliefNoise, sp.uv[set], uvJacobianAt(sp, set), options_.textureFilter,
                         options_.filterSigmaPixels, removedVariance != nullptr);

@@ -90,9 +90,11 @@ private:
                           const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
     // The shading normal bent by a tangent-space normal map, or by relief from a height noise
     // (`fallback` where it cannot be). For relief, *removedVariance (when given) receives the
-    // slope variance filtered away, scaled by map.scale^2 (NoiseSlope::removedVariance).
+    // slope variance filtered away, scaled by map.scale^2 (NoiseSlope::removedVariance), and
+    // `footprint` (when given) what the relief's noise sees, as for any noise texture read.
     glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp, const glm::vec3& fallback,
-                           float* removedVariance = nullptr) const;
+                           float* removedVariance = nullptr,
+                           ShadingInputs* footprint = nullptr) const;
 
     const Scene& scene_;
     const TextureStore& textures_;

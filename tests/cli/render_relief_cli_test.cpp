@@ -1,7 +1,8 @@
 // `gabortrace render` on scenes/relief.gltf (docs/relief.md): the relief scene renders in the
 // three relief modes (--texture-filter none, analytic, analytic --no-roughness-transfer), the
 // last recorded in the EXR's metadata; the relief bends the first-hit normals, and the
-// transfer changes the beauty but not the normals.
+// transfer changes the beauty but not the normals; and `gabortrace compare` on it, with and
+// without the transfer.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -55,6 +56,27 @@ TEST(RenderReliefCli, ReliefSceneRendersInEachModeAndRecordsTheTransfer) {
     EXPECT_GT(lean / (7 * 48), 0.02);
     EXPECT_EQ(normalDiff, 0.0);  // the transfer leaves the filtered normals alone
     EXPECT_GT(beautyDiff, 0.0);  // and changes the shading
+}
+
+// The experiment's two runs (docs/relief.md): compare sees the relief (its footprint masks read
+// the relief's noise like any noise texture; it once refused the scene for want of one), and the
+// second run, without the transfer, reuses the first's ground truth and records the flag.
+TEST(RenderReliefCli, CompareRunsOnTheReliefSceneWithAndWithoutTheTransfer) {
+    ScratchFolder dir("compare_relief");
+    const std::vector<std::string> args = {
+        "compare", kRelief.string(), "--out", "cmp",   "--res", "32",
+        "18",      "--gt-spp",       "4",     "--spp", "1",     "--filtered-spp",
+        "1",       "--no-report"};
+    const RunResult first = runGabortrace(args, dir.path());
+    ASSERT_EQ(first.exitCode, 0) << first.err;
+    std::vector<std::string> second = args;
+    second.push_back("--no-roughness-transfer");
+    const RunResult r = runGabortrace(second, dir.path());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("reused"), std::string::npos) << r.err;
+    const ReadImage filtered = readImage(dir / "cmp" / "filtered_1spp.exr");
+    EXPECT_EQ(filtered.spec.get_string_attribute("gabortrace:roughnessTransfer"), "off");
+    EXPECT_EQ(filtered.spec.get_string_attribute("gabortrace:compareMode"), "filtered");
 }
 
 }  // namespace
