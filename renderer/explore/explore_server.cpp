@@ -37,6 +37,13 @@ ExploreServer::ExploreServer(ServerOptions options, LookDev* lookdev)
     httplib::Server& s = impl_->server;
     const int threads = std::max(impl_->options.threads, 2);
     s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+    // httplib's default sets SO_REUSEPORT, with which a second explorer on a port in use
+    // binds too and the kernel splits the connections between them: SO_REUSEADDR only (a
+    // restart need not wait for TIME_WAIT), so a busy port is an error.
+    s.set_socket_options([](socket_t sock) {
+        int yes = 1;
+        ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    });
     s.set_payload_max_length(64 * 1024);  // every endpoint is a GET: bodies are never needed
     s.set_keep_alive_max_count(100);
     const bool loopback = isLoopbackHost(impl_->options.host);

@@ -11,8 +11,10 @@ set_tests_properties(experiments_python PROPERTIES
     ENVIRONMENT "GABORTRACE_EXE=$<TARGET_FILE:gabortrace>")
 
 add_test(NAME experiments_browser COMMAND "${_gabortrace_pytest}" browser)
+# The explorer's test (test_explore_browser.py) starts the built binary's server.
 set_tests_properties(experiments_browser PROPERTIES
-    LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
+    LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600
+    ENVIRONMENT "GABORTRACE_EXE=$<TARGET_FILE:gabortrace>")
 
 # The shipped experiments at publication settings (experiments/run-all): label "heavy", which
 # CI leaves out (scripts/test runs ctest --label-exclude heavy).
