@@ -105,14 +105,16 @@ def change(d, control_id, value):
 
 
 def canvas_pixels(d, canvas_id):
-    png = d.find_element("id", canvas_id).screenshot_as_png
+    element = d.find_element("id", canvas_id)
+    d.execute_script("arguments[0].scrollIntoView({block: 'center'})", element)
+    png = element.screenshot_as_png
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=np.float64)
 
 
 def api_image(server, d, path, extra):
     query = d.execute_script("return new URLSearchParams({...arguments[0]}).toString()",
                              extra)
-    base = d.execute_script("return query({})")
+    base = d.execute_script("return explore.query({})")
     with urllib.request.urlopen(f"{server['url']}{path.lstrip('/')}?{base}&{query}") as r:
         return np.asarray(Image.open(io.BytesIO(r.read())).convert("RGB"), dtype=np.float64)
 
@@ -133,7 +135,7 @@ def test_page_loads_without_console_errors(driver):
     severe = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
     assert severe == []
     assert driver.execute_script("return explore.errors") == []
-    assert driver.execute_script("return config.heightView") is True
+    assert driver.execute_script("return explore.config.heightView") is True
 
 
 def test_moving_a_slider_changes_the_image_to_the_apis(driver, server):
@@ -142,9 +144,9 @@ def test_moving_a_slider_changes_the_image_to_the_apis(driver, server):
     start = driver.execute_script("return explore.updates")
     from selenium.webdriver.common.keys import Keys
     slider.send_keys(Keys.ARROW_RIGHT * 60)  # a real keyboard interaction with the range input
-    wait_for(driver, f"return explore.updates > {start} && !inFlight.noise && !inFlight.spectrum")
+    wait_for(driver, f"return explore.updates > {start} && !explore.inFlight.noise && !explore.inFlight.spectrum")
     time.sleep(0.3)
-    wait_for(driver, "return !inFlight.noise && !inFlight.spectrum")
+    wait_for(driver, "return !explore.inFlight.noise && !explore.inFlight.spectrum")
     after = canvas_pixels(driver, "noise")
     assert driver.execute_script("return explore.state.a") > 0.05
     assert abs(before.std() - after.std()) > 0.5 or np.abs(before - after).mean() > 10
@@ -167,9 +169,9 @@ def test_spectrum_peak_turns_with_w0(driver):
 
 def test_filtered_view_is_quiet_where_the_unfiltered_aliases(driver):
     change(driver, "zoom", 300)
-    wait_for(driver, "return !inFlight.unfiltered && !inFlight.filtered")
+    wait_for(driver, "return !explore.inFlight.unfiltered && !explore.inFlight.filtered")
     time.sleep(0.5)
-    wait_for(driver, "return !inFlight.unfiltered && !inFlight.filtered")
+    wait_for(driver, "return !explore.inFlight.unfiltered && !explore.inFlight.filtered")
     raw, filtered = canvas_pixels(driver, "unfiltered"), canvas_pixels(driver, "filtered")
     assert raw.std() > 20  # aliased noise at full contrast
     assert filtered.std() < 0.1 * raw.std()  # the filter averaged it to the mean grey

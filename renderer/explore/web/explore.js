@@ -333,6 +333,7 @@ async function copy(text) {
 
 async function init() {
   config = await (await fetch('/api/config')).json();
+  explore.config = config;
   const cm = $('colormap');
   for (const name of Object.keys(config.colormaps)) {
     const o = document.createElement('option');
@@ -387,7 +388,10 @@ $('save-overlay').addEventListener('click', async () => {
 });
 showTypeFields();
 
-// For tests and scripts: set a control as a user would (the input event included).
+// For tests and scripts: the query of the current state, the requests in flight, and setting a
+// control as a user would (the input event included).
+explore.query = query;
+explore.inFlight = inFlight;
 explore.set = (name, value) => {
   const el = $(name);
   el.value = String(value);
