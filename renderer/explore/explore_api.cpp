@@ -89,6 +89,10 @@ ExploreApi::ExploreApi(ApiConfig config, LookDev* lookdev)
       previewGate_(8),
       cache_(4) {}
 
+ExploreApi::~ExploreApi() {
+    if (lookdev_ != nullptr) lookdev_->setBusyCheck(nullptr);
+}
+
 ApiResponse ExploreApi::handle(std::string_view path, const QueryParams& params) {
     try {
         if (path == "/api/config") return config();

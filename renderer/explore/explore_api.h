@@ -37,6 +37,9 @@ class ExploreApi {
 public:
     // `lookdev` may be null (no preview: /api/preview answers 404).
     ExploreApi(ApiConfig config, LookDev* lookdev);
+    ~ExploreApi();
+    ExploreApi(const ExploreApi&) = delete;
+    ExploreApi& operator=(const ExploreApi&) = delete;
 
     // Every endpoint is a GET; `path` without the query. Never throws.
     ApiResponse handle(std::string_view path, const QueryParams& params);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <thread>
 
 #include "output/render_output.h"
 #include "render/prepared_scene.h"
@@ -49,6 +50,11 @@ std::optional<LookDevFrame> LookDev::frame(const std::string& overlayJson, int h
         published_.wait_for(lock, std::chrono::milliseconds(20));
     }
     return latest_;
+}
+
+void LookDev::setBusyCheck(std::function<bool()> busy) {
+    std::lock_guard lock(mutex_);
+    busy_ = std::move(busy);
 }
 
 void LookDev::publish(LookDevFrame frame) {
@@ -100,7 +106,17 @@ void LookDev::renderJob(const std::string& overlayText, std::uint64_t job,
         int spp = 0;
         // 1 sample, then doubling: the first frame comes fast, later ones cost about as much
         // as everything before them, so the image refines at a steady visible rate.
+        // Called under the lock, so that setBusyCheck(nullptr) (from the API's destructor)
+        // waits for a call in progress and no call outlives what the check refers to.
+        auto busy = [this] {
+            std::lock_guard lock(mutex_);
+            return busy_ && busy_();
+        };
         while (spp < maxSpp_) {
+            while (spp > 0 && busy() && !cancel_) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            }
+            if (cancel_) return;
             const int count = std::min(std::max(spp, 1), maxSpp_ - spp);
             settings.firstSample = spp;
             settings.sampleCount = count;

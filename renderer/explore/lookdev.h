@@ -54,6 +54,10 @@ public:
                                       std::chrono::milliseconds wait,
                                       const std::function<bool()>& superseded);
 
+    // While `busy` returns true (noise renders running), refinement passes wait: the preview
+    // refines while the explorer is otherwise idle. The first frame of a job never waits.
+    void setBusyCheck(std::function<bool()> busy);
+
     const Scene& scene() const { return base_.scene; }
     const std::string& label() const { return base_.label; }
     int width() const { return width_; }
@@ -77,6 +81,7 @@ private:
     bool quit_ = false;
     std::atomic<bool> cancel_{false};
     std::optional<LookDevFrame> latest_;
+    std::function<bool()> busy_;
     std::thread worker_;
 };
 

@@ -70,6 +70,38 @@ async function drawPng(canvasId, res) {
   canvas.getContext('2d').drawImage(bitmap, 0, 0);
 }
 
+// The server's display mapping (output/noise_image.h): t = 0.5 + 0.5 n / (3 sigma), clamped,
+// through the ramp in display values, rounded to 8 bits.
+async function drawFloats(canvasId, res) {
+  const w = Number(res.headers.get('X-Width')), h = Number(res.headers.get('X-Height'));
+  const sigma = Number(res.headers.get('X-Sigma'));
+  const values = new Float32Array(await res.arrayBuffer());
+  const canvas = $(canvasId);
+  if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
+  const ctx = canvas.getContext('2d');
+  const image = ctx.createImageData(w, h);
+  const lut = rampTable();
+  for (let i = 0; i < w * h; ++i) {
+    let t = sigma > 0 ? 0.5 + 0.5 * values[i] / (3 * sigma) : 0.5;
+    t = t > 0 ? Math.min(t, 1) : 0;
+    const k = 4 * Math.round(t * 4095);
+    image.data.set(lut.subarray(k, k + 4), 4 * i);
+  }
+  ctx.putImageData(image, 0, 0);
+}
+// The ramp at 4096 steps of t, RGBA bytes (finer than 8-bit output can tell apart).
+function rampTable() {
+  const lut = new Uint8ClampedArray(4096 * 4);
+  for (let k = 0; k < 4096; ++k) {
+    const c = rampColour(k / 4095);
+    lut[4 * k] = Math.round(c[0] * 255);
+    lut[4 * k + 1] = Math.round(c[1] * 255);
+    lut[4 * k + 2] = Math.round(c[2] * 255);
+    lut[4 * k + 3] = 255;
+  }
+  return lut;
+}
+
 function showStatus(text, isError) {
   const s = $('status');
   s.textContent = text;
@@ -83,9 +115,10 @@ async function updateMain() {
   const t0 = changedAt;
   try {
     const scale = 1 / state.viewZoom;
-    const noise = await request('noise', '/api/noise', { res: 512, scale });
+    // Raw floats, coloured here: no PNG to encode or decode on the critical path.
+    const noise = await request('noise', '/api/noise', { res: 512, scale, format: 'f32' });
     if (!noise) return;
-    await drawPng('noise', noise);
+    await drawFloats('noise', noise);
     const spectrum = await request('spectrum', '/api/spectrum', { res: 512, scale });
     if (!spectrum) return;
     await drawPng('spectrum', spectrum);
@@ -97,6 +130,13 @@ async function updateMain() {
     showStatus(`noise + spectrum on screen ${ms.toFixed(0)} ms after the change`);
   } catch (e) {
     if (!isAbort(e)) showStatus(e.message, true);
+  } finally {
+    // The other views follow the main ones, so that they do not compete for the cores.
+    if (t0 === changedAt) {
+      updateFiltering();
+      updateHeight();
+      updatePreview();
+    }
   }
 }
 
@@ -239,10 +279,7 @@ function changed(what) {
     scheduled = false;
     updateMain();
     updateDerived();
-    updateFiltering();
     updateSnippets();
-    updateHeight();
-    updatePreview();
   });
 }
 
