@@ -91,7 +91,7 @@ def browser(url, n, screenshots):
     options.binary_location = "/usr/bin/chromium"
     for arg in ("--headless=new", "--no-sandbox", "--disable-dev-shm-usage",
                 "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
-                "--force-device-scale-factor=1", "--window-size=1660,1180", "--hide-scrollbars"):
+                "--force-device-scale-factor=1", "--window-size=1640,1240", "--hide-scrollbars"):
         options.add_argument(arg)
     d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
     try:

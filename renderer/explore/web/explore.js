@@ -222,7 +222,7 @@ async function initHeight() {
   const sun = new THREE.DirectionalLight(0xffffff, 2.2);
   sun.position.set(-1, -1, 1.4);
   scene.add(sun);
-  const n = 128;
+  const n = 160;
   const geometry = new THREE.PlaneGeometry(2, 2, n - 1, n - 1);
   geometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(n * n * 3), 3));
   const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.8 }));
@@ -251,7 +251,9 @@ async function updateHeight() {
   if (!height) return;
   try {
     const n = height.n;
-    const res = await request('height', '/api/noise', { res: n, scale: n / (512 * state.viewZoom), format: 'f32' });
+    // The centre of the noise view at its own sampling, so the relief resolves each kernel.
+    const offset = ((512 - n) / 2) * state.viewZoom;
+    const res = await request('height', '/api/noise', { res: n, scale: 1 / state.viewZoom, x: offset, y: offset, format: 'f32' });
     if (!res) return;
     const sigma = Number(res.headers.get('X-Sigma')) || 1;
     const values = new Float32Array(await res.arrayBuffer());
