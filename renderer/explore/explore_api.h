@@ -45,6 +45,11 @@ public:
     ApiResponse handle(std::string_view path, const QueryParams& params);
 
     const RequestGate& gate() const { return gate_; }
+    // Supersedes every request in progress (a stopping server need not wait for big renders).
+    void cancelAll() {
+        gate_.supersedeAll();
+        previewGate_.supersedeAll();
+    }
 
 private:
     ApiResponse noise(const QueryParams& params);

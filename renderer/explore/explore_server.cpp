@@ -107,6 +107,7 @@ void ExploreServer::serve() {
 }
 
 void ExploreServer::stop() {
+    impl_->api.cancelAll();
     impl_->server.stop();
 }
 

@@ -60,6 +60,15 @@ std::optional<RequestGate::Ticket> RequestGate::enter(const std::string& channel
     return Ticket(this, latest, generation);
 }
 
+void RequestGate::supersedeAll() {
+    {
+        std::lock_guard lock(mutex_);
+        for (auto& [name, latest] : channels_)
+            latest->fetch_add(1);
+    }
+    freed_.notify_all();
+}
+
 void RequestGate::release() {
     {
         std::lock_guard lock(mutex_);

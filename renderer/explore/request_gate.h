@@ -46,6 +46,9 @@ public:
     // RequestError otherwise), then waits for a slot. Empty when superseded while waiting.
     std::optional<Ticket> enter(const std::string& channel);
 
+    // Makes every request stale (the server is stopping): renders stop at their next row.
+    void supersedeAll();
+
     // Requests superseded so far (waiting or running), for tests and the status endpoint.
     std::uint64_t superseded() const { return superseded_.load(); }
     void countSuperseded() { ++superseded_; }

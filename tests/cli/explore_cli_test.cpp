@@ -86,6 +86,26 @@ TEST(ExploreCli, PrintsTheUrlServesThereAndStopsCleanlyOnCtrlC) {
     EXPECT_FALSE(client.Get("/"));
 }
 
+TEST(ExploreCli, CtrlCDoesNotWaitForABigRenderInProgress) {
+    ScratchFolder dir("explore_stop");
+    ExploreProcess p({"--port", "0", "--no-preview"}, dir);
+    const int port = p.waitForPort();
+    ASSERT_GT(port, 0) << p.err();
+    // Tens of seconds of work on 2 cores: 2048^2 values at 1024 impulses per kernel.
+    std::thread slow([port] {
+        httplib::Client client("127.0.0.1", port);
+        client.set_read_timeout(120, 0);
+        client.Get("/api/noise?res=2048&impulses=1024&format=f32");
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(p.stop(SIGINT), 0) << p.err();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    slow.join();
+    EXPECT_LT(seconds, 5.0) << "the stop waited for the render";
+}
+
 TEST(ExploreCli, WarnsThatANonLoopbackHostHasNoAuthentication) {
     ScratchFolder dir("explore_host");
     ExploreProcess p({"--host", "0.0.0.0", "--port", "0", "--no-preview"}, dir);
