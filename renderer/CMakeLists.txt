@@ -66,7 +66,12 @@ gabortrace_module(aliasing USES output render shading geometry scene texture sam
 gabortrace_module(explore  USES output render shading geometry scene texture sampling gabor
                            INCLUDES httplib.h nlohmann tbb fmt stb_image_write.h
                            PRIVATE_LIBS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json TBB::tbb
-                                        fmt::fmt PkgConfig::STB)
+                                        fmt::fmt)
+# stb_image_write's header only: libstb.so comes through scene, which must list it before
+# libdraco.a. Linked here too, it lands after the archive, and libdraco.a's own tinygltf (its
+# tiny_gltf_utils member, which also defines stb) is pulled in to give libtinygltf.so its
+# stbi_image_free, interposing on libtinygltf's Model (a crash in ~Model at every load).
+target_include_directories(gabortrace_explore PRIVATE ${STB_INCLUDE_DIRS})
 include(${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake)
 gabortrace_embed_web_assets(gabortrace_explore ${CMAKE_CURRENT_SOURCE_DIR}/explore/web)
 # The command sits on top and may use every module.

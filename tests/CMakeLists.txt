@@ -46,8 +46,10 @@ gabortrace_add_module_tests(output)
 gabortrace_add_module_tests(aliasing)
 # The explorer's API against a real server; its helpers load the default scene as the command
 # does (cli's scene set-up) and speak HTTP with cpp-httplib's client.
-gabortrace_add_module_tests(explore LIBS gabortrace_cli PkgConfig::HTTPLIB PkgConfig::STB)
-target_include_directories(explore_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/cli
+gabortrace_add_module_tests(explore LIBS gabortrace_cli PkgConfig::HTTPLIB)
+# stb_image (decoding the API's PNGs) from libstb.so through scene, for the reason given in
+# renderer/CMakeLists.txt: only its header here.
+target_include_directories(explore_tests PRIVATE ${STB_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/renderer/cli
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_definitions(explore_tests PRIVATE GABORTRACE_EXE="$<TARGET_FILE:gabortrace>")
 # Unity builds (CMAKE_UNITY_BUILD, the sanitized tree): test files that define a file-local

@@ -245,7 +245,12 @@ ApiResponse ExploreApi::save(const QueryParams& params) {
     const std::filesystem::path target = confinedSavePath(*config_.saveFolder, r.name);
     const Json overlay =
         overlayDocument(noiseDefinition(r.params, r.target, r.image.ramp), r.target);
-    writeSavedFile(target, overlay.dump(2) + "\n");
+    try {
+        writeSavedFile(target, overlay.dump(2) + "\n");
+    } catch (const std::exception& e) {
+        // The server's disk, not the request: 500 rather than the 400 of a bad field.
+        return errorResponse(500, std::string("name = '") + r.name + "': " + e.what());
+    }
     Json s = Json::object();
     s["saved"] = target.string();
     return jsonResponse(s);

@@ -24,7 +24,7 @@ const Json* find(const Json& object, std::string_view key) {
     return it == object.end() ? nullptr : &*it;
 }
 
-Json readJson(const noisejson::Reader& r, const std::filesystem::path& file) {
+std::string readText(const noisejson::Reader& r, const std::filesystem::path& file) {
     std::error_code ec;
     const auto status = std::filesystem::status(file, ec);
     if (ec || !std::filesystem::exists(status)) r.fail("", "no such file");
@@ -36,10 +36,7 @@ Json readJson(const noisejson::Reader& r, const std::filesystem::path& file) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) r.fail("", "cannot be read");
     if (text.empty()) r.fail("", "file is empty");
-    std::string problem;
-    auto doc = jsontext::parse(text, problem);
-    if (!doc) r.fail("", problem);
-    return std::move(*doc);
+    return text;
 }
 
 float unitNumber(const noisejson::Reader& r, const Json& v, const std::string& path) {
@@ -83,20 +80,15 @@ std::vector<std::size_t> select(const Scene& scene, const NoiseOverlay::Assignme
 
 NoiseOverlay NoiseOverlay::load(const std::filesystem::path& file) {
     const noisejson::Reader r(file.string());
-    return fromDocument(readJson(r, file), file);
+    return parse(readText(r, file), file);
 }
 
-NoiseOverlay NoiseOverlay::parse(const std::string& text, const std::filesystem::path& name) {
-    const noisejson::Reader r(name.string());
-    std::string problem;
-    auto doc = jsontext::parse(text, problem);
-    if (!doc) r.fail("", problem);
-    return fromDocument(*doc, name);
-}
-
-NoiseOverlay NoiseOverlay::fromDocument(const nlohmann::json& doc,
-                                        const std::filesystem::path& file) {
+NoiseOverlay NoiseOverlay::parse(const std::string& text, const std::filesystem::path& file) {
     const noisejson::Reader r(file.string());
+    std::string problem;
+    const auto parsed = jsontext::parse(text, problem);
+    if (!parsed) r.fail("", problem);
+    const Json& doc = *parsed;
     r.requireObject(doc, "");
     r.onlyKeys(doc, "", {"noises", "materials"});
     NoiseOverlay overlay;

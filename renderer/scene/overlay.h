@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <glm/vec4.hpp>
-#include <nlohmann/json_fwd.hpp>
 
 #include "scene/scene.h"
 #include "texture/noise_texture.h"
@@ -48,8 +47,6 @@ public:
     const std::vector<Assignment>& assignments() const { return assignments_; }
 
 private:
-    static NoiseOverlay fromDocument(const nlohmann::json& doc, const std::filesystem::path& file);
-
     std::filesystem::path file_;
     std::vector<NoiseTexture> noises_;
     std::vector<Assignment> assignments_;
