@@ -37,11 +37,19 @@ class ExploreApi {
 public:
     // `lookdev` may be null (no preview: /api/preview answers 404).
     ExploreApi(ApiConfig config, LookDev* lookdev);
+    ~ExploreApi();
+    ExploreApi(const ExploreApi&) = delete;
+    ExploreApi& operator=(const ExploreApi&) = delete;
 
     // Every endpoint is a GET; `path` without the query. Never throws.
     ApiResponse handle(std::string_view path, const QueryParams& params);
 
     const RequestGate& gate() const { return gate_; }
+    // Supersedes every request in progress (a stopping server need not wait for big renders).
+    void cancelAll() {
+        gate_.supersedeAll();
+        previewGate_.supersedeAll();
+    }
 
 private:
     ApiResponse noise(const QueryParams& params);
