@@ -37,7 +37,8 @@ const char* const kImplemented[] = {"KHR_mesh_quantization",
                                     "KHR_materials_clearcoat",
                                     "KHR_materials_unlit",
                                     "KHR_materials_transmission",
-                                    "KHR_materials_volume"};
+                                    "KHR_materials_volume",
+                                    "KHR_materials_sheen"};
 
 void renderAndCheck(const AssetRender& r) {
     const fs::path model = extended() / r.model;
@@ -113,6 +114,9 @@ TEST(GltfAssets, AttenuationTest) {
 TEST(GltfAssets, GlassVaseFlowers) {
     renderAndCheck(
         {"GlassVaseFlowers/glTF-Binary/GlassVaseFlowers.glb", {"--env-constant", "1", "1", "1"}});
+}
+TEST(GltfAssets, SheenChair) {
+    renderAndCheck({"SheenChair/glTF/SheenChair.gltf", {"--env-constant", "1", "1", "1"}});
 }
 TEST(GltfAssets, MaterialsVariantsShoeEachVariant) {
     for (const char* variant : {"", "midnight", "beach", "street"}) {
