@@ -7,6 +7,7 @@
 
 #include "sampling/sampling.h"
 #include "shading/bsdf_sheen.h"
+#include "shading/coat_compensation.h"
 #include "shading/ggx_tables.h"
 
 namespace gabortrace {
@@ -117,6 +118,11 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         }
         diffuseAvg_ = static_cast<float>(sum);
     }
+    if (clearcoat_ > 0.0f && metallic_ > 0.0f) {
+        // Tinted by the metal's mean Fresnel (exact for white), as its multiple scattering.
+        coatLossAvg_ = clearcoat_ * coat::metalLossAverage(roughness_, coatRoughness_);
+        coatLossTint_ = metallic_ * (baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f);
+    }
     // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
     // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
     // Schlick's Fresnel.
@@ -179,6 +185,12 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
         f += metallic_ * (fresnel * microfacet + metalMsScale_ * ms) * specularThrough;
     }
+    if (coatLossAvg_ > 0.0f && o.coatLoss > 0.0f) {
+        // L(wo) L(wi) / (pi mean(L)) integrates to L(wo) over wi: what the coat's attenuation of
+        // the metal took, back (reciprocal).
+        const float li = clearcoat_ * coat::metalLoss(coatCosine(wi), roughness_, coatRoughness_);
+        f += coatLossTint_ * (o.coatLoss * li / (kPi * coatLossAvg_));
+    }
     if (sheenMax_ > 0.0f) {
         // The sheen over everything but the coat, reciprocal: the rest scaled by the smaller
         // of its albedo scalings, the sheen itself under the coat as a specular lobe.
@@ -214,6 +226,9 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     o.metal = albedo.at(1.0f);
     const float coatCos = clearcoat_ > 0.0f ? coatCosine(wo) : 0.0f;
     o.coat = coatCos > 0.0f ? coatAlbedo(coatCos) : 0.0f;
+    o.coatLoss = coatLossAvg_ > 0.0f
+                     ? clearcoat_ * coat::metalLoss(coatCos, roughness_, coatRoughness_)
+                     : 0.0f;
     const float sheenAlbedo =
         sheenMax_ > 0.0f ? sheen::directionalAlbedo(cosThetaO, sheenRoughness_) : 0.0f;
     // Clamped: the sheen's albedo exceeds 1 at grazing angles when it is smooth.
@@ -245,7 +260,8 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     if (o.coat > 0.0f) {
         spec *= 1.0f - o.coat;
         glass *= 1.0f - o.coat;
-        total = total * (1.0f - o.coat) + o.coat;
+        // The metal's energy the coat's attenuation returns goes to the cosine lobe.
+        total = total * (1.0f - o.coat) + o.coat + o.coatLoss * luminance(coatLossTint_);
         coatSpec = o.coat * ggx::visibleNormalShare(coatCos, coatRoughness_, /*metal=*/false);
     }
     o.coatProbability = 0.0f;

@@ -16,7 +16,8 @@
 // appendix B itself notes is an approximation. The coat is layered the same way, by its
 // directional albedo E_coat rather than the reference's F(n.v): the diffuse base by the
 // reciprocal product over both directions (exact energy), the specular lobes by
-// 1 - max(E_coat(wo), E_coat(wi)) (reciprocal, and exact where a lobe is narrow). Directions
+// 1 - max(E_coat(wo), E_coat(wi)) (reciprocal, and exact where a lobe is narrow), and what that
+// takes from the metal's broad lobes returned by a reciprocal compensation lobe. Directions
 // are in the shading frame: +z is the shading normal, and wo.z > 0 (the caller flips the frame
 // to face the viewer).
 #pragma once
@@ -114,6 +115,7 @@ private:
         float coatProbability = 0.0f;      // of the coat's visible normals
         float glassProbability = 0.0f;     // of the glass lobe
         float sheen = 0.0f;                // the sheen's albedo scaling of the rest at wo
+        float coatLoss = 0.0f;             // what the coat's attenuation takes from the metal
     };
     const OutgoingTerms& outgoing(const glm::vec3& wo) const;
     // The coat's albedo (times its weight) seen from a direction of cosine mu to its normal.
@@ -139,6 +141,10 @@ private:
     // (1 - metallic) transmission.
     float opaqueWeight_, glassWeight_;
     GlassLobe glass_;
+    // The metal's energy the coat's reciprocal attenuation takes (coat_compensation.h): its
+    // cosine-weighted mean times the coat weight, and the tint it comes back with.
+    float coatLossAvg_ = 0.0f;
+    glm::vec3 coatLossTint_{0.0f};
     glm::vec3 sheenColor_;
     float sheenMax_, sheenRoughness_, sheenAlpha_;
     mutable OutgoingTerms outgoing_;

@@ -91,6 +91,17 @@ TEST(Furnace, ClearcoatOverWhiteDielectric) {
                   "clearcoat r=0.3 over dielectric r=1");
 }
 
+// The coat over rough white metal read 0.958 to 0.962 before the compensation of the coat's
+// reciprocal attenuation (coat_compensation.h).
+TEST(Furnace, ClearcoatOverRoughWhiteMetal) {
+    expectFurnace(furnace(1.0f, 1.0f, false,
+                          [](Material& m) {
+                              m.clearcoatFactor = 1.0f;
+                              m.clearcoatRoughnessFactor = 0.1f;
+                          }),
+                  "clearcoat r=0.1 over metal r=1");
+}
+
 // KHR_materials_transmission with KHR_materials_volume: a smooth glass sphere without
 // absorption refracts everything it does not reflect, in and out again (the 1 / eta^2 of
 // entering undone by leaving), so it vanishes in the furnace.

@@ -14,6 +14,7 @@
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
 #include "shading/bsdf.h"
+#include "shading/coat_compensation.h"
 
 namespace gabortrace {
 namespace {
@@ -136,6 +137,21 @@ TEST(LayeredBsdf, CoatAloneReflectsItsFresnelWeightedAlbedo) {
     EXPECT_NEAR(sampledAlbedo(GltfBsdf(in), glm::vec3(0, 0, 1), 1 << 12).g, 0.04, 4e-4);
 }
 
+TEST(LayeredBsdf, CoatLossTableMatchesItsIntegral) {
+    // The compensation's table (256 samples an entry, trilinear) against 16 times the samples,
+    // off its nodes; the losses are a few percent, the table within 0.002 of them.
+    for (float base : {0.2f, 0.55f, 0.95f}) {
+        for (float coatRoughness : {0.05f, 0.4f}) {
+            for (float mu : {0.9f, 0.5f, 0.2f}) {
+                const double want = coat::integrateMetalLoss(mu, base, coatRoughness, 1 << 12);
+                EXPECT_NEAR(coat::metalLoss(mu, base, coatRoughness), want, 0.002 + 0.05 * want)
+                    << "base " << base << " coat roughness " << coatRoughness << " mu " << mu;
+            }
+        }
+    }
+    EXPECT_GT(coat::metalLossAverage(1.0f, 0.1f), 0.01f);  // what the furnace lost before
+}
+
 TEST(LayeredBsdf, CoatOverWhiteBasesWhiteFurnace) {
     // A coat over a white diffuse base (ideally 1: what the coat does not reflect reaches the
     // base and comes back) and over white metal: at most 1, and the base loses no more than
@@ -145,13 +161,15 @@ TEST(LayeredBsdf, CoatOverWhiteBasesWhiteFurnace) {
         double slack;  // allowed shortfall below the ideal layering
     };
     // The specular lobes' reciprocal attenuation, 1 - max(E_coat(wo), E_coat(wi)), is exact for
-    // a narrow lobe and loses more the wider the base's lobe spreads over coat albedos unlike
-    // its own: measured, at most 0.8% under the diffuse base (its dielectric layer), 2.2% under
-    // metal of roughness 0.1, 3.8% at 0.5, 4.1% at 1 (the worst of coats 0.5 and 1, roughness
-    // 0.05 to 0.7, cos 1 to 0.1); the highest total is 1.0000.
+    // a narrow lobe and takes more the wider the base's lobe spreads over coat albedos unlike
+    // its own; over metal a compensation lobe returns that (coat_compensation.h). Before it the
+    // shortfall under metal was 2.2% at roughness 0.1, 3.8% at 0.5 and 4.1% at 1 (the furnace
+    // 0.958 to 0.962 at roughness 1); now the diffuse base (its dielectric layer) loses at most
+    // 0.8% and metal at most 1% (the worst of coats 0.5 and 1, roughness 0.05 to 0.7, cos 1 to
+    // 0.1); the highest total is 1.002.
     for (const Base base :
-         {Base{0.0f, 0.5f, 0.012}, Base{0.0f, 1.0f, 0.012}, Base{1.0f, 0.1f, 0.03},
-          Base{1.0f, 0.5f, 0.045}, Base{1.0f, 1.0f, 0.05}}) {
+         {Base{0.0f, 0.5f, 0.012}, Base{0.0f, 1.0f, 0.012}, Base{1.0f, 0.1f, 0.012},
+          Base{1.0f, 0.5f, 0.012}, Base{1.0f, 1.0f, 0.012}}) {
         for (float coat : {0.5f, 1.0f}) {
             for (float coatRoughness : {0.05f, 0.3f, 0.7f}) {
                 const GltfBsdf bare(
