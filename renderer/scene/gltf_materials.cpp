@@ -11,6 +11,7 @@
 #include <stb_image.h>
 
 #include "gltf_internal.h"
+#include "noise_json.h"
 
 namespace gabortrace::gltf {
 namespace {
@@ -152,10 +153,17 @@ TextureRef extensionTextureRef(Context& ctx, const Scene& scene, const tinygltf:
         for (const std::string& name : e.Keys())
             extensions[name] = e.Get(name);
     }
-    if (extensions.count("GABORTRACE_gabor_noise"))
+    // Noise on the slots it may drive is bound after the materials (gltf_noise_extension.cpp);
+    // this texture stays its fallback.
+    const bool noiseSlot = std::any_of(
+        std::begin(noisejson::kSlots), std::end(noisejson::kSlots), [&](noisejson::Slot slot) {
+            const std::string_view extension = noisejson::slotExtension(slot);
+            return noisejson::slotKey(slot) == key && !extension.empty() &&
+                   path.ends_with(extension);
+        });
+    if (extensions.count("GABORTRACE_gabor_noise") && !noiseSlot)
         ctx.fail(field + ".extensions.GABORTRACE_gabor_noise",
-                 "Gabor noise can stand in only for baseColorTexture and "
-                 "metallicRoughnessTexture");
+                 "Gabor noise can stand in only for " + noisejson::slotList());
     TextureRef ref = textureRef(ctx, scene, index, texCoord, extensions, field);
     ref.scale = static_cast<float>(numberMember(ctx, info, "scale", field).value_or(1.0));
     return ref;

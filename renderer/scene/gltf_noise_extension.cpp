@@ -73,13 +73,24 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
             seen = true;
         };
 
-        // On the textureInfos: the ordinary texture there is the other viewers' fallback.
+        // On the textureInfos: the ordinary texture there is the other viewers' fallback. Those
+        // of material extensions sit in the extension's object.
         const Json* pbr = find(m, "pbrMetallicRoughness");
+        const Json* materialExtensions = find(m, "extensions");
         for (Slot slot : noisejson::kSlots) {
             const std::string key(noisejson::slotKey(slot));
-            const Json* info = pbr ? find(*pbr, key) : nullptr;
-            const std::string ip = member(member(mp, "pbrMetallicRoughness"), key);
-            if (const Json* ref = info ? extensionOf(r, *info, ip) : nullptr)
+            const std::string_view extension = noisejson::slotExtension(slot);
+            const Json* holder = pbr;
+            std::string hp = member(mp, "pbrMetallicRoughness");
+            if (!extension.empty()) {
+                holder = materialExtensions && materialExtensions->is_object()
+                             ? find(*materialExtensions, extension)
+                             : nullptr;
+                hp = member(member(mp, "extensions"), extension);
+            }
+            const Json* info = holder && holder->is_object() ? find(*holder, key) : nullptr;
+            const std::string ip = member(hp, key);
+            if (const Json* ref = info && info->is_object() ? extensionOf(r, *info, ip) : nullptr)
                 bind(slot, *ref, member(member(ip, "extensions"), kExtensionName));
         }
         for (const char* key : {"normalTexture", "occlusionTexture", "emissiveTexture"}) {
@@ -87,15 +98,18 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
             const std::string ip = member(mp, key);
             if (info && extensionOf(r, *info, ip))
                 r.fail(member(member(ip, "extensions"), kExtensionName),
-                       "Gabor noise can stand in only for baseColorTexture and "
-                       "metallicRoughnessTexture");
+                       "Gabor noise can stand in only for " + noisejson::slotList());
         }
         // On the material: noise with no fallback texture (glTF requires a textureInfo to
         // name a texture, so a slot without one is named here instead).
         if (const Json* ext = extensionOf(r, m, mp)) {
             const std::string ep = member(member(mp, "extensions"), kExtensionName);
             r.requireObject(*ext, ep);
-            r.onlyKeys(*ext, ep, {"baseColorTexture", "metallicRoughnessTexture"});
+            r.onlyKeys(
+                *ext, ep,
+                {noisejson::slotKey(Slot::BaseColor), noisejson::slotKey(Slot::MetallicRoughness),
+                 noisejson::slotKey(Slot::Transmission), noisejson::slotKey(Slot::SheenColor),
+                 noisejson::slotKey(Slot::ClearcoatRoughness)});
             for (Slot slot : noisejson::kSlots)
                 if (const Json* ref = find(*ext, noisejson::slotKey(slot)))
                     bind(slot, *ref, member(ep, noisejson::slotKey(slot)));

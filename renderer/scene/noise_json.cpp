@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -378,11 +379,58 @@ std::string element(const std::string& path, std::size_t index) {
 }
 
 std::string_view slotKey(Slot slot) {
-    return slot == Slot::BaseColor ? "baseColorTexture" : "metallicRoughnessTexture";
+    switch (slot) {
+        case Slot::BaseColor:
+            return "baseColorTexture";
+        case Slot::MetallicRoughness:
+            return "metallicRoughnessTexture";
+        case Slot::Transmission:
+            return "transmissionTexture";
+        case Slot::SheenColor:
+            return "sheenColorTexture";
+        case Slot::ClearcoatRoughness:
+            return "clearcoatRoughnessTexture";
+    }
+    return "";
+}
+
+std::string_view slotExtension(Slot slot) {
+    switch (slot) {
+        case Slot::Transmission:
+            return "KHR_materials_transmission";
+        case Slot::SheenColor:
+            return "KHR_materials_sheen";
+        case Slot::ClearcoatRoughness:
+            return "KHR_materials_clearcoat";
+        default:
+            return "";
+    }
+}
+
+std::string slotList() {
+    std::string out;
+    const std::size_t n = std::size(kSlots);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0) out += i + 1 == n ? " and " : ", ";
+        out += slotKey(kSlots[i]);
+    }
+    return out;
 }
 
 TextureRef& slotRef(Material& material, Slot slot) {
-    return slot == Slot::BaseColor ? material.baseColorTexture : material.metallicRoughnessTexture;
+    switch (slot) {
+        case Slot::BaseColor:
+            return material.baseColorTexture;
+        case Slot::MetallicRoughness:
+            return material.metallicRoughnessTexture;
+        case Slot::Transmission:
+            return material.transmissionTexture;
+        case Slot::SheenColor:
+            return material.sheenColorTexture;
+        case Slot::ClearcoatRoughness:
+            break;
+    }
+    return material.clearcoatRoughnessTexture;
 }
 
 void Reader::fail(std::string_view field, std::string_view problem) const {

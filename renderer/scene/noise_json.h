@@ -19,9 +19,18 @@ namespace gabortrace::noisejson {
 inline constexpr std::string_view kExtensionName = "GABORTRACE_gabor_noise";
 
 // The material slots a noise can stand in for, with the key that names each in JSON.
-enum class Slot { BaseColor, MetallicRoughness };
-inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness};
-std::string_view slotKey(Slot slot);  // "baseColorTexture", "metallicRoughnessTexture"
+// The material inputs noise may drive: the core metallic-roughness textures, and of the material
+// extensions those where a pattern makes sense (a noise-masked transmission, a patterned sheen
+// colour, a coat whose roughness varies).
+enum class Slot { BaseColor, MetallicRoughness, Transmission, SheenColor, ClearcoatRoughness };
+inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness, Slot::Transmission,
+                                  Slot::SheenColor, Slot::ClearcoatRoughness};
+std::string_view slotKey(Slot slot);  // "baseColorTexture", ..., "clearcoatRoughnessTexture"
+// The material extension whose object holds the slot's textureInfo ("KHR_materials_sheen"), or
+// empty for pbrMetallicRoughness's.
+std::string_view slotExtension(Slot slot);
+// Every slot key, for messages: "baseColorTexture, ... and clearcoatRoughnessTexture".
+std::string slotList();
 TextureRef& slotRef(Material& material, Slot slot);
 
 class Reader {

@@ -260,13 +260,15 @@ TEST(GltfMaterialLayers, InvalidValuesAreRefusedInOneLine) {
                                     {{"KHR_texture_transform", {{"scale", {1, "x"}}}}}}}}}),
                   {coat + ".clearcoatRoughnessTexture.extensions.KHR_texture_transform.scale",
                    "expected an array of 2 numbers"});
-    expectRefused("noise",
-                  withExtension("KHR_materials_clearcoat",
-                                {{"clearcoatTexture",
-                                  {{"index", 0},
-                                   {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
-                  {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
-                   "only for baseColorTexture and metallicRoughnessTexture"});
+    expectRefused(
+        "noise",
+        withExtension(
+            "KHR_materials_clearcoat",
+            {{"clearcoatTexture",
+              {{"index", 0}, {"extensions", {{"GABORTRACE_gabor_noise", {{"noise", 0}}}}}}}}),
+        {coat + ".clearcoatTexture.extensions.GABORTRACE_gabor_noise",
+         "only for baseColorTexture, metallicRoughnessTexture, transmissionTexture, "
+         "sheenColorTexture and clearcoatRoughnessTexture"});
 }
 
 }  // namespace

@@ -789,7 +789,7 @@ TEST(NoiseExtension, BadReferencesNameTheField) {
                                                    {"extensions", {{kExt, {{"noise", 0}}}}}};
          },
          {"materials[1].normalTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can "
-          "stand in only for baseColorTexture and metallicRoughnessTexture"}},
+          "stand in only for baseColorTexture, metallicRoughnessTexture, transmissionTexture"}},
         {"material-level unknown slot",
          [&](json& d) {
              d["materials"][1]["extensions"][kExt]["emissiveTexture"] = {{"noise", 0}};
@@ -850,6 +850,54 @@ TEST(NoiseExtension, MaterialsReadTheNoiseTexel) {
             EXPECT_NEAR(p.baseColor[c], ramp[c], 1e-6f);
         EXPECT_EQ(p.metallic, 0.0f);
     }
+}
+
+TEST(NoiseExtension, DrivesTransmissionSheenColourAndCoatRoughness) {
+    // On the textureInfos of KHR_materials_transmission, _sheen and _clearcoat (their fallback
+    // texture beside), and on the material for a slot without one: each reads its channel of the
+    // noise texel (R of transmission, RGB of the sheen colour, G of the coat's roughness), times
+    // its factor.
+    GltfBuilder b = noiseQuad();
+    const json onInfo = {{"index", 0}, {"extensions", {{kExt, {{"noise", 2}}}}}};
+    b.doc["materials"][0]["extensions"] = {
+        {"KHR_materials_transmission",
+         {{"transmissionFactor", 1.0}, {"transmissionTexture", onInfo}}},
+        {"KHR_materials_clearcoat",
+         {{"clearcoatFactor", 1.0},
+          {"clearcoatRoughnessFactor", 0.5},
+          {"clearcoatRoughnessTexture", onInfo}}},
+        {"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 1.0, 1.0}}}},
+        {kExt, {{"sheenColorTexture", {{"noise", 1}}}}}};
+    b.doc["extensionsUsed"] = {kExt, "KHR_materials_transmission", "KHR_materials_clearcoat",
+                               "KHR_materials_sheen"};
+    const Scene s = loadGltf(b.writeGltf(test::freshTestDir(), "layers"));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    EXPECT_EQ(s.materials[0].transmissionTexture.noise, 2);
+    EXPECT_EQ(s.materials[0].clearcoatRoughnessTexture.noise, 2);
+    EXPECT_EQ(s.materials[0].sheenColorTexture.noise, 1);
+    const TextureStore store(s);
+    const MaterialSystem materials(s, store);
+    const glm::mat2 zero(0.0f);
+    for (float u : {0.15f, 0.5f, 0.85f}) {
+        SurfacePoint sp;
+        sp.material = 0;
+        sp.uv[0] = {u, 0.3f + 0.4f * u};
+        const ShadingInputs in = materials.evaluate(sp);
+        const glm::vec3 grey = s.noises[2].evaluate(sp.uv[0], zero, TextureFilter::None, 0.5f);
+        const glm::vec3 ramp = s.noises[1].evaluate(sp.uv[0], zero, TextureFilter::None, 0.5f);
+        EXPECT_NEAR(in.transmission, grey.r, 1e-6f);
+        EXPECT_NEAR(in.clearcoatRoughness, 0.5f * grey.g, 1e-6f);
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(in.sheenColor[c], std::min(ramp[c], 1.0f), 1e-6f);
+    }
+    // Still refused on an extension's textureInfo that noise does not drive.
+    GltfBuilder bad = noiseQuad();
+    bad.doc["materials"][0]["extensions"] = {
+        {"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}, {"clearcoatTexture", onInfo}}}};
+    test::expectLoadError(bad.writeGltf(test::freshTestDir(), "coat"),
+                          {"materials[0].extensions.KHR_materials_clearcoat.clearcoatTexture."
+                           "extensions.GABORTRACE_gabor_noise",
+                           "can stand in only for"});
 }
 
 // ---- the example scene ----
