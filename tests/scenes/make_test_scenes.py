@@ -19,6 +19,9 @@
                         sheet (smooth, roughness 0.4), and with KHR_materials_volume (smooth
                         ior 1.5, absorbing green at attenuationDistance 0.3, half transmissive at
                         ior 1.33 with a rough base)
+  sheen.gltf            four spheres under a sun and scenes/sky.hdr, KHR_materials_sheen: a dark
+                        red base bare, with a white sheen of roughness 0.3 and of 0.8, and a blue
+                        sheen over rough grey metal under a smooth coat
   white.hdr             a uniform lat-long environment of radiance 1
 
 The geometry helpers come from scenes/make_default_scene.py.
@@ -235,6 +238,57 @@ def glass():
     return json.dumps(text, indent=1) + "\n"
 
 
+def sheen():
+    b = mds.Builder()
+
+    def velvet(name, colour, sheen=None, metallic=0.0, roughness=0.7, coat=False):
+        m = {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(colour) + [1], "metallicFactor": metallic,
+            "roughnessFactor": roughness}}
+        extensions = {}
+        if sheen:
+            extensions["KHR_materials_sheen"] = {"sheenColorFactor": sheen[0],
+                                                 "sheenRoughnessFactor": sheen[1]}
+        if coat:
+            extensions["KHR_materials_clearcoat"] = {"clearcoatFactor": 1.0}
+        if extensions:
+            m["extensions"] = extensions
+        return m
+
+    red = (0.35, 0.02, 0.03)
+    materials = [
+        velvet("dark red, no sheen", red),
+        velvet("white sheen, roughness 0.3", red, ([1, 1, 1], 0.3)),
+        velvet("white sheen, roughness 0.8", red, ([1, 1, 1], 0.8)),
+        velvet("blue sheen over grey metal, coated", (0.5, 0.5, 0.5), ([0.2, 0.4, 1.0], 0.5),
+               metallic=1.0, roughness=0.6, coat=True),
+        {"name": "grey wall", "pbrMetallicRoughness": {
+            "baseColorFactor": [0.25, 0.25, 0.25, 1], "metallicFactor": 0.0}},
+    ]
+    first = b.mesh("sphere 0", mds.uv_sphere(0.4, 48, 24), 0)
+    for i in range(1, 4):
+        prim = dict(b.meshes[first]["primitives"][0], material=i)
+        b.meshes.append({"name": "sphere %d" % i, "primitives": [prim]})
+    wall = b.mesh("wall", mds.ground_plane(-3.5, 3.5, -2.0, 2.0, 1), 4)
+    nodes = [{"name": materials[i]["name"], "mesh": i,
+              "translation": [round((i - 1.5) * 0.9, 6), 0, 0]} for i in range(4)]
+    nodes.append({"name": "wall", "mesh": wall, "translation": [0, 0, -0.6],
+                  "rotation": mds.rounded(mds.quaternion_about((1, 0, 0), math.pi / 2))})
+    nodes.append({"name": "camera", "camera": 0, "translation": [0, 0, 5.0]})
+    sun = [-0.3, 0.5, -0.6]  # from behind and above: the sheen shows at grazing angles
+    norm = math.sqrt(sum(c * c for c in sun))
+    nodes.append({"name": "sun", "rotation": mds.rounded(mds.quaternion_from_minus_z_to(
+        [-c / norm for c in sun])), "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    text = json.loads(document(b, nodes, materials, {"type": "perspective", "perspective": {
+        "yfov": round(math.radians(22.0), 6), "aspectRatio": 2.5, "znear": 0.1}}))
+    del text["extras"]  # lit by --env scenes/sky.hdr and the sun
+    text["extensionsUsed"] = ["KHR_lights_punctual", "KHR_materials_clearcoat",
+                              "KHR_materials_sheen"]
+    text["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.9], "intensity": 3.0}]}}
+    return json.dumps(text, indent=1) + "\n"
+
+
 def white_hdr(width=16, height=8):
     out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n")
     out += ("-Y %d +X %d\n" % (height, width)).encode("ascii")
@@ -247,6 +301,7 @@ def main():
     mds.write_text(HERE, "double_sided.gltf", double_sided())
     mds.write_text(HERE, "material_layers.gltf", material_layers())
     mds.write_text(HERE, "glass.gltf", glass())
+    mds.write_text(HERE, "sheen.gltf", sheen())
     with open(os.path.join(HERE, "white.hdr"), "wb") as f:
         f.write(white_hdr())
 

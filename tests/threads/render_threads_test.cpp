@@ -50,6 +50,13 @@ TEST(RenderThreads, ImageTexturedQuadIsTheSameOnOneAndFourThreads) {
     expectSameImageForOneAndManyThreads(GABORTRACE_SOURCE_DIR "/tests/data/gltf/quad/quad.gltf");
 }
 
+// Glass (transmission, refraction, absorption, the medium a path is in) and sheen (its table,
+// built on first use by whichever thread gets there) under a sun.
+TEST(RenderThreads, GlassAndSheenScenesAreTheSameOnOneAndFourThreads) {
+    expectSameImageForOneAndManyThreads(GABORTRACE_SOURCE_DIR "/tests/scenes/glass.gltf");
+    expectSameImageForOneAndManyThreads(GABORTRACE_SOURCE_DIR "/tests/scenes/sheen.gltf");
+}
+
 // Cancellation as SIGINT does it: a flag set while workers run (here by the progress
 // callback, itself called from the workers), read between tiles.
 TEST(RenderThreads, CancelFromAWorkerStopsBetweenTiles) {
