@@ -27,7 +27,7 @@ glm::vec3 mirrorZ(const glm::vec3& w) {
     return {w.x, w.y, -w.z};
 }
 
-BsdfInputs glass(float roughness, float eta, bool thin, float transmission = 1.0f) {
+BsdfInputs glassInputs(float roughness, float eta, bool thin, float transmission = 1.0f) {
     BsdfInputs in;
     in.baseColor = glm::vec3(1.0f);
     in.metallic = 0.0f;
@@ -40,15 +40,15 @@ BsdfInputs glass(float roughness, float eta, bool thin, float transmission = 1.0
     return in;
 }
 
-struct Albedo {
+struct GlassAlbedo {
     double reflected = 0.0, transmitted = 0.0;  // transmitted: energy, times eta^2
     double total() const { return reflected + transmitted; }
 };
 
 // The mean of f |cos| / pdf over the BSDF's own samples, split by side; refraction's radiance
 // factor 1 / eta^2 is undone, so the sum is the energy the surface keeps.
-Albedo sampledAlbedo(const GltfBsdf& bsdf, const glm::vec3& wo, float eta, int n = 1 << 16) {
-    Albedo a;
+GlassAlbedo glassAlbedo(const GltfBsdf& bsdf, const glm::vec3& wo, float eta, int n = 1 << 16) {
+    GlassAlbedo a;
     for (int s = 0; s < n; ++s) {
         PixelSampler rng(23, 4, static_cast<std::uint32_t>(s), 71);
         const BsdfSample bs = bsdf.sample(wo, rng.next2D());
@@ -74,10 +74,10 @@ TEST(TransmissionBsdf, SmoothGlassReflectsFresnelAndTransmitsTheRest) {
     // normal incidence, and transmits all the rest: from outside (eta 1.5) and from inside
     // (1 / 1.5, total internal reflection beyond 41.8 degrees).
     for (float eta : {1.5f, 1.0f / 1.5f, 1.33f}) {
-        const GltfBsdf bsdf(glass(0.0f, eta, /*thin=*/false));
+        const GltfBsdf bsdf(glassInputs(0.0f, eta, /*thin=*/false));
         for (float cosO : {1.0f, 0.8f, 0.5f, 0.2f}) {
             const glm::vec3 wo = direction(cosO, 0.3f);
-            const Albedo a = sampledAlbedo(bsdf, wo, eta, 1 << 14);
+            const GlassAlbedo a = glassAlbedo(bsdf, wo, eta, 1 << 14);
             const double want = dielectricFresnel(cosO, eta);
             EXPECT_NEAR(a.reflected, want, 0.002 + 0.01 * want) << "eta " << eta << " cos " << cosO;
             EXPECT_NEAR(a.total(), 1.0, 0.003) << "eta " << eta << " cos " << cosO;
@@ -99,9 +99,9 @@ TEST(TransmissionBsdf, RoughGlassLosesOnlyWhatSingleScatteringLoses) {
     };
     for (const Case c : {Case{0.1f, 0.99, 0.99}, Case{0.3f, 0.93, 0.87}, Case{0.5f, 0.90, 0.78}}) {
         for (float eta : {1.5f, 1.0f / 1.5f}) {
-            const GltfBsdf bsdf(glass(c.roughness, eta, /*thin=*/false));
+            const GltfBsdf bsdf(glassInputs(c.roughness, eta, /*thin=*/false));
             for (float cosO : {1.0f, 0.7f, 0.4f, 0.15f}) {
-                const Albedo a = sampledAlbedo(bsdf, direction(cosO, 0.0f), eta, 1 << 15);
+                const GlassAlbedo a = glassAlbedo(bsdf, direction(cosO, 0.0f), eta, 1 << 15);
                 EXPECT_LE(a.total(), 1.005)
                     << "r " << c.roughness << " eta " << eta << " cos " << cosO;
                 EXPECT_GE(a.total(), eta > 1.0f ? c.outsideFloor : c.insideFloor)
@@ -115,9 +115,9 @@ TEST(TransmissionBsdf, ThinSheetWhiteFurnace) {
     // The thin sheet's reflection and its mirrored transmission share one white GGX lobe, and
     // the compensation lobe returns what single scattering loses: exactly 1 at any roughness.
     for (float roughness : {0.0f, 0.3f, 0.7f, 1.0f}) {
-        const GltfBsdf bsdf(glass(roughness, 1.5f, /*thin=*/true));
+        const GltfBsdf bsdf(glassInputs(roughness, 1.5f, /*thin=*/true));
         for (float cosO : {1.0f, 0.6f, 0.3f, 0.1f}) {
-            const Albedo a = sampledAlbedo(bsdf, direction(cosO, 0.5f), 1.0f, 1 << 15);
+            const GlassAlbedo a = glassAlbedo(bsdf, direction(cosO, 0.5f), 1.0f, 1 << 15);
             EXPECT_NEAR(a.total(), 1.0, 0.01) << "roughness " << roughness << " cos " << cosO;
             // Schlick's reflectance at cos 0.1 is 0.61 for f0 = 0.04.
             EXPECT_GT(a.transmitted, cosO > 0.2f ? 0.7 : 0.3)
@@ -133,14 +133,14 @@ std::vector<BsdfInputs> transmissiveMaterials() {
     std::vector<BsdfInputs> out;
     for (bool thin : {true, false}) {
         for (float roughness : {0.2f, 0.6f}) {
-            out.push_back(glass(roughness, 1.5f, thin));
-            if (!thin) out.push_back(glass(roughness, 1.0f / 1.5f, thin));
+            out.push_back(glassInputs(roughness, 1.5f, thin));
+            if (!thin) out.push_back(glassInputs(roughness, 1.0f / 1.5f, thin));
         }
     }
-    BsdfInputs mix = glass(0.4f, 1.5f, false, 0.5f);
+    BsdfInputs mix = glassInputs(0.4f, 1.5f, false, 0.5f);
     mix.baseColor = glm::vec3(0.9f, 0.6f, 0.3f);
     out.push_back(mix);
-    BsdfInputs coatedThin = glass(0.5f, 1.5f, true, 0.8f);
+    BsdfInputs coatedThin = glassInputs(0.5f, 1.5f, true, 0.8f);
     coatedThin.clearcoat = 1.0f;
     coatedThin.clearcoatRoughness = 0.2f;
     out.push_back(coatedThin);
@@ -223,13 +223,13 @@ TEST(TransmissionBsdf, MixedWithWhiteBasesAndCoatWhiteFurnace) {
     // LayeredBsdf.CoatOverWhiteBasesWhiteFurnace (its diffuse product form is exact).
     for (bool thin : {true, false}) {
         for (float coat : {0.0f, 1.0f}) {
-            BsdfInputs in = glass(0.3f, 1.5f, thin, 0.5f);
+            BsdfInputs in = glassInputs(0.3f, 1.5f, thin, 0.5f);
             in.clearcoat = coat;
             in.clearcoatRoughness = 0.2f;
             const GltfBsdf bsdf(in);
             for (float cosO : {1.0f, 0.6f, 0.3f}) {
-                const Albedo a =
-                    sampledAlbedo(bsdf, direction(cosO, 0.0f), thin ? 1.0f : 1.5f, 1 << 15);
+                const GlassAlbedo a =
+                    glassAlbedo(bsdf, direction(cosO, 0.0f), thin ? 1.0f : 1.5f, 1 << 15);
                 EXPECT_LE(a.total(), 1.005)
                     << "thin " << thin << " coat " << coat << " cos " << cosO;
                 EXPECT_GE(a.total(), 0.97)
@@ -240,7 +240,7 @@ TEST(TransmissionBsdf, MixedWithWhiteBasesAndCoatWhiteFurnace) {
 }
 
 TEST(TransmissionBsdf, TintColoursOnlyTheTransmittedLight) {
-    BsdfInputs in = glass(0.0f, 1.5f, /*thin=*/true);
+    BsdfInputs in = glassInputs(0.0f, 1.5f, /*thin=*/true);
     in.baseColor = glm::vec3(1.0f, 0.5f, 0.0f);
     const GltfBsdf bsdf(in);
     const glm::vec3 wo(0.0f, 0.0f, 1.0f);
