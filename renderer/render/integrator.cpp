@@ -301,6 +301,12 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         bi.eta = sp.frontFacing ? sh.ior : 1.0f / sh.ior;
         bi.sheenColor = sh.sheenColor;
         bi.sheenRoughness = sh.sheenRoughness;
+        if (sh.anisotropy > 0.0f) {
+            // The direction in the BSDF's frame, projected on its tangent plane.
+            const glm::vec3 d = frame.toLocal(sh.anisotropyDirection);
+            bi.anisotropy = sh.anisotropy;
+            bi.anisotropyDirection = glm::vec2(d.x, d.y);
+        }
         // The coat's normal in the BSDF's frame; exactly +z when it is the frame's own normal,
         // so an unmapped coat takes the BSDF's untilted path.
         const glm::vec3& frameNormal = remapped ? sp.shadingNormal : sh.normal;

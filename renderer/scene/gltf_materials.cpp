@@ -1,7 +1,7 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
 // emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular,
-// _clearcoat, _transmission, _volume, _sheen, _unlit), and KHR_texture_transform as a uv matrix per
-// texture reference.
+// _clearcoat, _transmission, _volume, _sheen, _anisotropy, _unlit), and KHR_texture_transform as a
+// uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -244,6 +244,15 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
             extensionUnitFactor(ctx, *e, "sheenRoughnessFactor", sheenPath).value_or(0.0f);
         out.sheenRoughnessTexture =
             extensionTextureRef(ctx, scene, *e, "sheenRoughnessTexture", sheenPath);
+    }
+    const std::string anisoPath = field + ".extensions.KHR_materials_anisotropy";
+    if (const tinygltf::Value* e =
+            materialExtension(ctx, m, "KHR_materials_anisotropy", anisoPath)) {
+        out.anisotropyStrength =
+            extensionUnitFactor(ctx, *e, "anisotropyStrength", anisoPath).value_or(0.0f);
+        out.anisotropyRotation = static_cast<float>(
+            numberMember(ctx, *e, "anisotropyRotation", anisoPath).value_or(0.0));
+        out.anisotropyTexture = extensionTextureRef(ctx, scene, *e, "anisotropyTexture", anisoPath);
     }
     out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
                                   field + ".extensions.KHR_materials_unlit") != nullptr;

@@ -97,6 +97,11 @@ struct Material {
     TextureRef sheenColorTexture;  // sRGB-encoded RGB
     float sheenRoughnessFactor = 0.0f;
     TextureRef sheenRoughnessTexture;  // A = sheen roughness
+    // KHR_materials_anisotropy: the base's specular lobes rougher along a direction of the
+    // tangent frame, rotated by anisotropyRotation (radians, counter-clockwise from the tangent).
+    float anisotropyStrength = 0.0f;
+    float anisotropyRotation = 0.0f;
+    TextureRef anisotropyTexture;  // RG = direction in [-1, 1] (tangent frame), B = strength
     // KHR_materials_unlit: the surface shows its base colour (and alpha) and scatters no light.
     bool unlit = false;
     AlphaMode alphaMode = AlphaMode::Opaque;

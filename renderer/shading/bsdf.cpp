@@ -34,9 +34,34 @@ float lambda(float cosTheta, float alpha) {
 }
 
 glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u) {
+    return sampleVisibleNormal(wo, alpha, alpha, u);
+}
+
+float ndf(const glm::vec3& h, float alphaX, float alphaY) {
+    if (h.z <= 0.0f) return 0.0f;
+    const float x = h.x / alphaX, y = h.y / alphaY;
+    const float d = x * x + y * y + h.z * h.z;
+    return 1.0f / (kPi * alphaX * alphaY * d * d);
+}
+
+float lambda(const glm::vec3& w, float alphaX, float alphaY) {
+    const float c2 = w.z * w.z;
+    if (c2 <= 0.0f) return 1e30f;
+    const float t = (alphaX * alphaX * w.x * w.x + alphaY * alphaY * w.y * w.y) / c2;
+    return 0.5f * (std::sqrt(1.0f + t) - 1.0f);
+}
+
+float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alphaX, float alphaY) {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    const glm::vec3 h = glm::normalize(wo + wi);
+    const float g1 = 1.0f / (1.0f + lambda(wo, alphaX, alphaY));
+    return g1 * ndf(h, alphaX, alphaY) / (4.0f * wo.z);
+}
+
+glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alphaX, float alphaY, glm::vec2 u) {
     // Stretch the view direction to the hemisphere configuration, sample the projected
     // disk (warped toward the visible half), and unstretch.
-    const glm::vec3 vh = glm::normalize(glm::vec3(alpha * wo.x, alpha * wo.y, wo.z));
+    const glm::vec3 vh = glm::normalize(glm::vec3(alphaX * wo.x, alphaY * wo.y, wo.z));
     const float lensq = vh.x * vh.x + vh.y * vh.y;
     const glm::vec3 t1 = lensq > 0.0f ? glm::vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq)
                                       : glm::vec3(1.0f, 0.0f, 0.0f);
@@ -48,7 +73,7 @@ glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u) {
     const float p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * r * std::sin(phi);
     const glm::vec3 nh =
         p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
-    return glm::normalize(glm::vec3(alpha * nh.x, alpha * nh.y, std::max(1e-7f, nh.z)));
+    return glm::normalize(glm::vec3(alphaX * nh.x, alphaY * nh.y, std::max(1e-7f, nh.z)));
 }
 
 float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha) {
@@ -118,6 +143,13 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         }
         diffuseAvg_ = static_cast<float>(sum);
     }
+    if (in.anisotropy > 0.0f && glm::length(in.anisotropyDirection) > 0.0f) {
+        const float s = std::clamp(in.anisotropy, 0.0f, 1.0f);
+        anisotropic_ = true;
+        alphaB_ = alpha_;
+        alphaT_ = alpha_ + (1.0f - alpha_) * s * s;
+        anisotropyDirection_ = glm::normalize(in.anisotropyDirection);
+    }
     if (clearcoat_ > 0.0f && metallic_ > 0.0f) {
         // Tinted by the metal's mean Fresnel (exact for white), as its multiple scattering.
         coatLossAvg_ = clearcoat_ * coat::metalLossAverage(roughness_, coatRoughness_);
@@ -154,8 +186,18 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     const OutgoingTerms& o = outgoing(wo);
     const glm::vec3 h = glm::normalize(wo + wi);
     const float voh = std::max(0.0f, glm::dot(wo, h));
-    const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
-    const float microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
+    float microfacet;
+    if (anisotropic_) {
+        // The tables (albedo scaling, compensation, shares) stay the isotropic roughness's: the
+        // lobe only widens along the direction, so they return somewhat less than it loses.
+        const glm::vec3 ao = toAnisotropic(wo), ai = toAnisotropic(wi);
+        const float g2 =
+            1.0f / (1.0f + ggx::lambda(ao, alphaT_, alphaB_) + ggx::lambda(ai, alphaT_, alphaB_));
+        microfacet = ggx::ndf(toAnisotropic(h), alphaT_, alphaB_) * g2 / (4.0f * wo.z * wi.z);
+    } else {
+        const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
+        microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
+    }
     const float c5 = std::pow(1.0f - voh, 5.0f);
 
     // What the coat leaves the layers below it (1 without a coat): the diffuse base's share
@@ -316,10 +358,25 @@ float GltfBsdf::basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::
     const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
     const float glass = pg > 0.0f ? pg * glass_.pdf(wo, wi) : 0.0f;
     if (wi.z < 0.0f) return glass;
-    float p = ps * ggx::reflectionPdf(wo, wi, alpha_) +
+    float p = ps * specularPdf(wo, wi) +
               std::max(0.0f, 1.0f - ps - pc - pg) * cosineHemispherePdf(wi.z) + glass;
     if (pc > 0.0f) p += pc * ggx::reflectionPdf(toCoat(wo), toCoat(wi), coatAlpha_);
     return p;
+}
+
+glm::vec3 GltfBsdf::toAnisotropic(const glm::vec3& w) const {
+    const glm::vec2 d = anisotropyDirection_;
+    return {w.x * d.x + w.y * d.y, -w.x * d.y + w.y * d.x, w.z};
+}
+
+glm::vec3 GltfBsdf::fromAnisotropic(const glm::vec3& w) const {
+    const glm::vec2 d = anisotropyDirection_;
+    return {w.x * d.x - w.y * d.y, w.x * d.y + w.y * d.x, w.z};
+}
+
+float GltfBsdf::specularPdf(const glm::vec3& wo, const glm::vec3& wi) const {
+    return anisotropic_ ? ggx::reflectionPdf(toAnisotropic(wo), toAnisotropic(wi), alphaT_, alphaB_)
+                        : ggx::reflectionPdf(wo, wi, alpha_);
 }
 
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
@@ -334,7 +391,10 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const
     const OutgoingTerms& o = outgoing(wo);
     const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
     if (uLobe < ps) {
-        const glm::vec3 h = ggx::sampleVisibleNormal(wo, alpha_, u);
+        const glm::vec3 h =
+            anisotropic_
+                ? fromAnisotropic(ggx::sampleVisibleNormal(toAnisotropic(wo), alphaT_, alphaB_, u))
+                : ggx::sampleVisibleNormal(wo, alpha_, u);
         s.wi = 2.0f * glm::dot(wo, h) * h - wo;
     } else if (uLobe < ps + pc) {
         const glm::vec3 co = toCoat(wo);

@@ -41,6 +41,11 @@ float ndf(float cosThetaH, float alpha);                                       /
 float lambda(float cosTheta, float alpha);                                     // Smith Lambda
 glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u);  // Heitz 2018
 float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alpha);    // of wi
+// Anisotropic GGX (KHR_materials_anisotropy), in a frame whose x has roughness alphaX.
+float ndf(const glm::vec3& h, float alphaX, float alphaY);
+float lambda(const glm::vec3& w, float alphaX, float alphaY);
+glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alphaX, float alphaY, glm::vec2 u);
+float reflectionPdf(const glm::vec3& wo, const glm::vec3& wi, float alphaX, float alphaY);
 // Directional albedo of the single-scattering lobe with F = f0 + (1 - f0)(1 - v.h)^5
 // (tabulated once, bilinear in cos(theta_o) and roughness), and its cosine-weighted mean.
 float directionalAlbedo(float cosThetaO, float roughness, float f0);
@@ -82,6 +87,11 @@ struct BsdfInputs {
     // KHR_materials_sheen: colour 0 is no sheen.
     glm::vec3 sheenColor{0.0f};
     float sheenRoughness = 0.0f;
+    // KHR_materials_anisotropy: strength 0 is isotropic; the direction (unit, in the frame's xy
+    // plane) is the one along which the base's specular lobes are rougher, alpha_t =
+    // mix(alpha, 1, strength^2).
+    float anisotropy = 0.0f;
+    glm::vec2 anisotropyDirection{1.0f, 0.0f};
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -143,6 +153,13 @@ private:
     GlassLobe glass_;
     // The metal's energy the coat's reciprocal attenuation takes (coat_compensation.h): its
     // cosine-weighted mean times the coat weight, and the tint it comes back with.
+    // Anisotropy: the base's lobes in the frame of its direction (x rougher).
+    glm::vec3 toAnisotropic(const glm::vec3& w) const;
+    glm::vec3 fromAnisotropic(const glm::vec3& w) const;
+    float specularPdf(const glm::vec3& wo, const glm::vec3& wi) const;
+    bool anisotropic_ = false;
+    float alphaT_ = 1.0f, alphaB_ = 1.0f;
+    glm::vec2 anisotropyDirection_{1.0f, 0.0f};
     float coatLossAvg_ = 0.0f;
     glm::vec3 coatLossTint_{0.0f};
     glm::vec3 sheenColor_;

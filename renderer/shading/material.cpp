@@ -135,7 +135,7 @@ bool MaterialSystem::readsTextures(int index) const {
          {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture,
           &m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
           &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture, &m.transmissionTexture,
-          &m.sheenColorTexture, &m.sheenRoughnessTexture}) {
+          &m.sheenColorTexture, &m.sheenRoughnessTexture, &m.anisotropyTexture}) {
         if (ref->present() || ref->noise >= 0) return true;
     }
     return false;
@@ -228,16 +228,32 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
                 sample(m.sheenRoughnessTexture, sp, ColorEncoding::Linear, footprint).a;
         s.sheenRoughness = std::clamp(sheenRoughness, 0.0f, 1.0f);
     }
+
+    // KHR_materials_anisotropy: the direction from the texture's RG (the tangent where there
+    // is none), rotated, in the file's tangent frame; the texture's B scales the strength.
+    float anisotropy = m.anisotropyStrength;
+    glm::vec2 direction(1.0f, 0.0f);
+    if (anisotropy > 0.0f && (m.anisotropyTexture.present() || m.anisotropyTexture.noise >= 0)) {
+        const glm::vec4 a = sample(m.anisotropyTexture, sp, ColorEncoding::Linear, footprint);
+        direction = glm::vec2(a.r, a.g) * 2.0f - glm::vec2(1.0f);
+        anisotropy *= a.b;
+    }
+    glm::vec3 t, b;
+    if (!options_.diffuseOnly && anisotropy > 0.0f && glm::length(direction) > 1e-6f &&
+        tangentFrame(sp, t, b)) {
+        const float c = std::cos(m.anisotropyRotation), si = std::sin(m.anisotropyRotation);
+        direction = glm::normalize(
+            glm::vec2(c * direction.x - si * direction.y, si * direction.x + c * direction.y));
+        s.anisotropy = std::clamp(anisotropy, 0.0f, 1.0f);
+        s.anisotropyDirection = glm::normalize(direction.x * t + direction.y * b);
+    }
     return s;
 }
 
-glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
-                                       const glm::vec3& fallback) const {
-    // The tangent frame as the file defines it (front side), then flipped with the
-    // surface, so a normal map bumps the same way seen from either side.
+bool MaterialSystem::tangentFrame(const SurfacePoint& sp, glm::vec3& t, glm::vec3& b) const {
     const float side = sp.frontFacing ? 1.0f : -1.0f;
     const glm::vec3 n = side * sp.shadingNormal;
-    glm::vec3 t(0.0f);
+    t = glm::vec3(0.0f);
     float w = 1.0f;
     if (sp.tangent != glm::vec4(0.0f)) {
         t = glm::vec3(sp.tangent);
@@ -249,9 +265,20 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
     }
     t -= n * glm::dot(n, t);
     const float tl = glm::length(t);
-    if (!(tl > 1e-12f)) return fallback;
+    if (!(tl > 1e-12f)) return false;
     t /= tl;
-    const glm::vec3 b = glm::cross(n, t) * w;
+    b = glm::cross(n, t) * w;
+    return true;
+}
+
+glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
+                                       const glm::vec3& fallback) const {
+    // The tangent frame as the file defines it (front side), then flipped with the
+    // surface, so a normal map bumps the same way seen from either side.
+    const float side = sp.frontFacing ? 1.0f : -1.0f;
+    const glm::vec3 n = side * sp.shadingNormal;
+    glm::vec3 t, b;
+    if (!tangentFrame(sp, t, b)) return fallback;
     glm::vec3 tn = glm::vec3(sample(map, sp, ColorEncoding::Linear)) * 2.0f - glm::vec3(1.0f);
     tn.x *= map.scale;
     tn.y *= map.scale;

@@ -35,6 +35,9 @@ struct ShadingInputs {
     glm::vec3 absorption{0.0f};
     glm::vec3 sheenColor{0.0f};  // KHR_materials_sheen; 0 = none
     float sheenRoughness = 0.0f;
+    // KHR_materials_anisotropy: strength, and the direction (world, unit, in the tangent plane).
+    float anisotropy = 0.0f;
+    glm::vec3 anisotropyDirection{0.0f};
     bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
@@ -90,6 +93,9 @@ private:
     // The shading normal bent by a tangent-space normal map (`fallback` where it cannot be).
     glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp,
                            const glm::vec3& fallback) const;
+    // The file's tangent frame at `sp` (front side): tangent and bitangent, false where there is
+    // none (no TANGENT and no uv derivatives).
+    bool tangentFrame(const SurfacePoint& sp, glm::vec3& t, glm::vec3& b) const;
 
     const Scene& scene_;
     const TextureStore& textures_;
