@@ -38,7 +38,8 @@ const char* const kImplemented[] = {"KHR_mesh_quantization",
                                     "KHR_materials_unlit",
                                     "KHR_materials_transmission",
                                     "KHR_materials_volume",
-                                    "KHR_materials_sheen"};
+                                    "KHR_materials_sheen",
+                                    "KHR_materials_anisotropy"};
 
 void renderAndCheck(const AssetRender& r) {
     const fs::path model = extended() / r.model;

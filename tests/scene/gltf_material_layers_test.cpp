@@ -29,10 +29,10 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     b.doc["textures"] = {{{"source", 0}}};
     b.doc["materials"] = Json::array({material});
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
-    b.doc["extensionsUsed"] = {"KHR_materials_ior",          "KHR_materials_specular",
-                               "KHR_materials_clearcoat",    "KHR_materials_unlit",
-                               "KHR_materials_transmission", "KHR_materials_volume",
-                               "KHR_materials_sheen",        "KHR_texture_transform"};
+    b.doc["extensionsUsed"] = {
+        "KHR_materials_ior",   "KHR_materials_specular",     "KHR_materials_clearcoat",
+        "KHR_materials_unlit", "KHR_materials_transmission", "KHR_materials_volume",
+        "KHR_materials_sheen", "KHR_materials_anisotropy",   "KHR_texture_transform"};
     return b.writeGltf(dir, name);
 }
 
@@ -150,6 +150,29 @@ TEST(GltfMaterialLayers, Sheen) {
     EXPECT_EQ(m.sheenColorTexture.texCoord, 1);
     EXPECT_EQ(m.sheenRoughnessTexture.texture, 0);
     EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+TEST(GltfMaterialLayers, Anisotropy) {
+    const Json material = withExtension("KHR_materials_anisotropy",
+                                        {{"anisotropyStrength", 0.7},
+                                         {"anisotropyRotation", 1.25},
+                                         {"anisotropyTexture", {{"index", 0}, {"texCoord", 1}}}});
+    const Scene s = loadGltf(layeredMaterialFile("aniso", material));
+    const Material& m = s.materials[0];
+    EXPECT_FLOAT_EQ(m.anisotropyStrength, 0.7f);
+    EXPECT_FLOAT_EQ(m.anisotropyRotation, 1.25f);
+    EXPECT_EQ(m.anisotropyTexture.texture, 0);
+    EXPECT_EQ(m.anisotropyTexture.texCoord, 1);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+    const std::string a = "materials[0].extensions.KHR_materials_anisotropy";
+    test::expectLoadError(
+        layeredMaterialFile("anisostrength", withExtension("KHR_materials_anisotropy",
+                                                           {{"anisotropyStrength", 1.5}})),
+        {a + ".anisotropyStrength", "1.5 is outside [0, 1]"});
+    test::expectLoadError(
+        layeredMaterialFile(
+            "anisorot", withExtension("KHR_materials_anisotropy", {{"anisotropyRotation", "x"}})),
+        {a + ".anisotropyRotation", "expected a number"});
 }
 
 TEST(GltfMaterialLayers, Unlit) {
