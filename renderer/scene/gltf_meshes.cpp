@@ -268,7 +268,11 @@ private:
         if (mesh.material < 0 || !mesh.tangents.empty()) return -1;
         const Material& m = scene_.materials[static_cast<std::size_t>(mesh.material)];
         if (m.normalTexture.present()) return m.normalTexture.texCoord;
-        return m.clearcoatNormalTexture.present() ? m.clearcoatNormalTexture.texCoord : -1;
+        if (m.clearcoatNormalTexture.present()) return m.clearcoatNormalTexture.texCoord;
+        // KHR_materials_anisotropy's direction lives in the tangent frame.
+        if (m.anisotropyStrength > 0.0f)
+            return m.anisotropyTexture.present() ? m.anisotropyTexture.texCoord : 0;
+        return -1;
     }
 
     void warnAboutMissingUvSets(const Mesh& mesh) {
