@@ -1,7 +1,7 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
 // emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular,
-// _clearcoat, _transmission, _volume, _sheen, _unlit), and KHR_texture_transform as a uv matrix per
-// texture reference.
+// _clearcoat, _transmission, _volume, _sheen, _anisotropy, _unlit), and KHR_texture_transform as a
+// uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,6 +11,7 @@
 #include <stb_image.h>
 
 #include "gltf_internal.h"
+#include "noise_json.h"
 
 namespace gabortrace::gltf {
 namespace {
@@ -155,10 +156,17 @@ TextureRef extensionTextureRef(Context& ctx, const Scene& scene, const tinygltf:
         for (const std::string& name : e.Keys())
             extensions[name] = e.Get(name);
     }
-    if (extensions.count("GABORTRACE_gabor_noise"))
+    // Noise on the slots it may drive is bound after the materials (gltf_noise_extension.cpp);
+    // this texture stays its fallback.
+    const bool noiseSlot = std::any_of(
+        std::begin(noisejson::kSlots), std::end(noisejson::kSlots), [&](noisejson::Slot slot) {
+            const std::string_view extension = noisejson::slotExtension(slot);
+            return noisejson::slotKey(slot) == key && !extension.empty() &&
+                   path.ends_with(extension);
+        });
+    if (extensions.count("GABORTRACE_gabor_noise") && !noiseSlot)
         ctx.fail(field + ".extensions.GABORTRACE_gabor_noise",
-                 "Gabor noise can stand in only for baseColorTexture, "
-                 "metallicRoughnessTexture and normalTexture");
+                 "Gabor noise can stand in only for " + noisejson::slotList());
     TextureRef ref = textureRef(ctx, scene, index, texCoord, extensions, field);
     ref.scale = static_cast<float>(numberMember(ctx, info, "scale", field).value_or(1.0));
     return ref;
@@ -239,6 +247,15 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
             extensionUnitFactor(ctx, *e, "sheenRoughnessFactor", sheenPath).value_or(0.0f);
         out.sheenRoughnessTexture =
             extensionTextureRef(ctx, scene, *e, "sheenRoughnessTexture", sheenPath);
+    }
+    const std::string anisoPath = field + ".extensions.KHR_materials_anisotropy";
+    if (const tinygltf::Value* e =
+            materialExtension(ctx, m, "KHR_materials_anisotropy", anisoPath)) {
+        out.anisotropyStrength =
+            extensionUnitFactor(ctx, *e, "anisotropyStrength", anisoPath).value_or(0.0f);
+        out.anisotropyRotation = static_cast<float>(
+            numberMember(ctx, *e, "anisotropyRotation", anisoPath).value_or(0.0));
+        out.anisotropyTexture = extensionTextureRef(ctx, scene, *e, "anisotropyTexture", anisoPath);
     }
     out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
                                   field + ".extensions.KHR_materials_unlit") != nullptr;

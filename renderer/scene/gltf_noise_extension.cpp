@@ -85,17 +85,26 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
             seen = true;
         };
 
-        // On the textureInfos: the ordinary texture there is the other viewers' fallback (the
-        // normal slot's textureInfo sits on the material itself, the others under
-        // pbrMetallicRoughness).
+        // On the textureInfos: the ordinary texture there is the other viewers' fallback. The
+        // normal slot's textureInfo sits on the material itself, those of material extensions
+        // in the extension's object, the others under pbrMetallicRoughness.
         const Json* pbr = find(m, "pbrMetallicRoughness");
+        const Json* materialExtensions = find(m, "extensions");
         for (Slot slot : noisejson::kSlots) {
             const std::string key(noisejson::slotKey(slot));
+            const std::string_view extension = noisejson::slotExtension(slot);
             const bool onMaterial = slot == Slot::Normal;
-            const Json* info = onMaterial ? find(m, key) : pbr ? find(*pbr, key) : nullptr;
-            const std::string ip =
-                onMaterial ? member(mp, key) : member(member(mp, "pbrMetallicRoughness"), key);
-            if (const Json* ref = info ? extensionOf(r, *info, ip) : nullptr)
+            const Json* holder = onMaterial ? &m : pbr;
+            std::string hp = onMaterial ? mp : member(mp, "pbrMetallicRoughness");
+            if (!extension.empty()) {
+                holder = materialExtensions && materialExtensions->is_object()
+                             ? find(*materialExtensions, extension)
+                             : nullptr;
+                hp = member(member(mp, "extensions"), extension);
+            }
+            const Json* info = holder && holder->is_object() ? find(*holder, key) : nullptr;
+            const std::string ip = member(hp, key);
+            if (const Json* ref = info && info->is_object() ? extensionOf(r, *info, ip) : nullptr)
                 bind(slot, *ref, member(member(ip, "extensions"), kExtensionName), true);
         }
         for (const char* key : {"occlusionTexture", "emissiveTexture"}) {
@@ -103,15 +112,19 @@ NoiseExtension readNoiseExtension(Context& ctx, const nlohmann::json& doc) {
             const std::string ip = member(mp, key);
             if (info && extensionOf(r, *info, ip))
                 r.fail(member(member(ip, "extensions"), kExtensionName),
-                       "Gabor noise can stand in only for baseColorTexture, "
-                       "metallicRoughnessTexture and normalTexture");
+                       "Gabor noise can stand in only for " + noisejson::slotList());
         }
         // On the material: noise with no fallback texture (glTF requires a textureInfo to
         // name a texture, so a slot without one is named here instead).
         if (const Json* ext = extensionOf(r, m, mp)) {
             const std::string ep = member(member(mp, "extensions"), kExtensionName);
             r.requireObject(*ext, ep);
-            r.onlyKeys(*ext, ep, {"baseColorTexture", "metallicRoughnessTexture", "normalTexture"});
+            r.onlyKeys(
+                *ext, ep,
+                {noisejson::slotKey(Slot::BaseColor), noisejson::slotKey(Slot::MetallicRoughness),
+                 noisejson::slotKey(Slot::Normal), noisejson::slotKey(Slot::Transmission),
+                 noisejson::slotKey(Slot::SheenColor),
+                 noisejson::slotKey(Slot::ClearcoatRoughness)});
             for (Slot slot : noisejson::kSlots)
                 if (const Json* ref = find(*ext, noisejson::slotKey(slot)))
                     bind(slot, *ref, member(ep, noisejson::slotKey(slot)), false);

@@ -19,12 +19,27 @@ namespace gabortrace::noisejson {
 inline constexpr std::string_view kExtensionName = "GABORTRACE_gabor_noise";
 
 // The material slots a noise can stand in for, with the key that names each in JSON.
-// Normal takes relief only (output {"height": h}, docs/relief.md); the others take the colour
-// outputs only.
-enum class Slot { BaseColor, MetallicRoughness, Normal };
-inline constexpr Slot kSlots[] = {Slot::BaseColor, Slot::MetallicRoughness, Slot::Normal};
-// "baseColorTexture", "metallicRoughnessTexture", "normalTexture"
-std::string_view slotKey(Slot slot);
+// The material inputs noise may drive: the core metallic-roughness textures, the normal texture
+// (relief only: output {"height": h}, docs/relief.md), and of the material extensions those
+// where a pattern makes sense (a noise-masked transmission, a patterned sheen colour, a coat
+// whose roughness varies). All but Normal take the colour outputs only.
+enum class Slot {
+    BaseColor,
+    MetallicRoughness,
+    Normal,
+    Transmission,
+    SheenColor,
+    ClearcoatRoughness
+};
+inline constexpr Slot kSlots[] = {Slot::BaseColor,  Slot::MetallicRoughness,
+                                  Slot::Normal,     Slot::Transmission,
+                                  Slot::SheenColor, Slot::ClearcoatRoughness};
+std::string_view slotKey(Slot slot);  // "baseColorTexture", ..., "clearcoatRoughnessTexture"
+// The material extension whose object holds the slot's textureInfo ("KHR_materials_sheen"), or
+// empty for pbrMetallicRoughness's and the material's own normalTexture.
+std::string_view slotExtension(Slot slot);
+// Every slot key, for messages: "baseColorTexture, ... and clearcoatRoughnessTexture".
+std::string slotList();
 TextureRef& slotRef(Material& material, Slot slot);
 
 class Reader {
