@@ -117,7 +117,9 @@ NoiseOverlay NoiseOverlay::parse(const std::string& text, const std::filesystem:
             a.material = static_cast<std::size_t>(sel->get<std::uint64_t>());
         else
             r.fail(sp, "expected a material name or a non-negative index, got " + describe(*sel));
-        for (noisejson::Slot slot : noisejson::kSlots) {
+        // The slots an overlay binds (not the extension slots; onlyKeys above refuses them).
+        for (noisejson::Slot slot : {noisejson::Slot::BaseColor, noisejson::Slot::MetallicRoughness,
+                                     noisejson::Slot::Normal}) {
             if (const Json* ref = find(m, noisejson::slotKey(slot))) {
                 const std::string rp = member(p, noisejson::slotKey(slot));
                 if (slot == noisejson::Slot::Normal) {
