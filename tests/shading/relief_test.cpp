@@ -354,7 +354,8 @@ TEST(ReliefExtension, BadReliefNamesTheField) {
                  {"index", 0}, {"extensions", {{kReliefExt, {{"noise", 0}}}}}};
          },
          {"materials[1].occlusionTexture.extensions.GABORTRACE_gabor_noise: Gabor noise can stand "
-          "in only for baseColorTexture, metallicRoughnessTexture and normalTexture"}},
+          "in only for baseColorTexture, metallicRoughnessTexture, normalTexture, "
+          "transmissionTexture, sheenColorTexture and clearcoatRoughnessTexture"}},
         {"noise on emissiveTexture",
          [](json& d) {
              d["materials"][1]["emissiveTexture"] = {
