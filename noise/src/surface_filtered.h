@@ -21,6 +21,31 @@ struct PlaneKernel {
     float amplitude = 0.0f, fx = 0.0f, fy = 0.0f, phase = 0.0f;
 };
 
+// A surface noise impulse as a kernel of the plane frame f: a sphere-oriented impulse's
+// frequency projected onto the plane (its amplitude times the projection's length, false when
+// the projection vanishes), a plane-angle one's in the plane, a fixed one's (fx0, fy0), the
+// lattice's fixed frequency, which the caller computes once.
+inline bool surfacePlaneKernel(const Lattice3D& l, const PlaneFrame& f, const RawImpulse& imp,
+                               float fx0, float fy0, PlaneKernel& k) {
+    k.amplitude = imp.weight;
+    k.fx = fx0;
+    k.fy = fy0;
+    if (l.orientation == ImpulseOrientation::Sphere) {
+        const glm::vec3 v = sphereDirection(imp.o0, imp.o1);
+        const float vx = glm::dot(v, f.t), vy = glm::dot(v, f.b);
+        const float s2 = vx * vx + vy * vy;
+        if (!(s2 > 0.0f)) return false;
+        const float sv = std::sqrt(s2);
+        k.amplitude *= sv;
+        k.fx = imp.magnitude * vx / sv;
+        k.fy = imp.magnitude * vy / sv;
+    } else if (l.orientation == ImpulseOrientation::PlaneAngle) {
+        k.fx = imp.magnitude * std::cos(imp.o0);
+        k.fy = imp.magnitude * std::sin(imp.o0);
+    }
+    return true;
+}
+
 // The scalar reference of a filtered sum: every impulse of the support cells, cut first by its
 // envelope exponent u (which needs no frequency), then by the filtered exponent t. kernel(imp, h,
 // k) fills k for impulse imp at distance h from the plane, or returns false when the impulse

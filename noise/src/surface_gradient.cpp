@@ -71,28 +71,6 @@ ValueGradient3 filteredGradientInPlane(const detail::Lattice3D& lattice, const G
     return filteredPlaneGradientSum(lattice, p, f, fp, kernel);
 }
 
-// The surface kernels as in-plane kernels of frame f (SurfaceNoise::filteredInFrame's).
-bool surfacePlaneKernel(const detail::Lattice3D& l, const detail::PlaneFrame& f,
-                        const detail::RawImpulse& imp, detail::PlaneKernel& k) {
-    k.amplitude = imp.weight;
-    k.fx = l.magnitude * std::cos(l.fixedAngle);
-    k.fy = l.magnitude * std::sin(l.fixedAngle);
-    if (l.orientation == ImpulseOrientation::Sphere) {
-        const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
-        const float vx = glm::dot(v, f.t), vy = glm::dot(v, f.b);
-        const float s2 = vx * vx + vy * vy;
-        if (!(s2 > 0.0f)) return false;
-        const float sv = std::sqrt(s2);
-        k.amplitude *= sv;
-        k.fx = imp.magnitude * vx / sv;
-        k.fy = imp.magnitude * vy / sv;
-    } else if (l.orientation == ImpulseOrientation::PlaneAngle) {
-        k.fx = imp.magnitude * std::cos(imp.o0);
-        k.fy = imp.magnitude * std::sin(imp.o0);
-    }
-    return true;
-}
-
 detail::Job3D gradientSurfaceJob(const SurfaceNoise& noise, const detail::PlaneFrame& f,
                                  glm::vec3 x) {
     const detail::Lattice3D& l = noise.lattice();
@@ -116,6 +94,8 @@ ValueGradient3 surfaceFilteredGradient(const SurfaceNoise& noise, const SurfaceP
     const detail::PlaneFrame f = detail::planeFrame(s, noise.usesDirection());
     const glm::dmat2 M = f.valid ? detail::planeJacobian(f, dpdx, dpdy) : glm::dmat2(0.0);
     const detail::Lattice3D& l = noise.lattice();
+    const float fx0 = l.magnitude * std::cos(l.fixedAngle);
+    const float fy0 = l.magnitude * std::sin(l.fixedAngle);
     return filteredGradientInPlane(
         l, noise.planeNoise(), s.p, f, M, options, scalar,
         [&] {
@@ -128,7 +108,7 @@ ValueGradient3 surfaceFilteredGradient(const SurfaceNoise& noise, const SurfaceP
             return detail::evaluate3DGradient(l, job);
         },
         [&](const detail::RawImpulse& imp, float, detail::PlaneKernel& k) {
-            return surfacePlaneKernel(l, f, imp, k);
+            return detail::surfacePlaneKernel(l, f, imp, fx0, fy0, k);
         });
 }
 

@@ -151,23 +151,7 @@ float SurfaceNoise::filteredInFrame(const SurfacePoint& s, const detail::PlaneFr
             return detail::evaluate3D(lattice_, job, stats);
         },
         [&](const detail::RawImpulse& imp, float, detail::PlaneKernel& k) {
-            k.amplitude = imp.weight;
-            k.fx = fx0;
-            k.fy = fy0;
-            if (lattice_.orientation == ImpulseOrientation::Sphere) {
-                const glm::vec3 v = detail::sphereDirection(imp.o0, imp.o1);
-                const float vx = glm::dot(v, f.t), vy = glm::dot(v, f.b);
-                const float s2 = vx * vx + vy * vy;
-                if (!(s2 > 0.0f)) return false;
-                const float sv = std::sqrt(s2);
-                k.amplitude *= sv;
-                k.fx = imp.magnitude * vx / sv;
-                k.fy = imp.magnitude * vy / sv;
-            } else if (lattice_.orientation == ImpulseOrientation::PlaneAngle) {
-                k.fx = imp.magnitude * std::cos(imp.o0);
-                k.fy = imp.magnitude * std::sin(imp.o0);
-            }
-            return true;
+            return detail::surfacePlaneKernel(lattice_, f, imp, fx0, fy0, k);
         });
 }
 
