@@ -317,7 +317,6 @@ HWY_INLINE void DrawPlane(const Table& jump, VU base, MF valid, PlaneBlock& b) {
 template <NoiseType kType, class Sink>
 HWY_INLINE void DrawCellImpulses(const NoiseConstants& k, std::uint32_t state, int count,
                                  Sink&& sink) {
-    const DF df;
     const JumpTable& jump = kJumpTables[drawsPerImpulse(kType) - 3];
     ForEachImpulseBlock(jump, state, count, [&](VU base, MF valid) GABOR_ALWAYS_INLINE {
         ImpulseBlock b;

@@ -99,10 +99,11 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, Text
           std::isfinite(out.tangent.z)))
         out.tangent = glm::vec3(0.0f);
     if (withRemovedVariance && filtered && d.space == NoiseSpace::Surface) {
-        const double filtered = gabor::analyticSurfaceGradientVarianceTrace(
+        const double filteredTrace = gabor::analyticSurfaceGradientVarianceTrace(
             d.params, glm::dvec3(s.n), glm::dvec3(s.direction), glm::dvec3(dpdx), glm::dvec3(dpdy),
             sigmaPixels);
-        const double t = static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - filtered);
+        const double t =
+            static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - filteredTrace);
         out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
     }
     return out;
