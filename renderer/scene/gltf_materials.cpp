@@ -26,9 +26,12 @@ double finiteNumber(const Context& ctx, double v, const std::string& field) {
     return v;
 }
 
-// Factors are specified in [0, 1]; values just outside (rounding in exporters) are clamped.
+// Factors are specified in [0, 1]: values just outside (rounding in exporters) are clamped,
+// others refused, as the Khronos validator does (core and extension factors alike).
 float unitFactor(const Context& ctx, double v, const std::string& field) {
-    return static_cast<float>(std::clamp(finiteNumber(ctx, v, field), 0.0, 1.0));
+    finiteNumber(ctx, v, field);
+    if (v < -1e-4 || v > 1.0 + 1e-4) ctx.fail(field, fmt::format("{} is outside [0, 1]", v));
+    return static_cast<float>(std::clamp(v, 0.0, 1.0));
 }
 
 std::optional<double> numberMember(const Context& ctx, const tinygltf::Value& obj, const char* key,
@@ -108,9 +111,7 @@ std::optional<float> extensionUnitFactor(const Context& ctx, const tinygltf::Val
                                          const char* key, const std::string& path) {
     const std::optional<double> v = numberMember(ctx, obj, key, path);
     if (!v) return std::nullopt;
-    if (*v < -1e-4 || *v > 1.0 + 1e-4)
-        ctx.fail(fmt::format("{}.{}", path, key), fmt::format("{} is outside [0, 1]", *v));
-    return static_cast<float>(std::clamp(*v, 0.0, 1.0));
+    return unitFactor(ctx, *v, fmt::format("{}.{}", path, key));
 }
 
 // An RGB colour of a material extension: three finite numbers, none negative, and at most 1

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "expect_scene_error.h"
-#include "scene/gltf_loader.h"
 #include "gltf_test_builder.h"
+#include "scene/gltf_loader.h"
 
 namespace gabortrace {
 namespace {
@@ -145,6 +145,22 @@ TEST(GltfLoaderBadInput, MaterialTextureAndImageIndicesOutOfRange) {
                            b.doc["materials"] = {{{"normalTexture", {{"scale", 1}}}}};
                        }),
                 {"materials[0].normalTexture.index", "missing"});
+}
+
+// Core factors outside [0, 1] are refused naming the field (as the extensions' are), not clamped
+// silently; rounding just outside is clamped.
+TEST(GltfLoaderBadInput, FactorsOutsideTheUnitIntervalAreRefused) {
+    expectError(
+        broken("metallic",
+               [](GltfBuilder& b) {
+                   b.doc["materials"] = {{{"pbrMetallicRoughness", {{"metallicFactor", 5}}}}};
+               }),
+        {"materials[0].pbrMetallicRoughness.metallicFactor", "5 is outside [0, 1]"});
+    expectError(broken("emissive",
+                       [](GltfBuilder& b) {
+                           b.doc["materials"] = {{{"emissiveFactor", {0.5, 2.0, 0.5}}}};
+                       }),
+                {"materials[0].emissiveFactor", "2 is outside [0, 1]"});
 }
 
 TEST(GltfLoaderBadInput, AccessorPastTheBufferViewsEnd) {
