@@ -71,23 +71,6 @@ ValueGradient3 filteredGradientInPlane(const detail::Lattice3D& lattice, const G
     return filteredPlaneGradientSum(lattice, p, f, fp, kernel);
 }
 
-detail::Job3D gradientSurfaceJob(const SurfaceNoise& noise, const detail::PlaneFrame& f,
-                                 glm::vec3 x) {
-    const detail::Lattice3D& l = noise.lattice();
-    const GaborParams& p = noise.params();
-    detail::Job3D job;
-    job.p = x;
-    job.t = f.t;
-    job.b = f.b;
-    job.n = f.n;
-    job.K = static_cast<float>(p.K);
-    job.piA2 = static_cast<float>(std::numbers::pi * p.a * p.a);
-    job.magnitude = l.magnitude;
-    job.fx0 = l.magnitude * std::cos(l.fixedAngle);
-    job.fy0 = l.magnitude * std::sin(l.fixedAngle);
-    return job;
-}
-
 ValueGradient3 surfaceFilteredGradient(const SurfaceNoise& noise, const SurfacePoint& s,
                                        glm::vec3 dpdx, glm::vec3 dpdy, const FilterOptions& options,
                                        bool scalar) {
@@ -102,7 +85,7 @@ ValueGradient3 surfaceFilteredGradient(const SurfaceNoise& noise, const SurfaceP
             return scalar ? evaluateWithGradientScalar(noise, s) : evaluateWithGradient(noise, s);
         },
         [&](const detail::PlaneFootprint& fp) {
-            detail::Job3D job = gradientSurfaceJob(noise, f, s.p);
+            detail::Job3D job = detail::surfaceJob(noise.params(), noise.lattice(), f, s.p);
             job.kind = detail::Job3DKind::SurfaceFiltered;
             job.footprint = &fp;
             return detail::evaluate3DGradient(l, job);
@@ -229,7 +212,7 @@ ValueGradient3 evaluateWithGradientScalar(const SurfaceNoise& noise, const Surfa
 ValueGradient3 evaluateWithGradient(const SurfaceNoise& noise, const SurfacePoint& s) {
     const detail::PlaneFrame f = detail::planeFrame(s, noise.usesDirection());
     if (!f.valid || !detail::usablePoint3(s.p, noise.radius())) return {};
-    detail::Job3D job = gradientSurfaceJob(noise, f, s.p);
+    detail::Job3D job = detail::surfaceJob(noise.params(), noise.lattice(), f, s.p);
     job.kind = detail::Job3DKind::SurfaceUnfiltered;
     return detail::evaluate3DGradient(noise.lattice(), job);
 }

@@ -134,45 +134,8 @@ HWY_INLINE GradientSums3 SumGradients(const Lattice3D& l, const Job3D& job, cons
 // EvaluateT (surface_simd-inl.h) with the gradient sums: the same cells in the same batches.
 template <ImpulseOrientation kO, bool kMag>
 HWY_INLINE ValueGradient3 EvaluateGradientT(const Lattice3D& l, const Job3D& job, Scratch3D& s) {
-    const bool filtered =
-        job.kind == Job3DKind::SurfaceFiltered || job.kind == Job3DKind::SlicedFiltered;
-    const std::size_t batchSlots = kCellBatch + kMaxLanes;
-    std::int32_t* cx = s.cx.ensure(batchSlots);
-    std::int32_t* cy = s.cy.ensure(batchSlots);
-    std::int32_t* cz = s.cz.ensure(batchSlots);
-    float* ox = s.ox.ensure(batchSlots);
-    float* oy = s.oy.ensure(batchSlots);
-    float* oz = s.oz.ensure(batchSlots);
-    s.counts.ensure(batchSlots);
-    s.seeds.ensure(batchSlots);
-    s.states.ensure(batchSlots);
-    const std::size_t capacity = kCellBatch * static_cast<std::size_t>(l.cap) +
-                                 2 * NeighbourhoodImpulses::kImpulseBlock + 2 * kMaxLanes;
-    Gathered g = Buffers(s, capacity);
-
-    NoiseConstants poisson;  // what PoissonCounts reads
-    poisson.expMinusMean = l.expMinusMean;
-    poisson.cap = l.cap;
-
     GradientSums3 total;
-    std::size_t batch = 0;
-    auto flush = [&] {
-        if (batch == 0) return;
-        for (std::size_t i = batch; i < batch + kMaxLanes; ++i)
-            cx[i] = cy[i] = cz[i] = 0;
-        CellSeeds3D(l, cx, cy, cz, batch, s.seeds.data());
-        PoissonCounts(poisson, s.seeds.data(), batch, s.counts.data(), s.states.data());
-        g.count = 0;
-        if (filtered) {
-            GatherBatch<kO, kMag, true>(l, job, s, batch, g);
-        } else {
-            GatherBatch<kO, kMag, false>(l, job, s, batch, g);
-        }
-        g.padded = (g.count + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
-        for (float* a : {g.a[0], g.a[1], g.a[2], g.a[3]}) {
-            ZeroTail(a, g.count, g.padded);
-        }
-        ZeroTail(reinterpret_cast<float*>(g.state), g.count, g.padded);
+    ForEachImpulseBatch<kO, kMag>(l, job, s, [&](const Gathered& g, std::size_t) {
         GradientSums3 part;
         switch (job.kind) {
             case Job3DKind::SurfaceUnfiltered:
@@ -191,23 +154,9 @@ HWY_INLINE ValueGradient3 EvaluateGradientT(const Lattice3D& l, const Job3D& job
         total.value += part.value;
         total.gt += part.gt;
         total.gb += part.gb;
-        batch = 0;
-    };
-    auto add = [&](glm::ivec3 cell, glm::vec3 o) {
-        cx[batch] = cell.x;
-        cy[batch] = cell.y;
-        cz[batch] = cell.z;
-        ox[batch] = o.x;
-        oy[batch] = o.y;
-        oz[batch] = o.z;
-        if (++batch == kCellBatch) flush();
-    };
-    if (filtered) {
-        forEachSupportCell3D(job.p, l.r, *job.footprint, add);
-    } else {
-        batch = NearCells(locate(job.p, l.r), cx, cy, cz, ox, oy, oz);
-    }
-    flush();
+    });
+    const bool filtered =
+        job.kind == Job3DKind::SurfaceFiltered || job.kind == Job3DKind::SlicedFiltered;
     const float scale = filtered ? job.footprint->c.amplitude : job.K;
     return {scale * total.value, scale * (total.gt * job.t + total.gb * job.b)};
 }

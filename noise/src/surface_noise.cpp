@@ -86,12 +86,9 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
     return static_cast<float>(params_.K) * sum;
 }
 
-namespace {
-
-// The job of a surface evaluation in frame f (fast path).
-detail::Job3D surfaceJob(const GaborParams& p, const detail::Lattice3D& l,
-                         const detail::PlaneFrame& f, glm::vec3 x) {
-    detail::Job3D job;
+detail::Job3D detail::surfaceJob(const GaborParams& p, const Lattice3D& l, const PlaneFrame& f,
+                                 glm::vec3 x) {
+    Job3D job;
     job.p = x;
     job.t = f.t;
     job.b = f.b;
@@ -104,12 +101,10 @@ detail::Job3D surfaceJob(const GaborParams& p, const detail::Lattice3D& l,
     return job;
 }
 
-}  // namespace
-
 float SurfaceNoise::evaluate(const SurfacePoint& s) const {
     const detail::PlaneFrame f = detail::planeFrame(s, usesDirection());
     if (!f.valid || !detail::usablePoint3(s.p, lattice_.r)) return 0.0f;
-    detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
+    detail::Job3D job = detail::surfaceJob(params_, lattice_, f, s.p);
     job.kind = detail::Job3DKind::SurfaceUnfiltered;
     return detail::evaluate3D(lattice_, job, nullptr);
 }
@@ -145,7 +140,7 @@ float SurfaceNoise::filteredInFrame(const SurfacePoint& s, const detail::PlaneFr
         lattice_, plane_, s.p, f, M, options, stats, scalar,
         [&] { return scalar ? evaluateScalar(s) : evaluate(s); },
         [&](const detail::PlaneFootprint& fp) {
-            detail::Job3D job = surfaceJob(params_, lattice_, f, s.p);
+            detail::Job3D job = detail::surfaceJob(params_, lattice_, f, s.p);
             job.kind = detail::Job3DKind::SurfaceFiltered;
             job.footprint = &fp;
             return detail::evaluate3D(lattice_, job, stats);

@@ -460,8 +460,13 @@ HWY_INLINE std::size_t NearCells(const LatticePoint& lp, std::int32_t* HWY_RESTR
     return n;
 }
 
-template <ImpulseOrientation kO, bool kMag>
-HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, FilterStats* stats) {
+// The job's cells (the near cells, or the filtered support's) in batches of up to kCellBatch:
+// each batch's seeds, Poisson counts and gathered impulses (tails zeroed to whole vectors) go to
+// onBatch(g, batch), which reads s.counts for the batch's impulse counts. The value's and the
+// gradient's sums share it, so both see the same impulses.
+template <ImpulseOrientation kO, bool kMag, class OnBatch>
+HWY_INLINE void ForEachImpulseBatch(const Lattice3D& l, const Job3D& job, Scratch3D& s,
+                                    OnBatch&& onBatch) {
     const bool filtered =
         job.kind == Job3DKind::SurfaceFiltered || job.kind == Job3DKind::SlicedFiltered;
     const std::size_t batchSlots = kCellBatch + kMaxLanes;
@@ -482,8 +487,6 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
     poisson.expMinusMean = l.expMinusMean;
     poisson.cap = l.cap;
 
-    float sum = 0.0f;
-    std::size_t cells = 0, impulses = 0, kept = 0;
     std::size_t batch = 0;
     auto flush = [&] {
         if (batch == 0) return;
@@ -491,10 +494,6 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
             cx[i] = cy[i] = cz[i] = 0;
         CellSeeds3D(l, cx, cy, cz, batch, s.seeds.data());
         PoissonCounts(poisson, s.seeds.data(), batch, s.counts.data(), s.states.data());
-        for (std::size_t i = 0; i < batch; ++i) {
-            impulses += static_cast<std::size_t>(s.counts.data()[i]);
-        }
-        cells += batch;
         g.count = 0;
         if (filtered) {
             GatherBatch<kO, kMag, true>(l, job, s, batch, g);
@@ -508,20 +507,7 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
             ZeroTail(a, g.count, g.padded);
         }
         ZeroTail(reinterpret_cast<float*>(g.state), g.count, g.padded);
-        switch (job.kind) {
-            case Job3DKind::SurfaceUnfiltered:
-                sum += SumKernels<Job3DKind::SurfaceUnfiltered, kO, kMag>(l, job, g, kept);
-                break;
-            case Job3DKind::SurfaceFiltered:
-                sum += SumKernels<Job3DKind::SurfaceFiltered, kO, kMag>(l, job, g, kept);
-                break;
-            case Job3DKind::SolidUnfiltered:
-                sum += SumKernels<Job3DKind::SolidUnfiltered, kO, kMag>(l, job, g, kept);
-                break;
-            case Job3DKind::SlicedFiltered:
-                sum += SumKernels<Job3DKind::SlicedFiltered, kO, kMag>(l, job, g, kept);
-                break;
-        }
+        onBatch(static_cast<const Gathered&>(g), batch);
         batch = 0;
     };
     auto add = [&](glm::ivec3 cell, glm::vec3 o) {
@@ -540,11 +526,39 @@ HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, F
         batch = NearCells(locate(job.p, l.r), cx, cy, cz, ox, oy, oz);
     }
     flush();
+}
+
+template <ImpulseOrientation kO, bool kMag>
+HWY_INLINE float EvaluateT(const Lattice3D& l, const Job3D& job, Scratch3D& s, FilterStats* stats) {
+    float sum = 0.0f;
+    std::size_t cells = 0, impulses = 0, kept = 0;
+    ForEachImpulseBatch<kO, kMag>(l, job, s, [&](const Gathered& g, std::size_t batch) {
+        for (std::size_t i = 0; i < batch; ++i) {
+            impulses += static_cast<std::size_t>(s.counts.data()[i]);
+        }
+        cells += batch;
+        switch (job.kind) {
+            case Job3DKind::SurfaceUnfiltered:
+                sum += SumKernels<Job3DKind::SurfaceUnfiltered, kO, kMag>(l, job, g, kept);
+                break;
+            case Job3DKind::SurfaceFiltered:
+                sum += SumKernels<Job3DKind::SurfaceFiltered, kO, kMag>(l, job, g, kept);
+                break;
+            case Job3DKind::SolidUnfiltered:
+                sum += SumKernels<Job3DKind::SolidUnfiltered, kO, kMag>(l, job, g, kept);
+                break;
+            case Job3DKind::SlicedFiltered:
+                sum += SumKernels<Job3DKind::SlicedFiltered, kO, kMag>(l, job, g, kept);
+                break;
+        }
+    });
     if (stats) {
         stats->cells = static_cast<int>(cells);
         stats->impulses = static_cast<int>(impulses);
         stats->kernels = static_cast<int>(kept);
     }
+    const bool filtered =
+        job.kind == Job3DKind::SurfaceFiltered || job.kind == Job3DKind::SlicedFiltered;
     return (filtered ? job.footprint->c.amplitude : job.K) * sum;
 }
 

@@ -65,6 +65,10 @@ struct Scratch3D {
     AlignedBuffer<std::uint32_t> impulseStates;
 };
 
+// The job of a surface evaluation at x in frame f, its kind still to set: the value's and the
+// gradient's paths take the same constants of the lattice.
+Job3D surfaceJob(const GaborParams& p, const Lattice3D& l, const PlaneFrame& f, glm::vec3 x);
+
 // The job's value; `stats` (if not null) receives cells, impulses and kernels of filtered jobs.
 float evaluate3D(const Lattice3D& lattice, const Job3D& job, FilterStats* stats);
 
