@@ -101,6 +101,9 @@ def browser(url, n, screenshots):
             shoot(d, screenshots)
             d.get(url)
             wait(d, "return explore.updates >= 1")
+            shoot_relief(d, screenshots)
+            d.get(url)
+            wait(d, "return explore.updates >= 1")
         d.execute_script("explore.set('type', 'anisotropic')")
         wait(d, "return !explore.inFlight.noise && !explore.inFlight.spectrum")
         start = d.execute_script("return explore.timings.length")
@@ -109,7 +112,8 @@ def browser(url, n, screenshots):
             d.execute_script("explore.set('w0', arguments[0])", 0.05 * (i + 1))
             wait(d, f"return explore.updates > {before}")
             time.sleep(0.15)  # one change at a time, as a user steps a slider
-        return d.execute_script("return explore.timings")[start:]
+        return (d.execute_script("return explore.timings")[start:],
+                d.execute_script("return explore.phases")[start:])
     finally:
         d.quit()
 
@@ -121,6 +125,20 @@ def wait(d, script, timeout=60):
             return
         time.sleep(0.02)
     raise RuntimeError(f"timed out: {script}")
+
+
+def shoot_relief(d, folder):
+    """The relief slot: its controls, the height view to scale, the look-dev ground bumped."""
+    d.execute_script("explore.set('slot', 'normalTexture')")
+    for control, value in (("reliefHeight", 3), ("F0", 0.1)):
+        before = d.execute_script("return explore.updates")
+        d.execute_script("explore.set(arguments[0], arguments[1])", control, value)
+        wait(d, f"return explore.updates > {before}")
+    wait(d, "return document.getElementById('height-caption').textContent.includes('height 3 ')")
+    wait(d, "return explore.previewSpp >= 4 || explore.previewSpp >= explore.config.lookdev.maxSpp",
+         timeout=120)
+    time.sleep(1.0)
+    d.save_screenshot(os.path.join(folder, "explore-relief.png"))
 
 
 def shoot(d, folder):
@@ -164,7 +182,13 @@ def main():
     print(summary("  of which the noise request, server side", noise_ms))
     print(summary("  of which the spectrum request, server side", spectrum_ms))
     if page:
-        print(summary("noise + spectrum on screen, browser (performance.now())", page))
+        timings, phases = page
+        print(summary("noise + spectrum on screen, browser (performance.now())", timings))
+        for key, what in (("wait", "change to the request (the frame's turn, the main thread)"),
+                          ("noise", "noise request (f32)"), ("colour", "colouring on the page"),
+                          ("spectrum", "spectrum request (PNG)"),
+                          ("draw", "spectrum decoded and drawn")):
+            print(summary(f"  of which {what}", [p[key] for p in phases]))
     print(summary("first look-dev frame, HTTP client (320x180, 1 spp)", preview_client))
     print(summary("  server side (change to frame published)", preview_server))
 

@@ -119,6 +119,16 @@ def api_image(server, d, path, extra):
         return np.asarray(Image.open(io.BytesIO(r.read())).convert("RGB"), dtype=np.float64)
 
 
+def normal_spread(exr):
+    """Standard deviation of the shading normal's x over the lower half of a render."""
+    import OpenImageIO as oiio
+    image = oiio.ImageBuf(str(exr))
+    names = list(image.spec().channelnames)
+    pixels = image.get_pixels(oiio.FLOAT)
+    nx = pixels[pixels.shape[0] // 2:, :, names.index("N.X")]
+    return float(nx.std())
+
+
 def orientation(spectrum):
     """Orientation (mod pi) of the brightest bins of the measured (left) panel."""
     grey = spectrum.mean(axis=2)
@@ -176,6 +186,43 @@ def test_filtered_view_is_quiet_where_the_unfiltered_aliases(driver):
     assert raw.std() > 20  # aliased noise at full contrast
     assert filtered.std() < 0.1 * raw.std()  # the filter averaged it to the mean grey
     assert abs(filtered.mean() - 127.5) < 8
+
+
+def test_relief_slot_shows_its_controls_and_the_relief_to_scale(driver, server):
+    relief_controls = "[...document.querySelectorAll('.only-relief')]"
+    assert driver.execute_script(f"return {relief_controls}.every((e) => e.hidden)")
+    change(driver, "slot", "normalTexture")
+    assert driver.execute_script(f"return {relief_controls}.every((e) => !e.hidden)")
+    caption = "document.getElementById('height-caption').textContent"
+    change(driver, "reliefHeight", 0.05)
+    wait_for(driver, f"return {caption}.includes('height 0.05 ')")
+    time.sleep(0.3)
+    flat = canvas_pixels(driver, "height")
+    change(driver, "reliefHeight", 8)
+    wait_for(driver, f"return {caption}.includes('height 8 ')")
+    time.sleep(0.3)
+    bumpy = canvas_pixels(driver, "height")
+    # Lit relief to scale: 0.05 noise units per sigma is nearly flat, 8 is steep.
+    assert bumpy.std() > flat.std() + 5, (flat.std(), bumpy.std())
+    wait_for(driver, "return document.getElementById('relief-note').textContent.includes('RMS slope')")
+    wait_for(driver, "return document.getElementById('overlay-json').textContent"
+                     ".includes('\"height\": 8')")
+    overlay = json.loads(driver.find_element("id", "overlay-json").get_attribute("textContent"))
+    assert overlay["materials"][0]["normalTexture"] == {"noise": 0, "scale": 1}
+    # The exported relief renders, its bumps in the ground's normals (the image's lower half).
+    path = server["work"] / "relief-overlay.json"
+    path.write_text(json.dumps(overlay))
+    spreads = []
+    for name, extra in (("plain", []), ("relief", ["--overlay", str(path)])):
+        out = server["work"] / f"{name}.exr"
+        result = subprocess.run([server["exe"], "render", *extra, "--res", "64", "36", "--spp",
+                                 "1", "-q", "-o", str(out)],
+                                capture_output=True, text=True, timeout=300)
+        assert result.returncode == 0, result.stderr
+        spreads.append(normal_spread(out))
+    assert spreads[1] > spreads[0] + 0.02, spreads
+    change(driver, "slot", "baseColorTexture")
+    assert driver.execute_script(f"return {relief_controls}.every((e) => e.hidden)")
 
 
 def test_preview_renders_and_the_exported_overlay_renders(driver, server):

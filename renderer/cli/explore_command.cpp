@@ -39,8 +39,11 @@ struct ExploreOptions {
 };
 
 void openBrowser(const std::string& url) {
-    // xdg-open picks the user's browser; its own failure is only a message.
-    const std::string command = "xdg-open '" + url + "' >/dev/null 2>&1 &";
+    // xdg-open picks the user's browser and may block until it exits, so it runs in the
+    // background; the shell's test first, so that a missing xdg-open is reported rather than
+    // lost in the background job. The URL is the server's own (no quotes in it).
+    const std::string command =
+        "command -v xdg-open >/dev/null 2>&1 && { xdg-open '" + url + "' >/dev/null 2>&1 & }";
     if (std::system(command.c_str()) != 0) {
         fmt::print(stderr, "gabortrace explore: could not start a browser (xdg-open); open {}\n",
                    url);

@@ -14,6 +14,7 @@
 #include "explore/view_request.h"
 #include "explore/web_assets.h"
 #include "gabor/filter.h"
+#include "gabor/gradient_statistics.h"
 #include "gabor/noise.h"
 #include "gabor/statistics.h"
 #include "output/noise_image.h"
@@ -102,6 +103,7 @@ ApiResponse ExploreApi::handle(std::string_view path, const QueryParams& params)
         if (path == "/api/snippets") return snippets(params);
         if (path == "/api/save") return save(params);
         if (path == "/api/preview") return preview(params);
+        if (path == "/api/cancel") return cancel(params);
         return errorResponse(404, std::string(path) + ": no such endpoint");
     } catch (const std::runtime_error& e) {
         // RequestError and the shared noise checks: the request's fault, one line naming it.
@@ -220,6 +222,13 @@ ApiResponse ExploreApi::sigma(const QueryParams& params) {
     const double filtered = gabor::analyticFilteredVariance(r.params, r.viewport.footprint());
     s["filteredSigma"] = std::sqrt(filtered);
     s["spectrumZoom"] = r.image.spectrum.zoom;
+    // The relief H = height N / sigma on normalTexture: its RMS slope |grad H| (times the
+    // normal scale), unfiltered and through the filtering view's footprint, from the gradient's
+    // closed-form covariance (docs/relief.md).
+    const double slope = std::abs(r.target.normalScale) * r.target.height / std::sqrt(variance);
+    s["slopeRms"] = slope * std::sqrt(gabor::analyticGradientVarianceTrace(r.params));
+    s["filteredSlopeRms"] =
+        slope * std::sqrt(gabor::analyticGradientVarianceTrace(r.params, r.viewport.footprint()));
     return jsonResponse(s);
 }
 
@@ -253,6 +262,34 @@ ApiResponse ExploreApi::save(const QueryParams& params) {
     }
     Json s = Json::object();
     s["saved"] = target.string();
+    return jsonResponse(s);
+}
+
+ApiResponse ExploreApi::cancel(const QueryParams& params) {
+    // The page calls this on every change for the views still loading the settings it left,
+    // so their renders give the cores back to the views of the new settings at once.
+    constexpr std::size_t kMaxNames = 16;
+    const QueryFields q(params, {"channels"});
+    const std::string list = q.text("channels").value_or("");
+    Json cancelled = Json::array();
+    std::size_t names = 0;
+    for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', start), list.size());
+        const std::string name = list.substr(start, comma - start);
+        if (++names > kMaxNames) {
+            throw RequestError(fmt::format("channels: at most {} names", kMaxNames));
+        }
+        RequestGate::checkChannelName(name);
+        // A channel's requests live in one of the two gates; superseding both is harmless.
+        const bool renders = gate_.supersede(name);
+        const bool previews = previewGate_.supersede(name);
+        // One look-dev renders for every client: leaving its preview leaves its render.
+        if (previews && lookdev_) lookdev_->abandon();
+        if (renders || previews) cancelled.push_back(name);
+        start = comma + 1;
+    }
+    Json s = Json::object();
+    s["cancelled"] = cancelled;
     return jsonResponse(s);
 }
 

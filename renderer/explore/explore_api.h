@@ -58,6 +58,7 @@ private:
     ApiResponse snippets(const QueryParams& params);
     ApiResponse save(const QueryParams& params);
     ApiResponse preview(const QueryParams& params);
+    ApiResponse cancel(const QueryParams& params);
     ApiResponse config() const;
     // The raster of this request and view, from the cache or rendered (null when superseded).
     std::shared_ptr<const NoiseRaster> raster(const ViewRequest& r, const NoiseViewport& view,

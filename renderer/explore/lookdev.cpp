@@ -52,6 +52,15 @@ std::optional<LookDevFrame> LookDev::frame(const std::string& overlayJson, int h
     return latest_;
 }
 
+void LookDev::abandon() {
+    {
+        std::lock_guard lock(mutex_);
+        overlay_.clear();  // the next frame() is a new job, whatever its overlay
+        cancel_ = true;
+    }
+    changed_.notify_all();
+}
+
 void LookDev::setBusyCheck(std::function<bool()> busy) {
     std::lock_guard lock(mutex_);
     busy_ = std::move(busy);
@@ -73,7 +82,8 @@ void LookDev::run() {
         std::chrono::steady_clock::time_point changed;
         {
             std::unique_lock lock(mutex_);
-            changed_.wait(lock, [&] { return quit_ || job_ != done; });
+            // An abandoned job (empty overlay) waits for the next frame() to name one.
+            changed_.wait(lock, [&] { return quit_ || (job_ != done && !overlay_.empty()); });
             if (quit_) return;
             overlay = overlay_;
             job = job_;

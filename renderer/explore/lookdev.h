@@ -54,6 +54,11 @@ public:
                                       std::chrono::milliseconds wait,
                                       const std::function<bool()>& superseded);
 
+    // Stops the render in progress (at its next tile) and leaves the worker idle until the next
+    // frame() call, which starts over even for the same overlay: the page has left the
+    // settings the render was for, and the cores are wanted for the views of the new ones.
+    void abandon();
+
     // While `busy` returns true (noise renders running), refinement passes wait: the preview
     // refines while the explorer is otherwise idle. The first frame of a job never waits.
     void setBusyCheck(std::function<bool()> busy);

@@ -69,6 +69,18 @@ void RequestGate::supersedeAll() {
     freed_.notify_all();
 }
 
+bool RequestGate::supersede(const std::string& channel) {
+    checkChannelName(channel);
+    {
+        std::lock_guard lock(mutex_);
+        const auto it = channels_.find(channel);
+        if (it == channels_.end()) return false;
+        it->second->fetch_add(1);
+    }
+    freed_.notify_all();
+    return true;
+}
+
 void RequestGate::release() {
     {
         std::lock_guard lock(mutex_);

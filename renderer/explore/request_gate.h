@@ -49,6 +49,10 @@ public:
     // Makes every request stale (the server is stopping): renders stop at their next row.
     void supersedeAll();
 
+    // Makes the requests of `channel` stale without entering a new one (the page's views of
+    // settings it has left); false when the channel has never been used.
+    bool supersede(const std::string& channel);
+
     // Requests superseded so far (waiting or running), for tests and the status endpoint.
     std::uint64_t superseded() const { return superseded_.load(); }
     void countSuperseded() { ++superseded_; }

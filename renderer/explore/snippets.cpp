@@ -16,6 +16,14 @@ Json materialSelector(const MaterialTarget& t) {
     return Json(std::get<std::string>(t.material));
 }
 
+// The slot's reference to noise 0, in an overlay or in the material's extension object alike.
+Json slotReference(const MaterialTarget& t) {
+    Json ref = Json::object();
+    ref["noise"] = 0;
+    if (t.relief()) ref["scale"] = t.normalScale;
+    return ref;
+}
+
 }  // namespace
 
 Json noiseDefinition(const gabor::GaborParams& p, const MaterialTarget& target,
@@ -36,7 +44,9 @@ Json noiseDefinition(const gabor::GaborParams& p, const MaterialTarget& target,
     d["seeding"] = std::string(gabor::toString(p.seeding));
     d["uvScale"] = target.uvScale;
     Json output = Json::object();
-    if (ramp) {
+    if (target.relief()) {
+        output["height"] = target.height;
+    } else if (ramp) {
         // Ramp stops are display (sRGB-encoded) colours; the extension's are linear.
         Json stops = Json::array();
         for (const ColorRamp::Stop& s : ramp->stops()) {
@@ -56,9 +66,7 @@ Json noiseDefinition(const gabor::GaborParams& p, const MaterialTarget& target,
 Json overlayDocument(const Json& definition, const MaterialTarget& target) {
     Json assignment = Json::object();
     assignment["material"] = materialSelector(target);
-    Json ref = Json::object();
-    ref["noise"] = 0;
-    assignment[target.slot] = ref;
+    assignment[target.slot] = slotReference(target);
     Json doc = Json::object();
     doc["noises"] = Json::array({definition});
     doc["materials"] = Json::array({assignment});
@@ -71,10 +79,8 @@ Json extensionSnippet(const Json& definition, const MaterialTarget& target) {
     noises["noises"] = Json::array({definition});
     Json extensions = Json::object();
     extensions[ext] = noises;
-    Json ref = Json::object();
-    ref["noise"] = 0;
     Json slots = Json::object();
-    slots[target.slot] = ref;
+    slots[target.slot] = slotReference(target);
     Json materialExt = Json::object();
     materialExt[ext] = slots;
     Json material = Json::object();

@@ -18,8 +18,13 @@ namespace gabortrace::explore {
 // Where the look-dev puts the noise: a material (glTF index or name) and a slot.
 struct MaterialTarget {
     std::variant<std::size_t, std::string> material = std::string("ground");
-    std::string slot = "baseColorTexture";  // or "metallicRoughnessTexture"
+    std::string slot = "baseColorTexture";  // a key of scene/noise_json.h's kSlots
     double uvScale = 128.0;                 // noise units per uv unit
+    // On normalTexture the noise is relief: output {"height": height} (bump height per sigma,
+    // noise units) and the reference's scale, as glTF's normalTexture.scale.
+    double height = 1.0;
+    double normalScale = 1.0;
+    bool relief() const { return slot == "normalTexture"; }
 };
 
 // How the page's colouring was given, to repeat it on a command line.
@@ -28,11 +33,13 @@ struct Colouring {
 };
 
 // The definition: the parameters, uvScale, and an output mapping that shows what the page
-// shows (its ramp's stops, converted from display to linear colours, or the grey range [0, 1]).
+// shows (its ramp's stops, converted from display to linear colours, or the grey range [0, 1]),
+// or on normalTexture the relief's height.
 nlohmann::json noiseDefinition(const gabor::GaborParams& params, const MaterialTarget& target,
                                const std::optional<ColorRamp>& ramp);
 
-// {"noises": [definition], "materials": [{"material": ..., slot: {"noise": 0}}]}
+// {"noises": [definition], "materials": [{"material": ..., slot: {"noise": 0}}]} (on
+// normalTexture the reference carries "scale" too)
 nlohmann::json overlayDocument(const nlohmann::json& definition, const MaterialTarget& target);
 
 // The glTF members to merge into a file: extensionsUsed, the extension with its noises, and

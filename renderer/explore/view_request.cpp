@@ -7,6 +7,7 @@
 #include <fmt/core.h>
 
 #include "explore/request_gate.h"
+#include "scene/noise_json.h"
 
 namespace gabortrace::explore {
 namespace {
@@ -41,6 +42,8 @@ const std::initializer_list<std::string_view> kFields = {"type",
                                                          "material",
                                                          "slot",
                                                          "uv-scale",
+                                                         "height",
+                                                         "normal-scale",
                                                          "spp",
                                                          "name"};
 
@@ -131,11 +134,25 @@ ViewRequest parseViewRequest(const QueryParams& params, int maxResolution,
         }
     }
     if (const auto s = q.text("slot")) {
-        if (*s != "baseColorTexture" && *s != "metallicRoughnessTexture") {
-            badRequest("slot = '" + *s +
-                       "': expected baseColorTexture or metallicRoughnessTexture");
-        }
+        const bool known =
+            std::any_of(std::begin(noisejson::kSlots), std::end(noisejson::kSlots),
+                        [&](noisejson::Slot slot) { return noisejson::slotKey(slot) == *s; });
+        if (!known) badRequest("slot = '" + *s + "': expected " + noisejson::slotList());
         r.target.slot = *s;
+    }
+    // The relief's limits are the extension's (docs/relief.md), checked here so that the page
+    // hears of them at once, not when the preview applies the overlay.
+    if (const auto h = q.number("height")) {
+        if (!std::isfinite(*h) || *h <= 0.0 || *h > 1e6) {
+            badRequest(fmt::format("height = {}: must be finite, > 0 and at most 1e6", *h));
+        }
+        r.target.height = *h;
+    }
+    if (const auto n = q.number("normal-scale")) {
+        if (!std::isfinite(*n) || std::abs(*n) > 1e6) {
+            badRequest(fmt::format("normal-scale = {}: must be finite, |scale| <= 1e6", *n));
+        }
+        r.target.normalScale = *n;
     }
     if (const auto u = q.number("uv-scale")) {
         if (!std::isfinite(*u) || *u <= 0.0 || *u > 1e6) {

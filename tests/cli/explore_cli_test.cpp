@@ -1,6 +1,7 @@
 // `gabortrace explore` as a user runs it: the URL on stdout, a server that answers there, the
 // warning for a non-loopback --host, one-line errors for bad flags, and a clean stop on Ctrl-C.
 #include <csignal>
+#include <fstream>
 
 #include <httplib.h>
 
@@ -12,7 +13,9 @@ namespace {
 // A running `gabortrace explore`, its stdout and stderr in files.
 class ExploreProcess {
 public:
-    ExploreProcess(const std::vector<std::string>& args, const ScratchFolder& dir)
+    // `path`, when given, replaces the child's PATH (to put a stand-in xdg-open first).
+    ExploreProcess(const std::vector<std::string>& args, const ScratchFolder& dir,
+                   const std::string& path = "")
         : out_(dir / "explore.out"), err_(dir / "explore.err") {
         pid_ = ::fork();
         if (pid_ < 0) throw std::runtime_error("fork failed");
@@ -22,6 +25,7 @@ public:
             if (outFd < 0 || errFd < 0 || ::chdir(dir.path().c_str()) != 0) ::_exit(127);
             ::dup2(outFd, STDOUT_FILENO);
             ::dup2(errFd, STDERR_FILENO);
+            if (!path.empty()) ::setenv("PATH", path.c_str(), 1);
             std::vector<char*> argv{const_cast<char*>(GABORTRACE_EXE),
                                     const_cast<char*>("explore")};
             for (const std::string& a : args)
@@ -104,6 +108,44 @@ TEST(ExploreCli, CtrlCDoesNotWaitForABigRenderInProgress) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     slow.join();
     EXPECT_LT(seconds, 5.0) << "the stop waited for the render";
+}
+
+TEST(ExploreCli, OpenHandsThePrintedUrlToXdgOpen) {
+    ScratchFolder dir("explore_open");
+    const fs::path bin = dir / "bin";
+    fs::create_directories(bin);
+    const fs::path opened = dir / "opened.txt";
+    std::ofstream(bin / "xdg-open")
+        << "#!/bin/sh\necho \"$@\" > '" << opened.string() << ".part' && mv '" << opened.string()
+        << ".part' '" << opened.string() << "'\n";
+    fs::permissions(bin / "xdg-open", fs::perms::owner_all);
+    ExploreProcess p({"--port", "0", "--no-preview", "--open"}, dir,
+                     bin.string() + ":/usr/bin:/bin");
+    const int port = p.waitForPort();
+    ASSERT_GT(port, 0) << p.err();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!fs::exists(opened) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_EQ(readWhole(opened), "http://127.0.0.1:" + std::to_string(port) + "/\n");
+    EXPECT_EQ(p.stop(SIGINT), 0) << p.err();
+    EXPECT_EQ(p.err().find("could not start a browser"), std::string::npos) << p.err();
+}
+
+TEST(ExploreCli, OpenWithoutXdgOpenSaysSoAndServesAnyway) {
+    ScratchFolder dir("explore_open_missing");
+    const fs::path empty = dir / "empty";
+    fs::create_directories(empty);
+    ExploreProcess p({"--port", "0", "--no-preview", "--open"}, dir, empty.string());
+    const int port = p.waitForPort();
+    ASSERT_GT(port, 0) << p.err();
+    httplib::Client client("127.0.0.1", port);
+    auto page = client.Get("/");
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    EXPECT_EQ(p.stop(SIGINT), 0) << p.err();
+    EXPECT_NE(p.err().find("could not start a browser (xdg-open); open http://127.0.0.1:"),
+              std::string::npos)
+        << p.err();
 }
 
 TEST(ExploreCli, WarnsThatANonLoopbackHostHasNoAuthentication) {

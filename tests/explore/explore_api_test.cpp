@@ -2,6 +2,7 @@
 // answers is what the shared noise code (output/noise_image.h) computes for those parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "explore_test_server.h"
+#include "gabor/gradient_statistics.h"
 #include "gabor/noise.h"
 #include "gabor/statistics.h"
 #include "output/noise_image.h"
@@ -205,6 +207,58 @@ TEST(ExploreApi, SnippetsAreAnOverlayTheRendererAcceptsAndCommandLines) {
     const std::size_t before = scene.noises.size();
     NoiseOverlay::parse(s["overlay"].dump(), "overlay.json").apply(scene);
     EXPECT_EQ(scene.noises.size(), before + 1);
+}
+
+TEST(ExploreApi, ReliefSnippetsPutAHeightNoiseOnTheNormalTexture) {
+    TestServer server;
+    auto res = server.client().Get(
+        "/api/snippets?material=ground&slot=normalTexture&height=2.5&normal-scale=-0.5&"
+        "colormap=ember");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    const Json s = Json::parse(res->body);
+    // Relief replaces the colour mapping: the page's colours are not the texel here.
+    EXPECT_EQ(s["definition"]["output"], Json::parse(R"({"height": 2.5})"));
+    EXPECT_EQ(s["overlay"]["materials"][0]["normalTexture"],
+              Json::parse(R"({"noise": 0, "scale": -0.5})"));
+    EXPECT_EQ(
+        s["extension"]["materials"][0]["extensions"]["GABORTRACE_gabor_noise"]["normalTexture"],
+        Json::parse(R"({"noise": 0, "scale": -0.5})"));
+    Scene scene = defaultSceneLookDev().scene();
+    NoiseOverlay::parse(s["overlay"].dump(), "overlay.json").apply(scene);
+    const auto ground = std::find_if(scene.materials.begin(), scene.materials.end(),
+                                     [](const Material& m) { return m.name == "ground"; });
+    ASSERT_NE(ground, scene.materials.end());
+    ASSERT_GE(ground->normalTexture.noise, 0);
+    EXPECT_FLOAT_EQ(ground->normalTexture.scale, -0.5f);
+    // Other slots keep their colour output and a plain reference.
+    res = server.client().Get("/api/snippets?slot=sheenColorTexture&height=2.5");
+    ASSERT_TRUE(res && res->status == 200) << (res ? res->body : "");
+    const Json sheen = Json::parse(res->body);
+    EXPECT_TRUE(sheen["definition"]["output"].contains("range"));
+    EXPECT_EQ(sheen["overlay"]["materials"][0]["sheenColorTexture"],
+              Json::parse(R"({"noise": 0})"));
+}
+
+TEST(ExploreApi, SigmaGivesTheReliefsSlopeUnfilteredAndFiltered) {
+    TestServer server;
+    auto res =
+        server.client().Get("/api/sigma?F0=0.1&slot=normalTexture&height=2&normal-scale=-0.5");
+    ASSERT_TRUE(res && res->status == 200);
+    Json s = Json::parse(res->body);
+    gabor::GaborParams p;
+    p.F0 = 0.1;
+    const double slope = 0.5 * 2.0 / std::sqrt(gabor::analyticVariance(p));
+    EXPECT_NEAR(s["slopeRms"].get<double>(),
+                slope * std::sqrt(gabor::analyticGradientVarianceTrace(p)), 1e-12);
+    // At scale 1 a pixel is a noise unit: the footprint keeps most of the slope; at 1/50 it
+    // spans several kernels and takes nearly all of it.
+    EXPECT_GT(s["filteredSlopeRms"].get<double>(), 0.8 * s["slopeRms"].get<double>());
+    res = server.client().Get(
+        "/api/sigma?F0=0.1&slot=normalTexture&height=2&normal-scale=-0.5&scale=0.02");
+    ASSERT_TRUE(res && res->status == 200);
+    s = Json::parse(res->body);
+    EXPECT_LT(s["filteredSlopeRms"].get<double>(), 0.05 * s["slopeRms"].get<double>());
 }
 
 TEST(ExploreApi, ServesThePageAndRefusesEverythingElse) {

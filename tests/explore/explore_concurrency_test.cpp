@@ -8,6 +8,8 @@
 #include <cstring>
 #include <future>
 
+#include <nlohmann/json.hpp>
+
 #include "explore/request_gate.h"
 #include "explore_test_server.h"
 #include "gabor/noise.h"
@@ -35,6 +37,37 @@ TEST(ExploreConcurrency, ANewerRequestSupersedesTheRenderInProgress) {
     EXPECT_NE(slowRes->body.find("superseded"), std::string::npos);
     EXPECT_LT(seconds, 5.0) << "the superseded render kept running";
     EXPECT_GE(server.server().api().gate().superseded(), 1u);
+}
+
+TEST(ExploreConcurrency, CancelStopsTheNamedChannelsRendersAndNoOthers) {
+    TestServer server({}, false);
+    const auto t0 = Clock::now();
+    auto stale = std::async(std::launch::async, [&] {
+        return server.client().Get("/api/noise?res=2048&impulses=1024&channel=height&format=f32");
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    auto cancel = server.client().Get("/api/cancel?channels=height,filtered,never-used");
+    ASSERT_TRUE(cancel);
+    ASSERT_EQ(cancel->status, 200) << cancel->body;
+    // Only channels that have seen a request are reported; the others are no-ops.
+    EXPECT_EQ(nlohmann::json::parse(cancel->body)["cancelled"],
+              nlohmann::json::parse(R"(["height"])"));
+    auto staleRes = stale.get();
+    ASSERT_TRUE(staleRes);
+    EXPECT_EQ(staleRes->status, 409);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
+    // The channel stays usable, and other channels were not touched.
+    auto next = server.client().Get("/api/noise?res=16&channel=height&format=f32");
+    ASSERT_TRUE(next);
+    EXPECT_EQ(next->status, 200);
+
+    for (const char* bad :
+         {"/api/cancel?channels=a/b", "/api/cancel?channels=a,,b", "/api/cancel?channel=x",
+          "/api/cancel?channels=a,b,c,d,e,f,g,h,i,j,k,l,m,n,o,p,q"}) {
+        auto r = server.client().Get(bad);
+        ASSERT_TRUE(r);
+        EXPECT_EQ(r->status, 400) << bad;
+    }
 }
 
 TEST(ExploreConcurrency, AStormLeavesOnlyTheLastRequestRendering) {

@@ -78,5 +78,26 @@ TEST(ExplorePreview, FirstFrameAtOneSampleThenRefinedThenRestartedOnChange) {
     EXPECT_NE(other.pixels, png.pixels) << "a different seed left the ground unchanged";
 }
 
+TEST(ExplorePreview, CancellingThePreviewAbandonsItsRenderAndTheNextRequestStartsOver) {
+    TestServer server;
+    const std::string query = "/api/preview?type=anisotropic&seed=21&channel=p2";
+    auto first = server.client().Get(query.c_str());
+    ASSERT_TRUE(first);
+    ASSERT_EQ(first->status, 200) << first->body;
+    const int job = std::stoi(first->get_header_value("X-Job"));
+    auto cancel = server.client().Get("/api/cancel?channels=p2");
+    ASSERT_TRUE(cancel);
+    ASSERT_EQ(cancel->status, 200) << cancel->body;
+    EXPECT_NE(cancel->body.find("p2"), std::string::npos) << cancel->body;
+    // The same settings again: a new job from its first sample, not the old one refined.
+    auto again = server.client().Get(query.c_str());
+    ASSERT_TRUE(again);
+    ASSERT_EQ(again->status, 200) << again->body;
+    EXPECT_GT(std::stoi(again->get_header_value("X-Job")), job);
+    EXPECT_EQ(again->get_header_value("X-Spp"), "1");
+    EXPECT_EQ(decodePng(again->body).pixels, decodePng(first->body).pixels)
+        << "the same overlay at 1 spp renders the same frame";
+}
+
 }  // namespace
 }  // namespace gabortrace::test

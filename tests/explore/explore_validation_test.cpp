@@ -58,7 +58,13 @@ TEST(ExploreValidation, BadFieldsAre400WithTheFieldNamed) {
         {"ramp=0:%23zzzzzz,1:%23ffffff", "ramp: "},
         {"spectrum-zoom=0.5", "spectrum-zoom = 0.5: must be finite and >= 1"},
         {"channel=a/b", "channel = 'a/b': must be 1 to 64 letters"},
-        {"slot=normalTexture", "slot = 'normalTexture'"},
+        {"slot=emissiveTexture",
+         "slot = 'emissiveTexture': expected baseColorTexture, metallicRoughnessTexture, "
+         "normalTexture, transmissionTexture"},
+        {"height=0", "height = 0: must be finite, > 0 and at most 1e6"},
+        {"height=2e6", "height = 2000000: must be finite, > 0 and at most 1e6"},
+        {"normal-scale=inf", "normal-scale = inf: must be finite"},
+        {"normal-scale=-1e7", "normal-scale = -10000000: must be finite"},
         {"bogus=1", "bogus: unknown field"},
         {"K=1&K=2", "K: given more than once"},
     };

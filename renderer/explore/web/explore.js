@@ -9,9 +9,10 @@ const state = {
   impulses: 64, seed: 1, seeding: 'mixed',
   viewZoom: 1, colormap: '', ramp: [[0, '#000000'], [1, '#ffffff']],
   zoom: 1, tilt: 0, material: 'ground', slot: 'baseColorTexture', uvScale: 128,
+  reliefHeight: 1, normalScale: 1,
 };
 let config = null;
-const explore = { state, timings: [], updates: 0, errors: [], previewSpp: 0, lastError: '' };
+const explore = { state, timings: [], phases: [], updates: 0, errors: [], previewSpp: 0, lastError: '' };
 window.explore = explore;
 
 // --- query strings -------------------------------------------------------------------------
@@ -37,8 +38,11 @@ function rampString() {
 function query(extra) {
   return new URLSearchParams({ ...noiseFields(), ...colourFields(), ...extra }).toString();
 }
+function relief() { return state.slot === 'normalTexture'; }
 function lookFields() {
-  return { material: state.material, slot: state.slot, 'uv-scale': state.uvScale };
+  const f = { material: state.material, slot: state.slot, 'uv-scale': state.uvScale };
+  if (relief()) { f.height = state.reliefHeight; f['normal-scale'] = state.normalScale; }
+  return f;
 }
 
 // --- requests: one in flight per channel ---------------------------------------------------
@@ -80,26 +84,33 @@ async function drawFloats(canvasId, res) {
   if (canvas.width !== w || canvas.height !== h) { canvas.width = w; canvas.height = h; }
   const ctx = canvas.getContext('2d');
   const image = ctx.createImageData(w, h);
-  const lut = rampTable();
+  // One 32-bit store per pixel from the ramp's table: the colouring is on the critical path.
+  const lut = rampTable().words, out = new Uint32Array(image.data.buffer);
+  const k = sigma > 0 ? 4095 * 0.5 / (3 * sigma) : 0;
   for (let i = 0; i < w * h; ++i) {
-    let t = sigma > 0 ? 0.5 + 0.5 * values[i] / (3 * sigma) : 0.5;
-    t = t > 0 ? Math.min(t, 1) : 0;
-    const k = 4 * Math.round(t * 4095);
-    image.data.set(lut.subarray(k, k + 4), 4 * i);
+    const t = 2047.5 + k * values[i];
+    out[i] = lut[t > 0 ? Math.min(Math.round(t), 4095) : 0];
   }
   ctx.putImageData(image, 0, 0);
 }
-// The ramp at 4096 steps of t, RGBA bytes (finer than 8-bit output can tell apart).
+// The ramp at 4096 steps of t, RGBA bytes (finer than 8-bit output can tell apart), made again
+// only when the colours change.
+let rampCache = { key: null };
 function rampTable() {
-  const lut = new Uint8ClampedArray(4096 * 4);
+  const key = state.colormap === 'custom' ? `custom:${rampString()}` : state.colormap;
+  if (rampCache.key === key) return rampCache;
+  const bytes = new Uint8ClampedArray(4096 * 4);
+  const linear = new Float32Array(4096 * 3);  // for three.js, which wants linear colours
   for (let k = 0; k < 4096; ++k) {
     const c = rampColour(k / 4095);
-    lut[4 * k] = Math.round(c[0] * 255);
-    lut[4 * k + 1] = Math.round(c[1] * 255);
-    lut[4 * k + 2] = Math.round(c[2] * 255);
-    lut[4 * k + 3] = 255;
+    for (let j = 0; j < 3; ++j) {
+      bytes[4 * k + j] = Math.round(c[j] * 255);
+      linear[3 * k + j] = Math.pow(c[j], 2.2);
+    }
+    bytes[4 * k + 3] = 255;
   }
-  return lut;
+  rampCache = { key, bytes, words: new Uint32Array(bytes.buffer), linear };
+  return rampCache;
 }
 
 function showStatus(text, isError) {
@@ -116,14 +127,22 @@ async function updateMain() {
   try {
     const scale = 1 / state.viewZoom;
     // Raw floats, coloured here: no PNG to encode or decode on the critical path.
+    // Each step's end, for the latency benchmark's breakdown (bench/explore_latency.py).
+    const marks = [performance.now()];
     const noise = await request('noise', '/api/noise', { res: 512, scale, format: 'f32' });
     if (!noise) return;
+    marks.push(performance.now());
     await drawFloats('noise', noise);
+    marks.push(performance.now());
     const spectrum = await request('spectrum', '/api/spectrum', { res: 512, scale });
     if (!spectrum) return;
+    marks.push(performance.now());
     await drawPng('spectrum', spectrum);
+    marks.push(performance.now());
     const ms = performance.now() - t0;
     explore.timings.push(ms);
+    explore.phases.push({ wait: marks[0] - t0, noise: marks[1] - marks[0], colour: marks[2] - marks[1],
+                          spectrum: marks[3] - marks[2], draw: marks[4] - marks[3] });
     explore.updates += 1;
     $('status').dataset.updates = String(explore.updates);
     explore.lastError = '';
@@ -142,12 +161,17 @@ async function updateMain() {
 
 async function updateDerived() {
   try {
-    const res = await request('sigma', '/api/sigma', { scale: 1 / state.viewZoom });
+    const res = await request('sigma', '/api/sigma', {
+      ...lookFields(), scale: 1 / state.zoom, tilt: state.tilt });
     if (!res) return;
     const s = await res.json();
     $('derived').textContent =
-      `kernel radius r = ${s.radius.toPrecision(4)} noise units (${s.radiusPixels.toPrecision(3)} px); ` +
+      `kernel radius r = ${s.radius.toPrecision(4)} noise units (${(s.radius / state.viewZoom).toPrecision(3)} px); ` +
       `sigma = ${s.sigma.toPrecision(4)}; impulse density ${s.impulseDensity.toPrecision(3)} per unit²`;
+    $('relief-note').textContent =
+      `RMS slope of the bumps ${s.slopeRms.toPrecision(3)} ` +
+      `(${(Math.atan(s.slopeRms) * 180 / Math.PI).toFixed(1)}°); filtered at the filtering view's ` +
+      `zoom ${s.filteredSlopeRms.toPrecision(3)}: the rest goes to the roughness`;
   } catch (e) { if (!isAbort(e)) showStatus(e.message, true); }
 }
 
@@ -156,11 +180,12 @@ async function updateFiltering() {
   document.querySelectorAll('.zoom-label').forEach((el) => {
     el.textContent = `${state.zoom} units/px` + (state.tilt ? `, tilted ${state.tilt}°` : '');
   });
+  const t0 = changedAt;
   try {
     const raw = await request('unfiltered', '/api/noise', { ...view, filter: 'none' });
-    if (raw) await drawPng('unfiltered', raw);
+    if (raw && t0 === changedAt) await drawPng('unfiltered', raw);
     const filtered = await request('filtered', '/api/noise', { ...view, filter: 'analytic' });
-    if (filtered) await drawPng('filtered', filtered);
+    if (filtered && t0 === changedAt) await drawPng('filtered', filtered);
   } catch (e) { if (!isAbort(e)) showStatus(e.message, true); }
 }
 
@@ -249,6 +274,7 @@ function rampColour(t) {
 }
 async function updateHeight() {
   if (!height) return;
+  const t0 = changedAt;
   try {
     const n = height.n;
     // The centre of the noise view at its own sampling, so the relief resolves each kernel.
@@ -257,38 +283,64 @@ async function updateHeight() {
     if (!res) return;
     const sigma = Number(res.headers.get('X-Sigma')) || 1;
     const values = new Float32Array(await res.arrayBuffer());
+    // A change since: its own update follows the main views; this one would only hold up the
+    // main thread (the mesh and a software-GL frame are the page's longest tasks).
+    if (t0 !== changedAt) return;
     const pos = height.geometry.attributes.position, col = height.geometry.attributes.color;
+    // Relief: the height field H = height N / sigma (times the normal scale) to scale, the mesh
+    // spanning 2 units for n pixels of the view; otherwise +-3 sigma as a fixed 0.3.
+    const unitsPerMesh = 2 / (n * state.viewZoom);
+    const lut = rampTable().linear;
     for (let i = 0; i < n * n; ++i) {
       const t = Math.min(Math.max(0.5 + 0.5 * values[i] / (3 * sigma), 0), 1);
-      pos.setZ(i, (t - 0.5) * 0.3);
-      const c = rampColour(t).map((v) => Math.pow(v, 2.2));  // display to linear for three.js
-      col.setXYZ(i, c[0], c[1], c[2]);
+      pos.setZ(i, relief()
+        ? state.normalScale * state.reliefHeight * (values[i] / sigma) * unitsPerMesh
+        : (t - 0.5) * 0.3);
+      const k = 3 * Math.round(t * 4095);
+      col.setXYZ(i, lut[k], lut[k + 1], lut[k + 2]);
     }
     pos.needsUpdate = true;
     col.needsUpdate = true;
     height.geometry.computeVertexNormals();
     height.draw();
+    $('height-caption').textContent = relief()
+      ? `relief to scale: height ${state.reliefHeight} noise units per σ (drag to orbit)`
+      : 'height: the centre of the noise view, ±3σ (drag to orbit)';
   } catch (e) { if (!isAbort(e)) showStatus(e.message, true); }
 }
 
 // --- controls ------------------------------------------------------------------------------
 let scheduled = false;
+// The views that follow the main ones: still loading on a change, they show settings the user
+// has left, and their renders would hold the cores that the new noise and spectrum need.
+const followers = ['unfiltered', 'filtered', 'height', 'preview'];
+function cancelFollowers() {
+  const stale = followers.filter((c) => inFlight[c]);
+  if (!stale.length) return;
+  for (const c of stale) { inFlight[c].abort(); delete inFlight[c]; }
+  fetch(`/api/cancel?channels=${stale.join(',')}`).catch(() => {});
+}
 function changed(what) {
   changedAt = performance.now();
+  cancelFollowers();
   if (scheduled) return;
   scheduled = true;
-  requestAnimationFrame(() => {
+  // A task, not requestAnimationFrame: frames wait for the compositor, which on a software GL
+  // (headless, or a machine without a GPU) is busy with the height view for up to seconds.
+  // Changes within one task still coalesce.
+  setTimeout(() => {
     scheduled = false;
     updateMain();
     updateDerived();
     updateSnippets();
-  });
+  }, 0);
 }
 
 function showTypeFields() {
   document.querySelectorAll('.only-single').forEach((e) => { e.hidden = state.type === 'bandlimited'; });
   document.querySelectorAll('.only-aniso').forEach((e) => { e.hidden = state.type !== 'anisotropic'; });
   document.querySelectorAll('.only-band').forEach((e) => { e.hidden = state.type !== 'bandlimited'; });
+  document.querySelectorAll('.only-relief').forEach((e) => { e.hidden = !relief(); });
 }
 
 function buildParam(div) {
@@ -399,7 +451,7 @@ document.querySelectorAll('.param').forEach(buildParam);
 for (const id of ['type', 'seeding', 'material', 'slot']) {
   $(id).addEventListener('change', () => {
     state[id] = $(id).value;
-    if (id === 'type') showTypeFields();
+    if (id === 'type' || id === 'slot') showTypeFields();
     changed(id);
   });
 }
