@@ -460,6 +460,103 @@ HWY_INLINE std::size_t NearCells(const LatticePoint& lp, std::int32_t* HWY_RESTR
     return n;
 }
 
+// The 4 x 4 x 4 box of cell offsets (d0 fastest), the largest box SupportCells tests in lanes.
+inline constexpr int kBoxSide = 4;
+inline constexpr std::size_t kBoxCellCount = kBoxSide * kBoxSide * kBoxSide;
+static_assert(kBoxCellCount <= kCellBatch);
+struct BoxCellOffsets {
+    alignas(64) std::int32_t d[3][kBoxCellCount];
+};
+
+constexpr BoxCellOffsets makeBoxCellOffsets() {
+    BoxCellOffsets t{};
+    for (std::size_t c = 0; c < kBoxCellCount; ++c) {
+        t.d[0][c] = static_cast<std::int32_t>(c % kBoxSide);
+        t.d[1][c] = static_cast<std::int32_t>(c / kBoxSide % kBoxSide);
+        t.d[2][c] = static_cast<std::int32_t>(c / (kBoxSide * kBoxSide));
+    }
+    return t;
+}
+
+inline constexpr BoxCellOffsets kBoxCellOffsets = makeBoxCellOffsets();
+
+// forEachSupportCell3D's cells for a support whose box of cells is at most 4 on each side (every
+// small footprint), tested in lanes instead of walked column by column: the box, the ball and
+// the three slabs, the same conservative tests in float (their margins are far above float's
+// rounding, and an extra cell only costs its impulses' cut, which decides what is kept). Packs
+// cells and offsets as NearCells does and returns their number, or -1 when the box is larger
+// (the caller walks it). The walk's scalar double arithmetic was about a quarter of a filtered
+// surface evaluation.
+HWY_INLINE int SupportCells(const LatticePoint& lp, float r, const PlaneFootprint& fp,
+                            std::int32_t* HWY_RESTRICT cx, std::int32_t* HWY_RESTRICT cy,
+                            std::int32_t* HWY_RESTRICT cz, float* HWY_RESTRICT ox,
+                            float* HWY_RESTRICT oy, float* HWY_RESTRICT oz) {
+    int lo[3], side[3];
+    for (int a = 0; a < 3; ++a) {
+        const double e = fp.halfExtent[a] / r;
+        const double f = lp.frac[a];
+        if (!(e < kBoxSide)) return -1;
+        lo[a] = static_cast<int>(std::floor(f - e));
+        side[a] = static_cast<int>(std::floor(f + e)) - lo[a] + 1;
+        if (side[a] > kBoxSide) return -1;
+    }
+    const DF df;
+    const DI di;
+    const VF zero = hn::Zero(df);
+    const VF rv = hn::Set(df, r), halfR = hn::Set(df, 0.5f * r);
+    const VF ball2 = hn::Set(df, static_cast<float>(fp.radius * fp.radius * (1.0 + 1e-5) +
+                                                     1e-6 * double(r) * r));
+    VF axis[3][3], reach[3];
+    for (int s = 0; s < 3; ++s) {
+        const glm::dvec3 a = fp.axis[s];
+        for (int c = 0; c < 3; ++c)
+            axis[s][c] = hn::Set(df, static_cast<float>(a[c]));
+        reach[s] = hn::Set(df, static_cast<float>(fp.reach[s] +
+                                                   0.5 * r * (std::abs(a.x) + std::abs(a.y) +
+                                                              std::abs(a.z)) +
+                                                   1e-6 * r));
+    }
+    const auto side0 = hn::Set(di, side[0]), side1 = hn::Set(di, side[1]),
+               side2 = hn::Set(di, side[2]);
+    const auto lo0 = hn::Set(di, lo[0]), lo1 = hn::Set(di, lo[1]), lo2 = hn::Set(di, lo[2]);
+    const VF f0 = hn::Set(df, lp.frac.x), f1 = hn::Set(df, lp.frac.y), f2 = hn::Set(df, lp.frac.z);
+    // The cell's extent along one axis relative to the point: [low, low + r]; its distance to 0.
+    auto gap = [&](VF low) { return hn::Max(low, hn::Max(zero, hn::Neg(hn::Add(low, rv)))); };
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < kBoxCellCount; i += hn::Lanes(df)) {
+        const auto b0 = hn::Load(di, kBoxCellOffsets.d[0] + i);
+        const auto b1 = hn::Load(di, kBoxCellOffsets.d[1] + i);
+        const auto b2 = hn::Load(di, kBoxCellOffsets.d[2] + i);
+        const auto inBox = hn::And(hn::And(hn::Lt(b0, side0), hn::Lt(b1, side1)),
+                                   hn::Lt(b2, side2));
+        const auto d0 = hn::Add(b0, lo0), d1 = hn::Add(b1, lo1), d2 = hn::Add(b2, lo2);
+        // As forEachSupportCell3D: the point's offset from the cell's corner, in cells.
+        const VF o0 = hn::Sub(f0, hn::ConvertTo(df, d0));
+        const VF o1 = hn::Sub(f1, hn::ConvertTo(df, d1));
+        const VF o2 = hn::Sub(f2, hn::ConvertTo(df, d2));
+        const VF low0 = hn::Neg(hn::Mul(o0, rv)), low1 = hn::Neg(hn::Mul(o1, rv)),
+                 low2 = hn::Neg(hn::Mul(o2, rv));
+        const VF g0 = gap(low0), g1 = gap(low1), g2 = gap(low2);
+        auto keep = hn::And(hn::RebindMask(df, inBox),
+                            hn::Le(hn::MulAdd(g0, g0, hn::MulAdd(g1, g1, hn::Mul(g2, g2))), ball2));
+        const VF c0 = hn::Add(low0, halfR), c1 = hn::Add(low1, halfR), c2 = hn::Add(low2, halfR);
+        for (int s = 0; s < 3; ++s) {
+            const VF along =
+                hn::MulAdd(c0, axis[s][0], hn::MulAdd(c1, axis[s][1], hn::Mul(c2, axis[s][2])));
+            keep = hn::And(keep, hn::Le(hn::Abs(along), reach[s]));
+        }
+        const KeptLanes kept(keep);
+        kept.append(hn::Add(hn::Set(di, lp.cell.x), d0), cx + n);
+        kept.append(hn::Add(hn::Set(di, lp.cell.y), d1), cy + n);
+        kept.append(hn::Add(hn::Set(di, lp.cell.z), d2), cz + n);
+        kept.append(o0, ox + n);
+        kept.append(o1, oy + n);
+        kept.append(o2, oz + n);
+        n += kept.count();
+    }
+    return static_cast<int>(n);
+}
+
 // The job's cells (the near cells, or the filtered support's) in batches of up to kCellBatch:
 // each batch's seeds, Poisson counts and gathered impulses (tails zeroed to whole vectors) go to
 // onBatch(g, batch), which reads s.counts for the batch's impulse counts. The value's and the
@@ -520,7 +617,13 @@ HWY_INLINE void ForEachImpulseBatch(const Lattice3D& l, const Job3D& job, Scratc
         if (++batch == kCellBatch) flush();
     };
     if (filtered) {
-        forEachSupportCell3D(job.p, l.r, *job.footprint, add);
+        const int boxed = SupportCells(locate(job.p, l.r), l.r, *job.footprint, cx, cy, cz, ox,
+                                       oy, oz);
+        if (boxed >= 0) {
+            batch = static_cast<std::size_t>(boxed);
+        } else {
+            forEachSupportCell3D(job.p, l.r, *job.footprint, add);
+        }
     } else {
         static_assert(kNearCellCount <= kCellBatch);
         batch = NearCells(locate(job.p, l.r), cx, cy, cz, ox, oy, oz);

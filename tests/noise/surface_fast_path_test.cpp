@@ -58,10 +58,13 @@ void compare(float fast, float scalar, double sigma, const char* what, const std
                        << ", scalar " << scalar;
 }
 
+// The same kernels kept; the fast path may visit fewer cells (and so draw fewer impulses): for
+// small supports it tests the box of cells against the ball and all three slabs in lanes, where
+// the scalar walk skips the slabs of a round support (there they cost it more than they save).
 void expectSameStats(const FilterStats& a, const FilterStats& b, const char* target) {
     EXPECT_EQ(a.mode, b.mode) << target;
-    EXPECT_EQ(a.cells, b.cells) << target;
-    EXPECT_EQ(a.impulses, b.impulses) << target;
+    EXPECT_LE(a.cells, b.cells) << target;
+    EXPECT_LE(a.impulses, b.impulses) << target;
     EXPECT_EQ(a.kernels, b.kernels) << target;
 }
 
