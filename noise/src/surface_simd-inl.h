@@ -504,17 +504,17 @@ HWY_INLINE int SupportCells(const LatticePoint& lp, float r, const PlaneFootprin
     const DI di;
     const VF zero = hn::Zero(df);
     const VF rv = hn::Set(df, r), halfR = hn::Set(df, 0.5f * r);
-    const VF ball2 = hn::Set(df, static_cast<float>(fp.radius * fp.radius * (1.0 + 1e-5) +
-                                                     1e-6 * double(r) * r));
+    const VF ball2 = hn::Set(
+        df, static_cast<float>(fp.radius * fp.radius * (1.0 + 1e-5) + 1e-6 * double(r) * r));
     VF axis[3][3], reach[3];
     for (int s = 0; s < 3; ++s) {
         const glm::dvec3 a = fp.axis[s];
         for (int c = 0; c < 3; ++c)
             axis[s][c] = hn::Set(df, static_cast<float>(a[c]));
-        reach[s] = hn::Set(df, static_cast<float>(fp.reach[s] +
-                                                   0.5 * r * (std::abs(a.x) + std::abs(a.y) +
-                                                              std::abs(a.z)) +
-                                                   1e-6 * r));
+        reach[s] = hn::Set(
+            df, static_cast<float>(fp.reach[s] +
+                                   0.5 * r * (std::abs(a.x) + std::abs(a.y) + std::abs(a.z)) +
+                                   1e-6 * r));
     }
     const auto side0 = hn::Set(di, side[0]), side1 = hn::Set(di, side[1]),
                side2 = hn::Set(di, side[2]);
@@ -527,8 +527,8 @@ HWY_INLINE int SupportCells(const LatticePoint& lp, float r, const PlaneFootprin
         const auto b0 = hn::Load(di, kBoxCellOffsets.d[0] + i);
         const auto b1 = hn::Load(di, kBoxCellOffsets.d[1] + i);
         const auto b2 = hn::Load(di, kBoxCellOffsets.d[2] + i);
-        const auto inBox = hn::And(hn::And(hn::Lt(b0, side0), hn::Lt(b1, side1)),
-                                   hn::Lt(b2, side2));
+        const auto inBox =
+            hn::And(hn::And(hn::Lt(b0, side0), hn::Lt(b1, side1)), hn::Lt(b2, side2));
         const auto d0 = hn::Add(b0, lo0), d1 = hn::Add(b1, lo1), d2 = hn::Add(b2, lo2);
         // As forEachSupportCell3D: the point's offset from the cell's corner, in cells.
         const VF o0 = hn::Sub(f0, hn::ConvertTo(df, d0));
@@ -617,8 +617,8 @@ HWY_INLINE void ForEachImpulseBatch(const Lattice3D& l, const Job3D& job, Scratc
         if (++batch == kCellBatch) flush();
     };
     if (filtered) {
-        const int boxed = SupportCells(locate(job.p, l.r), l.r, *job.footprint, cx, cy, cz, ox,
-                                       oy, oz);
+        const int boxed =
+            SupportCells(locate(job.p, l.r), l.r, *job.footprint, cx, cy, cz, ox, oy, oz);
         if (boxed >= 0) {
             batch = static_cast<std::size_t>(boxed);
         } else {
