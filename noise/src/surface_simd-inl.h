@@ -424,6 +424,24 @@ constexpr NearCellOffsets makeNearCellOffsets() {
 
 inline constexpr NearCellOffsets kNearCellOffsets = makeNearCellOffsets();
 
+// The kept lanes' cells (lp.cell + d) and offsets o packed at the given positions of the batch
+// arrays (each needs a vector of slack); returns how many were kept.
+template <class VI>
+HWY_INLINE std::size_t AppendCells(const KeptLanes& kept, const LatticePoint& lp, VI d0, VI d1,
+                                   VI d2, VF o0, VF o1, VF o2, std::int32_t* HWY_RESTRICT cx,
+                                   std::int32_t* HWY_RESTRICT cy, std::int32_t* HWY_RESTRICT cz,
+                                   float* HWY_RESTRICT ox, float* HWY_RESTRICT oy,
+                                   float* HWY_RESTRICT oz) {
+    const DI di;
+    kept.append(hn::Add(hn::Set(di, lp.cell.x), d0), cx);
+    kept.append(hn::Add(hn::Set(di, lp.cell.y), d1), cy);
+    kept.append(hn::Add(hn::Set(di, lp.cell.z), d2), cz);
+    kept.append(o0, ox);
+    kept.append(o1, oy);
+    kept.append(o2, oz);
+    return kept.count();
+}
+
 // forEachNearCell in lanes: the cells and offsets o it would visit, packed in its order into
 // the batch arrays (which need a vector of slack); returns their number. The scalar loop's
 // branches and clamps were about a tenth of an unfiltered evaluation.
@@ -449,13 +467,8 @@ HWY_INLINE std::size_t NearCells(const LatticePoint& lp, std::int32_t* HWY_RESTR
         const VF n2 = hn::Sub(o2, hn::Min(hn::Max(o2, zero), one));
         const KeptLanes kept(
             hn::And(hn::FirstN(df, kNearCellCount - i), hn::Lt(SquaredLength(n0, n1, n2), limit)));
-        kept.append(hn::Add(hn::Set(di, lp.cell.x), d0), cx + n);
-        kept.append(hn::Add(hn::Set(di, lp.cell.y), d1), cy + n);
-        kept.append(hn::Add(hn::Set(di, lp.cell.z), d2), cz + n);
-        kept.append(o0, ox + n);
-        kept.append(o1, oy + n);
-        kept.append(o2, oz + n);
-        n += kept.count();
+        n += AppendCells(kept, lp, d0, d1, d2, o0, o1, o2, cx + n, cy + n, cz + n, ox + n, oy + n,
+                         oz + n);
     }
     return n;
 }
@@ -546,13 +559,8 @@ HWY_INLINE int SupportCells(const LatticePoint& lp, float r, const PlaneFootprin
             keep = hn::And(keep, hn::Le(hn::Abs(along), reach[s]));
         }
         const KeptLanes kept(keep);
-        kept.append(hn::Add(hn::Set(di, lp.cell.x), d0), cx + n);
-        kept.append(hn::Add(hn::Set(di, lp.cell.y), d1), cy + n);
-        kept.append(hn::Add(hn::Set(di, lp.cell.z), d2), cz + n);
-        kept.append(o0, ox + n);
-        kept.append(o1, oy + n);
-        kept.append(o2, oz + n);
-        n += kept.count();
+        n += AppendCells(kept, lp, d0, d1, d2, o0, o1, o2, cx + n, cy + n, cz + n, ox + n, oy + n,
+                         oz + n);
     }
     return static_cast<int>(n);
 }
