@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Latency of `gabortrace explore` (issue #18's budget): from a parameter change to the new
 512x512 noise and its spectrum, measured through the HTTP API (this script as the client,
-doing what the page does: the noise, then the spectrum of the same parameters) and in the
+doing what the page does: the noise and the spectrum of the same parameters, requested at once) and in the
 browser (headless chromium via Selenium: the page's own performance.now() from the change to
 the spectrum drawn); and from a change to the first look-dev frame of the default scene.
 
@@ -13,6 +13,7 @@ is printed with the figures, since the server shares its cores with whatever els
 """
 
 import argparse
+import concurrent.futures
 import os
 import statistics
 import subprocess
@@ -57,16 +58,25 @@ def change(i):
 
 
 def api_latency(url, n):
-    total, noise_server, spectrum_server = [], [], []
+    total, noise_server, spectrum_server, sequential = [], [], [], []
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=1)
     for i in range(n):
         q = change(i)
         t0 = time.perf_counter()
+        # As the page does: both at once (the server renders the raster once).
+        spectrum = pool.submit(get, f"{url}api/spectrum?{q}&channel=bench-spectrum")
         _, h1 = get(f"{url}api/noise?{q}&channel=bench-noise")
-        _, h2 = get(f"{url}api/spectrum?{q}&channel=bench-spectrum")
+        _, h2 = spectrum.result()
         total.append((time.perf_counter() - t0) * 1000)
+        # The page before: the spectrum once the noise had come (the raster from the cache).
+        q = change(i + n)
+        t0 = time.perf_counter()
+        get(f"{url}api/noise?{q}&channel=bench-noise")
+        get(f"{url}api/spectrum?{q}&channel=bench-spectrum")
+        sequential.append((time.perf_counter() - t0) * 1000)
         noise_server.append(float(h1["X-Milliseconds"]))
         spectrum_server.append(float(h2["X-Milliseconds"]))
-    return total, noise_server, spectrum_server
+    return total, noise_server, spectrum_server, sequential
 
 
 def preview_latency(url, n):
@@ -167,7 +177,7 @@ def main():
     try:
         get(f"{url}api/noise?res=512")  # first request: page-ins, TBB's threads
         load = os.getloadavg()
-        total, noise_ms, spectrum_ms = api_latency(url, args.changes)
+        total, noise_ms, spectrum_ms, sequential = api_latency(url, args.changes)
         preview_client, preview_server = preview_latency(url, max(args.changes // 4, 5))
         page = browser(url, max(args.changes // 2, 10), args.screenshots)
         load_after = os.getloadavg()
@@ -179,14 +189,15 @@ def main():
     print("| from a change to | changes | median ms | p95 ms | max ms |")
     print("|---|---|---|---|---|")
     print(summary("noise + spectrum, HTTP client (512x512, 64 impulses)", total))
-    print(summary("  of which the noise request, server side", noise_ms))
-    print(summary("  of which the spectrum request, server side", spectrum_ms))
+    print(summary("  the noise request, server side", noise_ms))
+    print(summary("  the spectrum request, server side (waits for the raster)", spectrum_ms))
+    print(summary("noise, then spectrum, HTTP client (alternating with the above)", sequential))
     if page:
         timings, phases = page
         print(summary("noise + spectrum on screen, browser (performance.now())", timings))
         for key, what in (("wait", "change to the request (the frame's turn, the main thread)"),
                           ("noise", "noise request (f32)"), ("colour", "colouring on the page"),
-                          ("spectrum", "spectrum request (PNG)"),
+                          ("spectrum", "spectrum (sent with the noise) still to come"),
                           ("draw", "spectrum decoded and drawn")):
             print(summary(f"  of which {what}", [p[key] for p in phases]))
     print(summary("first look-dev frame, HTTP client (320x180, 1 spp)", preview_client))

@@ -64,11 +64,22 @@ std::shared_ptr<const NoiseRaster> ExploreApi::raster(const ViewRequest& r,
                                                       const NoiseViewport& view,
                                                       const RequestGate::Ticket& ticket) {
     const std::string key = RasterCache::key(r.params, r.image.width, r.image.height, view);
-    if (auto cached = cache_.find(key)) return cached;
-    const gabor::GaborNoise noise(r.params);
-    auto fresh =
-        renderNoiseView(noise, r.image.width, r.image.height, view, [&] { return ticket.stale(); });
-    if (!fresh) return nullptr;
+    const auto stale = [&] { return ticket.stale(); };
+    bool claimed = false;
+    if (auto cached = cache_.acquire(key, stale, claimed)) return cached;
+    if (!claimed) return nullptr;  // stale while another request rendered it
+    std::optional<NoiseRaster> fresh;
+    try {
+        const gabor::GaborNoise noise(r.params);
+        fresh = renderNoiseView(noise, r.image.width, r.image.height, view, stale);
+    } catch (...) {
+        cache_.abandon(key);  // or a request waiting for it would wait until superseded
+        throw;
+    }
+    if (!fresh) {
+        cache_.abandon(key);
+        return nullptr;
+    }
     auto shared = std::make_shared<const NoiseRaster>(std::move(*fresh));
     cache_.insert(key, shared);
     return shared;

@@ -45,6 +45,7 @@ public:
     ApiResponse handle(std::string_view path, const QueryParams& params);
 
     const RequestGate& gate() const { return gate_; }
+    const RasterCache& cache() const { return cache_; }
     // Supersedes every request in progress (a stopping server need not wait for big renders).
     void cancelAll() {
         gate_.supersedeAll();

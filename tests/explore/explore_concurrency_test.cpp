@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "explore/raster_cache.h"
 #include "explore/request_gate.h"
 #include "explore_test_server.h"
 #include "gabor/noise.h"
@@ -68,6 +69,62 @@ TEST(ExploreConcurrency, CancelStopsTheNamedChannelsRendersAndNoOthers) {
         ASSERT_TRUE(r);
         EXPECT_EQ(r->status, 400) << bad;
     }
+}
+
+TEST(ExploreConcurrency, NoiseAndSpectrumAtOnceRenderTheRasterOnce) {
+    TestServer server({}, false);
+    const std::string q = "res=512&impulses=256&seed=5";
+    auto spectrum = std::async(std::launch::async,
+                               [&] { return server.client().Get(("/api/spectrum?" + q).c_str()); });
+    auto noise = std::async(std::launch::async, [&] {
+        return server.client().Get(("/api/noise?format=f32&" + q).c_str());
+    });
+    auto s = spectrum.get();
+    auto n = noise.get();
+    ASSERT_TRUE(s && n);
+    EXPECT_EQ(s->status, 200);
+    EXPECT_EQ(n->status, 200);
+    const explore::RasterCache& cache = server.server().api().cache();
+    EXPECT_EQ(cache.claims(), 1u) << "both requests rendered the raster";
+    EXPECT_EQ(cache.hits(), 1u);
+}
+
+TEST(RasterCacheClaims, AWaiterTakesAnAbandonedClaimAndAStaleOneLeaves) {
+    explore::RasterCache cache(4);
+    bool claimed = false;
+    ASSERT_EQ(cache.acquire("k", {}, claimed), nullptr);
+    ASSERT_TRUE(claimed);
+    // A second request for the same raster waits while the first renders it...
+    auto waiter = std::async(std::launch::async, [&] {
+        bool mine = false;
+        auto r = cache.acquire("k", {}, mine);
+        return std::pair{r, mine};
+    });
+    EXPECT_EQ(waiter.wait_for(std::chrono::milliseconds(100)), std::future_status::timeout);
+    // ...and renders it itself when the first gives up.
+    cache.abandon("k");
+    const auto [raster, mine] = waiter.get();
+    EXPECT_EQ(raster, nullptr);
+    EXPECT_TRUE(mine);
+    // One that becomes stale while waiting leaves without a claim.
+    std::atomic<bool> stale{false};
+    auto leaver = std::async(std::launch::async, [&] {
+        bool c = true;
+        auto r = cache.acquire(
+            "k", [&] { return stale.load(); }, c);
+        return std::pair{r, c};
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    stale = true;
+    const auto [none, notMine] = leaver.get();
+    EXPECT_EQ(none, nullptr);
+    EXPECT_FALSE(notMine);
+    // The raster arrives: whoever asks next gets it.
+    auto made = std::make_shared<const NoiseRaster>();
+    cache.insert("k", made);
+    EXPECT_EQ(cache.acquire("k", {}, claimed), made);
+    EXPECT_FALSE(claimed);
+    EXPECT_EQ(cache.claims(), 2u);
 }
 
 TEST(ExploreConcurrency, AStormLeavesOnlyTheLastRequestRendering) {

@@ -129,12 +129,16 @@ async function updateMain() {
     // Raw floats, coloured here: no PNG to encode or decode on the critical path.
     // Each step's end, for the latency benchmark's breakdown (bench/explore_latency.py).
     const marks = [performance.now()];
+    // Both at once: the server renders the raster once (the spectrum's request waits for the
+    // noise's render) and takes its FFT while the page colours the noise.
+    const pending = request('spectrum', '/api/spectrum', { res: 512, scale });
+    pending.catch(() => {});  // its error, if any, is met below
     const noise = await request('noise', '/api/noise', { res: 512, scale, format: 'f32' });
     if (!noise) return;
     marks.push(performance.now());
     await drawFloats('noise', noise);
     marks.push(performance.now());
-    const spectrum = await request('spectrum', '/api/spectrum', { res: 512, scale });
+    const spectrum = await pending;
     if (!spectrum) return;
     marks.push(performance.now());
     await drawPng('spectrum', spectrum);
