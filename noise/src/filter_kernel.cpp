@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "gabor/filter.h"
+#include "window.h"
 
 namespace gabor {
 namespace {
@@ -232,6 +233,7 @@ FootprintFilter::FootprintFilter(const GaborNoise& noise, const glm::dmat2& J,
     c_.cutRelative = f(cutRelative);
     c_.cutAbsolute = f(cutAbsolute);
     c_.amplitude = f(p.K * std::sqrt(fm.invDetN));
+    c_.window = p.window == Window::Smooth ? detail::kInverseWindowExponent : 0.0f;
     if (p.type == NoiseType::Anisotropic) {
         c_.phaseX = f(2.0 * kPi * (fm.G.xx * F.x + fm.G.xy * F.y));
         c_.phaseY = f(2.0 * kPi * (fm.G.xy * F.x + fm.G.yy * F.y));

@@ -7,6 +7,7 @@
 #include "gabor/filter.h"
 #include "gabor/statistics.h"
 #include "quadrature.h"
+#include "window_statistics.h"
 
 namespace gabor {
 namespace {
@@ -64,7 +65,60 @@ double meanOverFrequencies(const GaborParams& p, const AngularForm& X) {
 
 }  // namespace
 
+namespace detail {
+
+double smoothFilteredEnergy(const GaborParams& p, const glm::dmat2& J, double sigmaPixels,
+                            int dims) {
+    const glm::dmat2 S = footprintCovariance(J, sigmaPixels);
+    if (!allFinite(S) || !std::isfinite(sigmaPixels)) return 0.0;
+    const double a2 = p.a * p.a;
+    const glm::dmat2 B = 2.0 * kPi * S;
+    const double nxx = 1.0 + a2 * B[0][0], nyy = 1.0 + a2 * B[1][1];
+    const double nxy = a2 * 0.5 * (B[1][0] + B[0][1]);
+    const double detN = nxx * nyy - nxy * nxy;
+    if (!std::isfinite(detN) || !(detN > 0.0)) return 0.0;
+    const glm::dmat2 G = glm::dmat2(nyy, -nxy, -nxy, nxx) / detN;
+    const glm::dmat2 M = G * B;
+    const AngularForm m{M[0][0], 0.5 * (M[1][0] + M[0][1]), M[1][1]};
+    const AngularForm g{G[0][0] / a2, 0.5 * (G[1][0] + G[0][1]) / a2, G[1][1] / a2};
+    auto at = [&](double F0, double w) {
+        const double q = std::sqrt(g.at(F0, w));
+        const double e = dims == 2 ? smoothMoments2D(q).energy : smoothMoments3D(q).energy;
+        return std::exp(-2.0 * kPi * m.at(F0, w)) * e;
+    };
+    double mean;
+    if (p.type == NoiseType::Anisotropic) {
+        mean = at(p.F0, p.w0);
+    } else {
+        const double fLo = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
+        const double fHi = p.type == NoiseType::BandLimited ? p.F0Max : p.F0;
+        const bool full =
+            p.type == NoiseType::Isotropic || p.w0Max - p.w0Min >= 2.0 * kPi * (1.0 - 1e-12);
+        const double wLo = full ? 0.0 : p.w0Min, wHi = full ? 2.0 * kPi : p.w0Max;
+        // As meanOverFrequencies: the exponent's peak in w, and E's features in |F| (a / 8).
+        const double zMax = 2.0 * kPi * fHi * fHi * m.amplitude();
+        const int panelsW = std::clamp(
+            static_cast<int>(std::ceil(2.0 * (wHi - wLo) * (1.0 + std::sqrt(zMax)))) + 4, 4, 512);
+        const double curvature = 2.0 * kPi * (m.half() + m.amplitude());
+        const int panelsF =
+            std::clamp(static_cast<int>(std::ceil(2.0 * (fHi - fLo) * std::sqrt(curvature) +
+                                                  8.0 * (fHi - fLo) / p.a)) +
+                           1,
+                       1, 256);
+        mean = meanOver(fLo, fHi, panelsF, [&](double F0) {
+            return meanOver(wLo, wHi, panelsW, [&](double w) { return at(F0, w); });
+        });
+    }
+    return p.K * p.K * mean / (std::pow(p.a, dims) * std::sqrt(detN));
+}
+
+}  // namespace detail
+
 double analyticFilteredVariance(const GaborParams& p, const glm::dmat2& J, double sigmaPixels) {
+    if (p.window == Window::Smooth) {
+        // The smooth window of each filtered kernel's own 5% ellipse (docs/relief.md).
+        return impulseDensity(p) / 3.0 * detail::smoothFilteredEnergy(p, J, sigmaPixels, 2);
+    }
     const glm::dmat2 S = footprintCovariance(J, sigmaPixels);
     if (!allFinite(S)) return 0.0;  // filtered evaluation returns the mean there
     const double a2 = p.a * p.a;

@@ -6,6 +6,7 @@
 
 #include "filtered_noise_internal.h"
 #include "gabor/filter.h"
+#include "window.h"
 
 namespace gabor {
 
@@ -24,7 +25,12 @@ float filteredCellSumScalar(const FootprintFilter::Coefficients& c, const CellIm
         if (t >= c.cutAbsolute) continue;
         const float px = c.gxx * fx + c.gxy * fy;
         const float py = c.gxy * fx + c.gyy * fy;
-        sum += imp.weight[i] * std::exp(-t) * std::cos(px * dx + py * dy);
+        float window = 1.0f;
+        if (c.window > 0.0f) {
+            const float m = detail::windowComplement(u * c.window);
+            window = m * m;
+        }
+        sum += imp.weight[i] * std::exp(-t) * window * std::cos(px * dx + py * dy);
         ++kernels;
     }
     return sum;

@@ -83,6 +83,14 @@ HWY_INLINE VF Envelope(const Coefficients& c, VF dx, VF dy) {
 
 using dn::KernelValue;
 
+// The weight w times the smooth window (1 - min(u / ln 20, 1))^2 of the kernel's envelope
+// exponent u when the noise has one (as filteredCellSumScalar), else w.
+HWY_INLINE VF Windowed(const Coefficients& c, VF w, VF u) {
+    if (c.window == 0.0f) return w;
+    const VF m = dn::WindowComplement(hn::Mul(u, hn::Set(DF(), c.window)));
+    return hn::Mul(w, hn::Mul(m, m));
+}
+
 // w exp(-t) cos(2 pi turns) for t >= 0 (ExpNonPositive clamps the exponent, so lanes cut away
 // with w = 0 stay 0 however large their t).
 HWY_INLINE VF KernelValueTurns(VF w, VF t, VF turns) {
@@ -165,7 +173,8 @@ HWY_INLINE float SumVaryingF(const detail::NoiseConstants& k, const Coefficients
         const MF keep =
             hn::And(hn::FirstN(df, n - i), hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute)));
         kept += static_cast<int>(hn::CountTrue(df, keep));
-        return KernelValueTurns(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t, turns);
+        const VF w = Windowed(c, hn::Load(df, imp.weight() + i), u);
+        return KernelValueTurns(hn::IfThenElseZero(keep, w), t, turns);
     });
 }
 
@@ -357,7 +366,7 @@ HWY_INLINE void DrawCellsT(PointState& s, LiveCells& live) {
                         hn::And(b.valid, hn::And(hn::Lt(u, cutRelative), hn::Lt(t, cutAbsolute))));
                     const VF phase =
                         hn::MulAdd(hn::Set(df, c.phaseX), ddx, hn::Mul(hn::Set(df, c.phaseY), ddy));
-                    kept.append(b.weight, s.imp.weight() + s.n);
+                    kept.append(Windowed(c, b.weight, u), s.imp.weight() + s.n);
                     kept.append(t, s.imp.dx() + s.n);
                     kept.append(phase, s.imp.dy() + s.n);
                     s.n += kept.count();
@@ -581,7 +590,8 @@ HWY_INLINE float MaskedSum(const detail::NoiseConstants& k, const Coefficients& 
                 keep = hn::And(hn::FirstN(df, i < count ? count - i : 0), keep);
                 keptCount += hn::CountTrue(df, keep);
             }
-            return TermsValue<kType>(hn::IfThenElseZero(keep, hn::Load(df, imp.weight() + i)), t);
+            const VF w = Windowed(c, hn::Load(df, imp.weight() + i), t.u);
+            return TermsValue<kType>(hn::IfThenElseZero(keep, w), t);
         });
     if constexpr (kCount) *kept = static_cast<int>(keptCount);
     return sum;
@@ -604,8 +614,8 @@ HWY_INLINE float CompactedSum(const detail::NoiseConstants& k, const Coefficient
     std::size_t n = 0;
     for (std::size_t i = 0; i < dn::PaddedToLanes(count); i += lanes) {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
-        const VF weight = hn::Load(df, w + i);
         const Terms terms = KernelTerms<kType>(c, v, dx, dy, imp.fx() + i, imp.fy() + i);
+        const VF weight = Windowed(c, hn::Load(df, w + i), terms.u);
         const dn::KeptLanes inside(
             hn::And(hn::FirstN(df, i < count ? count - i : 0), InsideCuts(c, terms)));
         inside.append(weight, w + n);

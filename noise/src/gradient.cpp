@@ -8,6 +8,7 @@
 
 #include "filtered_noise_internal.h"
 #include "gabor/gradient.h"
+#include "window.h"
 
 namespace gabor {
 
@@ -22,6 +23,8 @@ ValueGradient2 evaluateWithGradientScalar(const GaborNoise& noise, glm::vec2 x) 
     const float r2 = r * r;
     const float piA2 = std::numbers::pi_v<float> * static_cast<float>(p.a * p.a);
     const float twoPi = 2.0f * std::numbers::pi_v<float>;
+    const bool smooth = detail::smoothWindow(p);
+    const float invR2 = 1.0f / r2;
     CellImpulses impulses;
     float sum = 0.0f, gx = 0.0f, gy = 0.0f;
     for (int dj = -1; dj <= 1; ++dj) {
@@ -36,9 +39,17 @@ ValueGradient2 evaluateWithGradientScalar(const GaborNoise& noise, glm::vec2 x) 
                 const float we = impulses.weight[i] * std::exp(-piA2 * d2);
                 const float phase = twoPi * (fx * dx + fy * dy);
                 const float c = std::cos(phase), s = std::sin(phase);
-                sum += we * c;
-                gx += we * (-2.0f * piA2 * dx * c - twoPi * fx * s);
-                gy += we * (-2.0f * piA2 * dy * c - twoPi * fy * s);
+                // The envelope's radial factor e'/(e |d|) and the window W: with the smooth
+                // window W = m^2, m = 1 - d^2/r^2, grad(e W) = e d (-2 pi a^2 m^2 - 4 m / r^2).
+                float radial = -2.0f * piA2, window = 1.0f;
+                if (smooth) {
+                    const float m = detail::windowComplement(d2 * invR2);
+                    window = m * m;
+                    radial = m * (m * radial - 4.0f * invR2);
+                }
+                sum += we * window * c;
+                gx += we * (radial * dx * c - window * twoPi * fx * s);
+                gy += we * (radial * dy * c - window * twoPi * fy * s);
             }
         }
     }
@@ -65,9 +76,16 @@ void filteredCellGradientScalar(const FootprintFilter::Coefficients& c, const Ce
         const float phase = px * dx + py * dy;
         const float we = imp.weight[i] * std::exp(-t);
         const float cs = std::cos(phase), sn = std::sin(phase);
-        sum += we * cs;
-        gx += we * (-2.0f * (c.qxx * dx + c.qxy * dy) * cs - px * sn);
-        gy += we * (-2.0f * (c.qxy * dx + c.qyy * dy) * cs - py * sn);
+        // grad u = 2 pi Q d; the smooth window W(u / ln 20) = m^2 adds -4 m / ln 20 pi Q d.
+        float radial = -2.0f, window = 1.0f;
+        if (c.window > 0.0f) {
+            const float m = detail::windowComplement(u * c.window);
+            window = m * m;
+            radial = -2.0f * m * (m + 2.0f * c.window);
+        }
+        sum += we * window * cs;
+        gx += we * (radial * (c.qxx * dx + c.qxy * dy) * cs - window * px * sn);
+        gy += we * (radial * (c.qxy * dx + c.qyy * dy) * cs - window * py * sn);
     }
 }
 

@@ -53,6 +53,8 @@ HWY_INLINE ValueGradient2 UnfilteredSums(const detail::NoiseConstants& k,
     const VF minusPiA2 = hn::Set(df, -k.piA2);
     const VF minusTwoPiA2 = hn::Set(df, -2.0f * k.piA2);
     const VF minusTwoPi = hn::Set(df, -dn::kTwoPi);
+    const VF one = hn::Set(df, 1.0f), invR2 = hn::Set(df, k.invR2);
+    const VF fourInvR2 = hn::Set(df, 4.0f * k.invR2);
     VF v = hn::Zero(df), gx = hn::Zero(df), gy = hn::Zero(df);
     for (std::size_t i = 0; i < dn::PaddedToLanes(imp.count); i += lanes) {
         const VF x = hn::Load(df, imp.dx() + i), y = hn::Load(df, imp.dy() + i);
@@ -63,11 +65,19 @@ HWY_INLINE ValueGradient2 UnfilteredSums(const detail::NoiseConstants& k,
         const VF we =
             hn::Mul(hn::Load(df, imp.weight() + i), dn::ExpNonPositive(hn::Mul(minusPiA2, d2)));
         const VF c = dn::CosTurns(turns), s = SinTurns(turns);
-        v = hn::MulAdd(we, c, v);
+        // As evaluateWithGradientScalar: the envelope's radial factor and the window W.
+        VF radial = minusTwoPiA2, window = one;
+        if (k.smooth) {
+            const VF m = dn::WindowComplement(hn::Mul(d2, invR2));
+            window = hn::Mul(m, m);
+            radial = hn::Mul(m, hn::MulSub(m, minusTwoPiA2, fourInvR2));
+        }
+        const VF sine = hn::Mul(window, s);
+        v = hn::MulAdd(hn::Mul(we, window), c, v);
         gx = hn::MulAdd(
-            we, hn::MulAdd(hn::Mul(minusTwoPiA2, x), c, hn::Mul(hn::Mul(minusTwoPi, fx), s)), gx);
+            we, hn::MulAdd(hn::Mul(radial, x), c, hn::Mul(hn::Mul(minusTwoPi, fx), sine)), gx);
         gy = hn::MulAdd(
-            we, hn::MulAdd(hn::Mul(minusTwoPiA2, y), c, hn::Mul(hn::Mul(minusTwoPi, fy), s)), gy);
+            we, hn::MulAdd(hn::Mul(radial, y), c, hn::Mul(hn::Mul(minusTwoPi, fy), sine)), gy);
     }
     return Reduce(v, gx, gy);
 }
@@ -111,6 +121,8 @@ HWY_INLINE ValueGradient2 FilteredSums(const detail::NoiseConstants& k, const Co
     const VF two = hn::Set(df, 2.0f), minusTwo = hn::Set(df, -2.0f);
     const VF qxx = hn::Set(df, c.qxx), qxy = hn::Set(df, c.qxy), qyy = hn::Set(df, c.qyy);
     const VF invTwoPi = hn::Set(df, 0.159154943091895336f);
+    const VF one = hn::Set(df, 1.0f), windowScale = hn::Set(df, c.window);
+    const VF twoWindowScale = hn::Set(df, 2.0f * c.window);
     VF v = hn::Zero(df), gx = hn::Zero(df), gy = hn::Zero(df);
     for (std::size_t i = 0; i < dn::PaddedToLanes(imp.count); i += lanes) {
         const VF dx = hn::Load(df, imp.dx() + i), dy = hn::Load(df, imp.dy() + i);
@@ -140,9 +152,17 @@ HWY_INLINE ValueGradient2 FilteredSums(const detail::NoiseConstants& k, const Co
         const VF cs = dn::CosTurns(turns), sn = SinTurns(turns);
         const VF qdx = hn::MulAdd(qxx, dx, hn::Mul(qxy, dy));
         const VF qdy = hn::MulAdd(qxy, dx, hn::Mul(qyy, dy));
-        v = hn::MulAdd(we, cs, v);
-        gx = hn::MulAdd(we, hn::MulSub(hn::Mul(minusTwo, qdx), cs, hn::Mul(px, sn)), gx);
-        gy = hn::MulAdd(we, hn::MulSub(hn::Mul(minusTwo, qdy), cs, hn::Mul(py, sn)), gy);
+        // As filteredCellGradientScalar: the smooth window W(u / ln 20) = m^2 and its gradient.
+        VF radial = minusTwo, sine = sn, window = one;
+        if (c.window > 0.0f) {
+            const VF m = dn::WindowComplement(hn::Mul(u, windowScale));
+            window = hn::Mul(m, m);
+            radial = hn::Mul(hn::Mul(minusTwo, m), hn::Add(m, twoWindowScale));
+            sine = hn::Mul(window, sn);
+        }
+        v = hn::MulAdd(hn::Mul(we, window), cs, v);
+        gx = hn::MulAdd(we, hn::MulSub(hn::Mul(radial, qdx), cs, hn::Mul(px, sine)), gx);
+        gy = hn::MulAdd(we, hn::MulSub(hn::Mul(radial, qdy), cs, hn::Mul(py, sine)), gy);
     }
     return Reduce(v, gx, gy);
 }

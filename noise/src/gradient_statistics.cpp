@@ -14,6 +14,7 @@
 #include "gabor/surface_geometry.h"
 #include "gabor/surface_noise.h"
 #include "quadrature.h"
+#include "window_statistics.h"
 
 namespace gabor {
 namespace {
@@ -56,6 +57,32 @@ glm::dmat2 kernelTerm(const GradientForms& f, glm::dvec2 F, double cross) {
            (glm::outerProduct(Fp, Fp) + bracket * f.a2 / (4.0 * kPiG) * f.G);
 }
 
+// kernelTerm for the smooth window, from the windowed kernel's moments in its envelope's metric
+// (window_statistics.h): exp(-2 pi F^T M F) s (c0 a^2 G + c1 / q^2 G F (G F)^T), q^2 = (F^T G F +
+// Fn2) / a^2, with the 2D moments and s = 1 / pi^2 for 2D kernels, the 3D ones (spherical window)
+// and s = sqrt 2 / pi^2 for surface and sliced kernels (Fn2 = F_n^2, 0 for surface kernels).
+// With the Gaussian's moments it is kernelTerm.
+glm::dmat2 smoothKernelTerm(const GradientForms& f, glm::dvec2 F, double Fn2, int dims) {
+    const glm::dvec2 Fp = f.G * F;
+    const double q2 = std::max(0.0, (form(f.G, F) + Fn2) / f.a2);
+    double c0, c1, s;
+    if (dims == 2) {
+        const detail::KernelMoments2D m = detail::smoothMoments2D(std::sqrt(q2));
+        c0 = m.c0;
+        c1 = m.c1;
+        s = 1.0 / (kPiG * kPiG);
+    } else {
+        const detail::KernelMoments3D m = detail::smoothMoments3D(std::sqrt(q2));
+        c0 = m.d0;
+        c1 = m.d1;
+        s = std::numbers::sqrt2 / (kPiG * kPiG);
+    }
+    // c1 = O(q^2) as q -> 0, where G F vanishes too.
+    const double c1q = q2 > 1e-12 ? c1 / q2 : 0.0;
+    return std::exp(-2.0 * kPiG * form(f.M, F)) * s *
+           (c0 * f.a2 * f.G + c1q * glm::outerProduct(Fp, Fp));
+}
+
 // Panels for an angle integrand exp(-2 pi F0^2 (half + amp cos(2 w - phase))) times smooth terms.
 int anglePanels(const GradientForms& f, double range, double fMax) {
     const double amp = std::hypot(0.5 * (f.M[0][0] - f.M[1][1]), 0.5 * (f.M[1][0] + f.M[0][1]));
@@ -79,10 +106,13 @@ glm::dmat2 meanMatrixOver(double lo, double hi, int panels, G&& g) {
     return sum / (2.0 * panels);
 }
 
-// E_F[kernelTerm(F, 1)] over the 2D noise's distribution of frequency vectors.
-glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f) {
+// E_F[kernelTerm(F, 1)] over the 2D noise's distribution of frequency vectors (the smooth
+// window's term of `dims` for Window::Smooth).
+glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f, int dims = 2) {
+    const bool smooth = p.window == Window::Smooth;
     auto at = [&](double F0, double w) {
-        return kernelTerm(f, F0 * glm::dvec2(std::cos(w), std::sin(w)), 1.0);
+        const glm::dvec2 F = F0 * glm::dvec2(std::cos(w), std::sin(w));
+        return smooth ? smoothKernelTerm(f, F, 0.0, dims) : kernelTerm(f, F, 1.0);
     };
     if (p.type == NoiseType::Anisotropic) return at(p.F0, p.w0);
     const double fLo = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
@@ -92,9 +122,11 @@ glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f) {
     const int panelsW = anglePanels(f, wHi - wLo, fHi);
     const double mMax = std::max(std::abs(f.M[0][0]) + std::abs(f.M[1][0]),
                                  std::abs(f.M[1][1]) + std::abs(f.M[0][1]));
+    // (The smooth window's moments have features of width about a / 8 in |F|.)
+    const double windowPanels = smooth ? 8.0 * (fHi - fLo) / p.a : 0.0;
     const int panelsF = std::clamp(
-        static_cast<int>(
-            std::ceil(2.0 * (fHi - fLo) * std::sqrt(2.0 * kPiG * (mMax + 1.0 / f.a2)) + 1.0)),
+        static_cast<int>(std::ceil(2.0 * (fHi - fLo) * std::sqrt(2.0 * kPiG * (mMax + 1.0 / f.a2)) +
+                                   windowPanels + 1.0)),
         1, 256);
     return meanMatrixOver(fLo, fHi, panelsF, [&](double F0) {
         return meanMatrixOver(wLo, wHi, panelsW, [&](double w) { return at(F0, w); });
@@ -211,7 +243,8 @@ double analyticGradientVarianceTrace(const GaborParams& p, const glm::dmat2& J,
     const bool full =
         p.type == NoiseType::Isotropic ||
         (p.type == NoiseType::BandLimited && p.w0Max - p.w0Min >= 2.0 * kPiG * (1.0 - 1e-12));
-    if (!full) {
+    // The smooth window's angular means have no Bessel shortcut: the quadrature's trace.
+    if (!full || p.window == Window::Smooth) {
         const glm::dmat2 c = analyticGradientCovariance(p, J, sigmaPixels);
         return c[0][0] + c[1][1];
     }
@@ -229,15 +262,26 @@ double analyticGradientVarianceTrace(const GaborParams& p, const glm::dmat2& J,
                                     [&](double F0) { return circleTrace(d, F0); });
 }
 
-glm::dmat2 analyticGradientCovariance(const GaborParams& p, const glm::dmat2& J,
-                                      double sigmaPixels) {
+namespace {
+
+// analyticGradientCovariance with the smooth window's moments of `dims` (3 for surface kernels,
+// whose window is spherical).
+glm::dmat2 gradientCovariance(const GaborParams& p, const glm::dmat2& J, double sigmaPixels,
+                              int dims) {
     const GradientForms f = gradientForms(p.a, J, sigmaPixels);
     if (!f.ok) return glm::dmat2(0.0);
     // lambda E[w^2] 4 pi^2 K'^2 / (4 sqrt(det Q)), K'^2 / sqrt(det Q) = K^2 exp(..) /
     // (a^2 sqrt(det N)), the exponential being in kernelTerm.
     const double scale =
         impulseDensity(p) / 3.0 * 4.0 * kPiG * kPiG * p.K * p.K / (4.0 * f.a2 * std::sqrt(f.detN));
-    return scale * meanKernelTerm(p, f);
+    return scale * meanKernelTerm(p, f, dims);
+}
+
+}  // namespace
+
+glm::dmat2 analyticGradientCovariance(const GaborParams& p, const glm::dmat2& J,
+                                      double sigmaPixels) {
+    return gradientCovariance(p, J, sigmaPixels, 2);
 }
 
 glm::dmat3 analyticSurfaceGradientCovariance(const GaborParams& p, glm::dvec3 n,
@@ -255,7 +299,7 @@ glm::dmat3 analyticSurfaceGradientCovariance(const GaborParams& p, glm::dvec3 n,
     const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * kPiG * r * r * r);
     const double scale =
         lambda3 / (p.a * std::numbers::sqrt2) * surfaceWeightMeanSquare(p) / impulseDensity(p);
-    return toWorld(scale * analyticGradientCovariance(p, M, sigmaPixels), t, b);
+    return toWorld(scale * gradientCovariance(p, M, sigmaPixels, 3), t, b);
 }
 
 double analyticSurfaceGradientVarianceTrace(const GaborParams& p, glm::dvec3 n,
@@ -271,6 +315,10 @@ double analyticSurfaceGradientVarianceTrace(const GaborParams& p, glm::dvec3 n,
     const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * kPiG * r * r * r);
     const double scale =
         lambda3 / (p.a * std::numbers::sqrt2) * surfaceWeightMeanSquare(p) / impulseDensity(p);
+    if (p.window == Window::Smooth) {
+        const glm::dmat2 c = gradientCovariance(p, M, sigmaPixels, 3);
+        return scale * (c[0][0] + c[1][1]);
+    }
     return scale * analyticGradientVarianceTrace(p, M, sigmaPixels);
 }
 
@@ -286,8 +334,9 @@ glm::dmat3 analyticSlicedGradientCovariance(const SolidParams& sp, glm::dvec3 n,
     if (!f.ok) return glm::dmat3(0.0);
     auto term = [&](glm::dvec3 F) {
         const double Fn = glm::dot(F, nh);
-        return kernelTerm(f, glm::dvec2(glm::dot(F, t), glm::dot(F, b)),
-                          std::exp(-2.0 * kPiG * Fn * Fn / f.a2));
+        const glm::dvec2 Ft(glm::dot(F, t), glm::dot(F, b));
+        if (p.window == Window::Smooth) return smoothKernelTerm(f, Ft, Fn * Fn, 3);
+        return kernelTerm(f, Ft, std::exp(-2.0 * kPiG * Fn * Fn / f.a2));
     };
     glm::dmat2 mean(0.0);
     if (p.type == NoiseType::Anisotropic) {

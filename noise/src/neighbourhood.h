@@ -21,6 +21,8 @@ struct NoiseConstants {
     int drawsPerImpulse = 3;  // LCG outputs per impulse: u, v, weight [, F0] [, w0]
     float r = 0, r2 = 0;      // truncation radius = cell side, and its square
     float piA2 = 0;           // pi a^2, the envelope's exponent per squared noise unit
+    bool smooth = false;      // Window::Smooth: the envelope times (1 - d^2 / r^2)^2 (window.h)
+    float invR2 = 0;          // 1 / r^2, float as evaluateScalar computes it
     float K = 0;
     double expMinusMean = 0;  // exp(-mean impulses per cell), Knuth's threshold
     int cap = 0;              // the Poisson sampler's cap (maxImpulsesPerCell)

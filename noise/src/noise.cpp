@@ -8,6 +8,7 @@
 
 #include "filtered_noise_internal.h"  // usablePoint
 #include "gabor/random.h"
+#include "window.h"
 
 namespace gabor {
 
@@ -73,6 +74,8 @@ float GaborNoise::evaluateScalar(glm::vec2 x) const {
     const float r2 = r * r;
     const float piA2 = std::numbers::pi_v<float> * static_cast<float>(params_.a * params_.a);
     const float twoPi = 2.0f * std::numbers::pi_v<float>;
+    const bool smooth = detail::smoothWindow(params_);
+    const float invR2 = 1.0f / r2;
     CellImpulses impulses;
     float sum = 0.0f;
     for (int dj = -1; dj <= 1; ++dj) {
@@ -83,7 +86,12 @@ float GaborNoise::evaluateScalar(glm::vec2 x) const {
                 const float dy = (frac.y - static_cast<float>(dj) - impulses.v[i]) * r;
                 const float d2 = dx * dx + dy * dy;
                 if (d2 >= r2) continue;
-                sum += impulses.weight[i] * std::exp(-piA2 * d2) *
+                float envelope = std::exp(-piA2 * d2);
+                if (smooth) {
+                    const float m = detail::windowComplement(d2 * invR2);
+                    envelope *= m * m;
+                }
+                sum += impulses.weight[i] * envelope *
                        std::cos(twoPi * (impulses.fx[i] * dx + impulses.fy[i] * dy));
             }
         }

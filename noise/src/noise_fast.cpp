@@ -70,7 +70,8 @@ namespace {
 bool sameParams(const GaborParams& a, const GaborParams& b) {
     return a.type == b.type && a.K == b.K && a.a == b.a && a.F0 == b.F0 && a.w0 == b.w0 &&
            a.F0Min == b.F0Min && a.F0Max == b.F0Max && a.w0Min == b.w0Min && a.w0Max == b.w0Max &&
-           a.impulsesPerKernel == b.impulsesPerKernel && a.seed == b.seed && a.seeding == b.seeding;
+           a.impulsesPerKernel == b.impulsesPerKernel && a.seed == b.seed &&
+           a.seeding == b.seeding && a.window == b.window;
 }
 
 // Each quantity as noise.cpp computes it, so the shared ones are bit-identical.
@@ -84,6 +85,8 @@ NoiseConstants makeConstants(const GaborNoise& noise) {
     k.r = noise.radius();
     k.r2 = k.r * k.r;
     k.piA2 = std::numbers::pi_v<float> * static_cast<float>(p.a * p.a);
+    k.smooth = p.window == Window::Smooth;
+    k.invR2 = 1.0f / k.r2;
     k.K = static_cast<float>(p.K);
     k.expMinusMean = std::exp(-noise.meanImpulsesPerCell());
     k.cap = noise.maxImpulsesPerCell();

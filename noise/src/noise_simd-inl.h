@@ -758,7 +758,20 @@ HWY_INLINE float SumVectors(std::size_t n, Term&& term) {
     return hn::GetLane(hn::SumOfLanes(df, hn::Add(sum0, sum1)));
 }
 
-// w exp(-pi a^2 |d|^2) cos(2 pi F . d) of the gathered impulses [j, j + Lanes).
+// 1 - s clamped at 0 (window.h): the smooth window is its square, its derivative in s -2 times it.
+HWY_INLINE VF WindowComplement(VF s) {
+    const DF df;
+    return hn::Max(hn::Sub(hn::Set(df, 1.0f), s), hn::Zero(df));
+}
+
+// The smooth window (1 - d2 / r^2)^2 of squared distances d2.
+HWY_INLINE VF WindowOfSquaredDistance(const NoiseConstants& k, VF d2) {
+    const VF m = WindowComplement(hn::Mul(d2, hn::Set(DF(), k.invR2)));
+    return hn::Mul(m, m);
+}
+
+// w exp(-pi a^2 |d|^2) cos(2 pi F . d) of the gathered impulses [j, j + Lanes), the envelope
+// times the smooth window when the noise has one.
 template <NoiseType kType>
 HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, std::size_t j) {
     const DF df;
@@ -767,7 +780,8 @@ HWY_INLINE VF KernelTerms(const NoiseConstants& k, NeighbourhoodImpulses& imp, s
     FrequencyOf<kType>(k, hn::Load(df, imp.fx() + j), hn::Load(df, imp.fy() + j), fx, fy);
     const VF d2 = hn::Add(hn::Mul(x, x), hn::Mul(y, y));
     const VF turns = hn::MulAdd(fx, x, hn::Mul(fy, y));
-    const VF envelope = ExpNonPositive(hn::Mul(hn::Set(df, -k.piA2), d2));
+    VF envelope = ExpNonPositive(hn::Mul(hn::Set(df, -k.piA2), d2));
+    if (k.smooth) envelope = hn::Mul(envelope, WindowOfSquaredDistance(k, d2));
     return hn::Mul(hn::Mul(hn::Load(df, imp.weight() + j), envelope), CosTurns(turns));
 }
 
@@ -944,7 +958,8 @@ HWY_INLINE void EvaluateRowT(const NoiseConstants& k, glm::vec2 start, float ste
                         hn::Mul(hn::Sub(hn::Sub(hn::LoadU(df, frac + j), cellOffset), vu), vr);
                     const VF d2 = hn::Add(hn::Mul(dx, dx), dy2);
                     const MF inside = hn::And(hn::Lt(d2, vr2), hn::FirstN(df, j1 - j));
-                    const VF envelope = ExpNonPositive(hn::Mul(minusPiA2, d2));
+                    VF envelope = ExpNonPositive(hn::Mul(minusPiA2, d2));
+                    if (k.smooth) envelope = hn::Mul(envelope, WindowOfSquaredDistance(k, d2));
                     const VF value =
                         hn::Mul(hn::Mul(w, envelope), CosTurns(hn::MulAdd(fxv, dx, fydy)));
                     const VF sum =

@@ -77,4 +77,14 @@ std::optional<Seeding> parseSeeding(std::string_view name) {
     return std::nullopt;
 }
 
+std::string_view toString(Window window) {
+    return window == Window::Truncated ? "truncated" : "smooth";
+}
+
+std::optional<Window> parseWindow(std::string_view name) {
+    if (name == "truncated") return Window::Truncated;
+    if (name == "smooth") return Window::Smooth;
+    return std::nullopt;
+}
+
 }  // namespace gabor

@@ -117,6 +117,13 @@ void forEachNearCell(const LatticePoint& lp, CellFn&& fn) {
     }
 }
 
+// The smooth window (window.h) of an impulse at squared distance d2 < r^2, or 1 (truncated).
+inline float windowOf(const Lattice3D& lattice, float d2) {
+    if (!lattice.smooth) return 1.0f;
+    const float m = std::max(1.0f - d2 * lattice.invR2, 0.0f);
+    return m * m;
+}
+
 // The walk of the unfiltered scalar references: fn(imp, d, d2) for every impulse of the cells
 // around p within r of it, d = p - x_i in noise units and d2 = |d|^2.
 template <class ImpulseFn>

@@ -28,6 +28,8 @@ Lattice3D makeLattice(const GaborParams& p, ImpulseOrientation orientation) {
     l.angleLo = static_cast<float>(p.w0Min);
     l.angleSpan = static_cast<float>(p.w0Max) - l.angleLo;
     l.fixedAngle = static_cast<float>(p.w0);
+    l.smooth = p.window == Window::Smooth;
+    l.invR2 = 1.0f / (l.r * l.r);
     return l;
 }
 

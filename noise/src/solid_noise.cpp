@@ -92,7 +92,8 @@ float SolidNoise::evaluateScalar(glm::vec3 p) const {
         lattice_, p, [&](const detail::RawImpulse& imp, glm::vec3 d, float d2) {
             const glm::vec3 dir = fixed ? direction_ : detail::sphereDirection(imp.o0, imp.o1);
             const float phase = detail::kTwoPiF * imp.magnitude * glm::dot(dir, d);
-            sum += imp.weight * std::exp(-piA2 * d2) * std::cos(phase);
+            sum += imp.weight * std::exp(-piA2 * d2) * detail::windowOf(lattice_, d2) *
+                   std::cos(phase);
         });
     return static_cast<float>(params_.noise.K) * sum;
 }

@@ -10,6 +10,7 @@
 #include "gabor/statistics.h"
 #include "solid_internal.h"
 #include "quadrature.h"
+#include "window_statistics.h"
 
 namespace gabor {
 namespace {
@@ -60,6 +61,17 @@ double frequencyBracket(const GaborParams& p) {
 double analyticSolidVariance(const SolidParams& sp) {
     const GaborParams& p = sp.noise;
     const double a2 = p.a * p.a;
+    if (p.window == Window::Smooth) {
+        // lambda E[w^2] K^2 / a^3 E_F[E(|F| / a)], E the windowed 3D kernel's energy at a = 1.
+        auto energy = [&](double F0) { return detail::smoothMoments3D(F0 / p.a).energy; };
+        double mean = energy(p.type == NoiseType::BandLimited ? p.F0Min : p.F0);
+        if (p.type == NoiseType::BandLimited && p.F0Max > p.F0Min) {
+            const int panels = std::clamp(
+                static_cast<int>(std::ceil(8.0 * (p.F0Max - p.F0Min) / p.a)) + 1, 1, 256);
+            mean = detail::meanOver(p.F0Min, p.F0Max, panels, energy);
+        }
+        return solidDensity(p) / 3.0 * p.K * p.K * mean / (a2 * p.a);
+    }
     // lambda E[w^2] int K^2 exp(-2 pi a^2 |d|^2) cos^2(2 pi F.d) d^3d, the integral being
     // K^2 (2 a^2)^(-3/2) (1 + exp(-2 pi |F|^2 / a^2)) / 2.
     return solidDensity(p) / 3.0 * p.K * p.K * detail::frequencyBracket(p) /
@@ -97,6 +109,41 @@ double analyticSlicedVariance(const SolidParams& sp, glm::dvec3 n, glm::dvec3 dp
     // One kernel's share: exp(-2 pi F_t^T M F_t) (1 + exp(-2 pi F_n^2 / a^2) exp(-2 pi F_t^T G
     // F_t / a^2)), the second term being the cos^2's oscillating half, with the phase 2 pi F_n h
     // integrated against the weight in h.
+    if (p.window == Window::Smooth) {
+        // Each kernel exp(-2 pi F_t^T M F_t) E(q), E the windowed 3D kernel's energy and q^2 =
+        // (F_t^T G F_t + F_n^2) / a^2: the filtered kernel in its envelope's metric, where the
+        // window is spherical. Orientations over the sphere by quadrature (no Bessel shortcut).
+        const glm::dmat2 Gs = G;
+        auto term = [&](glm::dvec2 Ft, double Fn) {
+            const double q2 = (glm::dot(Ft, Gs * Ft) + Fn * Fn) / a2;
+            return std::exp(-2.0 * kPi * M.at(Ft)) *
+                   detail::smoothMoments3D(std::sqrt(std::max(0.0, q2))).energy;
+        };
+        double smoothMean;
+        if (p.type == NoiseType::Anisotropic) {
+            const glm::dvec3 F = p.F0 * glm::normalize(sp.direction);
+            smoothMean = term(glm::dvec2(glm::dot(F, t), glm::dot(F, b)), glm::dot(F, nh));
+        } else {
+            const double fLo = p.type == NoiseType::BandLimited ? p.F0Min : p.F0;
+            const double fHi = p.type == NoiseType::BandLimited ? p.F0Max : p.F0;
+            const int panelsZ =
+                std::clamp(static_cast<int>(std::ceil(4.0 * fHi / p.a)) + 4, 4, 256);
+            const int panelsF =
+                std::clamp(static_cast<int>(std::ceil(8.0 * (fHi - fLo) / p.a)) + 1, 1, 128);
+            const double zMax = 2.0 * kPi * fHi * fHi * M.amplitude();
+            const int panelsW = std::clamp(
+                static_cast<int>(std::ceil(4.0 * kPi * (1.0 + std::sqrt(zMax)))) + 4, 8, 256);
+            smoothMean = detail::meanOver(fLo, fHi, panelsF, [&](double f) {
+                return detail::meanOver(0.0, 1.0, panelsZ, [&](double z) {
+                    const double rho = f * std::sqrt(std::max(0.0, 1.0 - z * z));
+                    return detail::meanOver(0.0, 2.0 * kPi, panelsW, [&](double w) {
+                        return term(rho * glm::dvec2(std::cos(w), std::sin(w)), f * z);
+                    });
+                });
+            });
+        }
+        return solidDensity(p) / 3.0 * p.K * p.K * smoothMean / (a2 * p.a * std::sqrt(detN));
+    }
     double mean = 0.0;
     if (p.type == NoiseType::Anisotropic) {
         const glm::dvec3 F = p.F0 * glm::normalize(sp.direction);

@@ -6,6 +6,7 @@
 
 #include "gabor/noise.h"
 #include "quadrature.h"
+#include "window_statistics.h"
 
 namespace gabor {
 namespace {
@@ -31,6 +32,42 @@ double kernelPowerShapeIsotropic(double rho, double F0, double a2) {
 
 bool coversFullCircle(double w0Min, double w0Max) {
     return w0Max - w0Min >= 2.0 * kPi * (1.0 - 1e-12);
+}
+
+// Mean of g(F0) over the noise's frequency magnitudes: F0 (anisotropic, isotropic), uniform in
+// [F0min, F0max] (band-limited), with panels resolving features of width a / 8 in F0.
+template <class G>
+double meanOverMagnitudes(const GaborParams& p, G&& g) {
+    if (p.type != NoiseType::BandLimited) return g(p.F0);
+    const int panels =
+        std::clamp(static_cast<int>(std::ceil(8.0 * (p.F0Max - p.F0Min) / p.a)) + 1, 1, 256);
+    return detail::meanOver(p.F0Min, p.F0Max, panels, g);
+}
+
+// The smooth window's spectrum: |G(f)|^2 / K^2 = (H(|f - F|) + H(|f + F|))^2 / 4 with H the
+// envelope's Hankel transform, H_a(nu) = H_1(nu / a) / a^2 (window_statistics.h).
+double smoothPowerShape(glm::dvec2 f, glm::dvec2 F, double a) {
+    const glm::dvec2 m = f - F, p = f + F;
+    const double h = detail::smoothHankel2D(std::sqrt(m.x * m.x + m.y * m.y) / a) +
+                     detail::smoothHankel2D(std::sqrt(p.x * p.x + p.y * p.y) / a);
+    return 0.25 * h * h / (a * a * a * a);
+}
+
+double smoothSpectrum(const GaborParams& p, glm::dvec2 f) {
+    const double prefactor = impulseDensity(p) * kMeanSquareWeight * p.K * p.K;
+    auto at = [&](double F0, double w) {
+        return smoothPowerShape(f, F0 * glm::dvec2(std::cos(w), std::sin(w)), p.a);
+    };
+    if (p.type == NoiseType::Anisotropic) return prefactor * at(p.F0, p.w0);
+    const double wLo = p.type == NoiseType::Isotropic ? 0.0 : p.w0Min;
+    const double wHi = p.type == NoiseType::Isotropic ? 2.0 * kPi : p.w0Max;
+    // The peak's width in angle is about a / (4 F0) radians.
+    const double fMax = p.type == NoiseType::Isotropic ? p.F0 : std::max(p.F0Max, 1e-12);
+    const int panelsW =
+        std::clamp(static_cast<int>(std::ceil(2.0 * (wHi - wLo) * fMax / p.a)) + 4, 4, 256);
+    return prefactor * meanOverMagnitudes(p, [&](double F0) {
+               return detail::meanOver(wLo, wHi, panelsW, [&](double w) { return at(F0, w); });
+           });
 }
 
 }  // namespace
@@ -64,6 +101,12 @@ double impulseDensity(const GaborParams& params) {
 
 double analyticVariance(const GaborParams& p) {
     const double a2 = p.a * p.a;
+    if (p.window == Window::Smooth) {
+        // lambda E[w^2] K^2 / a^2 E_F[energy(|F| / a)], the windowed kernel's energy at a = 1.
+        const double mean = meanOverMagnitudes(
+            p, [&](double F0) { return detail::smoothMoments2D(F0 / p.a).energy; });
+        return impulseDensity(p) * kMeanSquareWeight * p.K * p.K / a2 * mean;
+    }
     double bracket;
     if (p.type == NoiseType::BandLimited && p.F0Max > p.F0Min) {
         const double c = std::sqrt(2.0 * kPi) / p.a;
@@ -77,6 +120,7 @@ double analyticVariance(const GaborParams& p) {
 }
 
 double analyticSpectrum(const GaborParams& p, glm::dvec2 f) {
+    if (p.window == Window::Smooth) return smoothSpectrum(p, f);
     const double a2 = p.a * p.a;
     const double scale = p.K / (2.0 * a2);
     const double prefactor = impulseDensity(p) * kMeanSquareWeight * scale * scale;

@@ -3,6 +3,7 @@
 // each supplies only how one impulse becomes an in-plane kernel.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -74,7 +75,12 @@ float filteredPlaneSum(const Lattice3D& lattice, glm::vec3 p, const PlaneFrame& 
             const float t = u + c.mxx * fx * fx + 2.0f * c.mxy * fx * fy + c.myy * fy * fy;
             if (t >= c.cutAbsolute) continue;
             const float px = c.gxx * fx + c.gxy * fy, py = c.gxy * fx + c.gyy * fy;
-            sum += k.amplitude * std::exp(-t) * std::cos(px * x + py * y + k.phase);
+            float window = 1.0f;  // the smooth window of u (window.h)
+            if (c.window > 0.0f) {
+                const float m = std::max(1.0f - u * c.window, 0.0f);
+                window = m * m;
+            }
+            sum += k.amplitude * std::exp(-t) * window * std::cos(px * x + py * y + k.phase);
             ++kernels;
         }
     });

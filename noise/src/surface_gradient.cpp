@@ -1,6 +1,7 @@
 // Surface and sliced noise with their tangent-plane gradients: the scalar references (the same
 // walks and cuts as SurfaceNoise::evaluateScalar, SolidNoise::evaluateScalar and the filtered
 // plane sum) and the set-up of the SIMD jobs (surface_gradient_fast.cpp).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -18,6 +19,19 @@ constexpr float kTwoPiG = 2.0f * std::numbers::pi_v<float>;
 
 glm::vec3 tangential(glm::vec3 v, glm::vec3 n) {
     return v - glm::dot(v, n) * n;
+}
+
+// An unfiltered kernel's window W and the radial factor of its envelope's gradient,
+// grad(e W) = e radial d: -2 pi a^2 truncated; with the smooth window W = m^2, m = 1 - d^2/r^2,
+// m (-2 pi a^2 m - 4 / r^2).
+struct WindowTerms {
+    float window, radial;
+};
+
+WindowTerms windowTerms(const detail::Lattice3D& l, float d2, float piA2) {
+    if (!l.smooth) return {1.0f, -2.0f * piA2};
+    const float m = std::max(1.0f - d2 * l.invR2, 0.0f);
+    return {m * m, m * (m * (-2.0f * piA2) - 4.0f * l.invR2)};
 }
 
 // The scalar filtered plane sum (detail::filteredPlaneSum) with the gradient: in the frame,
@@ -48,9 +62,17 @@ ValueGradient3 filteredPlaneGradientSum(const detail::Lattice3D& lattice, glm::v
             const float phase = px * x + py * y + k.phase;
             const float we = k.amplitude * std::exp(-t);
             const float cs = std::cos(phase), sn = std::sin(phase);
-            sum += we * cs;
-            gx += we * (-2.0f * (c.qxx * x + c.qxy * y) * cs - px * sn);
-            gy += we * (-2.0f * (c.qxy * x + c.qyy * y) * cs - py * sn);
+            // As the 2D filtered gradient: the smooth window of u and its in-plane gradient (h,
+            // the rest of u, is constant along the plane).
+            float radial = -2.0f, window = 1.0f;
+            if (c.window > 0.0f) {
+                const float m = std::max(1.0f - u * c.window, 0.0f);
+                window = m * m;
+                radial = -2.0f * m * (m + 2.0f * c.window);
+            }
+            sum += we * window * cs;
+            gx += we * (radial * (c.qxx * x + c.qxy * y) * cs - window * px * sn);
+            gy += we * (radial * (c.qxy * x + c.qyy * y) * cs - window * py * sn);
         }
     });
     return {c.amplitude * sum, c.amplitude * (gx * f.t + gy * f.b)};
@@ -127,8 +149,9 @@ ValueGradient3 solidGradientScalar(const SolidNoise& noise, glm::vec3 p, glm::ve
         const float phase = kTwoPiG * imp.magnitude * glm::dot(dir, d);
         const float we = imp.weight * std::exp(-piA2 * d2);
         const float cs = std::cos(phase), sn = std::sin(phase);
-        sum += we * cs;
-        g += we * (-2.0f * piA2 * cs * d - kTwoPiG * imp.magnitude * sn * dir);
+        const WindowTerms w = windowTerms(l, d2, piA2);
+        sum += we * w.window * cs;
+        g += we * (w.radial * cs * d - w.window * kTwoPiG * imp.magnitude * sn * dir);
     });
     const auto K = static_cast<float>(params.K);
     return {K * sum, K * tangential(g, n)};
@@ -218,9 +241,10 @@ ValueGradient3 evaluateWithGradientScalar(const SurfaceNoise& noise, const Surfa
         }
         const float we = amplitude * std::exp(-piA2 * d2);
         const float cs = std::cos(phase), sn = std::sin(phase);
-        sum += we * cs;
+        const WindowTerms w = windowTerms(l, d2, piA2);
+        sum += we * w.window * cs;
         // Along the plane the distance h to it is constant: only d_t moves.
-        g += we * (-2.0f * piA2 * cs * tangential(d, n) - kTwoPiG * sn * F);
+        g += we * (w.radial * cs * tangential(d, n) - w.window * kTwoPiG * sn * F);
     });
     const auto K = static_cast<float>(params.K);
     return {K * sum, K * g};

@@ -45,8 +45,8 @@ HWY_INLINE GradientSums3 SumGradients(const Lattice3D& l, const Job3D& job, cons
         const VF mag = kMag ? d.magnitude : hn::Set(df, job.magnitude);
         if constexpr (!kFiltered) {
             // (a0, a1, a2) = d. The gradient in the frame: d's and F's (t, b) components.
-            const VF env =
-                ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), SquaredLength(a0, a1, a2)));
+            const VF d2 = SquaredLength(a0, a1, a2);
+            const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), d2));
             const VF dt = hn::Add(hn::Add(hn::Mul(a0, tx), hn::Mul(a1, ty)), hn::Mul(a2, tz));
             const VF db = hn::Add(hn::Add(hn::Mul(a0, bx), hn::Mul(a1, by)), hn::Mul(a2, bz));
             VF amp, turns, fx, fy;
@@ -76,15 +76,22 @@ HWY_INLINE GradientSums3 SumGradients(const Lattice3D& l, const Job3D& job, cons
                 turns = hn::MulAdd(fx, dt, hn::Mul(fy, db));
             }
             const VF we = hn::IfThenElseZero(ok, hn::Mul(amp, env));
-            const VF cs = CosTurns(turns), sn = CosTurns(hn::Sub(turns, quarter));
+            const VF cs = CosTurns(turns);
+            VF sn = CosTurns(hn::Sub(turns, quarter));
             const VF minusTwoPiA2 = hn::Set(df, -2.0f * job.piA2);
-            v = hn::MulAdd(we, cs, v);
+            // As the scalar references: the envelope's radial factor and the window W = m^2.
+            VF radial = minusTwoPiA2, window = hn::Set(df, 1.0f);
+            if (l.smooth) {
+                const VF m = WindowComplement(hn::Mul(d2, hn::Set(df, l.invR2)));
+                window = hn::Mul(m, m);
+                radial = hn::Mul(m, hn::MulSub(m, minusTwoPiA2, hn::Set(df, 4.0f * l.invR2)));
+                sn = hn::Mul(window, sn);
+            }
+            v = hn::MulAdd(hn::Mul(we, window), cs, v);
             gt = hn::MulAdd(
-                we, hn::MulAdd(hn::Mul(minusTwoPiA2, dt), cs, hn::Mul(hn::Mul(minusTwoPi, fx), sn)),
-                gt);
+                we, hn::MulAdd(hn::Mul(radial, dt), cs, hn::Mul(hn::Mul(minusTwoPi, fx), sn)), gt);
             gb = hn::MulAdd(
-                we, hn::MulAdd(hn::Mul(minusTwoPiA2, db), cs, hn::Mul(hn::Mul(minusTwoPi, fy), sn)),
-                gb);
+                we, hn::MulAdd(hn::Mul(radial, db), cs, hn::Mul(hn::Mul(minusTwoPi, fy), sn)), gb);
         } else {
             // (a0, a1, a2, a3) = (x, y, h, u), as the value's filtered sum.
             const VF a3 = hn::Load(df, g.a[3] + i);
@@ -114,14 +121,23 @@ HWY_INLINE GradientSums3 SumGradients(const Lattice3D& l, const Job3D& job, cons
             const VF we = hn::IfThenElseZero(
                 keep, hn::Mul(amp, ExpNonPositive(hn::Neg(hn::Min(t, hn::Set(df, 80.0f))))));
             const VF turns = hn::Mul(phase, hn::Set(df, 0.159154943091895336f));
-            const VF cs = CosTurns(turns), sn = CosTurns(hn::Sub(turns, quarter));
+            const VF cs = CosTurns(turns);
+            VF sn = CosTurns(hn::Sub(turns, quarter));
             const VF qxx = hn::Set(df, c->qxx), qxy = hn::Set(df, c->qxy);
             const VF qyy = hn::Set(df, c->qyy), minusTwo = hn::Set(df, -2.0f);
             const VF qx = hn::MulAdd(qxx, a0, hn::Mul(qxy, a1));
             const VF qy = hn::MulAdd(qxy, a0, hn::Mul(qyy, a1));
-            v = hn::MulAdd(we, cs, v);
-            gt = hn::MulAdd(we, hn::MulSub(hn::Mul(minusTwo, qx), cs, hn::Mul(px, sn)), gt);
-            gb = hn::MulAdd(we, hn::MulSub(hn::Mul(minusTwo, qy), cs, hn::Mul(py, sn)), gb);
+            // The smooth window of u and its in-plane gradient, as the scalar reference.
+            VF radial = minusTwo, window = hn::Set(df, 1.0f);
+            if (c->window > 0.0f) {
+                const VF m = WindowComplement(hn::Mul(a3, hn::Set(df, c->window)));
+                window = hn::Mul(m, m);
+                radial = hn::Mul(hn::Mul(minusTwo, m), hn::Add(m, hn::Set(df, 2.0f * c->window)));
+                sn = hn::Mul(window, sn);
+            }
+            v = hn::MulAdd(hn::Mul(we, window), cs, v);
+            gt = hn::MulAdd(we, hn::MulSub(hn::Mul(radial, qx), cs, hn::Mul(px, sn)), gt);
+            gb = hn::MulAdd(we, hn::MulSub(hn::Mul(radial, qy), cs, hn::Mul(py, sn)), gb);
         }
     }
     GradientSums3 s;

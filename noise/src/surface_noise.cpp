@@ -81,7 +81,8 @@ float SurfaceNoise::evaluateScalar(const SurfacePoint& s) const {
                         (std::cos(imp.o0) * glm::dot(d, f.t) + std::sin(imp.o0) * glm::dot(d, f.b));
                     break;
             }
-            sum += amplitude * std::exp(-piA2 * d2) * std::cos(phase);
+            sum +=
+                amplitude * std::exp(-piA2 * d2) * detail::windowOf(lattice_, d2) * std::cos(phase);
         });
     return static_cast<float>(params_.K) * sum;
 }

@@ -305,6 +305,16 @@ HWY_INLINE Dir3 SolidDir(const Job3D& job, VF o0, VF o1) {
     }
 }
 
+// exp(-pi a^2 d2) of unfiltered kernels at squared distance d2, times the smooth window
+// (1 - d2 / r^2)^2 when the lattice has one.
+HWY_INLINE VF LatticeEnvelope(const Lattice3D& l, const Job3D& job, VF d2) {
+    const DF df;
+    const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), d2));
+    if (!l.smooth) return env;
+    const VF m = WindowComplement(hn::Mul(d2, hn::Set(df, l.invR2)));
+    return hn::Mul(env, hn::Mul(m, m));
+}
+
 // K-free sum over the gathered impulses of one job kind; `kept` counts the kernels inside every
 // cut (filtered kinds).
 template <Job3DKind kKind, ImpulseOrientation kO, bool kMag>
@@ -332,7 +342,7 @@ HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered
         if constexpr (kKind == Job3DKind::SurfaceUnfiltered) {
             // (a0, a1, a2) = (dx, dy, dz).
             const VF a3 = SquaredLength(a0, a1, a2);
-            const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
+            const VF env = LatticeEnvelope(l, job, a3);
             VF amp, turns;  // the phase in turns (cycles)
             MF ok;
             if constexpr (kO == ImpulseOrientation::Sphere) {
@@ -361,7 +371,7 @@ HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered
             sum = hn::Add(sum, hn::IfThenElseZero(ok, value));
         } else if constexpr (kKind == Job3DKind::SolidUnfiltered) {
             const VF a3 = SquaredLength(a0, a1, a2);
-            const VF env = ExpNonPositive(hn::Mul(hn::Set(df, -job.piA2), a3));
+            const VF env = LatticeEnvelope(l, job, a3);
             const Dir3 v = SolidDir<kO>(job, o0, o1);
             const VF turns = hn::Mul(mag, Dot(v, a0, a1, a2));
             sum = hn::Add(sum, hn::Mul(hn::Mul(w, env), CosTurns(turns)));
@@ -386,6 +396,10 @@ HWY_INLINE float SumKernels(const Lattice3D& l, const Job3D& job, const Gathered
                                          hn::Mul(hn::Mul(hn::Set(df, 2.0f * c->mxy), fx), fy)),
                                  hn::Mul(hn::Mul(hn::Set(df, c->myy), fy), fy));
             const VF t = hn::Add(a3, e);
+            if (c->window > 0.0f) {  // the smooth window of u (window.h)
+                const VF m = WindowComplement(hn::Mul(a3, hn::Set(df, c->window)));
+                amp = hn::Mul(amp, hn::Mul(m, m));
+            }
             const MF keep = hn::And(hn::And(ok, hn::Lt(t, hn::Set(df, c->cutAbsolute))), valid);
             keptCount += hn::CountTrue(df, keep);
             const VF gxx = hn::Set(df, c->gxx), gxy = hn::Set(df, c->gxy);

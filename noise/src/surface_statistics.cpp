@@ -10,6 +10,7 @@
 #include "gabor/statistics.h"
 #include "gabor/surface_noise.h"
 #include "solid_internal.h"
+#include "window_statistics.h"
 
 namespace gabor {
 namespace {
@@ -35,7 +36,21 @@ double planeScale(const GaborParams& p) {
 
 double surfaceWeightMeanSquare(const GaborParams& p) { return frameFree(p) ? 2.0 / 3.0 : 1.0; }
 
+namespace {
+
+// The smooth window is spherical (of |d|^2 / r^2 in 3D), so its plane's kernels are not the 2D
+// ones: lambda_3 E[s^2] E[w^2] times the 3D energy of each kernel.
+double smoothSurfaceVariance(const GaborParams& p, const glm::dmat2& J, double sigmaPixels) {
+    const double r = kernelRadius(p.a);
+    const double lambda3 = p.impulsesPerKernel / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+    return lambda3 * surfaceWeightMeanSquare(p) / 3.0 *
+           detail::smoothFilteredEnergy(p, J, sigmaPixels, 3);
+}
+
+}  // namespace
+
 double analyticSurfaceVariance(const GaborParams& p) {
+    if (p.window == Window::Smooth) return smoothSurfaceVariance(p, glm::dmat2(0.0), 0.5);
     return planeScale(p) * analyticVariance(p);
 }
 
@@ -60,6 +75,7 @@ double analyticSurfaceVariance(const GaborParams& p, glm::dvec3 n, glm::dvec3 di
     }
     const glm::dvec3 b = glm::cross(nh, t);
     const glm::dmat2 J(glm::dot(dpdx, t), glm::dot(dpdx, b), glm::dot(dpdy, t), glm::dot(dpdy, b));
+    if (p.window == Window::Smooth) return smoothSurfaceVariance(p, J, sigmaPixels);
     return planeScale(p) * analyticFilteredVariance(p, J, sigmaPixels);
 }
 

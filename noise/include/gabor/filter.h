@@ -20,7 +20,9 @@ struct FilterOptions {
     // Each filtered kernel is cut where its envelope falls below this fraction of its own peak.
     // The unfiltered kernel is cut at 5%; keeping the same relative cut keeps the share of each
     // kernel's energy that truncation drops at 0.25%, and makes the support at J -> 0 exactly
-    // the unfiltered one. Tests lower it to compare with the untruncated closed forms.
+    // the unfiltered one. Tests lower it to compare with the untruncated closed forms. With
+    // Window::Smooth each filtered kernel is tapered to zero on its own 5% ellipse whatever this
+    // is (the unfiltered window's radius at J -> 0); a cut below it only trims the taper.
     double relativeCut = 0.05;
     // A filtered kernel whose peak K' is below minAmplitude * |K| is dropped, and where it stays
     // above, the kernel is cut where its value falls below minAmplitude * |K| (whichever of this
@@ -118,6 +120,9 @@ public:
         float cutRelative;    // -ln(relativeCut)
         float cutAbsolute;    // ln(amplitude / minAmplitude)
         float amplitude;      // K / sqrt(det(I + a^2 B)): K'/K for F = 0, times K
+        // Window::Smooth: 1 / ln 20, and each kernel is multiplied by (1 - min(u window, 1))^2,
+        // the smooth window of its own 5% ellipse (docs/relief.md); 0 for Window::Truncated.
+        float window = 0.0f;
         // Anisotropic noise: every kernel has the same F, so its phase gradient G F and its
         // exponent pi F^T M F are constants.
         float phaseX = 0.0f, phaseY = 0.0f, exponent = 0.0f;

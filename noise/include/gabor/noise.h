@@ -26,7 +26,8 @@ public:
     explicit GaborNoise(const GaborParams& params);
 
     const GaborParams& params() const { return params_; }
-    // Truncation radius r = sqrt(-ln 0.05 / pi) / a: the envelope is cut at 5% of its peak.
+    // Truncation radius r = sqrt(-ln 0.05 / pi) / a: the envelope is cut at 5% of its peak
+    // (Window::Truncated) or tapered to 0 there (Window::Smooth, params.h).
     float radius() const { return radius_; }
     // Poisson density lambda of impulses per unit area.
     double impulseDensity() const { return density_; }

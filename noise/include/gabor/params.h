@@ -16,6 +16,11 @@ enum class NoiseType { Anisotropic, Isotropic, BandLimited };
 // Morton code plus offset directly, as Lagae et al. 2009 do (and inherits its ~3% variance bias).
 enum class Seeding { Mixed, Paper };
 
+// The kernel's envelope beyond the Gaussian. Truncated cuts it at r, 5% of its peak (a step in
+// the value and a ridge in the gradient there); Smooth multiplies it by (1 - d^2/r^2)^2 inside
+// r, so that the kernel and its first derivative vanish at r (docs/relief.md, "Smooth window").
+enum class Window { Truncated, Smooth };
+
 // Largest number of impulses per kernel we accept: past it the cost grows with no visible
 // change (the noise is Gaussian long before), and Knuth's Poisson product (exp(-mean), mean =
 // N/pi per cell) would approach the end of double's range.
@@ -32,6 +37,7 @@ struct GaborParams {
     int impulsesPerKernel = 64;
     std::uint32_t seed = 1;
     Seeding seeding = Seeding::Mixed;
+    Window window = Window::Truncated;
 };
 
 // Empty when valid; otherwise one line naming the parameter and what is wrong with it.
@@ -41,5 +47,7 @@ std::string_view toString(NoiseType type);
 std::optional<NoiseType> parseNoiseType(std::string_view name);
 std::string_view toString(Seeding seeding);
 std::optional<Seeding> parseSeeding(std::string_view name);
+std::string_view toString(Window window);
+std::optional<Window> parseWindow(std::string_view name);
 
 }  // namespace gabor

@@ -57,6 +57,8 @@ struct Lattice3D {
     float magnitudeLo = 0.0f, magnitudeSpan = 0.0f;  // band-limited: lo + span u
     float angleLo = 0.0f, angleSpan = 0.0f;          // PlaneAngle: lo + span u
     float fixedAngle = 0.0f;                         // surface noise, Fixed: w0 in the plane
+    bool smooth = false;  // Window::Smooth: each envelope times (1 - |d|^2 / r^2)^2
+    float invR2 = 0.0f;   // 1 / r^2
 };
 
 Lattice3D makeLattice(const GaborParams& params, ImpulseOrientation orientation);
