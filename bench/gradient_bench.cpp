@@ -2,7 +2,9 @@
 // single-threaded, on the CPU's best Highway target, for each mode: 2D unfiltered and filtered
 // (an isotropic footprint of sigma = 0.1 r and a 4:1 one of major axis 0.3 r, set-up included),
 // surface and sliced noise unfiltered and filtered (footprint 0.3 r by 0.1 r in the plane).
-// The target (docs/performance.md, "Relief"): value + gradient <= 1.5 x the value.
+// The target (docs/performance.md, "Relief"): value + gradient <= 1.5 x the value. The 2D
+// cases run with both kernel windows (names ending /smooth: Window::Smooth), for the smooth
+// window's cost.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -52,8 +54,10 @@ glm::mat2 footprint2D(int kind, double r) {
     return glm::mat2(glm::dmat2(c, sn, -sn, c) * glm::dmat2(s, 0.0, 0.0, kind == 1 ? s : 0.25 * s));
 }
 
-void Bench2D(benchmark::State& state, NoiseType type, int kind, bool gradient) {
-    const gabor::GaborNoise noise(gabor::bench::benchParams(type));
+void Bench2D(benchmark::State& state, NoiseType type, int kind, bool gradient, bool smooth) {
+    gabor::GaborParams params = gabor::bench::benchParams(type);
+    if (smooth) params.window = gabor::Window::Smooth;
+    const gabor::GaborNoise noise(params);
     const std::vector<glm::vec2> xs = points2D();
     const glm::mat2 J = footprint2D(kind, noise.radius());
     double sum = 0.0;
@@ -129,11 +133,13 @@ int registerAll() {
     const char* kinds2D[] = {"unfiltered", "filtered_iso_0.1r", "filtered_4to1_0.3r"};
     for (NoiseType t : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
         for (int kind = 0; kind < 3; ++kind)
-            for (bool g : {false, true})
-                benchmark::RegisterBenchmark((std::string("2d/") + typeName(t) + "/" +
-                                              kinds2D[kind] + (g ? "/value+gradient" : "/value"))
-                                                 .c_str(),
-                                             Bench2D, t, kind, g);
+            for (bool smooth : {false, true})
+                for (bool g : {false, true})
+                    benchmark::RegisterBenchmark(
+                        (std::string("2d/") + typeName(t) + "/" + kinds2D[kind] +
+                         (g ? "/value+gradient" : "/value") + (smooth ? "/smooth" : ""))
+                            .c_str(),
+                        Bench2D, t, kind, g, smooth);
         for (bool f : {false, true})
             for (bool g : {false, true}) {
                 benchmark::RegisterBenchmark(

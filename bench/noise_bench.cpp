@@ -3,7 +3,8 @@
 // path (evaluate) and the SIMD row path (evaluateRow over 512-pixel rows), the SIMD paths on
 // every Highway target of the CPU (name suffix /AVX2 ...), all in one binary so that their
 // ratios come from one run (printed at the end). The points are a 512 x 512 image at scale 1 (pixel
-// centres at (i + 0.5, j + 0.5)) with the default a = 0.05, cycled row by row.
+// centres at (i + 0.5, j + 0.5)) with the default a = 0.05, cycled row by row. At 64 impulses the
+// SIMD paths run with the smooth window too (names .../64/smooth/TARGET), against the truncated.
 // Figures and the command line: docs/performance.md.
 #include <cstdio>
 #include <string>
@@ -30,9 +31,11 @@ enum class Method { Scalar, Evaluate, Row };
 
 // One iteration evaluates one image row of kImageSize pixels; rows cycle through the image.
 void runRow(benchmark::State& state, NoiseType type, int impulses, Method method,
-            const SimdTarget& target) {
+            const SimdTarget& target, gabor::Window window) {
     if (method != Method::Scalar) gabor::bench::useTarget(target);
-    const GaborNoise noise(benchParams(type, impulses));
+    GaborParams params = benchParams(type, impulses);
+    params.window = window;
+    const GaborNoise noise(params);
     std::vector<float> row(kImageSize);
     int y = 0;
     for (auto _ : state) {
@@ -85,18 +88,27 @@ int main(int argc, char** argv) {
             const std::string count = std::to_string(impulses);
             const std::string scalar = mode + "/scalar/" + count;
             benchmark::RegisterBenchmark(scalar.c_str(), runRow, type, impulses, Method::Scalar,
-                                         SimdTarget{})
+                                         SimdTarget{}, gabor::Window::Truncated)
                 ->Unit(benchmark::kMicrosecond);
             for (const SimdTarget& target : targets) {
                 for (Method method : {Method::Evaluate, Method::Row}) {
                     const std::string name =
                         mode + "/" + methodName(method) + "/" + count + "/" + target.name;
                     benchmark::RegisterBenchmark(name.c_str(), runRow, type, impulses, method,
-                                                 target)
+                                                 target, gabor::Window::Truncated)
                         ->Unit(benchmark::kMicrosecond);
                     ratios.addRatio(
                         mode + " " + methodName(method) + " / scalar, " + count + " impulses",
                         target.name, name, scalar);
+                    if (impulses != 64) continue;
+                    const std::string smooth =
+                        mode + "/" + methodName(method) + "/" + count + "/smooth/" + target.name;
+                    benchmark::RegisterBenchmark(smooth.c_str(), runRow, type, impulses, method,
+                                                 target, gabor::Window::Smooth)
+                        ->Unit(benchmark::kMicrosecond);
+                    ratios.addRatio(mode + " " + methodName(method) + " smooth / truncated, " +
+                                        count + " impulses",
+                                    target.name, smooth, name);
                 }
             }
         }

@@ -147,6 +147,44 @@ TEST(Gradient2D, FilteredMatchesCentralDifferencesAtAFixedFootprint) {
     }
 }
 
+// The smooth window's kernels are C1 across their radius, so central differences hold at every
+// point, none skipped; unfiltered, and filtered at the fixed footprint (the window of each
+// filtered kernel's own 5% ellipse, whatever the relative cut; docs/relief.md). The filtered
+// checks lower the amplitude cut (minAmplitude), which stays a hard cut of at most 1% of K.
+TEST(Gradient2D, SmoothWindowMatchesCentralDifferencesEverywhere) {
+    for (NoiseType mode : kGradientModes) {
+        GaborParams p = modeParams(mode);
+        p.window = Window::Smooth;
+        const GaborNoise noise(p);
+        const double r = noise.radius();
+        const FootprintFilter fp(noise, glm::dmat2(0.5 * r, 0.2 * r, -0.05 * r, 0.12 * r),
+                                 lowCuts());
+        const float h = noise.radius() * 1e-3f;
+        ErrorStats e, ef;
+        for (glm::vec2 x : points2D(300, 2000.0f, 3)) {
+            const ValueGradient2 g = evaluateWithGradientScalar(noise, x);
+            const ValueGradient2 gf = evaluateFilteredWithGradientScalar(noise, x, fp);
+            EXPECT_NEAR(g.value, noise.evaluateScalar(x), 1e-5);
+            for (int axis = 0; axis < 2; ++axis) {
+                glm::vec2 step(0.0f);
+                step[axis] = h;
+                const double run = double((x + step)[axis]) - double((x - step)[axis]);
+                e.add(g.gradient[axis], (double(noise.evaluateScalar(x + step)) -
+                                         double(noise.evaluateScalar(x - step))) /
+                                            run);
+                ef.add(gf.gradient[axis], (double(evaluateFilteredScalar(noise, x + step, fp)) -
+                                           double(evaluateFilteredScalar(noise, x - step, fp))) /
+                                              run);
+            }
+        }
+        for (const ErrorStats* s : {&e, &ef}) {
+            EXPECT_GT(s->rmsRef(), 0.01) << toString(mode);
+            EXPECT_LT(s->rmsErr(), 2e-3 * s->rmsRef()) << toString(mode);
+            EXPECT_LT(s->maxErr, 2e-2 * s->rmsRef()) << toString(mode);
+        }
+    }
+}
+
 TEST(Gradient2D, ZeroFootprintIsTheUnfilteredGradientAndBadInputTheMean) {
     const GaborNoise noise(isotropicParams());
     const glm::vec2 x(123.4f, -56.7f);
@@ -326,6 +364,55 @@ TEST(GradientSliced, UnfilteredAndFilteredMatchCentralDifferences) {
                                                         o);
             },
             [](glm::vec3) { return false; }, name + " filtered");
+    }
+}
+
+// The smooth window's central differences, as Gradient2D's, on surfaces and for sliced solid noise,
+// unfiltered and filtered.
+TEST(GradientSurface, SmoothWindowMatchesCentralDifferencesEverywhere) {
+    const PlaneQuery q = planeQuery(200, 7);
+    const FilterOptions o = lowCuts();
+    for (SurfaceMode mode : kSurfaceModes) {
+        GaborParams p = surfaceParams(mode);
+        p.window = Window::Smooth;
+        const SurfaceNoise noise(p);
+        const float h = noise.radius() * 1e-3f;
+        glm::dvec3 dpdx, dpdy;
+        footprint(q.basis, 0.5 * noise.radius(), 0.15 * noise.radius(), 0.4, dpdx, dpdy);
+        expectSurfaceCentralDifferences(
+            q, h, [&](const SurfacePoint& s) { return noise.evaluateScalar(s); },
+            [&](const SurfacePoint& s) { return evaluateWithGradientScalar(noise, s); },
+            [](glm::vec3) { return false; }, "smooth " + modeName(mode));
+        expectSurfaceCentralDifferences(
+            q, h,
+            [&](const SurfacePoint& s) {
+                return noise.evaluateFilteredScalar(s, glm::vec3(dpdx), glm::vec3(dpdy), o);
+            },
+            [&](const SurfacePoint& s) {
+                return evaluateFilteredWithGradientScalar(noise, s, glm::vec3(dpdx),
+                                                          glm::vec3(dpdy), o);
+            },
+            [](glm::vec3) { return false; }, "smooth " + modeName(mode) + " filtered");
+    }
+    for (NoiseType type : kSolidTypes) {
+        SolidParams sp = solidParams(type);
+        sp.direction = glm::dvec3(0.8, 0.6, 0.1);
+        sp.noise.window = Window::Smooth;
+        const SolidNoise noise(sp);
+        const float h = noise.radius() * 1e-3f;
+        glm::dvec3 dpdx, dpdy;
+        footprint(q.basis, 0.5 * noise.radius(), 0.15 * noise.radius(), 0.4, dpdx, dpdy);
+        for (double scale : {0.0, 1.0}) {
+            const glm::vec3 x(dpdx * scale), y(dpdy * scale);
+            expectSurfaceCentralDifferences(
+                q, h, [&](const SurfacePoint& s) { return noise.evaluateSlicedScalar(s, x, y, o); },
+                [&](const SurfacePoint& s) {
+                    return evaluateSlicedWithGradientScalar(noise, s, x, y, o);
+                },
+                [](glm::vec3) { return false; },
+                "smooth sliced " + std::string(toString(type)) + " footprint " +
+                    std::to_string(scale));
+        }
     }
 }
 

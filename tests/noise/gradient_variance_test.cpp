@@ -62,28 +62,34 @@ void expectClose(const glm::dmat3& sample, const glm::dmat3& analytic, const std
 
 constexpr int kGridSide = 200;  // 40000 points
 
+// Both windows: the smooth one's covariance comes from its tabulated radial moments.
 TEST(GradientVariance, TwoDimensionalUnfilteredAndFilteredMatchTheClosedForm) {
-    for (NoiseType mode : {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
-        const GaborParams p = modeParams(mode);
-        const GaborNoise noise(p);
-        const double r = noise.radius();
-        const glm::dmat2 footprints[] = {glm::dmat2(0.0), glm::dmat2(0.3 * r, 0.0, 0.0, 0.3 * r),
-                                         glm::dmat2(0.5 * r, 0.2 * r, -0.05 * r, 0.12 * r)};
-        for (const glm::dmat2& J : footprints) {
-            const FootprintFilter fp(noise, J);
-            CovarianceSum c;
-            for (int j = 0; j < kGridSide; ++j) {
-                for (int i = 0; i < kGridSide; ++i) {
-                    const glm::vec2 x(static_cast<float>((i - kGridSide / 2) * 2.0 * r + 0.37),
-                                      static_cast<float>((j - kGridSide / 2) * 2.0 * r - 0.61));
-                    const ValueGradient2 g = evaluateFilteredWithGradient(noise, x, fp);
-                    c.add(glm::dvec3(g.gradient, 0.0));
+    for (Window window : {Window::Truncated, Window::Smooth})
+        for (NoiseType mode :
+             {NoiseType::Anisotropic, NoiseType::Isotropic, NoiseType::BandLimited}) {
+            GaborParams p = modeParams(mode);
+            p.window = window;
+            const GaborNoise noise(p);
+            const double r = noise.radius();
+            const glm::dmat2 footprints[] = {glm::dmat2(0.0),
+                                             glm::dmat2(0.3 * r, 0.0, 0.0, 0.3 * r),
+                                             glm::dmat2(0.5 * r, 0.2 * r, -0.05 * r, 0.12 * r)};
+            for (const glm::dmat2& J : footprints) {
+                const FootprintFilter fp(noise, J);
+                CovarianceSum c;
+                for (int j = 0; j < kGridSide; ++j) {
+                    for (int i = 0; i < kGridSide; ++i) {
+                        const glm::vec2 x(static_cast<float>((i - kGridSide / 2) * 2.0 * r + 0.37),
+                                          static_cast<float>((j - kGridSide / 2) * 2.0 * r - 0.61));
+                        const ValueGradient2 g = evaluateFilteredWithGradient(noise, x, fp);
+                        c.add(glm::dvec3(g.gradient, 0.0));
+                    }
                 }
+                expectClose(c.covariance(), embed(analyticGradientCovariance(p, J)),
+                            std::string(toString(mode)) + " " + std::string(toString(window)) +
+                                " J00/r " + std::to_string(J[0][0] / r));
             }
-            expectClose(c.covariance(), embed(analyticGradientCovariance(p, J)),
-                        std::string(toString(mode)) + " J00/r " + std::to_string(J[0][0] / r));
         }
-    }
 }
 
 TEST(GradientVariance, SurfaceAndSlicedMatchTheClosedForm) {
@@ -101,44 +107,50 @@ TEST(GradientVariance, SurfaceAndSlicedMatchTheClosedForm) {
             }
         }
     };
-    for (SurfaceMode mode :
-         {SurfaceMode::Anisotropic, SurfaceMode::Isotropic, SurfaceMode::BandLimitedPartial}) {
-        const GaborParams p = surfaceParams(mode);
-        const SurfaceNoise noise(p);
-        for (double s1 : {0.0, 0.4}) {
-            glm::dvec3 dpdx, dpdy;
-            footprint(f, s1 * noise.radius(), 0.3 * s1 * noise.radius(), 0.7, dpdx, dpdy);
-            CovarianceSum c;
-            points(noise.radius(), [&](const SurfacePoint& s) {
-                c.add(glm::dvec3(
-                    evaluateFilteredWithGradient(noise, s, glm::vec3(dpdx), glm::vec3(dpdy))
-                        .gradient));
-            });
-            expectClose(c.covariance(),
-                        analyticSurfaceGradientCovariance(p, f.n, direction, dpdx, dpdy),
-                        modeName(mode) + " s1 " + std::to_string(s1));
+    for (Window window : {Window::Truncated, Window::Smooth})
+        for (SurfaceMode mode :
+             {SurfaceMode::Anisotropic, SurfaceMode::Isotropic, SurfaceMode::BandLimitedPartial}) {
+            GaborParams p = surfaceParams(mode);
+            p.window = window;
+            const SurfaceNoise noise(p);
+            for (double s1 : {0.0, 0.4}) {
+                glm::dvec3 dpdx, dpdy;
+                footprint(f, s1 * noise.radius(), 0.3 * s1 * noise.radius(), 0.7, dpdx, dpdy);
+                CovarianceSum c;
+                points(noise.radius(), [&](const SurfacePoint& s) {
+                    c.add(glm::dvec3(
+                        evaluateFilteredWithGradient(noise, s, glm::vec3(dpdx), glm::vec3(dpdy))
+                            .gradient));
+                });
+                expectClose(c.covariance(),
+                            analyticSurfaceGradientCovariance(p, f.n, direction, dpdx, dpdy),
+                            modeName(mode) + " " + std::string(toString(window)) + " s1 " +
+                                std::to_string(s1));
+            }
         }
-    }
-    for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic}) {
-        SolidParams sp = solidParams(type);
-        // F nearly in the plane: along the usual test direction, nearly normal to this plane, the
-        // gradient would be mostly the envelope's, whose energy the 3D cut trims by 3.5%
-        // (gabor/gradient_statistics.h), above the tolerance.
-        sp.direction = glm::dvec3(0.8, 0.6, 0.1);
-        const SolidNoise noise(sp);
-        for (double s1 : {0.0, 0.4}) {
-            glm::dvec3 dpdx, dpdy;
-            footprint(f, s1 * noise.radius(), 0.3 * s1 * noise.radius(), 0.7, dpdx, dpdy);
-            CovarianceSum c;
-            points(noise.radius(), [&](const SurfacePoint& s) {
-                c.add(glm::dvec3(
-                    evaluateSlicedWithGradient(noise, s, glm::vec3(dpdx), glm::vec3(dpdy))
-                        .gradient));
-            });
-            expectClose(c.covariance(), analyticSlicedGradientCovariance(sp, f.n, dpdx, dpdy),
-                        "sliced " + std::string(toString(type)) + " s1 " + std::to_string(s1));
+    for (Window window : {Window::Truncated, Window::Smooth})
+        for (NoiseType type : {NoiseType::Anisotropic, NoiseType::Isotropic}) {
+            SolidParams sp = solidParams(type);
+            sp.noise.window = window;
+            // F nearly in the plane: along the usual test direction, nearly normal to this plane,
+            // the gradient would be mostly the envelope's, whose energy the 3D cut trims by 3.5%
+            // (gabor/gradient_statistics.h), above the tolerance.
+            sp.direction = glm::dvec3(0.8, 0.6, 0.1);
+            const SolidNoise noise(sp);
+            for (double s1 : {0.0, 0.4}) {
+                glm::dvec3 dpdx, dpdy;
+                footprint(f, s1 * noise.radius(), 0.3 * s1 * noise.radius(), 0.7, dpdx, dpdy);
+                CovarianceSum c;
+                points(noise.radius(), [&](const SurfacePoint& s) {
+                    c.add(glm::dvec3(
+                        evaluateSlicedWithGradient(noise, s, glm::vec3(dpdx), glm::vec3(dpdy))
+                            .gradient));
+                });
+                expectClose(c.covariance(), analyticSlicedGradientCovariance(sp, f.n, dpdx, dpdy),
+                            "sliced " + std::string(toString(type)) + " " +
+                                std::string(toString(window)) + " s1 " + std::to_string(s1));
+            }
         }
-    }
 }
 
 // The trace's closed form in the orientation (I0, I1) against the trace of the full quadrature,
