@@ -119,7 +119,12 @@ glm::dmat2 meanKernelTerm(const GaborParams& p, const GradientForms& f, int dims
     const double fHi = p.type == NoiseType::BandLimited ? p.F0Max : p.F0;
     const double wLo = p.type == NoiseType::BandLimited ? p.w0Min : 0.0;
     const double wHi = p.type == NoiseType::BandLimited ? p.w0Max : 2.0 * kPiG;
-    const int panelsW = anglePanels(f, wHi - wLo, fHi);
+    // The smooth window's terms take the quadrature per hit in the renderer's roughness transfer
+    // (no Bessel shortcut), so they get a quarter of the panels: the integrand is as smooth in w,
+    // and 8 nodes per quarter turn still resolve exp(-2 pi F^T M F) (checked against sampled
+    // gradients at 3%, gradient_variance_test).
+    const int panelsW = smooth ? std::max(2, (anglePanels(f, wHi - wLo, fHi) + 3) / 4)
+                               : anglePanels(f, wHi - wLo, fHi);
     const double mMax = std::max(std::abs(f.M[0][0]) + std::abs(f.M[1][0]),
                                  std::abs(f.M[1][1]) + std::abs(f.M[0][1]));
     // (The smooth window's moments have features of width about a / 8 in |F|.)
