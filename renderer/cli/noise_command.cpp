@@ -93,6 +93,7 @@ Metadata noiseMetadata(const gabor::GaborParams& p, double scale, double varianc
     // A string, because EXR int attributes are signed 32-bit and seeds use all 32 bits.
     m.set("gabor:seed", std::to_string(p.seed));
     m.set("gabor:seeding", std::string(gabor::toString(p.seeding)));
+    m.set("gabor:window", std::string(gabor::toString(p.window)));
     m.set("gabor:scale", scale);
     m.set("gabor:radius", gabor::kernelRadius(p.a));
     m.set("gabor:analyticVariance", variance);

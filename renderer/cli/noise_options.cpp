@@ -26,6 +26,7 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& f, const gabor::GaborParams& d) {
     f.impulses = d.impulsesPerKernel;
     f.seed = d.seed;
     f.seeding = std::string(gabor::toString(d.seeding));
+    f.window = std::string(gabor::toString(d.window));
     f.typeOpt = sub.add_option("--type", f.type,
                                "anisotropic | isotropic | bandlimited (bandlimited when only a "
                                "range is given)")
@@ -52,6 +53,10 @@ void addNoiseFlags(CLI::App& sub, NoiseFlags& f, const gabor::GaborParams& d) {
     sub.add_option("--seeding", f.seeding,
                    "mixed (hashed per-cell seeds) | paper (Morton code + seed, as in 2009)")
         ->capture_default_str();
+    sub.add_option("--window", f.window,
+                   "kernel envelope: truncated (cut at 5% of its peak) | smooth (tapered by "
+                   "(1 - d^2/r^2)^2, no step at the radius; docs/relief.md)")
+        ->capture_default_str();
 }
 
 gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
@@ -67,6 +72,7 @@ gabor::GaborParams noiseParamsFromFlags(const NoiseFlags& o) {
     f.impulses = o.impulses;
     f.seed = o.seed;
     f.seeding = o.seeding;
+    f.window = o.window;
     return noiseParamsFromFields(f, o.defaults, "--");
 }
 

@@ -1,6 +1,6 @@
 // The Gabor noise flags shared by the subcommands that make a noise (--type, --K, --a, --F0,
-// --w0, --F0-range, --w0-range, --impulses, --seed, --seeding): one registration and one
-// conversion to validated parameters, so every command infers and rejects alike.
+// --w0, --F0-range, --w0-range, --impulses, --seed, --seeding, --window): one registration and
+// one conversion to validated parameters, so every command infers and rejects alike.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -22,6 +22,7 @@ struct NoiseFlags {
     int impulses = 0;
     std::uint32_t seed = 0;
     std::string seeding;
+    std::string window;
     // Which flags were given, for inference and for rejecting flags the type would ignore.
     CLI::Option *typeOpt = nullptr, *KOpt = nullptr, *aOpt = nullptr, *F0Opt = nullptr,
                 *w0Opt = nullptr, *F0RangeOpt = nullptr, *w0RangeOpt = nullptr;

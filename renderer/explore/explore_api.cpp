@@ -138,6 +138,7 @@ ApiResponse ExploreApi::config() const {
     defaults["maxImpulses"] = gabor::kMaxImpulsesPerKernel;
     defaults["seed"] = d.seed;
     defaults["seeding"] = std::string(gabor::toString(d.seeding));
+    defaults["window"] = std::string(gabor::toString(d.window));
     c["defaults"] = defaults;
     Json look = Json::object();
     look["available"] = lookdev_ != nullptr;

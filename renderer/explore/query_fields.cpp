@@ -106,6 +106,7 @@ NoiseFields noiseFieldsFrom(const QueryFields& q) {
     f.impulses = q.integer("impulses");
     f.seed = q.seed("seed");
     f.seeding = q.text("seeding");
+    f.window = q.text("window");
     return f;
 }
 

@@ -42,7 +42,7 @@ private:
 };
 
 // The noise fields of a request: type, K, a, F0, w0, F0-range, w0-range, impulses, seed,
-// seeding (named as the flags of `gabortrace noise`, without the dashes).
+// seeding, window (named as the flags of `gabortrace noise`, without the dashes).
 NoiseFields noiseFieldsFrom(const QueryFields& q);
 
 }  // namespace gabortrace::explore

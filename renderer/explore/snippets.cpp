@@ -34,6 +34,8 @@ Json noiseDefinition(const gabor::GaborParams& p, const MaterialTarget& target,
     d["impulses"] = p.impulsesPerKernel;
     d["seed"] = p.seed;
     d["seeding"] = std::string(gabor::toString(p.seeding));
+    // Only when smooth, so that the default's snippets stay as they were.
+    if (p.window != gabor::Window::Truncated) d["window"] = std::string(gabor::toString(p.window));
     d["uvScale"] = target.uvScale;
     Json output = Json::object();
     if (ramp) {

@@ -66,6 +66,14 @@ gabor::GaborParams noiseParamsFromFields(const NoiseFields& o, const gabor::Gabo
         }
         p.seeding = *seeding;
     }
+    if (o.window) {
+        const auto window = gabor::parseWindow(*o.window);
+        if (!window) {
+            failField(
+                fmt::format("{}window: unknown window '{}' (truncated, smooth)", pre, *o.window));
+        }
+        p.window = *window;
+    }
 
     // A field the chosen type ignores would silently give a different noise than asked for.
     const std::string typeName(gabor::toString(p.type));
@@ -173,6 +181,9 @@ std::string noiseFlagsString(const gabor::GaborParams& p) {
     }
     s += fmt::format(" --impulses {} --seed {} --seeding {}", p.impulsesPerKernel, p.seed,
                      gabor::toString(p.seeding));
+    if (p.window != gabor::Window::Truncated) {
+        s += fmt::format(" --window {}", gabor::toString(p.window));
+    }
     return s;
 }
 

@@ -16,8 +16,8 @@
 namespace gabortrace {
 
 // The noise's fields as given; an absent field means the default. Names in messages are the
-// flag names (type, K, a, F0, w0, F0-range, w0-range, impulses, seed, seeding) behind a prefix:
-// "--" on the command line, "" in the HTTP API.
+// flag names (type, K, a, F0, w0, F0-range, w0-range, impulses, seed, seeding, window)
+// behind a prefix: "--" on the command line, "" in the HTTP API.
 struct NoiseFields {
     std::optional<std::string> type;
     std::optional<double> K, a, F0, w0;
@@ -25,6 +25,7 @@ struct NoiseFields {
     std::optional<int> impulses;
     std::optional<std::uint32_t> seed;
     std::optional<std::string> seeding;
+    std::optional<std::string> window;
 };
 
 // The parameters the fields describe. Only a range given means bandlimited; a field the type
@@ -56,7 +57,7 @@ NoiseImageSettings noiseImageSettings(const NoiseImageFields& fields,
                                       std::string_view prefix);
 
 // `gabortrace noise` flags that reproduce exactly these parameters (shortest round-trip
-// decimal forms).
+// decimal forms; --window only when it is not the default, truncated).
 std::string noiseFlagsString(const gabor::GaborParams& params);
 
 // The names of the built-in colour maps, comma-separated, for messages.

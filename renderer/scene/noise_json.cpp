@@ -38,10 +38,10 @@ public:
 
     NoiseDefinition parse() {
         r_.requireObject(o_, path_);
-        r_.onlyKeys(o_, path_,
-                    {"name", "type", "K", "a", "F0", "w0", "F0Range", "w0Range", "impulses", "seed",
-                     "seeding", "space", "texCoord", "uvScale", "uvTransform", "coordinates",
-                     "scale", "direction", "output"});
+        r_.onlyKeys(o_, path_, {"name",        "type",        "K",       "a",         "F0",
+                                "w0",          "F0Range",     "w0Range", "impulses",  "seed",
+                                "seeding",     "window",      "space",   "texCoord",  "uvScale",
+                                "uvTransform", "coordinates", "scale",   "direction", "output"});
         NoiseDefinition d;
         gabor::GaborParams& p = d.params;
         if (const Json* v = find(o_, "name")) {
@@ -68,6 +68,13 @@ public:
             if (!seeding || gabor::toString(*seeding) != s)
                 r_.fail(field("seeding"), fmt::format("'{}' is not mixed or paper", s));
             p.seeding = *seeding;
+        }
+        if (const Json* v = find(o_, "window")) {
+            const std::string s = string(*v, "window");
+            const auto window = gabor::parseWindow(s);
+            if (!window)
+                r_.fail(field("window"), fmt::format("'{}' is not truncated or smooth", s));
+            p.window = *window;
         }
         d.space = space();
         if (isVolumetric(d.space)) {

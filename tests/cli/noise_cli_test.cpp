@@ -131,6 +131,7 @@ std::vector<BadInput> badInputs() {
         {"F0RangeOneValue", {"--F0-range", "0.1"}, "--F0-range"},
         {"TypeUnknown", {"--type", "perlin"}, "--type"},
         {"SeedingUnknown", {"--seeding", "random"}, "--seeding"},
+        {"WindowUnknown", {"--window", "gaussian"}, "--window"},
         {"FlagUnknown", {"--octaves", "4"}, "--octaves"},
         {"ColormapUnknown", {"--colormap", "rainbow"}, "--colormap"},
         {"RampOneStop", {"--ramp", "0:#000000"}, "--ramp"},
@@ -280,7 +281,8 @@ TEST(NoiseCli, HeaderParametersReproduceTheImage) {
     ASSERT_EQ(runGabortrace(noiseArgs({"--F0-range", "0.05", "0.11", "--w0-range", "0.3", "1.9",
                                        "--a", "0.0731", "--K", "2.5", "--impulses", "9",
                                        "--seed", "4000000000", "--seeding", "paper", "--res",
-                                       "40", "24", "--scale", "0.7", "-o", "a.exr", "-q"}),
+                                       "40", "24", "--scale", "0.7", "--window", "smooth", "-o",
+                                       "a.exr", "-q"}),
                             dir.path())
                   .exitCode,
               0);
@@ -288,6 +290,7 @@ TEST(NoiseCli, HeaderParametersReproduceTheImage) {
     EXPECT_EQ(stringAttribute(a, "gabor:type"), "bandlimited");  // inferred from ranges
     EXPECT_EQ(stringAttribute(a, "gabor:seed"), "4000000000");
     EXPECT_EQ(stringAttribute(a, "gabor:seeding"), "paper");
+    EXPECT_EQ(stringAttribute(a, "gabor:window"), "smooth");
     EXPECT_FLOAT_EQ(a.spec.get_float_attribute("gabor:F0Max"), 0.11f);
     EXPECT_FLOAT_EQ(a.spec.get_float_attribute("gabor:w0Min"), 0.3f);
 
@@ -569,10 +572,11 @@ TEST(NoiseCli, HelpListsTheDefaults) {
     ScratchFolder dir("help");
     const RunResult r = runGabortrace({"noise", "--help"}, dir.path());
     ASSERT_EQ(r.exitCode, 0);
-    for (const char* text : {"--type TEXT=isotropic", "--a FLOAT=0.05", "--F0 FLOAT=0.0625",
-                             "--impulses INT=64", "--res N [H]=[512]", "--scale FLOAT=1",
-                             "noise.png", "--F0-range", "--w0-range", "--seeding TEXT=mixed",
-                             "--colormap", "--ramp", "--height", "--spectrum"}) {
+    for (const char* text :
+         {"--type TEXT=isotropic", "--a FLOAT=0.05", "--F0 FLOAT=0.0625", "--impulses INT=64",
+          "--res N [H]=[512]", "--scale FLOAT=1", "noise.png", "--F0-range", "--w0-range",
+          "--seeding TEXT=mixed", "--window TEXT=truncated", "--colormap", "--ramp", "--height",
+          "--spectrum"}) {
         EXPECT_NE(r.out.find(text), std::string::npos) << text;
     }
     EXPECT_TRUE(dir.entries().empty());

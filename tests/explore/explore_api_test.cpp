@@ -205,6 +205,25 @@ TEST(ExploreApi, SnippetsAreAnOverlayTheRendererAcceptsAndCommandLines) {
     const std::size_t before = scene.noises.size();
     NoiseOverlay::parse(s["overlay"].dump(), "overlay.json").apply(scene);
     EXPECT_EQ(scene.noises.size(), before + 1);
+    // The default window is left out of every snippet.
+    EXPECT_FALSE(s["definition"].contains("window"));
+    EXPECT_EQ(noise.find("--window"), std::string::npos) << noise;
+}
+
+// A smooth window travels into the definition, the overlay and the command line, and the overlay
+// gives the renderer a smooth noise.
+TEST(ExploreApi, SnippetsCarryTheSmoothWindow) {
+    TestServer server;
+    auto res = server.client().Get("/api/snippets?type=isotropic&window=smooth&material=gold");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    const Json s = Json::parse(res->body);
+    EXPECT_EQ(s["definition"]["window"], "smooth");
+    const std::string noise = s["commands"]["noise"];
+    EXPECT_NE(noise.find("--window smooth"), std::string::npos) << noise;
+    Scene scene = defaultSceneLookDev().scene();
+    NoiseOverlay::parse(s["overlay"].dump(), "overlay.json").apply(scene);
+    EXPECT_EQ(scene.noises.back().definition().params.window, gabor::Window::Smooth);
 }
 
 TEST(ExploreApi, ServesThePageAndRefusesEverythingElse) {

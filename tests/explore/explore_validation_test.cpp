@@ -34,6 +34,7 @@ TEST(ExploreValidation, BadFieldsAre400WithTheFieldNamed) {
         {"a=1e9", "a = 1e+09: must lie in [1e-6, 1e6]"},
         {"type=wavy", "type: unknown noise type 'wavy'"},
         {"seeding=odd", "seeding: unknown seeding 'odd'"},
+        {"window=gaussian", "window: unknown window 'gaussian' (truncated, smooth)"},
         {"type=isotropic&w0=1", "w0: isotropic noise draws"},
         {"type=anisotropic&F0-range=0.1,0.2", "F0-range: only used by type bandlimited"},
         {"type=bandlimited&F0=0.1", "F0: bandlimited noise takes its frequencies from F0-range"},

@@ -264,6 +264,7 @@ GltfBuilder noiseQuad() {
          {"impulses", 24},
          {"seed", 4000000000u},
          {"seeding", "paper"},
+         {"window", "smooth"},
          {"space", "uv"},
          {"texCoord", 0},
          {"uvScale", {16.0, 8.0}},
@@ -309,6 +310,7 @@ TEST(NoiseExtension, DefinitionsAndReferencesLandInTheScene) {
     EXPECT_EQ(d0.params.impulsesPerKernel, 24);
     EXPECT_EQ(d0.params.seed, 4000000000u);
     EXPECT_EQ(d0.params.seeding, gabor::Seeding::Paper);
+    EXPECT_EQ(d0.params.window, gabor::Window::Smooth);
     EXPECT_EQ(d0.space, NoiseSpace::Uv);
     EXPECT_EQ(d0.texCoord, 0);
     // uv (0.1, 0.3) -> rotate (-0.3, 0.1) -> offset (0.2, 0.35) -> scale (3.2, 2.8).
@@ -326,6 +328,7 @@ TEST(NoiseExtension, DefinitionsAndReferencesLandInTheScene) {
     EXPECT_EQ(d1.params.impulsesPerKernel, 64);  // defaults
     EXPECT_EQ(d1.params.seed, 1u);
     EXPECT_EQ(d1.params.seeding, gabor::Seeding::Mixed);
+    EXPECT_EQ(d1.params.window, gabor::Window::Truncated);
     EXPECT_NEAR(s.noises[1].noisePoint({0.5f, 0.25f}).y, 8.0f, 1e-5f);
     ASSERT_EQ(d1.output.kind, NoiseOutput::Kind::Ramp);
     ASSERT_EQ(d1.output.ramp.size(), 3u);
@@ -515,6 +518,12 @@ TEST(NoiseExtension, MalformedDefinitionsNameTheField) {
         {"seeding unknown",
          [&](json& d) { def(d, 0)["seeding"] = "random"; },
          {n0 + ".seeding: 'random' is not mixed or paper"}},
+        {"window unknown",
+         [&](json& d) { def(d, 0)["window"] = "gaussian"; },
+         {n0 + ".window: 'gaussian' is not truncated or smooth"}},
+        {"window not a string",
+         [&](json& d) { def(d, 0)["window"] = 1; },
+         {n0 + ".window: expected a string, got 1"}},
         {"F0Range reversed",
          [&](json& d) {
              def(d, 1)["F0Range"] = {0.2, 0.1};
