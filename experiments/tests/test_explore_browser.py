@@ -225,6 +225,19 @@ def test_relief_slot_shows_its_controls_and_the_relief_to_scale(driver, server):
     assert driver.execute_script(f"return {relief_controls}.every((e) => e.hidden)")
 
 
+def test_smooth_window_changes_the_noise_and_is_exported(driver, server):
+    truncated = canvas_pixels(driver, "noise")
+    change(driver, "window", "smooth")
+    smooth = canvas_pixels(driver, "noise")
+    # The same impulses, tapered: a different image, matching the API's for the page's state.
+    assert np.abs(smooth - truncated).mean() > 1
+    assert np.abs(smooth - api_image(server, driver, "/api/noise", {"res": 512})).mean() < 1
+    wait_for(driver, "return document.getElementById('overlay-json').textContent"
+                     ".includes('\"window\": \"smooth\"')")
+    change(driver, "window", "truncated")
+    assert "window" not in driver.execute_script("return explore.query({})")
+
+
 def test_preview_renders_and_the_exported_overlay_renders(driver, server):
     wait_for(driver, "return explore.previewSpp >= 1")
     preview = canvas_pixels(driver, "preview")

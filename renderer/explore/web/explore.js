@@ -6,7 +6,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   type: 'isotropic', K: 1, a: 0.05, F0: 0.0625, w0: Math.PI / 4,
   F0min: 0.0625, F0max: 0.0625, w0min: 0, w0max: 2 * Math.PI,
-  impulses: 64, seed: 1, seeding: 'mixed',
+  impulses: 64, seed: 1, seeding: 'mixed', window: 'truncated',
   viewZoom: 1, colormap: '', ramp: [[0, '#000000'], [1, '#ffffff']],
   zoom: 1, tilt: 0, material: 'ground', slot: 'baseColorTexture', uvScale: 128,
   reliefHeight: 1, normalScale: 1,
@@ -19,6 +19,7 @@ window.explore = explore;
 function noiseFields() {
   const f = { type: state.type, K: state.K, a: state.a, impulses: state.impulses,
               seed: state.seed, seeding: state.seeding };
+  if (state.window !== 'truncated') f.window = state.window;
   if (state.type === 'bandlimited') {
     f['F0-range'] = `${state.F0min},${state.F0max}`;
     f['w0-range'] = `${state.w0min},${state.w0max}`;
@@ -452,7 +453,7 @@ async function init() {
 }
 
 document.querySelectorAll('.param').forEach(buildParam);
-for (const id of ['type', 'seeding', 'material', 'slot']) {
+for (const id of ['type', 'seeding', 'window', 'material', 'slot']) {
   $(id).addEventListener('change', () => {
     state[id] = $(id).value;
     if (id === 'type' || id === 'slot') showTypeFields();
