@@ -11,6 +11,7 @@
 #include "geometry/ray_differentials.h"
 #include "sampling/sampling.h"
 #include "shading/bsdf.h"
+#include "shading/relief_microsurface.h"
 
 namespace gabortrace {
 
@@ -279,6 +280,11 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         Frame frame = Frame::fromNormal(sh.normal);
         glm::vec3 wo = frame.toLocal(-dir);
         bool remapped = false;
+        // Relief bumps are facets of a microsurface over the smooth normal: weighted by their
+        // projected area and masking (shading/relief_microsurface.h); one facing away is
+        // hidden behind the bumps in front of it.
+        const ReliefMicrosurface relief(-dir, sp.shadingNormal, sh.normal, sh.reliefSlopeVariance);
+        if (!relief.visible()) break;
         if (wo.z <= 0.0f) {
             // A normal map can tilt the normal away from the viewer; the interpolated normal
             // is guaranteed to face it.
@@ -301,6 +307,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         bi.eta = sp.frontFacing ? sh.ior : 1.0f / sh.ior;
         bi.sheenColor = sh.sheenColor;
         bi.sheenRoughness = sh.sheenRoughness;
+        bi.reliefShare = sh.reliefShare;
         if (sh.anisotropy > 0.0f) {
             // The direction in the BSDF's frame, projected on its tangent plane.
             const glm::vec3 d = frame.toLocal(sh.anisotropyDirection);
@@ -338,7 +345,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
                             const float w =
                                 ls.delta ? 1.0f : powerHeuristic(ls.pdf, bsdf.pdf(wo, wi));
                             light[std::min(depth + 1, 2)] +=
-                                beta * f * (std::abs(wi.z) * w / ls.pdf) * ls.radiance;
+                                beta * f *
+                                (std::abs(wi.z) * w * relief.weight(ls.direction) / ls.pdf) *
+                                ls.radiance;
                         }
                     }
                 }
@@ -354,7 +363,7 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         if (transmitted ? glm::dot(wiWorld, ng) >= 0.0f : glm::dot(wiWorld, ng) <= 0.0f) break;
         if (transmitted && !sh.thinWalled)
             absorption = sp.frontFacing ? sh.absorption : glm::vec3(0.0f);
-        beta *= bs.weight;
+        beta *= bs.weight * relief.weight(wiWorld);
         if (!finite(beta) || maxComponent(beta) <= 0.0f) break;
         prevPdf = bs.pdf;
         prevPosition = sp.position;

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "sampling/sampling.h"
+#include "shading/beckmann.h"
 #include "shading/bsdf_sheen.h"
 #include "shading/coat_compensation.h"
 #include "shading/ggx_tables.h"
@@ -150,6 +151,7 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         alphaT_ = alpha_ + (1.0f - alpha_) * s * s;
         anisotropyDirection_ = glm::normalize(in.anisotropyDirection);
     }
+    if (!anisotropic_) reliefShare_ = std::clamp(in.reliefShare, 0.0f, 1.0f);
     if (clearcoat_ > 0.0f && metallic_ > 0.0f) {
         // Tinted by the metal's mean Fresnel (exact for white), as its multiple scattering.
         coatLossAvg_ = clearcoat_ * coat::metalLossAverage(roughness_, coatRoughness_);
@@ -197,6 +199,17 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     } else {
         const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
         microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
+        if (reliefShare_ > 0.0f) {
+            float d = ggx::ndf(h.z, alpha_);
+            float lo = ggx::lambda(wo.z, alpha_), li = ggx::lambda(wi.z, alpha_);
+            // The relief's share Beckmann of the same alpha: the slopes' distribution is the
+            // mixture, and so is Smith's Lambda (a linear functional of it), one for both.
+            const float s = reliefShare_;
+            d = (1.0f - s) * d + s * beckmann::ndf(h.z, alpha_);
+            lo = (1.0f - s) * lo + s * beckmann::lambda(wo.z, alpha_);
+            li = (1.0f - s) * li + s * beckmann::lambda(wi.z, alpha_);
+            microfacet = d / ((1.0f + lo + li) * 4.0f * wo.z * wi.z);
+        }
     }
     const float c5 = std::pow(1.0f - voh, 5.0f);
 
@@ -375,8 +388,11 @@ glm::vec3 GltfBsdf::fromAnisotropic(const glm::vec3& w) const {
 }
 
 float GltfBsdf::specularPdf(const glm::vec3& wo, const glm::vec3& wi) const {
-    return anisotropic_ ? ggx::reflectionPdf(toAnisotropic(wo), toAnisotropic(wi), alphaT_, alphaB_)
-                        : ggx::reflectionPdf(wo, wi, alpha_);
+    if (anisotropic_)
+        return ggx::reflectionPdf(toAnisotropic(wo), toAnisotropic(wi), alphaT_, alphaB_);
+    const float p = ggx::reflectionPdf(wo, wi, alpha_);
+    if (reliefShare_ <= 0.0f) return p;
+    return (1.0f - reliefShare_) * p + reliefShare_ * beckmann::reflectionPdf(wo, wi, alpha_);
 }
 
 float GltfBsdf::pdf(const glm::vec3& wo, const glm::vec3& wi) const {
@@ -391,10 +407,17 @@ BsdfSample GltfBsdf::sample(const glm::vec3& wo, float uLobe, glm::vec2 u) const
     const OutgoingTerms& o = outgoing(wo);
     const float ps = o.specularProbability, pc = o.coatProbability, pg = o.glassProbability;
     if (uLobe < ps) {
-        const glm::vec3 h =
-            anisotropic_
-                ? fromAnisotropic(ggx::sampleVisibleNormal(toAnisotropic(wo), alphaT_, alphaB_, u))
-                : ggx::sampleVisibleNormal(wo, alpha_, u);
+        glm::vec3 h;
+        if (anisotropic_) {
+            h = fromAnisotropic(ggx::sampleVisibleNormal(toAnisotropic(wo), alphaT_, alphaB_, u));
+        } else if (u.x < reliefShare_) {
+            // The relief's Beckmann share, from its area-weighted normals; u.x rescaled to it.
+            h = beckmann::sampleNormal(alpha_, {u.x / reliefShare_, u.y});
+            if (!(glm::dot(wo, h) > 0.0f)) return s;
+        } else {
+            u.x = reliefShare_ > 0.0f ? (u.x - reliefShare_) / (1.0f - reliefShare_) : u.x;
+            h = ggx::sampleVisibleNormal(wo, alpha_, {std::min(u.x, 0x1.fffffep-1f), u.y});
+        }
         s.wi = 2.0f * glm::dot(wo, h) * h - wo;
     } else if (uLobe < ps + pc) {
         const glm::vec3 co = toCoat(wo);

@@ -9,6 +9,8 @@
 // scales by min(1 - max(sheenColor) E_sheen(wo), 1 - max(sheenColor) E_sheen(wi)), as the
 // specification's albedo scaling; the cosine lobe samples it.
 //
+// Relief's transferred roughness makes a share of the specular lobe Beckmann (BsdfInputs).
+//
 // Two departures from appendix B, both so that a white material conserves energy (the
 // furnace test): the energy single-scattering GGX loses at high roughness is put back
 // by a Kulla-Conty multiple-scattering lobe (2017), and the dielectric's diffuse base is
@@ -92,6 +94,10 @@ struct BsdfInputs {
     // mix(alpha, 1, strength^2).
     float anisotropy = 0.0f;
     glm::vec2 anisotropyDirection{1.0f, 0.0f};
+    // Relief's roughness transfer (docs/relief.md): the share of alpha^2 that is Gabor relief
+    // filtered away, whose slopes are Gaussian. That share of the base's specular lobe is
+    // Beckmann of the same alpha, the rest GGX; 0 is plain GGX. Isotropic lobes only.
+    float reliefShare = 0.0f;
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -159,6 +165,7 @@ private:
     float specularPdf(const glm::vec3& wo, const glm::vec3& wi) const;
     bool anisotropic_ = false;
     float alphaT_ = 1.0f, alphaB_ = 1.0f;
+    float reliefShare_ = 0.0f;  // the Beckmann share of the isotropic specular lobe
     glm::vec2 anisotropyDirection_{1.0f, 0.0f};
     float coatLossAvg_ = 0.0f;
     glm::vec3 coatLossTint_{0.0f};

@@ -57,6 +57,12 @@ void recordFootprint(float axis, const NoiseTexture& noise, ShadingInputs* footp
     }
 }
 
+// The slope variances of a relief whose slopes `scale` multiplies.
+void scaleVariances(const NoiseSlope& slope, float scale, NoiseSlope& out) {
+    out.removedVariance = scale * scale * slope.removedVariance;
+    out.resolvedVariance = scale * scale * slope.resolvedVariance;
+}
+
 }  // namespace
 
 MaterialSystem::MaterialSystem(const Scene& scene, const TextureStore& textures,
@@ -181,16 +187,19 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
 
     const bool relief = m.normalTexture.noise >= 0;
     if (m.normalTexture.present() || relief) {
-        float removed = 0.0f;
-        const bool transfer = relief && options_.roughnessTransfer &&
-                              options_.textureFilter == TextureFilter::Analytic;
+        NoiseSlope variances;
         s.normal = mappedNormal(m.normalTexture, sp, sp.shadingNormal,
-                                transfer ? &removed : nullptr, footprint);
+                                relief ? &variances : nullptr, footprint);
+        s.reliefSlopeVariance = variances.resolvedVariance;
         // The roughness transfer: alpha^2 += trace of the slope covariance filtered away
-        // (2 sigma^2 per axis; alpha = roughness^2, docs/relief.md).
-        if (removed > 0.0f) {
+        // (2 sigma^2 per axis; alpha = roughness^2), that share of the lobe Beckmann (Gaussian
+        // slopes, docs/relief.md).
+        const float removed = variances.removedVariance;
+        if (removed > 0.0f && options_.roughnessTransfer &&
+            options_.textureFilter == TextureFilter::Analytic) {
             const float a2 = s.roughness * s.roughness * s.roughness * s.roughness + removed;
             s.roughness = std::min(1.0f, std::sqrt(std::sqrt(a2)));
+            s.reliefShare = std::clamp(removed / a2, 0.0f, 1.0f);
         }
     } else {
         s.normal = sp.shadingNormal;
@@ -287,7 +296,7 @@ bool MaterialSystem::tangentFrame(const SurfacePoint& sp, glm::vec3& t, glm::vec
 }
 
 glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint& sp,
-                                       const glm::vec3& fallback, float* removedVariance,
+                                       const glm::vec3& fallback, NoiseSlope* variances,
                                        ShadingInputs* footprint) const {
     // The tangent frame as the file defines it (front side), then flipped with the
     // surface, so a normal map bumps the same way seen from either side.
@@ -304,9 +313,8 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
             recordFootprint(
                 footprintMajorAxis(reliefNoise->tangentJacobian(g), options_.filterSigmaPixels),
                 *reliefNoise, footprint);
-        const NoiseSlope slope =
-            reliefSlope(*reliefNoise, g, options_.textureFilter, options_.filterSigmaPixels,
-                        removedVariance != nullptr);
+        const NoiseSlope slope = reliefSlope(*reliefNoise, g, options_.textureFilter,
+                                             options_.filterSigmaPixels, variances != nullptr);
         glm::vec3 worldSlope = slope.tangent;
         if (d.coordinates == NoiseCoordinates::Object) {
             // A gradient maps by the transpose of world-to-object; over |det|^(1/3) a uniformly
@@ -317,7 +325,7 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
         }
         worldSlope -= n * glm::dot(n, worldSlope);
         const glm::vec3 bumped = bumpedNormal(n, map.scale * worldSlope);
-        if (removedVariance) *removedVariance = map.scale * map.scale * slope.removedVariance;
+        if (variances) scaleVariances(slope, map.scale, *variances);
         const glm::vec3 mapped = side * bumped;
         return glm::dot(mapped, sp.geometricNormal) > 0.0f ? mapped : fallback;
     }
@@ -334,9 +342,9 @@ glm::vec3 MaterialSystem::mappedNormal(const TextureRef& map, const SurfacePoint
                             *reliefNoise, footprint);
         const NoiseSlope slope =
             reliefSlope(*reliefNoise, sp.uv[set], uvJacobianAt(sp, set), options_.textureFilter,
-                        options_.filterSigmaPixels, removedVariance != nullptr);
+                        options_.filterSigmaPixels, variances != nullptr);
         tn = glm::vec3(-slope.uv.x, slope.uv.y, 1.0f);
-        if (removedVariance) *removedVariance = map.scale * map.scale * slope.removedVariance;
+        if (variances) scaleVariances(slope, map.scale, *variances);
     } else {
         tn = glm::vec3(sample(map, sp, ColorEncoding::Linear)) * 2.0f - glm::vec3(1.0f);
     }

@@ -17,6 +17,8 @@
 
 namespace gabortrace {
 
+struct NoiseSlope;  // texture/noise_relief.h
+
 struct ShadingInputs {
     glm::vec3 baseColor{1.0f};
     float opacity = 1.0f;
@@ -41,6 +43,12 @@ struct ShadingInputs {
     bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side
+    // Relief (docs/relief.md): the trace of the bump slopes' covariance that `normal` carries
+    // (the footprint resolved it; > 0 makes the point a facet of a microsurface the integrator
+    // weights, shading/relief_microsurface.h), and the share of alpha^2 = roughness^4 that the
+    // roughness transfer added (its Beckmann share, BsdfInputs::reliefShare).
+    float reliefSlopeVariance = 0.0f;
+    float reliefShare = 0.0f;
     // The pixel footprint seen by the noise textures read here (the "footprint" AOVs): the
     // largest major axis of sigma_p * J over them, in noise units and in kernel radii r of
     // that noise. 0 where no noise texture is read.
@@ -102,11 +110,12 @@ private:
     glm::vec4 sampleNoise(const TextureRef& ref, const SurfacePoint& sp,
                           const glm::mat2& uvJacobian, ShadingInputs* footprint) const;
     // The shading normal bent by a tangent-space normal map, or by relief from a height noise
-    // (`fallback` where it cannot be). For relief, *removedVariance (when given) receives the
-    // slope variance filtered away, scaled by map.scale^2 (NoiseSlope::removedVariance), and
-    // `footprint` (when given) what the relief's noise sees, as for any noise texture read.
+    // (`fallback` where it cannot be). For relief, *variances (when given) receives the slope
+    // variances filtered away and kept, scaled by map.scale^2 (NoiseSlope::removedVariance,
+    // resolvedVariance), and `footprint` (when given) what the relief's noise sees, as for any
+    // noise texture read.
     glm::vec3 mappedNormal(const TextureRef& map, const SurfacePoint& sp, const glm::vec3& fallback,
-                           float* removedVariance = nullptr,
+                           NoiseSlope* variances = nullptr,
                            ShadingInputs* footprint = nullptr) const;
     // The file's tangent frame at `sp` (front side): tangent and bitangent, false where there is
     // none (no TANGENT and no uv derivatives).

@@ -21,10 +21,20 @@ double trace(const glm::dmat2& m) {
     return m[0][0] + m[1][1];
 }
 
+// From the unfiltered slope variance and the filtered one's (both traces): what filtering
+// removed and what the normal keeps, each finite and >= 0, kept <= total.
+void setVariances(double total, double kept, NoiseSlope& out) {
+    if (!std::isfinite(total) || !std::isfinite(kept)) return;
+    total = std::max(0.0, total);
+    kept = std::clamp(kept, 0.0, total);
+    out.removedVariance = static_cast<float>(total - kept);
+    out.resolvedVariance = static_cast<float>(kept);
+}
+
 }  // namespace
 
 NoiseSlope reliefSlope(const NoiseTexture& noise, glm::vec2 uv, const glm::mat2& uvJacobian,
-                       TextureFilter filter, float sigmaPixels, bool withRemovedVariance) {
+                       TextureFilter filter, float sigmaPixels, bool withVariances) {
     NoiseSlope out;
     const NoiseDefinition& d = noise.definition();
     if (d.space != NoiseSpace::Uv || d.output.kind != NoiseOutput::Kind::Height) return out;
@@ -45,35 +55,41 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, glm::vec2 uv, const glm::mat2&
     const float k = static_cast<float>(d.output.height / noise.sigma());
     out.uv = (k * metric) * (glm::transpose(L) * g.gradient);
     if (!finite2(out.uv)) out.uv = glm::vec2(0.0f);
-    if (withRemovedVariance && filter == TextureFilter::Analytic) {
+    if (withVariances) {
         // The slope's covariance is S C S^T with S = k metric L^T; its trace is what alpha^2
-        // gains. For a uv-to-noise map that scales uniformly (L L^T = |det L| I, the usual case)
-        // that is k^2 trace(C): the cheap closed form; else the full matrix by quadrature.
+        // gains (C the removed part) or what the bumped normal keeps (C the filtered one). For
+        // a uv-to-noise map that scales uniformly (L L^T = |det L| I, the usual case) that is
+        // k^2 trace(C): the cheap closed form; else the full matrix by quadrature.
+        const bool filtered = filter == TextureFilter::Analytic;
         const glm::dmat2 Ld(L);
         const glm::dmat2 LLt = Ld * glm::transpose(Ld);
         const double detL = std::abs(glm::determinant(Ld));
         const bool uniform = std::abs(LLt[0][0] - detL) <= 1e-6 * detL &&
                              std::abs(LLt[1][1] - detL) <= 1e-6 * detL &&
                              std::abs(LLt[1][0]) <= 1e-6 * detL;
-        double t = 0.0;
+        double total = 0.0, kept = 0.0;
         if (uniform) {
-            t = static_cast<double>(k) * k *
-                (noise.unfilteredGradientTrace() -
-                 gabor::analyticGradientVarianceTrace(d.params, glm::dmat2(J), sigmaPixels));
+            total = static_cast<double>(k) * k * noise.unfilteredGradientTrace();
+            kept = filtered ? static_cast<double>(k) * k *
+                                  gabor::analyticGradientVarianceTrace(d.params, glm::dmat2(J),
+                                                                       sigmaPixels)
+                            : total;
         } else {
-            const glm::dmat2 removed =
-                noise.unfilteredGradientCovariance() -
-                gabor::analyticGradientCovariance(d.params, glm::dmat2(J), sigmaPixels);
             const glm::dmat2 S = static_cast<double>(k * metric) * glm::transpose(Ld);
-            t = trace(S * removed * glm::transpose(S));
+            total = trace(S * noise.unfilteredGradientCovariance() * glm::transpose(S));
+            kept = filtered ? trace(S *
+                                    gabor::analyticGradientCovariance(d.params, glm::dmat2(J),
+                                                                      sigmaPixels) *
+                                    glm::transpose(S))
+                            : total;
         }
-        out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
+        setVariances(total, kept, out);
     }
     return out;
 }
 
 NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, TextureFilter filter,
-                       float sigmaPixels, bool withRemovedVariance) {
+                       float sigmaPixels, bool withVariances) {
     NoiseSlope out;
     const NoiseDefinition& d = noise.definition();
     if (!isVolumetric(d.space) || d.output.kind != NoiseOutput::Kind::Height) return out;
@@ -98,13 +114,14 @@ NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& geo, Text
     if (!(std::isfinite(out.tangent.x) && std::isfinite(out.tangent.y) &&
           std::isfinite(out.tangent.z)))
         out.tangent = glm::vec3(0.0f);
-    if (withRemovedVariance && filtered && d.space == NoiseSpace::Surface) {
-        const double filteredTrace = gabor::analyticSurfaceGradientVarianceTrace(
-            d.params, glm::dvec3(s.n), glm::dvec3(s.direction), glm::dvec3(dpdx), glm::dvec3(dpdy),
-            sigmaPixels);
-        const double t =
-            static_cast<double>(k) * k * (noise.unfilteredGradientTrace() - filteredTrace);
-        out.removedVariance = std::isfinite(t) ? static_cast<float>(std::max(0.0, t)) : 0.0f;
+    if (withVariances && d.space == NoiseSpace::Surface) {
+        const double total = static_cast<double>(k) * k * noise.unfilteredGradientTrace();
+        const double kept = filtered ? static_cast<double>(k) * k *
+                                           gabor::analyticSurfaceGradientVarianceTrace(
+                                               d.params, glm::dvec3(s.n), glm::dvec3(s.direction),
+                                               glm::dvec3(dpdx), glm::dvec3(dpdy), sigmaPixels)
+                                     : total;
+        setVariances(total, kept, out);
     }
     return out;
 }

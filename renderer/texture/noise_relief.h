@@ -25,14 +25,18 @@ struct NoiseSlope {
     // that filtering removed at this footprint, what alpha^2 gains (the roughness transfer). 0
     // unfiltered, when not asked for, and in the sliced and solid spaces (see docs/relief.md).
     float removedVariance = 0.0f;
+    // trace(Cov_filtered) of the slope: the variance the bumped normal still carries (the
+    // unfiltered one's under None), what masks it as a microsurface
+    // (shading/relief_microsurface.h). 0 when not asked for, and in the sliced and solid spaces.
+    float resolvedVariance = 0.0f;
 };
 
 // uv space. uvJacobian is d(uv)/d(pixel); Analytic filtering uses it, None evaluates at uv.
 NoiseSlope reliefSlope(const NoiseTexture& noise, glm::vec2 uv, const glm::mat2& uvJacobian,
-                       TextureFilter filter, float sigmaPixels, bool withRemovedVariance);
+                       TextureFilter filter, float sigmaPixels, bool withVariances);
 // The 3D spaces, at g (as NoiseTexture::value(g, ...)).
 NoiseSlope reliefSlope(const NoiseTexture& noise, const NoiseGeometry& g, TextureFilter filter,
-                       float sigmaPixels, bool withRemovedVariance);
+                       float sigmaPixels, bool withVariances);
 
 // The bumped unit normal of a height field with tangent-plane slope vector `slope` (a tangent
 // vector, the gradient of H) over unit normal n: normalize(n - slope). Never NaN: a slope that
