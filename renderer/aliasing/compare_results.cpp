@@ -118,6 +118,7 @@ json CompareResults::toJson() const {
             {"integrator", run.integrator},
             {"max_depth", run.maxDepth},
             {"pixel_filter_sigma", run.pixelFilterSigma},
+            {"roughness_transfer", run.roughnessTransfer},
             {"machine", machineJson(run.machine)},
             {"ground_truth", groundTruthJson(groundTruth)},
             {"ground_truth_key", run.groundTruthKey},

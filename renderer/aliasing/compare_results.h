@@ -59,6 +59,8 @@ struct CompareRun {
     double pixelFilterSigma = 0.5;
     MachineInfo machine;
     nlohmann::json groundTruthKey;  // groundTruthKey(...)
+    // The filtered images' relief roughness transfer (false with --no-roughness-transfer).
+    bool roughnessTransfer = true;
 };
 
 struct CompareResults {

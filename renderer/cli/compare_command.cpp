@@ -322,11 +322,11 @@ int runCompare(const CompareOptions& o) {
         writeMaskExr(staging / "valid.exr", valid, w, h, kNoiseInteriorMeaning);
 
         // --- C++ metrics, manifest.json, results.json ---------------------------------------
-        const CompareResults results =
-            measureCompare({recordedCommandLine(), sceneAbs, overlayAbs, cameraName,
-                            setup.environmentName, w, h, o.seed, gtSeed, integratorName(integrator),
-                            o.maxDepth, kPixelFilterSigma, MachineInfo::current(threads), gtKey},
-                           *gt, images, valid, hits, std::move(masks));
+        const CompareResults results = measureCompare(
+            {recordedCommandLine(), sceneAbs, overlayAbs, cameraName, setup.environmentName, w, h,
+             o.seed, gtSeed, integratorName(integrator), o.maxDepth, kPixelFilterSigma,
+             MachineInfo::current(threads), gtKey, !o.noRoughnessTransfer},
+            *gt, images, valid, hits, std::move(masks));
         writeTextAtomic(staging / "results.json", results.toJson().dump(2) + "\n");
         writeTextAtomic(staging / "manifest.json", results.manifest().toJson().dump(2) + "\n");
         staging.commit(dir, "manifest.json");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
 
@@ -69,6 +70,12 @@ TEST(RenderReliefCli, CompareRunsOnTheReliefSceneWithAndWithoutTheTransfer) {
         "1",       "--no-report"};
     const RunResult first = runGabortrace(args, dir.path());
     ASSERT_EQ(first.exitCode, 0) << first.err;
+    auto transferRecorded = [&] {
+        return nlohmann::json::parse(readWhole(dir / "cmp" / "results.json"))
+            .at("roughness_transfer")
+            .get<bool>();
+    };
+    EXPECT_TRUE(transferRecorded());
     std::vector<std::string> second = args;
     second.push_back("--no-roughness-transfer");
     const RunResult r = runGabortrace(second, dir.path());
@@ -77,6 +84,7 @@ TEST(RenderReliefCli, CompareRunsOnTheReliefSceneWithAndWithoutTheTransfer) {
     const ReadImage filtered = readImage(dir / "cmp" / "filtered_1spp.exr");
     EXPECT_EQ(filtered.spec.get_string_attribute("gabortrace:roughnessTransfer"), "off");
     EXPECT_EQ(filtered.spec.get_string_attribute("gabortrace:compareMode"), "filtered");
+    EXPECT_FALSE(transferRecorded());  // results.json records the flag too
 }
 
 }  // namespace
