@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """First look at relief (docs/relief.md): per distance band of scenes/relief.gltf at 160 x 90,
 the mean and RMSE of 4 and 64 spp unfiltered, 4 spp filtered with and without the roughness
-transfer, against 2048 spp unfiltered (seed 7). Not the issue's experiment (gabortrace compare);
+transfer, against 2048 spp unfiltered (seed 7). Not the issue's experiment (gabortrace compare,
+experiments/relief/relief_bands.py); its figures in docs/relief.md are those of the renderer
+before relief bumps became a microsurface, which they led to;
 reads the EXRs that these commands write into /tmp/relief:
 
   gabortrace render scenes/relief.gltf --res 160 90 --spp 4 -o /tmp/relief/q_a4.exr
