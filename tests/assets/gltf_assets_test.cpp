@@ -2,10 +2,15 @@
 // (quantized, Draco and meshopt meshes, skins, morph targets, animations, material variants) and
 // material extensions (layers, glass), rendered by the `gabortrace` command at 64 x 64 and 4
 // samples per pixel: each must exit 0, leave every layer finite, and print no warning about a
-// feature the loader implements.
+// feature the loader implements. And NormalTangentMirrorTest with uv-space relief: the bumps
+// tilt the normal downhill in every cell, its mirrored ones included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "cli_test_util.h"
 
@@ -125,6 +130,97 @@ TEST(GltfAssets, MaterialsVariantsShoeEachVariant) {
         if (*variant) flags = {"--variant", variant};
         renderAndCheck({"MaterialsVariantsShoe/glTF/MaterialsVariantsShoe.gltf", flags});
     }
+}
+
+// The correlation of two equally long samples.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+    const double n = static_cast<double>(a.size());
+    double ma = 0.0, mb = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ma += a[i] / n;
+        mb += b[i] / n;
+    }
+    double ab = 0.0, aa = 0.0, bb = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ab += (a[i] - ma) * (b[i] - mb);
+        aa += (a[i] - ma) * (a[i] - ma);
+        bb += (b[i] - mb) * (b[i] - mb);
+    }
+    return aa > 0.0 && bb > 0.0 ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
+int channelIndex(const test::ReadImage& img, const std::string& name) {
+    const auto& names = img.spec.channelnames;
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+TEST(GltfAssets, NormalTangentMirrorTestReliefTiltsDownhillInMirroredCellsToo) {
+    // The model's cells face +z, some with mirrored uvs (TANGENT w = -1), turned various ways.
+    // The same Gabor noise as relief on normalTexture and as a black-to-white base colour: the
+    // albedo layer is then an increasing function of the height, and wherever the tangent frame
+    // is right the bumped normal tilts away from uphill: along the picture's x, N.x falls where
+    // the height rises (correlation < 0), and along its y (down the picture, -y in the world)
+    // N.y rises. Checked in every 32 x 32 tile of a 384 x 384 render: with the bitangent's sign
+    // w ignored (mirrored cells bumped as if plain), 21 of the 102 signs come out wrong.
+    const fs::path model =
+        extended() / "NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb";
+    if (!fs::exists(model)) GTEST_SKIP() << model << " not found (../shared/assets is absent)";
+    test::ScratchFolder dir("mirror_relief");
+    {
+        std::ofstream f(dir / "overlay.json");
+        f << R"({"noises": [
+  {"type": "isotropic", "a": 0.05, "F0": 0.0625, "impulses": 32, "seed": 3, "uvScale": 500,
+   "output": {"height": 0.3}},
+  {"type": "isotropic", "a": 0.05, "F0": 0.0625, "impulses": 32, "seed": 3, "uvScale": 500,
+   "output": {"colors": [[0, 0, 0], [1, 1, 1]]}}],
+ "materials": [{"material": 0, "normalTexture": {"noise": 0}, "baseColorTexture": {"noise": 1}}]})";
+    }
+    for (const char* integrator : {"normal", "albedo"}) {
+        const test::RunResult run = test::runGabortrace(
+            {"render", model.string(), "--overlay", "overlay.json", "--res", "384", "384", "--spp",
+             "1", "--integrator", integrator, "--texture-filter", "none", "--threads", "2",
+             "--quiet", "-o", std::string(integrator) + ".exr"},
+            dir.path());
+        ASSERT_EQ(run.exitCode, 0) << run.err;
+    }
+    const test::ReadImage normal = test::readImage(dir / "normal.exr");
+    const test::ReadImage albedo = test::readImage(dir / "albedo.exr");
+    const int nx = channelIndex(normal, "N.X"), ny = channelIndex(normal, "N.Y");
+    const int na = channelIndex(normal, "A"), h = channelIndex(albedo, "albedo.R");
+    const int ha = channelIndex(albedo, "A");
+    ASSERT_TRUE(nx >= 0 && ny >= 0 && na >= 0 && h >= 0 && ha >= 0);
+    const int w = normal.spec.width, ht = normal.spec.height;
+    auto covered = [&](int x, int y) {
+        return x >= 0 && y >= 0 && x < w && y < ht && normal.at(x, y, na) > 0.999f &&
+               albedo.at(x, y, ha) > 0.999f;
+    };
+    int tiles = 0, wrong = 0;
+    const int t = 32;
+    for (int y0 = 0; y0 < ht; y0 += t) {
+        for (int x0 = 0; x0 < w; x0 += t) {
+            std::vector<double> dhx, nxs, dhy, nys;
+            for (int y = y0; y < std::min(ht, y0 + t); ++y) {
+                for (int x = x0; x < std::min(w, x0 + t); ++x) {
+                    if (!(covered(x, y) && covered(x - 1, y) && covered(x + 1, y) &&
+                          covered(x, y - 1) && covered(x, y + 1)))
+                        continue;
+                    dhx.push_back(albedo.at(x + 1, y, h) - albedo.at(x - 1, y, h));
+                    nxs.push_back(normal.at(x, y, nx));
+                    dhy.push_back(albedo.at(x, y + 1, h) - albedo.at(x, y - 1, h));
+                    nys.push_back(normal.at(x, y, ny));
+                }
+            }
+            if (dhx.size() < 300) continue;  // mostly background or a cell's border
+            ++tiles;
+            const double cx = correlation(dhx, nxs), cy = correlation(dhy, nys);
+            EXPECT_LT(cx, 0.0) << "tile at " << x0 << ", " << y0;
+            EXPECT_GT(cy, 0.0) << "tile at " << x0 << ", " << y0;
+            wrong += (cx >= 0.0) + (cy <= 0.0);
+        }
+    }
+    EXPECT_GT(tiles, 30);  // the cells fill the picture
+    EXPECT_EQ(wrong, 0);
 }
 
 }  // namespace
