@@ -301,6 +301,9 @@ SampleResult traceSample(const RenderContext& ctx, IntegratorKind kind, int maxD
         bi.eta = sp.frontFacing ? sh.ior : 1.0f / sh.ior;
         bi.sheenColor = sh.sheenColor;
         bi.sheenRoughness = sh.sheenRoughness;
+        bi.iridescence = sh.iridescence;
+        bi.iridescenceIor = sh.iridescenceIor;
+        bi.iridescenceThickness = sh.iridescenceThickness;
         if (sh.anisotropy > 0.0f) {
             // The direction in the BSDF's frame, projected on its tangent plane.
             const glm::vec3 d = frame.toLocal(sh.anisotropyDirection);

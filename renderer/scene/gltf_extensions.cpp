@@ -23,6 +23,7 @@ const std::vector<std::string_view>& supportedGltfExtensions() {
         "KHR_materials_volume",             // gltf_materials.cpp (integrator.cpp's absorption)
         "KHR_materials_sheen",              // gltf_materials.cpp (bsdf_sheen.h)
         "KHR_materials_anisotropy",         // gltf_materials.cpp (anisotropic GGX in bsdf.h)
+        "KHR_materials_iridescence",        // gltf_materials.cpp (thin_film.h in bsdf.h)
         "KHR_texture_transform",            // gltf_materials.cpp (uv matrix per textureInfo)
         "GABORTRACE_gabor_noise",           // gltf_noise_extension.cpp (docs/gltf-extension.md)
     };

@@ -1,7 +1,7 @@
 // glTF images, samplers, textures and materials (pbrMetallicRoughness, normal, occlusion,
 // emissive with KHR_materials_emissive_strength, alpha modes; KHR_materials_ior, _specular,
-// _clearcoat, _transmission, _volume, _sheen, _anisotropy, _unlit), and KHR_texture_transform as a
-// uv matrix per texture reference.
+// _clearcoat, _transmission, _volume, _sheen, _anisotropy, _iridescence, _unlit), and
+// KHR_texture_transform as a uv matrix per texture reference.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -257,6 +257,28 @@ void loadLayerExtensions(Context& ctx, const Scene& scene, const tinygltf::Mater
         out.anisotropyRotation = static_cast<float>(
             numberMember(ctx, *e, "anisotropyRotation", anisoPath).value_or(0.0));
         out.anisotropyTexture = extensionTextureRef(ctx, scene, *e, "anisotropyTexture", anisoPath);
+    }
+    const std::string iridPath = field + ".extensions.KHR_materials_iridescence";
+    if (const tinygltf::Value* e =
+            materialExtension(ctx, m, "KHR_materials_iridescence", iridPath)) {
+        out.iridescenceFactor =
+            extensionUnitFactor(ctx, *e, "iridescenceFactor", iridPath).value_or(0.0f);
+        out.iridescenceTexture =
+            extensionTextureRef(ctx, scene, *e, "iridescenceTexture", iridPath);
+        const double ior = numberMember(ctx, *e, "iridescenceIor", iridPath).value_or(1.3);
+        if (ior < 1.0) ctx.fail(iridPath + ".iridescenceIor", fmt::format("{} is below 1", ior));
+        out.iridescenceIor = static_cast<float>(ior);
+        // The minimum may exceed the maximum (the texture then runs from thick to thin).
+        const auto thickness = [&](const char* key, double fallback) {
+            const double v = numberMember(ctx, *e, key, iridPath).value_or(fallback);
+            if (v < 0.0)
+                ctx.fail(fmt::format("{}.{}", iridPath, key), fmt::format("{} is negative", v));
+            return static_cast<float>(v);
+        };
+        out.iridescenceThicknessMinimum = thickness("iridescenceThicknessMinimum", 100.0);
+        out.iridescenceThicknessMaximum = thickness("iridescenceThicknessMaximum", 400.0);
+        out.iridescenceThicknessTexture =
+            extensionTextureRef(ctx, scene, *e, "iridescenceThicknessTexture", iridPath);
     }
     out.unlit = materialExtension(ctx, m, "KHR_materials_unlit",
                                   field + ".extensions.KHR_materials_unlit") != nullptr;

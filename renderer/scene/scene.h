@@ -102,6 +102,14 @@ struct Material {
     float anisotropyStrength = 0.0f;
     float anisotropyRotation = 0.0f;
     TextureRef anisotropyTexture;  // RG = direction in [-1, 1] (tangent frame), B = strength
+    // KHR_materials_iridescence: a thin dielectric film over the base; factor 0 = none. The
+    // thickness (nm) is mix(minimum, maximum, the texture's G), the maximum without a texture.
+    float iridescenceFactor = 0.0f;
+    TextureRef iridescenceTexture;  // R = iridescence
+    float iridescenceIor = 1.3f;
+    float iridescenceThicknessMinimum = 100.0f;
+    float iridescenceThicknessMaximum = 400.0f;
+    TextureRef iridescenceThicknessTexture;  // G = thickness between minimum and maximum
     // KHR_materials_unlit: the surface shows its base colour (and alpha) and scatters no light.
     bool unlit = false;
     AlphaMode alphaMode = AlphaMode::Opaque;

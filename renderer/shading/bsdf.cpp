@@ -9,6 +9,7 @@
 #include "shading/bsdf_sheen.h"
 #include "shading/coat_compensation.h"
 #include "shading/ggx_tables.h"
+#include "shading/thin_film.h"
 
 namespace gabortrace {
 namespace ggx {
@@ -128,20 +129,38 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
       sheenMax_(std::max({sheenColor_.r, sheenColor_.g, sheenColor_.b})),
       sheenRoughness_(std::clamp(in.sheenRoughness, 0.0f, 1.0f)),
       sheenAlpha_(sheen::alphaFromRoughness(in.sheenRoughness)) {
+    if (in.iridescence > 0.0f && in.iridescenceThickness > 0.0f) {
+        iridescence_ = std::clamp(in.iridescence, 0.0f, 1.0f);
+        filmIor_ = std::max(in.iridescenceIor, 1.0f);
+        filmThickness_ = in.iridescenceThickness;
+        dielectricFilmF0_ = specularWeight_ * specularF0_;
+    }
     dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, specularF0Max_);
     metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
     diffuseAvg_ = 1.0f - dielectricAvg_;
-    if (clearcoat_ > 0.0f) {
+    // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
+    // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
+    // Schlick's Fresnel (mixed with the film's mean, 2 integral of F mu dmu, under a film).
+    glm::vec3 fAvg = baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f;
+    const bool filmOnMetal = iridescence_ > 0.0f && metallic_ > 0.0f;
+    const bool filmOnDielectric = iridescence_ > 0.0f && opaqueWeight_ > 0.0f;
+    if (clearcoat_ > 0.0f || filmOnDielectric || filmOnMetal) {
         // The mean of a product is not the product of the means: integrate it, at the tables'
-        // own nodes, so the diffuse base under the coat keeps exactly what both layers leave.
+        // own nodes, so the diffuse base under the coat (or under a film, whose albedo is no
+        // table's) keeps exactly what the layers over it leave.
         double sum = 0.0;
+        glm::dvec3 filmAvg(0.0);
         for (int i = 0; i < ggx::kMuBins; ++i) {
             const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
             const float es =
-                specularWeight_ * ggx::directionalAlbedo(mu, roughness_, specularF0Max_);
+                dielectricAlbedo(ggx::albedoTerms(ggx::shippedTables(), mu, roughness_), mu);
             sum += 2.0 * mu * (1.0 - es) * (1.0 - coatAlbedo(mu)) / ggx::kMuBins;
+            if (filmOnMetal)
+                filmAvg += glm::dvec3(thinfilm::fresnel(mu, filmIor_, filmThickness_, baseColor_)) *
+                           (2.0 * mu / ggx::kMuBins);
         }
         diffuseAvg_ = static_cast<float>(sum);
+        if (filmOnMetal) fAvg = glm::mix(fAvg, glm::vec3(filmAvg), iridescence_);
     }
     if (in.anisotropy > 0.0f && glm::length(in.anisotropyDirection) > 0.0f) {
         const float s = std::clamp(in.anisotropy, 0.0f, 1.0f);
@@ -155,12 +174,54 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         coatLossAvg_ = clearcoat_ * coat::metalLossAverage(roughness_, coatRoughness_);
         coatLossTint_ = metallic_ * (baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f);
     }
-    // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
-    // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
-    // Schlick's Fresnel.
-    const glm::vec3 fAvg = baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f;
     const glm::vec3 fMs = fAvg * fAvg * metalAvg_ / (glm::vec3(1.0f) - fAvg * (1.0f - metalAvg_));
     metalMsScale_ = fMs / (kPi * std::max(1.0f - metalAvg_, 1e-6f));
+}
+
+glm::vec3 GltfBsdf::dielectricFresnel(float voh) const {
+    const float c5 = std::pow(1.0f - voh, 5.0f);
+    const glm::vec3 schlick =
+        specularWeight_ * (specularF0_ + (glm::vec3(1.0f) - specularF0_) * c5);
+    if (iridescence_ <= 0.0f) return schlick;
+    // The extension's iridescent_dielectric_layer: the film over specular times the f0 colour.
+    return glm::mix(schlick, thinfilm::fresnel(voh, filmIor_, filmThickness_, dielectricFilmF0_),
+                    iridescence_);
+}
+
+glm::vec3 GltfBsdf::metalFresnel(float voh) const {
+    const float c5 = std::pow(1.0f - voh, 5.0f);
+    const glm::vec3 schlick = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
+    if (iridescence_ <= 0.0f) return schlick;
+    return glm::mix(schlick, thinfilm::fresnel(voh, filmIor_, filmThickness_, baseColor_),
+                    iridescence_);
+}
+
+float GltfBsdf::filmAngle(const ggx::AlbedoTerms& terms, float mu) {
+    if (!(terms.a > 0.0f)) return mu;
+    // The tables hold bin centres and clamp beyond the outer ones: the angle is taken as mu less
+    // the table's own shortfall, so a smooth lobe (whose v.h is mu) gets mu itself; the fifth
+    // root would otherwise turn the last centre's (1 - 0.984)^5 into a v.h of 0.984 at normal
+    // incidence (seen as 1% too much energy in the white furnace under a 500 nm film).
+    constexpr float kFirst = 0.5f / ggx::kMuBins, kLast = 1.0f - 0.5f / ggx::kMuBins;
+    const float x = 1.0f - std::pow(std::clamp(terms.b / terms.a, 0.0f, 1.0f), 0.2f);
+    return std::clamp(mu - (std::clamp(mu, kFirst, kLast) - x), 0.0f, 1.0f);
+}
+
+float GltfBsdf::dielectricAlbedo(const ggx::AlbedoTerms& terms, float mu) const {
+    const float schlick = specularWeight_ * terms.at(specularF0Max_);
+    if (iridescence_ <= 0.0f) return schlick;
+    // The lobe's albedo with the film's Fresnel: E(1) F(x) at the v.h where Schlick's would give
+    // the table's albedo (exact for a smooth lobe, and for any lobe where F is Schlick's).
+    const float x = filmAngle(terms, mu);
+    glm::vec3 f = thinfilm::fresnel(x, filmIor_, filmThickness_, dielectricFilmF0_);
+    if (mu - x > 1e-3f) {
+        // Toward normal incidence a rough lobe's v.h spreads from below x up to mu: the larger of
+        // the two Fresnels (one angle alone gave a white furnace 1.2% too much under a 500 nm
+        // film at roughness 0.4, normal incidence).
+        f = glm::max(f, thinfilm::fresnel(mu, filmIor_, filmThickness_, dielectricFilmF0_));
+    }
+    const float film = terms.a * std::max({f.r, f.g, f.b});
+    return schlick + iridescence_ * (film - schlick);
 }
 
 float GltfBsdf::coatAlbedo(float mu) const {
@@ -198,7 +259,6 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
         const float g2 = 1.0f / (1.0f + ggx::lambda(wo.z, alpha_) + ggx::lambda(wi.z, alpha_));
         microfacet = ggx::ndf(h.z, alpha_) * g2 / (4.0f * wo.z * wi.z);
     }
-    const float c5 = std::pow(1.0f - voh, 5.0f);
 
     // What the coat leaves the layers below it (1 without a coat): the diffuse base's share
     // in the reciprocal product form, the specular lobes' by the larger of the two albedos.
@@ -212,16 +272,15 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (opaqueWeight_ > 0.0f) {
         // fresnel_mix: the layer's Fresnel per channel; the base keeps what the strongest
         // channel's albedo leaves, so no channel exceeds 1.
-        const glm::vec3 spec =
-            specularWeight_ * (specularF0_ + (glm::vec3(1.0f) - specularF0_) * c5) * microfacet;
+        const glm::vec3 spec = dielectricFresnel(voh) * microfacet;
         const float eo = o.dielectric;
-        const float ei = specularWeight_ * albedoIn.at(specularF0Max_);
+        const float ei = dielectricAlbedo(albedoIn, wi.z);
         const float base = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei) * diffuseThrough /
                            std::max(diffuseAvg_, 1e-6f);
         f += opaqueWeight_ * (spec * specularThrough + baseColor_ * (kInvPi * base));
     }
     if (metallic_ > 0.0f) {
-        const glm::vec3 fresnel = baseColor_ + (glm::vec3(1.0f) - baseColor_) * c5;
+        const glm::vec3 fresnel = metalFresnel(voh);
         const float eo = o.metal;
         const float ei = albedoIn.at(1.0f);
         const float ms = std::max(0.0f, 1.0f - eo) * std::max(0.0f, 1.0f - ei);
@@ -264,7 +323,7 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     o.wo = wo;
     const float cosThetaO = wo.z;
     const ggx::AlbedoTerms albedo = ggx::albedoTerms(ggx::shippedTables(), cosThetaO, roughness_);
-    o.dielectric = specularWeight_ * albedo.at(specularF0Max_);
+    o.dielectric = dielectricAlbedo(albedo, cosThetaO);
     o.metal = albedo.at(1.0f);
     const float coatCos = clearcoat_ > 0.0f ? coatCosine(wo) : 0.0f;
     o.coat = coatCos > 0.0f ? coatAlbedo(coatCos) : 0.0f;
@@ -285,8 +344,13 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     float glass = glassWeight_ > 0.0f ? glassWeight_ * glass_.energyEstimate(wo) : 0.0f;
     total += glass;
     if (metallic_ > 0.0f) {
-        const glm::vec3 metalSs(albedo.at(baseColor_.r), albedo.at(baseColor_.g),
-                                albedo.at(baseColor_.b));
+        glm::vec3 metalSs(albedo.at(baseColor_.r), albedo.at(baseColor_.g),
+                          albedo.at(baseColor_.b));
+        if (iridescence_ > 0.0f)
+            metalSs = glm::mix(metalSs,
+                               albedo.a * thinfilm::fresnel(filmAngle(albedo, cosThetaO), filmIor_,
+                                                            filmThickness_, baseColor_),
+                               iridescence_);
         const float metal = luminance(metalSs) + luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
                                                      std::max(1.0f - metalAvg_, 1e-6f);
         spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);

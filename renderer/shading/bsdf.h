@@ -7,7 +7,8 @@
 // lobe (bsdf_transmission.h) by its weight; only that lobe reaches below the surface (wi.z < 0).
 // KHR_materials_sheen lays a Charlie sheen (bsdf_sheen.h) between the coat and the rest, which it
 // scales by min(1 - max(sheenColor) E_sheen(wo), 1 - max(sheenColor) E_sheen(wi)), as the
-// specification's albedo scaling; the cosine lobe samples it.
+// specification's albedo scaling; the cosine lobe samples it. KHR_materials_iridescence mixes a
+// thin-film Fresnel (thin_film.h) into the dielectric layer's and the metal's, by its weight.
 //
 // Two departures from appendix B, both so that a white material conserves energy (the
 // furnace test): the energy single-scattering GGX loses at high roughness is put back
@@ -27,6 +28,7 @@
 
 #include "sampling/sampling.h"
 #include "shading/bsdf_transmission.h"
+#include "shading/ggx_tables.h"
 
 namespace gabortrace {
 
@@ -92,6 +94,10 @@ struct BsdfInputs {
     // mix(alpha, 1, strength^2).
     float anisotropy = 0.0f;
     glm::vec2 anisotropyDirection{1.0f, 0.0f};
+    // KHR_materials_iridescence: weight 0 is no film; its index and thickness (nm).
+    float iridescence = 0.0f;
+    float iridescenceIor = 1.3f;
+    float iridescenceThickness = 400.0f;
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -133,6 +139,14 @@ private:
     float coatCosine(const glm::vec3& w) const;  // w . the coat normal
     glm::vec3 toCoat(const glm::vec3& w) const;  // into the coat's frame (+z its normal)
     float basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::vec3& wi) const;
+    // The dielectric layer's and the metal's Fresnel at v.h (Schlick's, mixed with the film's).
+    glm::vec3 dielectricFresnel(float voh) const;
+    glm::vec3 metalFresnel(float voh) const;
+    // The dielectric layer's albedo at cos(theta) = mu (its strongest channel) from the tables
+    // there, the film's part at the lobe's effective v.h (filmAngle).
+    float dielectricAlbedo(const ggx::AlbedoTerms& terms, float mu) const;
+    // The v.h at which a Schlick Fresnel gives the lobe's albedo: (1 - x)^5 = E(0) / E(1).
+    static float filmAngle(const ggx::AlbedoTerms& terms, float mu);
 
     glm::vec3 baseColor_;
     float metallic_, roughness_, alpha_, specularWeight_;
@@ -164,6 +178,10 @@ private:
     glm::vec3 coatLossTint_{0.0f};
     glm::vec3 sheenColor_;
     float sheenMax_, sheenRoughness_, sheenAlpha_;
+    // The film: weight, index, thickness, and the f0 it sees under it in the dielectric
+    // (specular times the f0 colour).
+    float iridescence_ = 0.0f, filmIor_ = 1.3f, filmThickness_ = 0.0f;
+    glm::vec3 dielectricFilmF0_{0.0f};
     mutable OutgoingTerms outgoing_;
 };
 

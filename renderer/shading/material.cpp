@@ -136,7 +136,8 @@ bool MaterialSystem::readsTextures(int index) const {
          {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.emissiveTexture,
           &m.specularTexture, &m.specularColorTexture, &m.clearcoatTexture,
           &m.clearcoatRoughnessTexture, &m.clearcoatNormalTexture, &m.transmissionTexture,
-          &m.sheenColorTexture, &m.sheenRoughnessTexture, &m.anisotropyTexture}) {
+          &m.sheenColorTexture, &m.sheenRoughnessTexture, &m.anisotropyTexture,
+          &m.iridescenceTexture, &m.iridescenceThicknessTexture}) {
         if (ref->present() || ref->noise >= 0) return true;
     }
     return false;
@@ -261,6 +262,23 @@ ShadingInputs MaterialSystem::evaluate(const SurfacePoint& sp, bool withFootprin
             glm::vec2(c * direction.x - si * direction.y, si * direction.x + c * direction.y));
         s.anisotropy = std::clamp(anisotropy, 0.0f, 1.0f);
         s.anisotropyDirection = glm::normalize(direction.x * t + direction.y * b);
+    }
+
+    // KHR_materials_iridescence (a film over the dielectric's and the metal's specular only).
+    float iridescence = m.iridescenceFactor;
+    if (iridescence > 0.0f && m.iridescenceTexture.present())
+        iridescence *= sample(m.iridescenceTexture, sp, ColorEncoding::Linear, footprint).r;
+    s.iridescence = options_.diffuseOnly || m.unlit ? 0.0f : std::clamp(iridescence, 0.0f, 1.0f);
+    if (s.iridescence > 0.0f) {
+        float thickness = m.iridescenceThicknessMaximum;
+        if (m.iridescenceThicknessTexture.present()) {
+            const float g =
+                sample(m.iridescenceThicknessTexture, sp, ColorEncoding::Linear, footprint).g;
+            thickness = m.iridescenceThicknessMinimum +
+                        (m.iridescenceThicknessMaximum - m.iridescenceThicknessMinimum) * g;
+        }
+        s.iridescenceThickness = std::max(thickness, 0.0f);
+        s.iridescenceIor = m.iridescenceIor;
     }
     return s;
 }

@@ -38,6 +38,10 @@ struct ShadingInputs {
     // KHR_materials_anisotropy: strength, and the direction (world, unit, in the tangent plane).
     float anisotropy = 0.0f;
     glm::vec3 anisotropyDirection{0.0f};
+    // KHR_materials_iridescence: the film's weight (0 = none), index and thickness (nm).
+    float iridescence = 0.0f;
+    float iridescenceIor = 1.3f;
+    float iridescenceThickness = 0.0f;
     bool unlit = false;  // KHR_materials_unlit: baseColor is the radiance, nothing scatters
     glm::vec3 emission{0.0f};
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // world, unit, on the viewer's side

@@ -39,7 +39,8 @@ const char* const kImplemented[] = {"KHR_mesh_quantization",
                                     "KHR_materials_transmission",
                                     "KHR_materials_volume",
                                     "KHR_materials_sheen",
-                                    "KHR_materials_anisotropy"};
+                                    "KHR_materials_anisotropy",
+                                    "KHR_materials_iridescence"};
 
 void renderAndCheck(const AssetRender& r) {
     const fs::path model = extended() / r.model;
@@ -118,6 +119,10 @@ TEST(GltfAssets, GlassVaseFlowers) {
 }
 TEST(GltfAssets, SheenChair) {
     renderAndCheck({"SheenChair/glTF/SheenChair.gltf", {"--env-constant", "1", "1", "1"}});
+}
+TEST(GltfAssets, IridescenceSuzanne) {
+    renderAndCheck({"IridescenceSuzanne/glTF-Binary/IridescenceSuzanne.glb",
+                    {"--env-constant", "1", "1", "1"}});
 }
 TEST(GltfAssets, MaterialsVariantsShoeEachVariant) {
     for (const char* variant : {"", "midnight", "beach", "street"}) {

@@ -62,6 +62,10 @@ gabortrace_add_image_test(ImageGlass
 gabortrace_add_image_test(ImageSheen
     ARGS ${PROJECT_SOURCE_DIR}/tests/scenes/sheen.gltf
          --env ${PROJECT_SOURCE_DIR}/scenes/sky.hdr --res 100 40 --spp 16 --threads 2)
+# KHR_materials_iridescence on spheres under a sun (tests/scenes/make_test_scenes.py).
+gabortrace_add_image_test(ImageIridescence
+    ARGS ${PROJECT_SOURCE_DIR}/tests/scenes/iridescence.gltf
+         --env ${PROJECT_SOURCE_DIR}/scenes/sky.hdr --res 100 40 --spp 16 --threads 2)
 # Uv noise (left) against surface and sliced noise on meshes without uv (right), filtered.
 gabortrace_add_image_test(ImageSurfaceNoiseScene
     ARGS ${PROJECT_SOURCE_DIR}/scenes/surface-noise.gltf --res 64 48 --spp 16 --threads 2)
@@ -78,6 +82,7 @@ if(GABORTRACE_NODE)
                 ${PROJECT_SOURCE_DIR}/tests/scenes/furnace_spheres.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/material_layers.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/glass.gltf
+                ${PROJECT_SOURCE_DIR}/tests/scenes/iridescence.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/sheen.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/double_sided.gltf
                 ${PROJECT_SOURCE_DIR}/tests/scenes/skinned_bar.gltf

@@ -1,4 +1,5 @@
-// KHR_materials_ior, _specular, _clearcoat, _transmission, _volume and _unlit in the loader:
+// KHR_materials_ior, _specular, _clearcoat, _transmission, _volume, _sheen, _anisotropy,
+// _iridescence and _unlit in the loader:
 // defaults that are plain glTF, factors, textures with their texCoord and KHR_texture_transform,
 // and invalid values refused in one line naming the file and the field.
 #include <gtest/gtest.h>
@@ -29,10 +30,11 @@ std::filesystem::path layeredMaterialFile(const std::string& name, const Json& m
     b.doc["textures"] = {{{"source", 0}}};
     b.doc["materials"] = Json::array({material});
     b.doc["meshes"][0]["primitives"][0]["material"] = 0;
-    b.doc["extensionsUsed"] = {
-        "KHR_materials_ior",   "KHR_materials_specular",     "KHR_materials_clearcoat",
-        "KHR_materials_unlit", "KHR_materials_transmission", "KHR_materials_volume",
-        "KHR_materials_sheen", "KHR_materials_anisotropy",   "KHR_texture_transform"};
+    b.doc["extensionsUsed"] = {"KHR_materials_ior",          "KHR_materials_specular",
+                               "KHR_materials_clearcoat",    "KHR_materials_unlit",
+                               "KHR_materials_transmission", "KHR_materials_volume",
+                               "KHR_materials_sheen",        "KHR_materials_anisotropy",
+                               "KHR_materials_iridescence",  "KHR_texture_transform"};
     return b.writeGltf(dir, name);
 }
 
@@ -173,6 +175,64 @@ TEST(GltfMaterialLayers, Anisotropy) {
         layeredMaterialFile(
             "anisorot", withExtension("KHR_materials_anisotropy", {{"anisotropyRotation", "x"}})),
         {a + ".anisotropyRotation", "expected a number"});
+}
+
+TEST(GltfMaterialLayers, Iridescence) {
+    // Defaults: factor 0 (no film), index 1.3, 100 to 400 nm.
+    const Scene d = loadGltf(layeredMaterialFile(
+        "iriddefaults", withExtension("KHR_materials_iridescence", Json::object())));
+    EXPECT_EQ(d.materials[0].iridescenceFactor, 0.0f);
+    EXPECT_FLOAT_EQ(d.materials[0].iridescenceIor, 1.3f);
+    EXPECT_EQ(d.materials[0].iridescenceThicknessMinimum, 100.0f);
+    EXPECT_EQ(d.materials[0].iridescenceThicknessMaximum, 400.0f);
+    EXPECT_FALSE(d.materials[0].iridescenceTexture.present());
+    const Json transform = {{"KHR_texture_transform", {{"offset", {0.25, 0}}, {"texCoord", 1}}}};
+    // The minimum may exceed the maximum.
+    const Json material =
+        withExtension("KHR_materials_iridescence",
+                      {{"iridescenceFactor", 0.8},
+                       {"iridescenceTexture", {{"index", 0}, {"texCoord", 1}}},
+                       {"iridescenceIor", 1.8},
+                       {"iridescenceThicknessMinimum", 700},
+                       {"iridescenceThicknessMaximum", 250},
+                       {"iridescenceThicknessTexture", {{"index", 0}, {"extensions", transform}}}});
+    const Scene s = loadGltf(layeredMaterialFile("irid", material));
+    const Material& m = s.materials[0];
+    EXPECT_FLOAT_EQ(m.iridescenceFactor, 0.8f);
+    EXPECT_FLOAT_EQ(m.iridescenceIor, 1.8f);
+    EXPECT_EQ(m.iridescenceThicknessMinimum, 700.0f);
+    EXPECT_EQ(m.iridescenceThicknessMaximum, 250.0f);
+    EXPECT_EQ(m.iridescenceTexture.texture, 0);
+    EXPECT_EQ(m.iridescenceTexture.texCoord, 1);
+    EXPECT_EQ(m.iridescenceThicknessTexture.texture, 0);
+    EXPECT_EQ(m.iridescenceThicknessTexture.texCoord, 1);  // the transform's
+    EXPECT_VEC_NEAR(m.iridescenceThicknessTexture.uvTransform * glm::vec3(0, 0, 1),
+                    glm::vec3(0.25f, 0, 1), 1e-6f);
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+
+    const std::string a = "materials[0].extensions.KHR_materials_iridescence";
+    const auto refused = [&](const std::string& name, const Json& body,
+                             std::vector<std::string> fragments) {
+        SCOPED_TRACE(name);
+        test::expectLoadError(
+            layeredMaterialFile(name, withExtension("KHR_materials_iridescence", body)), fragments);
+    };
+    refused("iridfactor", {{"iridescenceFactor", 1.5}},
+            {a + ".iridescenceFactor", "1.5 is outside [0, 1]"});
+    refused("iridfactortype", {{"iridescenceFactor", "1"}},
+            {a + ".iridescenceFactor", "expected a number"});
+    refused("iridior", {{"iridescenceIor", 0.9}}, {a + ".iridescenceIor", "0.9 is below 1"});
+    refused("iridmin", {{"iridescenceThicknessMinimum", -5}},
+            {a + ".iridescenceThicknessMinimum", "-5 is negative"});
+    refused("iridmax", {{"iridescenceThicknessMaximum", Json::array({400})}},
+            {a + ".iridescenceThicknessMaximum", "expected a number"});
+    refused("iridtexture", {{"iridescenceTexture", {{"index", 3}}}},
+            {a + ".iridescenceTexture.index", "out of range"});
+    refused("iridthicknesstexcoord",
+            {{"iridescenceThicknessTexture", {{"index", 0}, {"texCoord", -1}}}},
+            {a + ".iridescenceThicknessTexture.texCoord", "expected a non-negative integer"});
+    refused("iridtexturetype", {{"iridescenceTexture", 0}},
+            {a + ".iridescenceTexture", "expected an object"});
 }
 
 TEST(GltfMaterialLayers, Unlit) {

@@ -22,6 +22,10 @@
   sheen.gltf            four spheres under a sun and scenes/sky.hdr, KHR_materials_sheen: a dark
                         red base bare, with a white sheen of roughness 0.3 and of 0.8, and a blue
                         sheen over rough grey metal under a smooth coat
+  iridescence.gltf      five spheres under a sun and scenes/sky.hdr, KHR_materials_iridescence: a
+                        black dielectric under a 400 nm film of index 1.33 (a soap film) and under
+                        300 nm of index 1.8, grey metal (roughness 0.1) under 450 nm of 1.5, rough
+                        (0.4) gold under 300 nm of 1.5, and 500 nm of 1.8 at factor 0.5 over red
   white.hdr             a uniform lat-long environment of radiance 1
 
 The geometry helpers come from scenes/make_default_scene.py.
@@ -289,6 +293,51 @@ def sheen():
     return json.dumps(text, indent=1) + "\n"
 
 
+def iridescence():
+    b = mds.Builder()
+
+    def film(name, colour, ior, thickness, metallic=0.0, roughness=0.05, factor=1.0):
+        return {"name": name, "pbrMetallicRoughness": {
+            "baseColorFactor": list(colour) + [1], "metallicFactor": metallic,
+            "roughnessFactor": roughness},
+            "extensions": {"KHR_materials_iridescence": {
+                "iridescenceFactor": factor, "iridescenceIor": ior,
+                "iridescenceThicknessMaximum": thickness}}}
+
+    materials = [
+        film("soap film over black", (0.0, 0.0, 0.0), 1.33, 400.0),
+        film("ior 1.8 film over black", (0.0, 0.0, 0.0), 1.8, 300.0),
+        film("film over grey metal", (0.5, 0.5, 0.5), 1.5, 450.0, metallic=1.0, roughness=0.1),
+        film("film over rough gold", (1.0, 0.75, 0.35), 1.5, 300.0, metallic=1.0,
+             roughness=0.4),
+        film("half an ior 1.8 film over red", (0.5, 0.04, 0.03), 1.8, 500.0, factor=0.5,
+             roughness=0.15),
+        {"name": "grey wall", "pbrMetallicRoughness": {
+            "baseColorFactor": [0.25, 0.25, 0.25, 1], "metallicFactor": 0.0}},
+    ]
+    first = b.mesh("sphere 0", mds.uv_sphere(0.4, 48, 24), 0)
+    for i in range(1, 5):
+        prim = dict(b.meshes[first]["primitives"][0], material=i)
+        b.meshes.append({"name": "sphere %d" % i, "primitives": [prim]})
+    wall = b.mesh("wall", mds.ground_plane(-4.0, 4.0, -2.0, 2.0, 1), 5)
+    nodes = [{"name": materials[i]["name"], "mesh": i,
+              "translation": [round((i - 2) * 0.9, 6), 0, 0]} for i in range(5)]
+    nodes.append({"name": "wall", "mesh": wall, "translation": [0, 0, -0.6],
+                  "rotation": mds.rounded(mds.quaternion_about((1, 0, 0), math.pi / 2))})
+    nodes.append({"name": "camera", "camera": 0, "translation": [0, 0, 5.0]})
+    sun = [0.4, 0.6, 0.7]  # in front, so each sphere shows a highlight and its film's colours
+    norm = math.sqrt(sum(c * c for c in sun))
+    nodes.append({"name": "sun", "rotation": mds.rounded(mds.quaternion_from_minus_z_to(
+        [-c / norm for c in sun])), "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    text = json.loads(document(b, nodes, materials, {"type": "perspective", "perspective": {
+        "yfov": round(math.radians(20.0), 6), "aspectRatio": 2.5, "znear": 0.1}}))
+    del text["extras"]  # lit by --env scenes/sky.hdr and the sun
+    text["extensionsUsed"] = ["KHR_lights_punctual", "KHR_materials_iridescence"]
+    text["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"name": "sun", "type": "directional", "color": [1.0, 0.95, 0.9], "intensity": 3.0}]}}
+    return json.dumps(text, indent=1) + "\n"
+
+
 def white_hdr(width=16, height=8):
     out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n")
     out += ("-Y %d +X %d\n" % (height, width)).encode("ascii")
@@ -302,6 +351,7 @@ def main():
     mds.write_text(HERE, "material_layers.gltf", material_layers())
     mds.write_text(HERE, "glass.gltf", glass())
     mds.write_text(HERE, "sheen.gltf", sheen())
+    mds.write_text(HERE, "iridescence.gltf", iridescence())
     with open(os.path.join(HERE, "white.hdr"), "wb") as f:
         f.write(white_hdr())
 
