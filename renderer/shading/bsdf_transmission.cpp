@@ -7,6 +7,7 @@
 
 #include "sampling/sampling.h"
 #include "shading/bsdf.h"
+#include "shading/thin_film.h"
 
 namespace gabortrace {
 
@@ -56,12 +57,26 @@ GlassLobe::GlassLobe(const GlassInputs& in)
     // Schlick's Fresnel averages to f0 + (1 - f0) / 21 over the cosine-weighted hemisphere.
     avgReflectance_ = in_.specularWeight * (in_.f0 + (1.0f - in_.f0) / 21.0f);
     metalAvg_ = in_.thin ? ggx::averageAlbedo(in_.roughness, 1.0f) : 0.0f;
+    // The film lies on the file's front: a volume sees it from outside only (eta above 1); from
+    // inside, the glass meets the film from below, which the extension's model does not cover.
+    in_.iridescence = std::clamp(in.iridescence, 0.0f, 1.0f);
+    film_ = in_.iridescence > 0.0f && in.filmThickness > 0.0f && (in_.thin || in_.eta > 1.0f);
+}
+
+glm::vec3 GlassLobe::reflectanceRgb(float cosTheta) const {
+    const float c = std::clamp(cosTheta, 0.0f, 1.0f);
+    const float plain =
+        in_.thin ? in_.specularWeight * (in_.f0 + (1.0f - in_.f0) * std::pow(1.0f - c, 5.0f))
+                 : in_.specularWeight * dielectricFresnel(cosTheta, in_.eta);
+    if (!film_) return glm::vec3(plain);
+    return glm::mix(glm::vec3(plain),
+                    thinfilm::fresnel(c, in_.filmIor, in_.filmThickness, in_.filmF0),
+                    in_.iridescence);
 }
 
 float GlassLobe::reflectance(float cosTheta) const {
-    if (!in_.thin) return in_.specularWeight * dielectricFresnel(cosTheta, in_.eta);
-    const float c = std::clamp(cosTheta, 0.0f, 1.0f);
-    return in_.specularWeight * (in_.f0 + (1.0f - in_.f0) * std::pow(1.0f - c, 5.0f));
+    const glm::vec3 r = reflectanceRgb(cosTheta);
+    return std::max({r.r, r.g, r.b});
 }
 
 float GlassLobe::reflectProbability(float cosThetaO) const {
@@ -86,15 +101,16 @@ glm::vec3 GlassLobe::eval(const glm::vec3& wo, const glm::vec3& wi) const {
         const bool reflect = wi.z > 0.0f;
         const glm::vec3 wr = reflect ? wi : mirrorZ(wi);
         const glm::vec3 h = glm::normalize(wo + wr);
-        const float r = reflectance(glm::dot(wo, h));
+        const glm::vec3 r = reflectanceRgb(glm::dot(wo, h));
         const float single = microfacetReflection(wo, wr, h, alpha_);
         const float ms = msReflect(wo.z, wr.z);
-        if (reflect) return glm::vec3(r * single + avgReflectance_ * ms);
-        return in_.tint * ((1.0f - r) * single + (1.0f - avgReflectance_) * ms);
+        if (reflect) return r * single + glm::vec3(avgReflectance_ * ms);
+        const float t = 1.0f - std::max({r.r, r.g, r.b});
+        return in_.tint * (t * single + (1.0f - avgReflectance_) * ms);
     }
     if (wi.z > 0.0f) {
         const glm::vec3 h = glm::normalize(wo + wi);
-        return glm::vec3(reflectance(glm::dot(wo, h)) * microfacetReflection(wo, wi, h, alpha_));
+        return reflectanceRgb(glm::dot(wo, h)) * microfacetReflection(wo, wi, h, alpha_);
     }
     const float eta = in_.eta;
     const glm::vec3 h = refractionHalfVector(wo, wi, eta);

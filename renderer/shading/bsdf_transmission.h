@@ -26,6 +26,13 @@ struct GlassInputs {
     // Fresnel, which has total internal reflection).
     float specularWeight = 1.0f;
     float f0 = 0.04f;
+    // KHR_materials_iridescence: a film (weight, index, thickness in nm, and the f0 it sees under
+    // it) mixed into the reflectance of light arriving from the front (a thin sheet's either
+    // side; a volume's outside); what is not reflected is transmitted as 1 - the strongest
+    // channel, as the extension's rgb_mix weighs the layer below.
+    float iridescence = 0.0f;
+    float filmIor = 1.3f, filmThickness = 0.0f;
+    glm::vec3 filmF0{0.04f};
 };
 
 // Directions in the shading frame, wo.z > 0; wi.z < 0 is transmission. Values are for radiance
@@ -48,7 +55,8 @@ public:
     float eta() const { return in_.eta; }
 
 private:
-    float reflectance(float cosTheta) const;          // specular weight x Fresnel
+    float reflectance(float cosTheta) const;          // specular weight x Fresnel (strongest)
+    glm::vec3 reflectanceRgb(float cosTheta) const;   // per channel, with the film's
     float reflectProbability(float cosThetaO) const;  // of choosing reflection at wo
     float msReflect(float muO, float muI) const;      // the thin sheet's compensation lobe
 
@@ -56,6 +64,7 @@ private:
     float alpha_;
     float avgReflectance_;  // thin: the Schlick Fresnel's cosine-weighted mean, times specular
     float metalAvg_;        // thin: E_avg of the white single-scattering lobe
+    bool film_;             // a film on the side light arrives from
 };
 
 }  // namespace gabortrace

@@ -266,6 +266,52 @@ TEST(IridescenceBsdf, WhiteFurnaceAtMostOne) {
     }
 }
 
+TEST(IridescenceBsdf, FilmOnGlassColoursItsReflectionAndKeepsEnergyAtMostOne) {
+    // Smooth white glass, thin and as a volume seen from outside, under 400 nm of index 1.8: the
+    // reflection is the film's Fresnel; reflection plus transmission stays at most 1 in every
+    // channel, the strongest near 1 (the rest is transmitted as 1 - the strongest reflectance).
+    // From inside a volume the film is not seen: exactly the plain glass.
+    for (bool thin : {true, false}) {
+        BsdfInputs in = filmOn(glm::vec3(1.0f), 0.0f, 0.02f, 1.0f, 1.8f, 400.0f);
+        in.transmission = 1.0f;
+        in.thinWalled = thin;
+        in.eta = 1.5f;
+        const GltfBsdf bsdf(in);
+        const glm::vec3 wo = direction(0.7f, 0.0f);
+        glm::dvec3 reflected(0.0), total(0.0);
+        const int n = 1 << 15;
+        for (int s = 0; s < n; ++s) {
+            PixelSampler rng(5, 1, static_cast<std::uint32_t>(s), 7);
+            const BsdfSample bs = bsdf.sample(wo, rng.next2D());
+            if (!bs.valid) continue;
+            // Refraction into the volume carries radiance's 1 / eta^2: energy is eta^2 that.
+            if (bs.wi.z > 0.0f) reflected += glm::dvec3(bs.weight);
+            total += glm::dvec3(bs.weight) * (bs.wi.z < 0.0f && !thin ? 1.5 * 1.5 : 1.0);
+        }
+        total /= static_cast<double>(n);
+        reflected /= static_cast<double>(n);
+        const glm::vec3 f = thinfilm::fresnel(0.7f, 1.8f, 400.0f, glm::vec3(0.04f));
+        const double strongest = std::max({total.r, total.g, total.b});
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(reflected[c], f[c], 0.01 + 0.05 * f[c]) << "thin " << thin << " " << c;
+            EXPECT_LE(total[c], 1.005) << "thin " << thin << " " << c;
+        }
+        EXPECT_GE(strongest, 0.98)
+            << "thin " << thin << ": " << total.r << " " << total.g << " " << total.b;
+
+        if (thin) continue;  // a thin sheet has the film on both sides
+        BsdfInputs inside = in;
+        inside.eta = 1.0f / 1.5f;
+        BsdfInputs plainInside = inside;
+        plainInside.iridescence = 0.0f;
+        const GltfBsdf a(inside), b(plainInside);
+        for (int k = 0; k < 8; ++k) {
+            const glm::vec3 wi = direction(0.9f - 0.25f * k, 0.5f * k);
+            EXPECT_EQ(a.eval(wo, wi), b.eval(wo, wi));
+        }
+    }
+}
+
 std::vector<BsdfInputs> filmMaterials() {
     std::vector<BsdfInputs> out;
     out.push_back(filmOn(glm::vec3(0.2f, 0.5f, 0.8f), 0.0f, 0.3f, 1.0f, 1.4f, 380.0f));
