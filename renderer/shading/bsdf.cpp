@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "sampling/sampling.h"
+#include "shading/anisotropic_albedo.h"
 #include "shading/bsdf_sheen.h"
 #include "shading/coat_compensation.h"
 #include "shading/ggx_tables.h"
@@ -102,6 +103,8 @@ float visibleNormalShare(float cosThetaO, float roughness, bool metal) {
 namespace {
 // The coat's f0: KHR_materials_clearcoat fixes its index of refraction at 1.5.
 constexpr float kCoatF0 = 0.04f;
+// Azimuths per cosine node in the means of an anisotropic lobe's albedo (a quarter turn).
+constexpr int kAnisotropyAzimuths = 8;
 }  // namespace
 
 GltfBsdf::GltfBsdf(const glm::vec3& baseColor, float metallic, float roughness,
@@ -136,33 +139,6 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         filmThickness_ = in.iridescenceThickness;
         dielectricFilmF0_ = specularWeight_ * specularF0_;
     }
-    dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(roughness_, specularF0Max_);
-    metalAvg_ = ggx::averageAlbedo(roughness_, 1.0f);
-    diffuseAvg_ = 1.0f - dielectricAvg_;
-    // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
-    // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
-    // Schlick's Fresnel (mixed with the film's mean, 2 integral of F mu dmu, under a film).
-    glm::vec3 fAvg = baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f;
-    const bool filmOnMetal = iridescence_ > 0.0f && metallic_ > 0.0f;
-    const bool filmOnDielectric = iridescence_ > 0.0f && opaqueWeight_ > 0.0f;
-    if (clearcoat_ > 0.0f || filmOnDielectric || filmOnMetal) {
-        // The mean of a product is not the product of the means: integrate it, at the tables'
-        // own nodes, so the diffuse base under the coat (or under a film, whose albedo is no
-        // table's) keeps exactly what the layers over it leave.
-        double sum = 0.0;
-        glm::dvec3 filmAvg(0.0);
-        for (int i = 0; i < ggx::kMuBins; ++i) {
-            const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
-            const float es =
-                dielectricAlbedo(ggx::albedoTerms(ggx::shippedTables(), mu, roughness_), mu);
-            sum += 2.0 * mu * (1.0 - es) * (1.0 - coatAlbedo(mu)) / ggx::kMuBins;
-            if (filmOnMetal)
-                filmAvg += glm::dvec3(thinfilm::fresnel(mu, filmIor_, filmThickness_, baseColor_)) *
-                           (2.0 * mu / ggx::kMuBins);
-        }
-        diffuseAvg_ = static_cast<float>(sum);
-        if (filmOnMetal) fAvg = glm::mix(fAvg, glm::vec3(filmAvg), iridescence_);
-    }
     if (in.anisotropy > 0.0f && glm::length(in.anisotropyDirection) > 0.0f) {
         const float s = std::clamp(in.anisotropy, 0.0f, 1.0f);
         anisotropic_ = true;
@@ -170,9 +146,55 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         alphaT_ = alpha_ + (1.0f - alpha_) * s * s;
         anisotropyDirection_ = glm::normalize(in.anisotropyDirection);
     }
+    // The visible-normal shares and the coat's loss table of an anisotropic lobe: those of the
+    // isotropic lobe of the same mean alpha (sqrt(alpha_t alpha_b)).
+    lobeRoughness_ =
+        anisotropic_ ? std::min(1.0f, std::sqrt(std::sqrt(alphaT_ * alphaB_))) : roughness_;
+    dielectricAvg_ = specularWeight_ * ggx::averageAlbedo(lobeRoughness_, specularF0Max_);
+    metalAvg_ = ggx::averageAlbedo(lobeRoughness_, 1.0f);
+    diffuseAvg_ = 1.0f - dielectricAvg_;
+    // Kulla-Conty: the multiply-scattered energy of a tinted conductor is scaled by
+    // F_ms = F_avg^2 E_avg / (1 - F_avg (1 - E_avg)), with F_avg = f0 + (1 - f0) / 21 for
+    // Schlick's Fresnel (mixed with the film's mean, 2 integral of F mu dmu, under a film).
+    glm::vec3 fAvg = baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f;
+    const bool filmOnMetal = iridescence_ > 0.0f && metallic_ > 0.0f;
+    const bool filmOnDielectric = iridescence_ > 0.0f && opaqueWeight_ > 0.0f;
+    if (clearcoat_ > 0.0f || filmOnDielectric || filmOnMetal || anisotropic_) {
+        // The mean of a product is not the product of the means: integrate it, at the tables'
+        // own nodes, so the diffuse base under the coat (or under a film, whose albedo is no
+        // table's) keeps exactly what the layers over it leave. An anisotropic lobe's albedo
+        // depends on the azimuth too (anisotropic_albedo.h): its means are integrated over both.
+        const int phiNodes = anisotropic_ ? kAnisotropyAzimuths : 1;
+        double sum = 0.0, dielectric = 0.0, metal = 0.0;
+        glm::dvec3 filmAvg(0.0);
+        for (int i = 0; i < ggx::kMuBins; ++i) {
+            const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
+            const float sinTheta = std::sqrt(1.0f - mu * mu);
+            const double weight = 2.0 * mu / (ggx::kMuBins * phiNodes);
+            for (int j = 0; j < phiNodes; ++j) {
+                // Azimuths in the lobe's own frame over a quarter turn: its albedo is symmetric.
+                const float phi = (static_cast<float>(j) + 0.5f) * (0.5f * kPi / phiNodes);
+                const glm::vec3 w(sinTheta * std::cos(phi), sinTheta * std::sin(phi), mu);
+                const ggx::AlbedoTerms terms = lobeAlbedo(w, true);
+                const float es = dielectricAlbedo(terms, mu);
+                sum += weight * (1.0 - es) * (1.0 - coatAlbedo(mu));
+                dielectric += weight * es;
+                metal += weight * terms.at(1.0f);
+            }
+            if (filmOnMetal)
+                filmAvg += glm::dvec3(thinfilm::fresnel(mu, filmIor_, filmThickness_, baseColor_)) *
+                           (2.0 * mu / ggx::kMuBins);
+        }
+        diffuseAvg_ = static_cast<float>(sum);
+        if (anisotropic_) {
+            dielectricAvg_ = static_cast<float>(dielectric);
+            metalAvg_ = static_cast<float>(metal);
+        }
+        if (filmOnMetal) fAvg = glm::mix(fAvg, glm::vec3(filmAvg), iridescence_);
+    }
     if (clearcoat_ > 0.0f && metallic_ > 0.0f) {
         // Tinted by the metal's mean Fresnel (exact for white), as its multiple scattering.
-        coatLossAvg_ = clearcoat_ * coat::metalLossAverage(roughness_, coatRoughness_);
+        coatLossAvg_ = clearcoat_ * coat::metalLossAverage(lobeRoughness_, coatRoughness_);
         coatLossTint_ = metallic_ * (baseColor_ + (glm::vec3(1.0f) - baseColor_) / 21.0f);
     }
     const glm::vec3 fMs = fAvg * fAvg * metalAvg_ / (glm::vec3(1.0f) - fAvg * (1.0f - metalAvg_));
@@ -250,8 +272,8 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     const float voh = std::max(0.0f, glm::dot(wo, h));
     float microfacet;
     if (anisotropic_) {
-        // The tables (albedo scaling, compensation, shares) stay the isotropic roughness's: the
-        // lobe only widens along the direction, so they return somewhat less than it loses.
+        // The albedo scaling and the compensation take the anisotropic lobe's own albedo
+        // (lobeAlbedo).
         const glm::vec3 ao = toAnisotropic(wo), ai = toAnisotropic(wi);
         const float g2 =
             1.0f / (1.0f + ggx::lambda(ao, alphaT_, alphaB_) + ggx::lambda(ai, alphaT_, alphaB_));
@@ -268,7 +290,7 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     const float diffuseThrough = (1.0f - o.coat) * (1.0f - coatIn);
 
     glm::vec3 f(0.0f);
-    const ggx::AlbedoTerms albedoIn = ggx::albedoTerms(ggx::shippedTables(), wi.z, roughness_);
+    const ggx::AlbedoTerms albedoIn = lobeAlbedo(wi);
     if (glassWeight_ > 0.0f) f += glassWeight_ * specularThrough * glass_.eval(wo, wi);
     if (opaqueWeight_ > 0.0f) {
         // fresnel_mix: the layer's Fresnel per channel; the base keeps what the strongest
@@ -290,7 +312,8 @@ glm::vec3 GltfBsdf::eval(const glm::vec3& wo, const glm::vec3& wi) const {
     if (coatLossAvg_ > 0.0f && o.coatLoss > 0.0f) {
         // L(wo) L(wi) / (pi mean(L)) integrates to L(wo) over wi: what the coat's attenuation of
         // the metal took, back (reciprocal).
-        const float li = clearcoat_ * coat::metalLoss(coatCosine(wi), roughness_, coatRoughness_);
+        const float li =
+            clearcoat_ * coat::metalLoss(coatCosine(wi), lobeRoughness_, coatRoughness_);
         f += coatLossTint_ * (o.coatLoss * li / (kPi * coatLossAvg_));
     }
     if (sheenMax_ > 0.0f) {
@@ -323,13 +346,13 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     OutgoingTerms& o = outgoing_;
     o.wo = wo;
     const float cosThetaO = wo.z;
-    const ggx::AlbedoTerms albedo = ggx::albedoTerms(ggx::shippedTables(), cosThetaO, roughness_);
+    const ggx::AlbedoTerms albedo = lobeAlbedo(wo);
     o.dielectric = dielectricAlbedo(albedo, cosThetaO);
     o.metal = albedo.at(1.0f);
     const float coatCos = clearcoat_ > 0.0f ? coatCosine(wo) : 0.0f;
     o.coat = coatCos > 0.0f ? coatAlbedo(coatCos) : 0.0f;
     o.coatLoss = coatLossAvg_ > 0.0f
-                     ? clearcoat_ * coat::metalLoss(coatCos, roughness_, coatRoughness_)
+                     ? clearcoat_ * coat::metalLoss(coatCos, lobeRoughness_, coatRoughness_)
                      : 0.0f;
     const float sheenAlbedo =
         sheenMax_ > 0.0f ? sheen::directionalAlbedo(cosThetaO, sheenRoughness_) : 0.0f;
@@ -340,7 +363,7 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
     // visible normals and the rest, with the base, to the cosine lobe. The coat is one more
     // dielectric layer (the f0 = 0.04 table is its own), over what it leaves the rest.
     float spec = opaqueWeight_ * o.dielectric *
-                 ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/false);
+                 ggx::visibleNormalShare(cosThetaO, lobeRoughness_, /*metal=*/false);
     float total = spec + opaqueWeight_ * (1.0f - o.dielectric) * luminance(baseColor_);
     float glass = glassWeight_ > 0.0f ? glassWeight_ * glass_.energyEstimate(wo) : 0.0f;
     total += glass;
@@ -354,7 +377,8 @@ const GltfBsdf::OutgoingTerms& GltfBsdf::outgoing(const glm::vec3& wo) const {
                                iridescence_);
         const float metal = luminance(metalSs) + luminance(metalMsScale_) * kPi * (1.0f - o.metal) *
                                                      std::max(1.0f - metalAvg_, 1e-6f);
-        spec += metallic_ * metal * ggx::visibleNormalShare(cosThetaO, roughness_, /*metal=*/true);
+        spec +=
+            metallic_ * metal * ggx::visibleNormalShare(cosThetaO, lobeRoughness_, /*metal=*/true);
         total += metallic_ * metal;
     }
     if (sheenMax_ > 0.0f) {
@@ -427,6 +451,12 @@ float GltfBsdf::basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::
               std::max(0.0f, 1.0f - ps - pc - pg) * cosineHemispherePdf(wi.z) + glass;
     if (pc > 0.0f) p += pc * ggx::reflectionPdf(toCoat(wo), toCoat(wi), coatAlpha_);
     return p;
+}
+
+ggx::AlbedoTerms GltfBsdf::lobeAlbedo(const glm::vec3& w, bool lobeFrame) const {
+    if (!anisotropic_) return ggx::albedoTerms(ggx::shippedTables(), w.z, roughness_);
+    const glm::vec3 a = lobeFrame ? w : toAnisotropic(w);
+    return ggx::anisotropicAlbedoTerms(a.z, std::atan2(a.y, a.x), alphaT_, alphaB_);
 }
 
 glm::vec3 GltfBsdf::toAnisotropic(const glm::vec3& w) const {

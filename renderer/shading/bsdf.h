@@ -172,6 +172,12 @@ private:
     glm::vec3 fromAnisotropic(const glm::vec3& w) const;
     float specularPdf(const glm::vec3& wo, const glm::vec3& wi) const;
     bool anisotropic_ = false;
+    // The roughness whose tables give the base's lobes' visible-normal shares and the coat's
+    // loss: the material's, or an anisotropic lobe's mean (sqrt(alpha_t alpha_b)).
+    float lobeRoughness_ = 1.0f;
+    // The base's specular lobes' albedo terms seen from w (in the shading frame, or in the
+    // anisotropic lobe's own): the isotropic tables, or the anisotropic lobe's.
+    ggx::AlbedoTerms lobeAlbedo(const glm::vec3& w, bool lobeFrame = false) const;
     float alphaT_ = 1.0f, alphaB_ = 1.0f;
     glm::vec2 anisotropyDirection_{1.0f, 0.0f};
     float coatLossAvg_ = 0.0f;

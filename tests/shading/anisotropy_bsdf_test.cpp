@@ -1,7 +1,7 @@
 // KHR_materials_anisotropy's GGX in the glTF BSDF: strength 0 is the isotropic lobe bit for
-// bit, the lobe widens along its direction only, white furnaces stay at most 1 (the tables are the
-// isotropic roughness's), densities integrate to the valid-sample fraction, sampled weights equal
-// eval / pdf, and it is reciprocal.
+// bit, the lobe widens along its direction only, its albedo table matches a finer integration,
+// white furnaces stay at 1 (at least 0.97), densities integrate to the valid-sample fraction,
+// sampled weights equal eval / pdf, and it is reciprocal.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include "hemisphere_quadrature.h"
 #include "sampling/sampler.h"
 #include "sampling/sampling.h"
+#include "shading/anisotropic_albedo.h"
 #include "shading/bsdf.h"
 
 namespace gabortrace {
@@ -67,26 +68,57 @@ TEST(AnisotropyBsdf, TheLobeWidensAlongItsDirection) {
     EXPECT_NEAR(iso.eval(wo, alongX).g, iso.eval(wo, alongY).g, 1e-5f);
 }
 
+TEST(AnisotropyBsdf, AlbedoTableMatchesAFinerIntegration) {
+    // Between the table's nodes (bilinear in each of its four axes) against 48 x 48 strata at
+    // the point itself; and for alpha_t = alpha_b, the isotropic table.
+    struct Point {
+        float mu, phi, alphaT, alphaB;
+    };
+    for (const Point& p : {Point{0.93f, 0.2f, 0.6f, 0.05f}, Point{0.5f, 1.1f, 0.9f, 0.3f},
+                           Point{0.2f, 1.45f, 1.0f, 0.04f}, Point{0.07f, 0.7f, 0.35f, 0.2f},
+                           Point{0.35f, 2.6f, 0.75f, 0.5f}}) {
+        const ggx::AlbedoTerms table = ggx::anisotropicAlbedoTerms(p.mu, p.phi, p.alphaT, p.alphaB);
+        const ggx::AlbedoTerms fine =
+            ggx::integrateAnisotropicAlbedo(p.mu, p.phi, p.alphaT, p.alphaB, 48);
+        EXPECT_NEAR(table.a, fine.a, 0.01 + 0.02 * fine.a) << p.mu << " " << p.phi;
+        EXPECT_NEAR(table.b, fine.b, 0.01 + 0.02 * fine.b) << p.mu << " " << p.phi;
+    }
+    for (float roughness : {0.3f, 0.6f, 0.9f})
+        for (float mu : {0.15f, 0.5f, 0.9f}) {
+            const float alpha = ggx::alphaFromRoughness(roughness);
+            EXPECT_NEAR(ggx::anisotropicAlbedoTerms(mu, 0.4f, alpha, alpha).at(1.0f),
+                        ggx::directionalAlbedo(mu, roughness, 1.0f), 0.01)
+                << roughness << " " << mu;
+        }
+}
+
 TEST(AnisotropyBsdf, WhiteFurnaceAtMostOne) {
-    // The albedo scaling and the compensation lobe use the isotropic roughness's tables, while
-    // the anisotropic lobe loses more (it is rougher along its direction, alpha_t 0.86 for
-    // strength 0.9 at roughness 0.5): at most 1, but white metal at strength 0.9 keeps only
-    // 0.667 at normal incidence (0.74 to 0.85 at the other angles below); at strength 0.5, and
-    // for the dielectric, 0.9 or more.
+    // The albedo scaling, the compensation lobe and their means use the anisotropic lobe's own
+    // albedo (anisotropic_albedo.h), by azimuth. With the isotropic roughness's tables white
+    // metal at strength 0.9, roughness 0.5 kept only 0.667 at normal incidence. The table's
+    // interpolation leaves about 1% either way (measured 0.979 to 1.0099 here).
+    double lowest = 2.0, highest = 0.0;
     for (float metallic : {0.0f, 1.0f}) {
-        for (float strength : {0.5f, 0.9f}) {
-            const GltfBsdf bsdf(brushed(metallic, 0.5f, strength, 0.3f));
-            for (float cosO : {1.0f, 0.6f, 0.3f}) {
-                for (float phi : {0.0f, 1.2f}) {
-                    const double a = anisotropicAlbedo(bsdf, direction(cosO, phi));
-                    EXPECT_LE(a, 1.005) << "metallic " << metallic << " strength " << strength;
-                    EXPECT_GE(a, metallic > 0.0f && strength > 0.6f ? 0.65 : 0.9)
-                        << "metallic " << metallic << " strength " << strength << " cos " << cosO
-                        << " phi " << phi;
+        for (float roughness : {0.2f, 0.5f, 0.8f}) {
+            for (float strength : {0.5f, 0.9f, 1.0f}) {
+                const GltfBsdf bsdf(brushed(metallic, roughness, strength, 0.3f));
+                for (float cosO : {1.0f, 0.6f, 0.3f, 0.1f}) {
+                    for (float phi : {0.0f, 0.8f, 1.9f}) {
+                        const double a = anisotropicAlbedo(bsdf, direction(cosO, phi));
+                        lowest = std::min(lowest, a);
+                        highest = std::max(highest, a);
+                        EXPECT_LE(a, 1.012)
+                            << "metallic " << metallic << " roughness " << roughness << " strength "
+                            << strength << " cos " << cosO << " phi " << phi;
+                        EXPECT_GE(a, 0.97)
+                            << "metallic " << metallic << " roughness " << roughness << " strength "
+                            << strength << " cos " << cosO << " phi " << phi;
+                    }
                 }
             }
         }
     }
+    std::printf("white furnace from %.4f to %.4f\n", lowest, highest);
 }
 
 std::vector<BsdfInputs> brushedMaterials() {
