@@ -7,7 +7,8 @@
 // lobe (bsdf_transmission.h) by its weight; only that lobe reaches below the surface (wi.z < 0).
 // KHR_materials_sheen lays a Charlie sheen (bsdf_sheen.h) between the coat and the rest, which it
 // scales by min(1 - max(sheenColor) E_sheen(wo), 1 - max(sheenColor) E_sheen(wi)), as the
-// specification's albedo scaling; the cosine lobe samples it.
+// specification's albedo scaling; the cosine lobe samples it. KHR_materials_iridescence mixes a
+// thin-film Fresnel (thin_film.h) into the dielectric layer's and the metal's, by its weight.
 //
 // Relief's transferred roughness makes a share of the specular lobe Beckmann (BsdfInputs).
 //
@@ -29,6 +30,7 @@
 
 #include "sampling/sampling.h"
 #include "shading/bsdf_transmission.h"
+#include "shading/ggx_tables.h"
 
 namespace gabortrace {
 
@@ -98,6 +100,10 @@ struct BsdfInputs {
     // filtered away, whose slopes are Gaussian. That share of the base's specular lobe is
     // Beckmann of the same alpha, the rest GGX; 0 is plain GGX. Isotropic lobes only.
     float reliefShare = 0.0f;
+    // KHR_materials_iridescence: weight 0 is no film; its index and thickness (nm).
+    float iridescence = 0.0f;
+    float iridescenceIor = 1.3f;
+    float iridescenceThickness = 400.0f;
 };
 
 // Built per path vertex and used by one thread (it memoises lookups for the last wo).
@@ -139,6 +145,14 @@ private:
     float coatCosine(const glm::vec3& w) const;  // w . the coat normal
     glm::vec3 toCoat(const glm::vec3& w) const;  // into the coat's frame (+z its normal)
     float basePdf(const OutgoingTerms& o, const glm::vec3& wo, const glm::vec3& wi) const;
+    // The dielectric layer's and the metal's Fresnel at v.h (Schlick's, mixed with the film's).
+    glm::vec3 dielectricFresnel(float voh) const;
+    glm::vec3 metalFresnel(float voh) const;
+    // The dielectric layer's albedo at cos(theta) = mu (its strongest channel) from the tables
+    // there, the film's part at the lobe's effective v.h (filmAngle).
+    float dielectricAlbedo(const ggx::AlbedoTerms& terms, float mu) const;
+    // The v.h at which a Schlick Fresnel gives the lobe's albedo: (1 - x)^5 = E(0) / E(1).
+    static float filmAngle(const ggx::AlbedoTerms& terms, float mu);
 
     glm::vec3 baseColor_;
     float metallic_, roughness_, alpha_, specularWeight_;
@@ -164,6 +178,12 @@ private:
     glm::vec3 fromAnisotropic(const glm::vec3& w) const;
     float specularPdf(const glm::vec3& wo, const glm::vec3& wi) const;
     bool anisotropic_ = false;
+    // The roughness whose tables give the base's lobes' visible-normal shares and the coat's
+    // loss: the material's, or an anisotropic lobe's mean (sqrt(alpha_t alpha_b)).
+    float lobeRoughness_ = 1.0f;
+    // The base's specular lobes' albedo terms seen from w (in the shading frame, or in the
+    // anisotropic lobe's own): the isotropic tables, or the anisotropic lobe's.
+    ggx::AlbedoTerms lobeAlbedo(const glm::vec3& w, bool lobeFrame = false) const;
     float alphaT_ = 1.0f, alphaB_ = 1.0f;
     float reliefShare_ = 0.0f;  // the Beckmann share of the isotropic specular lobe
     glm::vec2 anisotropyDirection_{1.0f, 0.0f};
@@ -171,6 +191,10 @@ private:
     glm::vec3 coatLossTint_{0.0f};
     glm::vec3 sheenColor_;
     float sheenMax_, sheenRoughness_, sheenAlpha_;
+    // The film: weight, index, thickness, and the f0 it sees under it in the dielectric
+    // (specular times the f0 colour).
+    float iridescence_ = 0.0f, filmIor_ = 1.3f, filmThickness_ = 0.0f;
+    glm::vec3 dielectricFilmF0_{0.0f};
     mutable OutgoingTerms outgoing_;
 };
 
