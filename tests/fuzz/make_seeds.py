@@ -78,7 +78,7 @@ def flags(d):
     words = []
     for key, flag in (("type", "--type"), ("K", "--K"), ("a", "--a"), ("F0", "--F0"),
                       ("w0", "--w0"), ("impulses", "--impulses"), ("seed", "--seed"),
-                      ("seeding", "--seeding")):
+                      ("seeding", "--seeding"), ("window", "--window")):
         if key in d:
             words += [flag, str(d[key])]
     for key, flag in (("F0Range", "--F0-range"), ("w0Range", "--w0-range")):
@@ -115,7 +115,8 @@ def main():
                 "--type anisotropic --w0 0.5 -o noise.exr --colormap ember",
                 "--F0-range 0.05 0.1 --w0-range 0 1 --spectrum spectrum.png --spectrum-zoom 2",
                 "--a 0.1 --scale 0.5 --height --ramp 0:#000000,1:#ffffff -o h.png",
-                "--impulses 1 --seeding paper --seed 4294967295 -o n.exr --no-preview"]):
+                "--impulses 1 --seeding paper --seed 4294967295 -o n.exr --no-preview",
+                "--window smooth --type bandlimited --F0-range 0.02 0.2 -o w.exr"]):
             seeds.append((f"run{i}.txt", line.encode()))
     elif target == "part_file":
         for path in sorted((source / "tests" / "fuzz" / "seeds" / "part_file").glob("*.exr")):
