@@ -6,8 +6,8 @@
 #include <glm/geometric.hpp>
 
 #include "sampling/sampling.h"
-#include "shading/beckmann.h"
 #include "shading/anisotropic_albedo.h"
+#include "shading/beckmann.h"
 #include "shading/bsdf_sheen.h"
 #include "shading/coat_compensation.h"
 #include "shading/ggx_tables.h"
@@ -166,27 +166,36 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
         // own nodes, so the diffuse base under the coat (or under a film, whose albedo is no
         // table's) keeps exactly what the layers over it leave. An anisotropic lobe's albedo
         // depends on the azimuth too (anisotropic_albedo.h): its means are integrated over both.
-        const int phiNodes = anisotropic_ ? kAnisotropyAzimuths : 1;
-        double sum = 0.0, dielectric = 0.0, metal = 0.0;
-        glm::dvec3 filmAvg(0.0);
-        for (int i = 0; i < ggx::kMuBins; ++i) {
-            const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
-            const float sinTheta = std::sqrt(1.0f - mu * mu);
-            const double weight = 2.0 * mu / (ggx::kMuBins * phiNodes);
-            for (int j = 0; j < phiNodes; ++j) {
-                // Azimuths in the lobe's own frame over a quarter turn: its albedo is symmetric.
-                const float phi = (static_cast<float>(j) + 0.5f) * (0.5f * kPi / phiNodes);
-                const glm::vec3 w(sinTheta * std::cos(phi), sinTheta * std::sin(phi), mu);
-                const ggx::AlbedoTerms terms = lobeAlbedo(w, true);
-                const float es = dielectricAlbedo(terms, mu);
-                sum += weight * (1.0 - es) * (1.0 - coatAlbedo(mu));
-                dielectric += weight * es;
-                metal += weight * terms.at(1.0f);
-            }
-            if (filmOnMetal)
-                filmAvg += glm::dvec3(thinfilm::fresnel(mu, filmIor_, filmThickness_, baseColor_)) *
-                           (2.0 * mu / ggx::kMuBins);
+        // A pure function of the layers' constants, which a material without textures repeats
+        // at every hit: one remembered result per thread spares the integration (up to 96
+        // thin-film evaluations under a film) where nothing changed since the last hit.
+        const LayerMeansKey key = {anisotropic_ ? 1.0f : 0.0f,
+                                   alphaT_,
+                                   alphaB_,
+                                   roughness_,
+                                   specularWeight_,
+                                   specularF0Max_,
+                                   clearcoat_,
+                                   coatRoughness_,
+                                   iridescence_,
+                                   filmIor_,
+                                   filmThickness_,
+                                   dielectricFilmF0_.r,
+                                   dielectricFilmF0_.g,
+                                   dielectricFilmF0_.b,
+                                   filmOnMetal ? 1.0f : 0.0f,
+                                   filmOnMetal ? baseColor_.r : 0.0f,
+                                   filmOnMetal ? baseColor_.g : 0.0f,
+                                   filmOnMetal ? baseColor_.b : 0.0f};
+        thread_local LayerMeansMemo memo;
+        if (!memo.valid || memo.key != key) {
+            memo.means = integrateLayerMeans(filmOnMetal);
+            memo.key = key;
+            memo.valid = true;
         }
+        const double sum = memo.means.diffuse, dielectric = memo.means.dielectric,
+                     metal = memo.means.metal;
+        const glm::dvec3 filmAvg = memo.means.filmOnMetal;
         diffuseAvg_ = static_cast<float>(sum);
         if (anisotropic_) {
             dielectricAvg_ = static_cast<float>(dielectric);
@@ -201,6 +210,31 @@ GltfBsdf::GltfBsdf(const BsdfInputs& in)
     }
     const glm::vec3 fMs = fAvg * fAvg * metalAvg_ / (glm::vec3(1.0f) - fAvg * (1.0f - metalAvg_));
     metalMsScale_ = fMs / (kPi * std::max(1.0f - metalAvg_, 1e-6f));
+}
+
+GltfBsdf::LayerMeans GltfBsdf::integrateLayerMeans(bool filmOnMetal) const {
+    const int phiNodes = anisotropic_ ? kAnisotropyAzimuths : 1;
+    double sum = 0.0, dielectric = 0.0, metal = 0.0;
+    glm::dvec3 filmAvg(0.0);
+    for (int i = 0; i < ggx::kMuBins; ++i) {
+        const float mu = (static_cast<float>(i) + 0.5f) / ggx::kMuBins;
+        const float sinTheta = std::sqrt(1.0f - mu * mu);
+        const double weight = 2.0 * mu / (ggx::kMuBins * phiNodes);
+        for (int j = 0; j < phiNodes; ++j) {
+            // Azimuths in the lobe's own frame over a quarter turn: its albedo is symmetric.
+            const float phi = (static_cast<float>(j) + 0.5f) * (0.5f * kPi / phiNodes);
+            const glm::vec3 w(sinTheta * std::cos(phi), sinTheta * std::sin(phi), mu);
+            const ggx::AlbedoTerms terms = lobeAlbedo(w, true);
+            const float es = dielectricAlbedo(terms, mu);
+            sum += weight * (1.0 - es) * (1.0 - coatAlbedo(mu));
+            dielectric += weight * es;
+            metal += weight * terms.at(1.0f);
+        }
+        if (filmOnMetal)
+            filmAvg += glm::dvec3(thinfilm::fresnel(mu, filmIor_, filmThickness_, baseColor_)) *
+                       (2.0 * mu / ggx::kMuBins);
+    }
+    return {sum, dielectric, metal, filmAvg};
 }
 
 glm::vec3 GltfBsdf::dielectricFresnel(float voh) const {

@@ -25,6 +25,8 @@
 // to face the viewer).
 #pragma once
 
+#include <array>
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -151,6 +153,20 @@ private:
     // The dielectric layer's albedo at cos(theta) = mu (its strongest channel) from the tables
     // there, the film's part at the lobe's effective v.h (filmAngle).
     float dielectricAlbedo(const ggx::AlbedoTerms& terms, float mu) const;
+    // The layers' hemispherical means (diffuse base's share, dielectric and metal albedos, the
+    // film's mean Fresnel over metal), integrated at the tables' nodes, and the constants they
+    // depend on, by which the constructor remembers the last result per thread.
+    struct LayerMeans {
+        double diffuse = 0.0, dielectric = 0.0, metal = 0.0;
+        glm::dvec3 filmOnMetal{0.0};
+    };
+    using LayerMeansKey = std::array<float, 18>;
+    struct LayerMeansMemo {
+        bool valid = false;
+        LayerMeansKey key{};
+        LayerMeans means;
+    };
+    LayerMeans integrateLayerMeans(bool filmOnMetal) const;
     // The v.h at which a Schlick Fresnel gives the lobe's albedo: (1 - x)^5 = E(0) / E(1).
     static float filmAngle(const ggx::AlbedoTerms& terms, float mu);
 
